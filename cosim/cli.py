@@ -123,7 +123,7 @@ EXPORT_SSP_EPILOG = """examples:
   cosim export-ssp scenarios/seed_piston.yaml -o seed_piston.ssp
   cosim export-ssp scenarios/seed_piston.yaml --set coupling.strategy=parallel --set end_time=2e-3 -o short.ssp
 
-Writes an SSP 1.0 package (docs/howto_ssp.md): SystemStructure.ssd with the fluid and structure
+Writes an SSP 1.0 package (docs/howto/ssp.md): SystemStructure.ssd with the fluid and structure
 components, their connectors with units, the piston's connections as linear transformations, the
 default experiment and the coupling step; the FMUs and the parameter sets (.ssv) under resources/.
 libcosim runs it as it stands; cosim run reads it back as the same scene.

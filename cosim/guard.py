@@ -1,6 +1,6 @@
 """The divergence guard: which runs the master stops, and the message that says why.
 
-Three kinds of test (thresholds under ``coupling.guard``; measurements in ``docs/readme_hard.md``):
+Three kinds of test (thresholds under ``coupling.guard``; measurements in ``docs/explanation/coupling.md``):
 
 1. **bounds**, every step: a displacement, wall pressure or force that is not finite or exceeds
    its bound (``max_displacement`` from the structure's rest position, default the tube length;
@@ -139,7 +139,7 @@ class DivergenceGuard:
                 f"energy in play, E_0 + G = {in_play:.4g} J (the gas's initial energy E_0 = {self.e_0:.4g} J plus the "
                 f"gross work G = {system.gross_work:.4g} J of the gas on the wall so far; allowed: "
                 f"{self.e_fraction:g}, "
-                f"coupling.guard.max_interface_energy; measured stable runs stay below 1.1e-2, docs/readme_hard.md)."
+                f"coupling.guard.max_interface_energy; measured stable runs stay below 1.1e-2, docs/explanation/coupling.md)."
                 f"{cause}")
         for what, value, bound, unit in checks:
             if abs(value) > bound:
@@ -194,7 +194,7 @@ class DivergenceGuard:
             f"energy balance broken at t = {t:.9g} s (step {n}): the closed system's energy changed by {error:.4g} J "
             f"= {abs(error) / in_play:.3g} of the energy in play, E_0 + G = {in_play:.4g} J (allowed: "
             f"{self.balance_fraction:g}, coupling.guard.max_energy_error; the sweeps' stable runs stay "
-            f"below 9.2e-3, docs/readme_hard.md); terms: {listed}.{why}{self._cause()}")
+            f"below 9.2e-3, docs/explanation/coupling.md); terms: {listed}.{why}{self._cause()}")
 
 
 class _BalanceProbe:

@@ -173,7 +173,7 @@ class FluidConfig:
         state and the likely cause as soon as a step falls below this fraction of the CFL step
         of the initial state: a collapsing time step otherwise runs for hours towards
         ``max_substeps``.  Measured smallest step of the hard cases: 0.024 of the initial one
-        (hard compression; docs/readme_fluid.md, "Robustness"), 240 times the default.
+        (hard compression; docs/measurements/fluid.md, "Robustness"), 240 times the default.
     max_substeps : int
         Safety limit of CFL sub-steps in one ``advance``.
     """

@@ -1,7 +1,7 @@
 """Readable reasons for a :class:`fluid.SimulationError`: which particle, its state, the likely cause.
 
 Only called when an integration has to stop, so it may be slow and plain numpy.  The causes are
-the ones measured on the hard cases (docs/readme_fluid.md, "Robustness"): a particle's internal
+the ones measured on the hard cases (docs/measurements/fluid.md, "Robustness"): a particle's internal
 energy drained at a strong contact, particles collapsing onto each other or onto a wall that
 is driven into the gas, and a state that is no longer finite.
 """

@@ -35,7 +35,7 @@ with the work the wall did on the particles (``wall_work_*``: ghost pairs and re
   strong reflection (wall heating).
 - ``"mls"``: the same fit, unlimited (the previous default): negative at a fast-withdrawing wall.
 
-Measured (docs/readme_fluid.md, "Robustness", ``benchmarks/fluid/robustness.py``): a 1e4
+Measured (docs/measurements/fluid.md, "Robustness", ``benchmarks/fluid/robustness.py``): a 1e4
 pressure-ratio shock reflected from a wall at rest (exact reflected pressure 3.68e6 Pa):
 ``ghost_pressure`` and ``wall_force`` 3.681e6 Pa, ``mls_limited`` 4.32e6 (+17 %), ``mls`` 4.76e6
 (+29 %, and -1.2e5 Pa as the shock arrives).

@@ -22,7 +22,7 @@ fluid:
   n_particles: 500
   gamma: 1.4
   # kernel and density: the fluid package's measured defaults (Gaussian kernel, summation
-  # density); see docs/readme_fluid.md. Only the effects named here are computed.
+  # density); see docs/measurements/fluid.md. Only the effects named here are computed.
   effects:
     artificial_viscosity: {a: 1.0, b: 1.0}   # Monaghan's, eqs. (17)-(19): the shocks need it
     mirror_particles: {}                      # type-2 wall particles: the walls

@@ -269,7 +269,7 @@ class HHTStepper:
 
     def _linear_step_one_dof(self, x, load_work, damping_work, t, dt, load_n, load_np1, trace):
         # The same product as _linear_step with Python floats around it: about 2 µs less per step,
-        # which matters at one call per communication step (see docs/readme_structure.md).
+        # which matters at one call per communication step (see docs/explanation/structure.md).
         q, v, a = x.tolist()
         w = self._extended_propagator(dt) @ np.array((q, v, a, load_n, load_np1))
         _, _, _, dq, mean_load, mean_damping_force = w.tolist()

@@ -1,6 +1,6 @@
 """Accuracy of the two fluid effects of issue 8 against exact solutions (fluid package directly).
 
-- ``heating``: the wall-heating case of docs/readme_fluid.md (a piston moving at 0.5 into gas at
+- ``heating``: the wall-heating case of docs/measurements/fluid.md (a piston moving at 0.5 into gas at
   rest, rho = p = 1, gamma = 1.4, t = 0.4): e and rho of the three particles next to the piston
   and the MLS wall pressure against the exact piston shock, with and without heat conduction;
   and Sod's L1(rho) (Toro test 1, t = 0.15) with the same settings, at 400 and 1600 particles.

@@ -1,4 +1,4 @@
-"""Robustness tables of docs/readme_fluid.md: energy forms, the energy time step, wall pressures,
+"""Robustness tables of docs/measurements/fluid.md: energy forms, the energy time step, wall pressures,
 the repulsion's time step and the smallest steps of the hard cases.
 
 Run:  .venv/bin/python benchmarks/fluid/robustness.py [--part energy|step|wall|repulsion|hard|cost]...

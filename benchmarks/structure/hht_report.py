@@ -1,4 +1,4 @@
-"""Measurements quoted in docs/readme_structure.md: ``python benchmarks/structure/hht_report.py``.
+"""Measurements quoted in docs/explanation/structure.md: ``python benchmarks/structure/hht_report.py``.
 
 Prints markdown tables: HHT-α period elongation and amplitude decay measured by stepping against
 the amplification matrix, the high-frequency spectral radius, convergence orders against an exact

@@ -51,7 +51,7 @@ from structure import (
 from ..errors import CosimError
 
 #: the master's own cost per coupling step with two trivial pythonfmu FMUs (six FMI calls), measured
-#: by benchmarks/cosim/bench_overhead.py (docs/readme_cosim.md: 13.2 us)
+#: by benchmarks/cosim/bench_overhead.py (docs/reference/scenario.md: 13.2 us)
 MASTER_STEP_SECONDS = 13.2e-6
 #: the cost probe: the first PROBE_FRACTION of the coupling steps, within PROBE_SECONDS of wall time
 PROBE_FRACTION = 0.05

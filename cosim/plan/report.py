@@ -106,7 +106,7 @@ def plan_text(plan, estimate=None, unavailable: str | None = None) -> str:
                  else f"the whole run at {e['coarse_particles']} (sub-steps)")
         lines.append(f"  {'':<14} probes in-process ({e['probe_wall_seconds']:.2f} s): the first "
                      f"{e['probe_steps']:.3g} coupling steps at {d['n_particles']} particles (cost per sub-step), "
-                     f"{whole}, walls at rest; measured accuracy: docs/readme_effects.md")
+                     f"{whole}, walls at rest; measured accuracy: docs/explanation/scenes.md")
     elif unavailable is not None:
         lines.append(f"  cost estimate  not available: {unavailable}")
     for k, note in enumerate(d["notes"]):

@@ -1,6 +1,6 @@
 """One HDF5 file per run, written as the run goes, valid even when the run fails or is interrupted.
 
-Layout (documented in ``docs/readme_cosim.md``)::
+Layout (documented in ``docs/reference/scenario.md``)::
 
     /                 attrs: complete, reason, scenario_yaml, scenario_hash, strategy, versions_*,
                              wall_time_s, steps_done, steps_planned, fmu_calls (JSON), effects (JSON),

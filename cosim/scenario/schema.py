@@ -1,6 +1,6 @@
 """The scenario schema: every key a scenario file may hold, its default, its range and its meaning.
 
-``docs/readme_cosim.md`` documents the same keys; :func:`reference_table` prints them from this
+``docs/reference/scenario.md`` documents the same keys; :func:`reference_table` prints them from this
 file (a test keeps the two equal). The strategies' options are the ``options`` their classes
 declare, the accelerators' likewise, the fluid's are derived from ``fluid.Param`` declarations
 (:mod:`.fluid_options`). Rules across sections (one structure per piston, connections that agree
@@ -16,7 +16,7 @@ from ..spec import reference_table as spec_reference_table
 from ..strategies import STRATEGIES
 from . import fluid_options, gas_rules, scene_nodes
 
-#: the project's structure FMU and its role -> variable map (docs/design.md, FMU interface)
+#: the project's structure FMU and its role -> variable map (docs/explanation/design.md, FMU interface)
 BUILTIN_STRUCTURE = "builtin"
 BUILTIN_STRUCTURE_VARIABLES = {"force": "force", "displacement": "displacement",
                                "velocity": "velocity", "acceleration": "acceleration"}

@@ -9,7 +9,7 @@
   the scenario keys SSP does not state.
 
 The scene a package describes is built by :mod:`cosim.scenario.package` (``cosim run x.ssp``).
-The how-to is ``docs/howto_ssp.md``.
+The how-to is ``docs/howto/ssp.md``.
 """
 from .annotation import SceneAnnotation
 from .check import read_fmus

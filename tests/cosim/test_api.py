@@ -1,4 +1,4 @@
-"""The documented Python API: its example in docs/python_api.md runs as written."""
+"""The documented Python API: its example in docs/reference/python_api.md runs as written."""
 import os
 import re
 
@@ -13,7 +13,7 @@ from cosim_testing import ROOT, SEED
 def test_the_documented_example_runs(project_fmus, monkeypatch):
     (example,) = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "python_api.md").read_text(), re.S)
     monkeypatch.chdir(ROOT)  # the example names the scenario file relative to the checkout
-    exec(compile(example, "docs/python_api.md", "exec"), {})
+    exec(compile(example, "docs/reference/python_api.md", "exec"), {})
 
 
 def test_simulate_keeps_a_file_when_asked_and_reads_it_back(project_fmus, tmp_path):

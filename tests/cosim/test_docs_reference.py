@@ -9,7 +9,7 @@ _spec = importlib.util.spec_from_file_location("regenerate_docs", ROOT / "tools"
 regenerate_docs = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(regenerate_docs)
 
-DOCUMENTED = {"scenario-reference": "docs/readme_cosim.md", "study-reference": "docs/readme_study.md"}
+DOCUMENTED = {"scenario-reference": "docs/reference/scenario.md", "study-reference": "docs/reference/study.md"}
 
 
 @pytest.mark.parametrize("name", sorted(regenerate_docs.PARTS))

@@ -50,7 +50,7 @@ def test_fig7_star_pressure_and_shock_position(fig7):
 # extrapolation (mls) undershoots that rise back to 0.996e5; the ghosts' push (ghost_pressure,
 # wall_force), which integrates the particles within ~2 h, feels it: +1.2 % at 500 particles,
 # -0.12 % (its lattice bias) from 1000 on; the limited fit +0.63 % at 500, -0.01 % from 1000 on
-# (measured, docs/readme_fluid.md).  Each estimate is held to 5e-3 at the resolution where the gas it
+# (measured, docs/measurements/fluid.md).  Each estimate is held to 5e-3 at the resolution where the gas it
 # reads is undisturbed.
 @pytest.mark.slow
 @pytest.mark.parametrize("estimate, n", [("mls", 500), ("mls_limited", 1000),

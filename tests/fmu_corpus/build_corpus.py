@@ -41,7 +41,7 @@ class CorpusFMU:
     """One exporter's oscillator: names by role, C profile, declared flags, platforms."""
 
     name: str
-    behaves: str  #: what it stands for, one line (docs/readme_fmus.md lists it)
+    behaves: str  #: what it stands for, one line (docs/reference/fmus.md lists it)
     names: dict  #: role -> variable name (a role without a name is not in the interface)
     profile: dict = field(default_factory=dict)  #: oscillator.c switches, over _PROFILE_DEFAULTS
     starts: dict = field(default_factory=lambda: {"mass": 0.5, "stiffness": 1.0e5, "damping": 0.01, "rest": 0.0})

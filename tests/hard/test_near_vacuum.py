@@ -3,7 +3,7 @@
 The gas expands to 2.2 % of its density at the piston (exact). The particles stay positive,
 ordered and inside the tube, and the heavy piston keeps its speed. The wall pressure is no longer
 negative (the MLS extrapolation gave -4.4e4 Pa; the default is now the mirror ghosts' pressure
-push, docs/readme_fluid.md, "Robustness"), but two limits of the discretisation remain (strict
+push, docs/measurements/fluid.md, "Robustness"), but two limits of the discretisation remain (strict
 xfails): the 300-particle gas cannot follow the piston at first, so a vacuum gap opens and the wall
 pressure is exactly 0 for three communication steps; and the impulsive start makes the SPH wall
 force fall from 1e5 Pa to ~0 inside the first step, which the master's trapezoid over that step

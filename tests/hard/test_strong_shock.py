@@ -2,7 +2,7 @@
 
 The coupling holds: the run finishes, the piston stays where the reflected shock's load can put
 it, no particle passes the piston or the far wall, and the coupling itself creates no energy.
-Two fluid-solver weaknesses this case found are fixed (docs/readme_fluid.md, "Robustness"):
+Two fluid-solver weaknesses this case found are fixed (docs/measurements/fluid.md, "Robustness"):
 
 - the paper's energy equation (22) gave the last cold particle at the contact half of the hot one's
   expansion work, so it went to e < 0 within four CFL steps and was pulled past its neighbour; the

@@ -9,7 +9,7 @@ change of the pressure history), and the package leaves snapshots to the master 
 The three masters make the same FMI calls with the same values but for the communication points:
 libcosim counts time in integer nanoseconds (t_n = n * 10 000 ns, converted to seconds), ours is
 t0 + n H, and the doStep arguments differ in the last bit. Measured: the histories of displacement,
-velocity, force and pressure agree to 5e-14 of their largest values (docs/howto_ssp.md); the
+velocity, force and pressure agree to 5e-14 of their largest values (docs/howto/ssp.md); the
 tolerance 1e-11 leaves a factor 200 for round-off to grow and stays far below what a different
 start gives: with a fluid FMU whose outputs were 0 until it left initialization, libcosim started
 the piston with ~1000 N instead of 0.07 N and the displacement history differed by 1.5e-2.
