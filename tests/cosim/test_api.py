@@ -11,7 +11,7 @@ from cosim_testing import ROOT, SEED
 
 
 def test_the_documented_example_runs(project_fmus, monkeypatch):
-    (example,) = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "python_api.md").read_text(), re.S)
+    (example,) = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "reference" / "python_api.md").read_text(), re.S)
     monkeypatch.chdir(ROOT)  # the example names the scenario file relative to the checkout
     exec(compile(example, "docs/reference/python_api.md", "exec"), {})
 
