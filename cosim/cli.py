@@ -234,7 +234,7 @@ def _configure_logging(verbosity: int) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cosim", description="Partitioned fluid-structure co-simulation on "
-                                     "FMI 2.0: run scenarios, plot results, build and inspect FMUs.",
+                                     "FMI 2.0 and 3.0: run scenarios, plot results, build and inspect FMUs.",
                                      epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"cosim (fsi-fmi) {__version__}")
     common = _common_options()
