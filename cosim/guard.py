@@ -1,6 +1,6 @@
 """The divergence guard: which runs the master stops, and the message that says why.
 
-Three kinds of test (thresholds under ``coupling.guard``; measurements in ``docs/explanation/coupling.md``):
+Three kinds of test (thresholds under ``coupling.guard``; how they were chosen: ``docs/explanation/coupling.md``):
 
 1. **bounds**, every step: a displacement, wall pressure or force that is not finite or exceeds
    its bound (``max_displacement`` from the structure's rest position, default the tube length;
@@ -138,9 +138,7 @@ class DivergenceGuard:
                 f"{'created' if e_int > 0 else 'destroyed'} {abs(e_int):.4g} J = {abs(e_int) / in_play:.3g} of the "
                 f"energy in play, E_0 + G = {in_play:.4g} J (the gas's initial energy E_0 = {self.e_0:.4g} J plus the "
                 f"gross work G = {system.gross_work:.4g} J of the gas on the wall so far; allowed: "
-                f"{self.e_fraction:g}, "
-                f"coupling.guard.max_interface_energy; measured stable runs stay below 1.1e-2, docs/explanation/coupling.md)."
-                f"{cause}")
+                f"{self.e_fraction:g}, coupling.guard.max_interface_energy).{cause}")
         for what, value, bound, unit in checks:
             if abs(value) > bound:
                 raise DivergenceError(f"diverged at t = {t:.9g} s (step {n}): |{what}| = {abs(value):.6g} {unit} "
@@ -193,8 +191,7 @@ class DivergenceGuard:
         raise DivergenceError(
             f"energy balance broken at t = {t:.9g} s (step {n}): the closed system's energy changed by {error:.4g} J "
             f"= {abs(error) / in_play:.3g} of the energy in play, E_0 + G = {in_play:.4g} J (allowed: "
-            f"{self.balance_fraction:g}, coupling.guard.max_energy_error; the sweeps' stable runs stay "
-            f"below 9.2e-3, docs/explanation/coupling.md); terms: {listed}.{why}{self._cause()}")
+            f"{self.balance_fraction:g}, coupling.guard.max_energy_error); terms: {listed}.{why}{self._cause()}")
 
 
 class _BalanceProbe:

@@ -5,7 +5,7 @@ along the gas within an acoustic wavelength, of mass ``rho c A H`` (van Brummele
 impedance ``rho c`` of the gas next to the piston, area ``A``). Explicit staggering hands the
 structure a force computed from a wall motion it has not made yet; when ``rho c A H / m`` is of
 order one the correction overshoots by more than it corrects and the staggered scheme is unstable
-(``docs/explanation/coupling.md`` lists the limits measured for each predictor). Implicit coupling with
+(``docs/measurements/hard.md`` lists the limits measured for each predictor). Implicit coupling with
 rollback stays stable.
 
 **Energy test of the guard.** The gas, the piston, its spring, its damper and the constant
@@ -99,5 +99,5 @@ def likely_cause(figures: AddedMass | None, coupling=None) -> str:
         return (f" The added-mass ratio is {figures.describe()}; implicit coupling is stable at any ratio once "
                 "it converges: check the iterations (/strategy/) or use a smaller coupling.step.")
     return (f" Likely cause: the added-mass instability of explicit staggering, {figures.describe()} "
-            "(unstable when it is of order one; docs/explanation/coupling.md). Use coupling.strategy: implicit (stable at "
+            "(unstable when it is of order one). Use coupling.strategy: implicit (stable at "
             "any ratio), or a smaller coupling.step (the ratio is proportional to it).")

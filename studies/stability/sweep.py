@@ -1,7 +1,7 @@
 """Stability study: which coupling strategy survives which hard case, and where explicit staggering fails.
 
 Two sweeps, each written as JSON to ``studies/stability/results/`` and printed as the markdown
-tables of ``docs/explanation/coupling.md``:
+tables of ``docs/measurements/hard.md``:
 
 ``light``  the light piston (``scenarios/hard/light_piston.yaml``) over the added-mass ratio
            rho c A H / m (the mass m = rho c A H / ratio), every strategy of :data:`STRATEGIES`;

@@ -31,7 +31,7 @@ def light(ratio, *overrides):
 @pytest.mark.slow
 def test_saturated_oscillation_of_explicit_staggering_is_stopped_by_the_energy_balance(project_fmus, tmp_path):
     """CSS with the first-order predictor at rho c A H / m = 2.5 (its explicit limit is 0.875,
-    docs/explanation/coupling.md): the wall shakes at +-250 m/s while the interface energy stays at 1.05 % of
+    docs/measurements/hard.md): the wall shakes at +-250 m/s while the interface energy stays at 1.05 % of
     E_0, below the 2 % the interface-energy test allows; the closed system's energy is 9.2 % off by
     step 64 (the sweeps' stable runs stay below 0.92 %). At ratio 2 the oscillation saturates and
     decays with the current fluid (4 % energy error by 2 ms, below the 5 % allowed)."""

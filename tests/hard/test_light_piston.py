@@ -1,6 +1,6 @@
 """Light piston (scenarios/hard/light_piston.yaml): added-mass ratio rho c A H / m = 10.
 
-Explicit staggering is unstable there (the stability study, docs/explanation/coupling.md, finds the limits
+Explicit staggering is unstable there (the stability study, docs/measurements/hard.md, finds the limits
 per predictor); the guard must stop it with the added-mass message, never with NaNs. Implicit
 coupling stays stable and follows the massless-piston solution. A heavy piston (ratio 1e-3) is
 fine with explicit staggering.
@@ -65,7 +65,7 @@ def test_implicit_coupling_follows_the_massless_piston(implicit, implicit_400):
     At 400 particles: the wall pressure is read from the gas within ~h of the wall, and in the
     compression wave leaving the suddenly pushed piston it exceeds every particle's; at 200 particles (h =
     6.5 mm) it puts the piston 0.714 mm (3.4 %) ahead of the massless solution, at 400 0.200 mm
-    (measured, docs/explanation/coupling.md "Fluid weaknesses" 7). The test asserts both that the 400-particle
+    (measured, docs/measurements/hard.md "Fluid weaknesses" 7). The test asserts both that the 400-particle
     run is within 3 % and that the error at least halves from 200 to 400 particles."""
     reference_end = massless_piston(2.0e-3)
     coarse, _ = massless_error(implicit[1])

@@ -2,7 +2,7 @@
 
 The HHT-alpha structure is unconditionally stable, so the question is the coupling's: implicit
 coupling closes the energy balance; explicit staggering stays stable (its coupling error at
-omega H = pi/2 is large, docs/explanation/coupling.md has the figures).
+omega H = pi/2 is large, docs/measurements/hard.md has the figures).
 """
 import pytest
 
