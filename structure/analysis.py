@@ -13,31 +13,35 @@ period T̄ = 2π/ω̄ and the amplitude ratio per discrete cycle |λ|^(2π/arg �
 """
 
 import math
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy as np
 
+from .arrays import FloatArray
 from .hht import hht_coefficients
 from .validation import non_negative_scalar
 
-SpectralProperties = namedtuple(
-    "SpectralProperties",
-    "spectral_radius period_elongation damping_ratio amplitude_decay_per_cycle",
-)
-SpectralProperties.__doc__ = """HHT-α accuracy at one Ω = ωΔt.
 
-spectral_radius
-    max |λ| over the three eigenvalues.
-period_elongation
-    T̄/T − 1 (NaN when the principal roots are real: no oscillation is resolved).
-damping_ratio
-    Algorithmic damping ratio ξ̄ = −ln|λ| / arg λ.
-amplitude_decay_per_cycle
-    1 − |λ|^(2π / arg λ): the fraction of amplitude lost over one discrete period T̄.
-"""
+class SpectralProperties(NamedTuple):
+    """HHT-α accuracy at one Ω = ωΔt.
+
+    spectral_radius
+        max |λ| over the three eigenvalues.
+    period_elongation
+        T̄/T − 1 (NaN when the principal roots are real: no oscillation is resolved).
+    damping_ratio
+        Algorithmic damping ratio ξ̄ = −ln|λ| / arg λ.
+    amplitude_decay_per_cycle
+        1 − |λ|^(2π / arg λ): the fraction of amplitude lost over one discrete period T̄.
+    """
+
+    spectral_radius: float
+    period_elongation: float
+    damping_ratio: float
+    amplitude_decay_per_cycle: float
 
 
-def amplification_matrix(alpha, omega_dt):
+def amplification_matrix(alpha: float, omega_dt: float) -> FloatArray:
     """HHT-α amplification matrix for X = (q, Δt q̇, Δt² q̈), undamped oscillator, Ω = ω·Δt."""
     alpha, beta, gamma = hht_coefficients(alpha)
     omega2 = non_negative_scalar("omega_dt", omega_dt) ** 2
@@ -52,7 +56,7 @@ def amplification_matrix(alpha, omega_dt):
     ) / denominator
 
 
-def spectral_properties(alpha, omega_dt):
+def spectral_properties(alpha: float, omega_dt: float) -> SpectralProperties:
     """Spectral radius, period elongation, algorithmic damping and amplitude decay at Ω = ω·Δt."""
     eigenvalues = np.linalg.eigvals(amplification_matrix(alpha, omega_dt))
     radius = float(np.max(np.abs(eigenvalues)))

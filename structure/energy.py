@@ -7,24 +7,27 @@ exactly: E_{n+1} − E_n = W_load − W_damping (the average-acceleration identi
 difference is the energy HHT-α removes numerically, returned by ``numerical_dissipation``.
 """
 
+from .models import StructuralModel
+from .state import StructureState
 
-def kinetic_energy(model, state):
+
+def kinetic_energy(model: StructuralModel, state: StructureState) -> float:
     """½ q̇·M·q̇ [J]."""
     v = state.v
     return 0.5 * float(v @ model.mass_matrix @ v)
 
 
-def strain_energy(model, state):
+def strain_energy(model: StructuralModel, state: StructureState) -> float:
     """Potential of the restoring force at q, zero at q = 0 [J] (½ q·K·q, or ½k1q² + ¼k3q⁴, ...)."""
     return model.strain_energy(state.q)
 
 
-def mechanical_energy(model, state):
+def mechanical_energy(model: StructuralModel, state: StructureState) -> float:
     """Kinetic plus strain energy [J]."""
     return kinetic_energy(model, state) + strain_energy(model, state)
 
 
-def numerical_dissipation(model, reference, state):
+def numerical_dissipation(model: StructuralModel, reference: StructureState, state: StructureState) -> float:
     """Energy the time integration removed between ``reference`` and ``state`` [J].
 
     E(reference) + ΔW_load − ΔW_damping − E(state): zero to round-off for α = 0 on a linear

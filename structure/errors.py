@@ -12,7 +12,7 @@ class StructureInputError(ValueError):
     The message names the parameter, the value received and what is allowed.
     """
 
-    def __init__(self, parameter, value, allowed):
+    def __init__(self, parameter: str, value: object, allowed: str) -> None:
         self.parameter = parameter
         self.value = value
         self.allowed = allowed
@@ -36,7 +36,9 @@ class NewtonConvergenceError(ArithmeticError):
         Why the iteration stopped (iteration limit, non-finite residual, singular tangent).
     """
 
-    def __init__(self, t, dt, residual, tolerance, iterations, reason):
+    def __init__(
+        self, t: float, dt: float, residual: float, tolerance: float, iterations: int, reason: str
+    ) -> None:
         self.t, self.dt = t, dt
         self.residual, self.tolerance = residual, tolerance
         self.iterations, self.reason = iterations, reason

@@ -22,12 +22,14 @@ M + (1+α)(γΔt C_t + βΔt² K_t) from the model's tangent.
 
 import math
 from collections import OrderedDict
+from typing import Callable, Sequence, cast
 
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve
 
+from .arrays import ArrayLike, FloatArray, Load
 from .errors import NewtonConvergenceError, StructureInputError
-from .models import StructuralModel
+from .models import LinearModel, StructuralModel
 from .state import StructureState
 from .validation import positive_int, positive_scalar, real_scalar, real_vector
 
@@ -38,10 +40,17 @@ SUBSTEP_SLACK = 1e-12
 # Distinct step sizes whose linear propagators are kept. A master at a fixed communication step
 # sees only a few distinct float values of t_end − t, so a small cache hits almost always.
 PROPAGATOR_CACHE_SIZE = 32
-_TINY = np.finfo(float).tiny
+_TINY = float(np.finfo(float).tiny)
+
+# (relative, absolute) residual of each Newton iterate, collected when a report is asked for
+Trace = list[tuple[float, float]]
+# One step on the stacked state [q, v, a] and the two works: (x, load_work, damping_work, t, dt,
+# load_n, load_np1, trace) -> (x, load_work, damping_work). The one-DOF steps take float loads, the
+# others arrays; ``HHTStepper._load`` gives each the kind it takes, so the arguments stay open here.
+StepArrays = Callable[..., tuple[FloatArray, float, float]]
 
 
-def hht_coefficients(alpha):
+def hht_coefficients(alpha: float) -> tuple[float, float, float]:
     """β = (1 − α)²/4 and γ = (1 − 2α)/2 for α ∈ [−1/3, 0] (second order, unconditionally stable)."""
     alpha = real_scalar("alpha", alpha)
     if not ALPHA_MIN <= alpha <= ALPHA_MAX:
@@ -65,13 +74,16 @@ class NewtonReport:
     """
 
     __slots__ = ("iterations", "residuals", "residual_norms")
+    iterations: int
+    residuals: tuple[float, ...]
+    residual_norms: tuple[float, ...]
 
-    def __init__(self, trace):
+    def __init__(self, trace: Sequence[tuple[float, float]]) -> None:
         self.residuals = tuple(relative for relative, _ in trace)
         self.residual_norms = tuple(absolute for _, absolute in trace)
         self.iterations = max(len(trace) - 1, 0)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"NewtonReport(iterations={self.iterations}, residuals={self.residuals})"
 
 
@@ -97,7 +109,9 @@ class HHTStepper:
     rollback is bit-identical).
     """
 
-    def __init__(self, model, alpha=0.0, newton_tol=1e-10, newton_max_iter=25):
+    def __init__(
+        self, model: StructuralModel, alpha: float = 0.0, newton_tol: float = 1e-10, newton_max_iter: int = 25
+    ) -> None:
         if not isinstance(model, StructuralModel):
             raise StructureInputError(
                 "model", repr(model), "must be a StructuralModel (LinearModel, CubicSpringModel, CallableModel, ...)"
@@ -108,11 +122,13 @@ class HHTStepper:
         self.newton_max_iter = positive_int("newton_max_iter", newton_max_iter)
         self._n = model.n_dof
         self._mass = model.mass_matrix
-        self._propagators = OrderedDict()
-        if model.is_linear:
-            self._damping = model.damping_matrix
+        self._propagators: OrderedDict[float, FloatArray] = OrderedDict()
+        self._step_arrays: StepArrays
+        if isinstance(model, LinearModel):
+            self._damping, self._stiffness = model.damping_matrix, model.stiffness_matrix
             self._step_arrays = self._linear_step_one_dof if self._n == 1 else self._linear_step
         elif self._n == 1 and model.evaluate_one_dof is not None:
+            self._evaluate_one_dof = model.evaluate_one_dof
             self._mass_one_dof = float(self._mass[0, 0])
             self._step_arrays = self._newton_step_one_dof
         else:
@@ -120,7 +136,7 @@ class HHTStepper:
 
     # ------------------------------------------------------------------ public API
 
-    def initial_state(self, t0, q0, v0, load0):
+    def initial_state(self, t0: float, q0: ArrayLike, v0: ArrayLike, load0: ArrayLike) -> StructureState:
         """The state at t0 with the acceleration from equilibrium, a0 = M⁻¹ (Q(t0) − f(q0, v0)).
 
         Parameters
@@ -131,13 +147,13 @@ class HHTStepper:
             Displacement, velocity and load Q at t0 (scalars accepted for one DOF).
         """
         n = self._n
-        q0 = real_vector("q0", q0, n)
-        v0 = real_vector("v0", v0, n)
-        load0 = real_vector("load0", load0, n)
-        a0 = np.linalg.solve(self._mass, load0 - self.model.internal_force(q0, v0))
-        return StructureState(t0, q0, v0, a0)
+        q = real_vector("q0", q0, n)
+        v = real_vector("v0", v0, n)
+        load = real_vector("load0", load0, n)
+        a = np.linalg.solve(self._mass, load - self.model.internal_force(q, v))
+        return StructureState(t0, q, v, a)
 
-    def step(self, state, dt, load_n, load_np1):
+    def step(self, state: StructureState, dt: float, load_n: ArrayLike, load_np1: ArrayLike) -> StructureState:
         """One HHT-α step of size dt with the loads Q(t_n) and Q(t_n + dt); returns the new state."""
         dt, load_n, load_np1 = self._step_arguments(state, dt, load_n, load_np1)
         x, load_work, damping_work = self._step_arrays(
@@ -145,17 +161,21 @@ class HHTStepper:
         )
         return StructureState._from_stacked(state.t + dt, x, self._n, load_work, damping_work)
 
-    def step_with_report(self, state, dt, load_n, load_np1):
+    def step_with_report(
+        self, state: StructureState, dt: float, load_n: ArrayLike, load_np1: ArrayLike
+    ) -> tuple[StructureState, NewtonReport]:
         """Like ``step``, and also return a ``NewtonReport`` with the residual history (empty for a linear model)."""
         dt, load_n, load_np1 = self._step_arguments(state, dt, load_n, load_np1)
-        trace = []
+        trace: Trace = []
         x, load_work, damping_work = self._step_arrays(
             state._x, state._load_work, state._damping_work, state.t, dt, load_n, load_np1, trace
         )
         new_state = StructureState._from_stacked(state.t + dt, x, self._n, load_work, damping_work)
         return new_state, NewtonReport(trace)
 
-    def advance(self, state, t_end, load_start, load_end, max_step):
+    def advance(
+        self, state: StructureState, t_end: float, load_start: ArrayLike, load_end: ArrayLike, max_step: float
+    ) -> StructureState:
         """Integrate from ``state.t`` to exactly ``t_end`` in equal sub-steps no longer than ``max_step``.
 
         The load is linear in time between ``load_start`` (at ``state.t``) and ``load_end`` (at
@@ -163,30 +183,29 @@ class HHTStepper:
         load of each sub-step end interpolated. ``t_end == state.t`` returns ``state`` itself.
         """
         self._check_state(state)
-        t_end = real_scalar("t_end", t_end)
-        duration = t_end - state.t
+        end = real_scalar("t_end", t_end)
+        duration = end - state.t
         if duration < 0.0:
-            raise StructureInputError("t_end", t_end, f"must be >= the state's time t = {state.t!r}")
-        max_step = positive_scalar("max_step", max_step)
-        load_start = self._load("load_start", load_start)
-        load_end = self._load("load_end", load_end)
+            raise StructureInputError("t_end", end, f"must be >= the state's time t = {state.t!r}")
+        step_limit = positive_scalar("max_step", max_step)
+        first, last = self._load("load_start", load_start), self._load("load_end", load_end)
         if duration == 0.0:
             return state
-        substeps = max(1, math.ceil(duration / max_step * (1.0 - SUBSTEP_SLACK)))
+        substeps = max(1, math.ceil(duration / step_limit * (1.0 - SUBSTEP_SLACK)))
         dt = duration / substeps
         x, load_work, damping_work = state._x, state._load_work, state._damping_work
-        load_before = load_start
+        load_before = first
         for j in range(substeps):
-            load_after = load_end if j == substeps - 1 else load_start + ((j + 1) / substeps) * (load_end - load_start)
+            load_after = last if j == substeps - 1 else first + ((j + 1) / substeps) * (last - first)
             x, load_work, damping_work = self._step_arrays(
                 x, load_work, damping_work, state.t + j * dt, dt, load_before, load_after, None
             )
             load_before = load_after
-        return StructureState._from_stacked(t_end, x, self._n, load_work, damping_work)
+        return StructureState._from_stacked(end, x, self._n, load_work, damping_work)
 
     # ------------------------------------------------------------------ argument handling
 
-    def _load(self, name, value):
+    def _load(self, name: str, value: object) -> Load:
         # Hot path (once per FMU communication step): one DOF's load is carried as a plain float.
         if self._n == 1 and type(value) is float:
             if not math.isfinite(value):
@@ -206,17 +225,19 @@ class HHTStepper:
             raise StructureInputError(name, array.tolist(), "must be finite")
         return array
 
-    def _check_state(self, state):
+    def _check_state(self, state: object) -> None:
         if not isinstance(state, StructureState) or state.n_dof != self._n:
             raise StructureInputError("state", repr(state), f"must be a StructureState with {self._n} DOF(s)")
 
-    def _step_arguments(self, state, dt, load_n, load_np1):
+    def _step_arguments(
+        self, state: StructureState, dt: float, load_n: ArrayLike, load_np1: ArrayLike
+    ) -> tuple[float, Load, Load]:
         self._check_state(state)
         return positive_scalar("dt", dt), self._load("load_n", load_n), self._load("load_np1", load_np1)
 
     # ------------------------------------------------------------------ linear models
 
-    def _extended_propagator(self, dt):
+    def _extended_propagator(self, dt: float) -> FloatArray:
         # Cached per exact step size: the cache is a pure function of dt, never of call history.
         propagator = self._propagators.get(dt)
         if propagator is None:
@@ -228,13 +249,13 @@ class HHTStepper:
             self._propagators.move_to_end(dt)
         return propagator
 
-    def _build_propagator(self, dt):
+    def _build_propagator(self, dt: float) -> FloatArray:
         """Rows: [q, v, a]_{n+1}, Δq, (Q_n + Q_{n+1})/2, C (v_n + v_{n+1})/2, acting on [q, v, a, Q_n, Q_{n+1}]_n.
 
         One matrix-vector product then gives the new state and both trapezoidal works.
         """
         n, alpha, beta, gamma = self._n, self.alpha, self.beta, self.gamma
-        M, C, K = self._mass, self._damping, self.model.stiffness_matrix
+        M, C, K = self._mass, self._damping, self._stiffness
         eye, zero = np.eye(n), np.zeros((n, n))
         # Predictors and the right-hand side as matrices acting on [q_n, v_n, a_n, Q_n, Q_{n+1}].
         q_old = np.hstack((eye, zero, zero, zero, zero))
@@ -256,7 +277,10 @@ class HHTStepper:
             np.vstack((q_new, v_new, a_new, q_new - q_old, 0.5 * (load_n + load_np1), 0.5 * C @ (v_old + v_new)))
         )
 
-    def _linear_step(self, x, load_work, damping_work, t, dt, load_n, load_np1, trace):
+    def _linear_step(
+        self, x: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
+        load_n: FloatArray, load_np1: FloatArray, trace: Trace | None,
+    ) -> tuple[FloatArray, float, float]:
         n = self._n
         z = np.empty(5 * n)
         z[: 3 * n] = x
@@ -267,7 +291,10 @@ class HHTStepper:
         # Trapezoidal works over the step: for α = 0 they close the discrete energy balance exactly.
         return w[: 3 * n], load_work + float(dq @ w[4 * n : 5 * n]), damping_work + float(dq @ w[5 * n :])
 
-    def _linear_step_one_dof(self, x, load_work, damping_work, t, dt, load_n, load_np1, trace):
+    def _linear_step_one_dof(
+        self, x: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
+        load_n: float, load_np1: float, trace: Trace | None,
+    ) -> tuple[FloatArray, float, float]:
         # The same product as _linear_step with Python floats around it: about 2 µs less per step,
         # which matters at one call per communication step (see docs/explanation/structure.md).
         q, v, a = x.tolist()
@@ -277,7 +304,9 @@ class HHTStepper:
 
     # ------------------------------------------------------------------ nonlinear models
 
-    def _newton_converged(self, relative, absolute, trace, t, dt, iteration) -> bool:
+    def _newton_converged(
+        self, relative: float, absolute: float, trace: Trace | None, t: float, dt: float, iteration: int
+    ) -> bool:
         """The convergence test of both Newton loops: True when converged; raises on a non-finite
         residual or when the iteration limit is reached unconverged."""
         if trace is not None:
@@ -292,7 +321,10 @@ class HHTStepper:
             )
         return False
 
-    def _newton_step(self, x0, load_work, damping_work, t, dt, load_n, load_np1, trace):
+    def _newton_step(
+        self, x0: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
+        load_n: Load, load_np1: Load, trace: Trace | None,
+    ) -> tuple[FloatArray, float, float]:
         n, alpha, beta, gamma = self._n, self.alpha, self.beta, self.gamma
         model, M = self.model, self._mass
         q0, v0, a0 = x0[:n], x0[n : 2 * n], x0[2 * n :]
@@ -336,10 +368,13 @@ class HHTStepper:
         return np.concatenate((q, v, a)), load_work, damping_work
 
 
-    def _newton_step_one_dof(self, x0, load_work, damping_work, t, dt, load_n, load_np1, trace):
+    def _newton_step_one_dof(
+        self, x0: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
+        load_n: float, load_np1: float, trace: Trace | None,
+    ) -> tuple[FloatArray, float, float]:
         # _newton_step in Python floats for one DOF: same iteration, same scale, same errors.
         alpha, beta, gamma = self.alpha, self.beta, self.gamma
-        evaluate, m = self.model.evaluate_one_dof, self._mass_one_dof
+        evaluate, m = self._evaluate_one_dof, self._mass_one_dof
         q0, v0, a0 = x0.tolist()
         dq_da, dv_da = beta * dt * dt, gamma * dt
         q_pred = q0 + dt * v0 + (0.5 - beta) * dt * dt * a0
@@ -372,14 +407,15 @@ class HHTStepper:
         return np.array((q, v, a)), load_work, damping_work
 
 
-def _max_abs(array):
+def _max_abs(array: FloatArray) -> float:
     return float(np.abs(array).max())
 
 
-def _solve(matrix, rhs):
+def _solve(matrix: FloatArray, rhs: FloatArray) -> FloatArray:
     if matrix.shape[0] == 1:
-        pivot = matrix[0, 0]
+        pivot = float(matrix[0, 0])
         if pivot == 0.0 or not math.isfinite(pivot):
             raise np.linalg.LinAlgError("zero pivot")
         return rhs / pivot
-    return np.linalg.solve(matrix, rhs)
+    # float64 in, float64 out; numpy's annotations promise only "some float"
+    return cast(FloatArray, np.linalg.solve(matrix, rhs))

@@ -8,14 +8,16 @@ A model supplies what HHT-α needs and nothing about time stepping:
 - ``strain_energy(q)``, the potential of the restoring force (zero at q = 0);
 - ``damping_force(q, v)``, the dissipative part of f, whose work is reported separately.
 
-``is_linear`` tells the stepper that f = C·q̇ + K·q with constant matrices, so a step can be
-precomputed once per step size instead of iterated.
+A ``LinearModel`` (f = C·q̇ + K·q with constant matrices) lets the stepper precompute a step once
+per step size instead of iterating.
 """
 
 import inspect
+from typing import Callable, SupportsFloat
 
 import numpy as np
 
+from .arrays import ArrayLike, FloatArray
 from .errors import StructureInputError
 from .validation import (
     definite_matrix,
@@ -27,13 +29,13 @@ from .validation import (
 )
 
 
-def _read_only(array):
-    array = np.array(array, dtype=float)
-    array.flags.writeable = False
-    return array
+def _read_only(array: FloatArray) -> FloatArray:
+    copy = np.array(array, dtype=float)
+    copy.flags.writeable = False
+    return copy
 
 
-def _mass_matrix(value):
+def _mass_matrix(value: ArrayLike) -> FloatArray:
     mass = symmetric_matrix("M (mass matrix)", square_matrix("M (mass matrix)", value))
     return _read_only(definite_matrix("M (mass matrix)", mass, strict=True))
 
@@ -45,21 +47,20 @@ class StructuralModel:
     plain floats; the stepper then runs Newton's method in floats, several times faster.
     """
 
-    is_linear = False
-    evaluate_one_dof = None
+    evaluate_one_dof: Callable[[float, float], tuple[float, float, float, float]] | None = None
 
-    def __init__(self, mass_matrix):
+    def __init__(self, mass_matrix: ArrayLike) -> None:
         self._mass = _mass_matrix(mass_matrix)
 
     @property
-    def n_dof(self):
+    def n_dof(self) -> int:
         return self._mass.shape[0]
 
     @property
-    def mass_matrix(self):
+    def mass_matrix(self) -> FloatArray:
         return self._mass
 
-    def equilibrium_acceleration(self, q, v, load):
+    def equilibrium_acceleration(self, q: FloatArray, v: FloatArray, load: ArrayLike) -> FloatArray:
         """M⁻¹ (Q − f(q, q̇)): the acceleration eq. (28) gives at (q, q̇) under the load Q.
 
         HHT-α's own acceleration a_n approximates q̈(t_n + αΔt), so it is only first-order accurate
@@ -67,16 +68,16 @@ class StructuralModel:
         """
         return np.linalg.solve(self._mass, np.asarray(load, dtype=float).reshape(self.n_dof) - self.internal_force(q, v))
 
-    def internal_force(self, q, v):
+    def internal_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         raise NotImplementedError
 
-    def tangent(self, q, v):
+    def tangent(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         raise NotImplementedError
 
-    def strain_energy(self, q):
+    def strain_energy(self, q: FloatArray) -> float:
         raise NotImplementedError
 
-    def damping_force(self, q, v):
+    def damping_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         raise NotImplementedError
 
 
@@ -93,9 +94,7 @@ class LinearModel(StructuralModel):
         Stiffness matrix, symmetric positive semi-definite (a free rigid-body mode is allowed).
     """
 
-    is_linear = True
-
-    def __init__(self, M, C, K):
+    def __init__(self, M: ArrayLike, C: ArrayLike, K: ArrayLike) -> None:
         super().__init__(M)
         n = self.n_dof
         damping = symmetric_matrix("C (damping matrix)", square_matrix("C (damping matrix)", C, n))
@@ -104,26 +103,26 @@ class LinearModel(StructuralModel):
         self._stiffness = _read_only(definite_matrix("K (stiffness matrix)", stiffness, strict=False))
 
     @property
-    def damping_matrix(self):
+    def damping_matrix(self) -> FloatArray:
         return self._damping
 
     @property
-    def stiffness_matrix(self):
+    def stiffness_matrix(self) -> FloatArray:
         return self._stiffness
 
-    def internal_force(self, q, v):
+    def internal_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         return self._damping @ v + self._stiffness @ q
 
-    def tangent(self, q, v):
+    def tangent(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         return self._stiffness, self._damping
 
-    def strain_energy(self, q):
+    def strain_energy(self, q: FloatArray) -> float:
         return 0.5 * float(q @ self._stiffness @ q)
 
-    def damping_force(self, q, v):
+    def damping_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         return self._damping @ v
 
-    def natural_frequencies(self):
+    def natural_frequencies(self) -> FloatArray:
         """Undamped natural angular frequencies ω_i [rad/s] (K φ = ω² M φ), ascending."""
         from scipy.linalg import eigh
 
@@ -131,7 +130,7 @@ class LinearModel(StructuralModel):
         return np.sqrt(np.clip(squared, 0.0, None))
 
 
-def piston_model(mass, damping, stiffness):
+def piston_model(mass: float, damping: float, stiffness: float) -> LinearModel:
     """The paper's elastically supported piston (§5): one DOF, m·q̈ + c·q̇ + k·q = Q.
 
     The paper uses m = 0.5 kg, c = 0.01 kg/s, k = 1e5 N/m.
@@ -169,30 +168,30 @@ class CubicSpringModel(StructuralModel):
         k3 [N/m³], any sign.
     """
 
-    def __init__(self, mass, damping, stiffness, stiffness_cubic):
+    def __init__(self, mass: float, damping: float, stiffness: float, stiffness_cubic: float) -> None:
         super().__init__([[positive_scalar("mass", mass)]])
         self.damping = non_negative_scalar("damping", damping)
         self.stiffness = non_negative_scalar("stiffness", stiffness)
         self.stiffness_cubic = real_scalar("stiffness_cubic", stiffness_cubic)
 
-    def internal_force(self, q, v):
+    def internal_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         return self.damping * v + (self.stiffness + self.stiffness_cubic * q * q) * q
 
-    def tangent(self, q, v):
+    def tangent(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         k_t = (self.stiffness + 3.0 * self.stiffness_cubic * q * q).reshape(1, 1)
         return k_t, np.array([[self.damping]])
 
-    def strain_energy(self, q):
+    def strain_energy(self, q: FloatArray) -> float:
         x = float(q[0])
         return 0.5 * self.stiffness * x * x + 0.25 * self.stiffness_cubic * x**4
 
-    def evaluate_one_dof(self, q, v):
+    def evaluate_one_dof(self, q: float, v: float) -> tuple[float, float, float, float]:
         """f, ∂f/∂q, ∂f/∂q̇ and the damping force at floats q, v."""
         damping_force = self.damping * v
         return (self.stiffness + self.stiffness_cubic * q * q) * q + damping_force, \
             self.stiffness + 3.0 * self.stiffness_cubic * q * q, self.damping, damping_force
 
-    def damping_force(self, q, v):
+    def damping_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         return self.damping * v
 
 
@@ -225,7 +224,14 @@ class CallableModel(StructuralModel):
     The functions are called once at q = v = 0 on construction to check their shapes.
     """
 
-    def __init__(self, M, force, tangent, potential=None, damping_force=None):
+    def __init__(
+        self,
+        M: ArrayLike,
+        force: Callable[[FloatArray, FloatArray], ArrayLike],
+        tangent: Callable[[FloatArray, FloatArray], tuple[ArrayLike, ArrayLike]],
+        potential: Callable[[FloatArray], SupportsFloat] | None = None,
+        damping_force: Callable[[FloatArray, FloatArray], ArrayLike] | None = None,
+    ) -> None:
         super().__init__(M)
         for name, function in (("force", force), ("tangent", tangent), ("potential", potential),
                                ("damping_force", damping_force)):
@@ -240,30 +246,30 @@ class CallableModel(StructuralModel):
         self._check_shape("tangent(q, v)[1] (C_t)", damping, (self.n_dof, self.n_dof))
 
     @staticmethod
-    def _check_shape(name, value, shape):
+    def _check_shape(name: str, value: FloatArray, shape: tuple[int, ...]) -> None:
         if value.shape != shape:
             raise StructureInputError(name, f"an array of shape {value.shape}", f"must have shape {shape}")
 
-    def internal_force(self, q, v):
+    def internal_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         return np.asarray(self._force(q, v), dtype=float)
 
-    def tangent(self, q, v):
+    def tangent(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         stiffness, damping = self._tangent(q, v)
         return np.asarray(stiffness, dtype=float), np.asarray(damping, dtype=float)
 
-    def strain_energy(self, q):
+    def strain_energy(self, q: FloatArray) -> float:
         if self._potential is not None:
             return float(self._potential(q))
         zero = np.zeros_like(q)
         return float(sum(w * (self.internal_force(s * q, zero) @ q) for s, w in zip(_GAUSS_NODES, _GAUSS_WEIGHTS)))
 
-    def damping_force(self, q, v):
+    def damping_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         if self._damping_force is not None:
             return np.asarray(self._damping_force(q, v), dtype=float)
         return self.internal_force(q, v) - self.internal_force(q, np.zeros_like(v))
 
 
-def tangent_error(model, q, v, relative_step=1e-6):
+def tangent_error(model: StructuralModel, q: ArrayLike, v: ArrayLike, relative_step: float = 1e-6) -> float:
     """Largest relative difference between ``model.tangent`` and central finite differences of f.
 
     Parameters
@@ -281,17 +287,16 @@ def tangent_error(model, q, v, relative_step=1e-6):
         error of about eps·|f| / step, so a correct tangent gives ≲ 1e-5 even where one Jacobian
         (a light damper next to a stiff spring) is tiny compared with |f|; a wrong one gives O(0.1–1).
     """
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
-    stiffness, damping = model.tangent(q, v)
+    q_array, v_array = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    stiffness, damping = model.tangent(q_array, v_array)
     worst = 0.0
-    for analytic, point, index in ((stiffness, q, 0), (damping, v, 1)):
+    for analytic, point, index in ((stiffness, q_array, 0), (damping, v_array, 1)):
         h = relative_step * max(1.0, float(np.max(np.abs(point))))
         numeric = np.empty_like(analytic)
         for j in range(point.shape[0]):
             step = np.zeros_like(point)
             step[j] = h
-            args_plus, args_minus = [q, v], [q, v]
+            args_plus, args_minus = [q_array, v_array], [q_array, v_array]
             args_plus[index] = point + step
             args_minus[index] = point - step
             numeric[:, j] = (model.internal_force(*args_plus) - model.internal_force(*args_minus)) / (2 * h)
@@ -301,13 +306,13 @@ def tangent_error(model, q, v, relative_step=1e-6):
 
 
 # Models an adapter can build from scalar parameters alone (the FMU's and the scenario files').
-MODELS = {
+MODELS: dict[str, Callable[..., StructuralModel]] = {
     "piston": piston_model,
     "cubic_spring": CubicSpringModel,
 }
 
 
-def build_model(name, **parameters):
+def build_model(name: str, **parameters: float) -> StructuralModel:
     """Build a registered model by name, e.g. ``build_model("piston", mass=0.5, damping=0.01, stiffness=1e5)``.
 
     Raises
@@ -328,7 +333,7 @@ def build_model(name, **parameters):
     return factory(**parameters)
 
 
-def model_parameters(name):
+def model_parameters(name: str) -> tuple[str, ...]:
     """Names of the parameters the registered model ``name`` takes."""
     if name not in MODELS:
         raise StructureInputError("model", repr(name), f"must be one of {sorted(MODELS)}")

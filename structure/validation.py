@@ -8,6 +8,7 @@ import numbers
 
 import numpy as np
 
+from .arrays import ArrayLike, FloatArray
 from .errors import StructureInputError
 
 # Symmetry and definiteness are judged relative to the matrix's own size: a relative asymmetry of
@@ -18,7 +19,7 @@ SYMMETRY_RTOL = 1e-12
 EIGENVALUE_RTOL_PER_DOF = 10 * np.finfo(float).eps
 
 
-def real_scalar(name, value):
+def real_scalar(name: str, value: object) -> float:
     """Return ``value`` as a finite float or raise naming ``name``."""
     if type(value) is float and math.isfinite(value):
         return value
@@ -30,21 +31,21 @@ def real_scalar(name, value):
     return value
 
 
-def positive_scalar(name, value):
+def positive_scalar(name: str, value: object) -> float:
     value = real_scalar(name, value)
     if value <= 0.0:
         raise StructureInputError(name, value, "must be > 0")
     return value
 
 
-def non_negative_scalar(name, value):
+def non_negative_scalar(name: str, value: object) -> float:
     value = real_scalar(name, value)
     if value < 0.0:
         raise StructureInputError(name, value, "must be >= 0")
     return value
 
 
-def positive_int(name, value):
+def positive_int(name: str, value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, (numbers.Integral, np.integer)):
         raise StructureInputError(name, repr(value), "must be an integer >= 1")
     if value < 1:
@@ -52,7 +53,7 @@ def positive_int(name, value):
     return int(value)
 
 
-def real_vector(name, value, n_dof):
+def real_vector(name: str, value: ArrayLike, n_dof: int) -> FloatArray:
     """Return ``value`` as a finite float vector of length ``n_dof`` (a scalar is accepted for one DOF)."""
     try:
         array = np.array(value, dtype=float, ndmin=1)
@@ -67,7 +68,7 @@ def real_vector(name, value, n_dof):
     return array
 
 
-def square_matrix(name, value, n_dof=None):
+def square_matrix(name: str, value: ArrayLike, n_dof: int | None = None) -> FloatArray:
     """Return ``value`` as a finite square float matrix (of size ``n_dof`` if given)."""
     try:
         matrix = np.array(value, dtype=float, ndmin=2)
@@ -84,7 +85,7 @@ def square_matrix(name, value, n_dof=None):
     return matrix
 
 
-def symmetric_matrix(name, matrix):
+def symmetric_matrix(name: str, matrix: FloatArray) -> FloatArray:
     """Check symmetry to round-off and return the exactly symmetric part."""
     scale = float(np.max(np.abs(matrix)))
     asymmetry = float(np.max(np.abs(matrix - matrix.T)))
@@ -98,7 +99,7 @@ def symmetric_matrix(name, matrix):
     return 0.5 * (matrix + matrix.T)
 
 
-def definite_matrix(name, matrix, strict):
+def definite_matrix(name: str, matrix: FloatArray, strict: bool) -> FloatArray:
     """Check (semi-)definiteness of a symmetric matrix through its extreme eigenvalues."""
     eigenvalues = np.linalg.eigvalsh(matrix)
     smallest, largest = float(eigenvalues[0]), float(np.max(np.abs(eigenvalues)))
