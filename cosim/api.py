@@ -21,38 +21,48 @@ such as a divergence after).
 from __future__ import annotations
 
 import copy
+import os
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence, Union
 
 import h5py
 import numpy as np
+import numpy.typing as npt
 import yaml
 
+from .errors import ScenarioError
 from .master import RunSummary, run
 from .results import read_results, units_of
 from .scenario import Scenario, resolve_data
 from .scenario.loader import apply_override, parse_override, read_scenario_file
+
+PathLike = Union[str, os.PathLike[str]]  #: a file or folder: ``"runs/a.h5"``, ``Path("runs/a.h5")``
+#: what :func:`simulate` runs: a scenario file, a scenario mapping, or a resolved scenario
+ScenarioLike = Union[PathLike, Mapping[str, Any], Scenario]
+#: overrides: ``{key path: value}``, or ``"key.path=value"`` strings (the text ``--set`` takes)
+Overrides = Union[Mapping[str, Any], Sequence[str]]
+FloatArray = npt.NDArray[np.float64]  #: a results dataset (every dataset a run writes is float64)
 
 
 @dataclass
 class Results:
     """A run's results as arrays: ``results["interface/displacement"]``, ``results.group("energy")``."""
 
-    arrays: dict[str, np.ndarray]  #: results path (``"interface/time"``) -> array
+    arrays: dict[str, FloatArray]  #: results path (``"interface/time"``) -> array
     attrs: dict[str, Any]  #: the file's root attributes (``complete``, ``reason``, ``scenario_yaml``, ...)
     units: dict[str, str] = field(default_factory=dict)  #: results path -> unit
     summary: RunSummary | None = None  #: the run's summary (None for a file read with :func:`load_results`)
     path: Path | None = None  #: the results file, when it was kept
 
-    def __getitem__(self, key: str) -> np.ndarray:
+    def __getitem__(self, key: str) -> FloatArray:
         return self.arrays[key]
 
     def __contains__(self, key: str) -> bool:
         return key in self.arrays
 
-    def group(self, name: str) -> dict[str, np.ndarray]:
+    def group(self, name: str) -> dict[str, FloatArray]:
         """The datasets directly in the group ``name`` (``"interface"``, ``"energy/balance"``), by name."""
         prefix = name.strip("/") + "/"
         return {key[len(prefix):]: value for key, value in self.arrays.items()
@@ -63,24 +73,29 @@ class Results:
         return bool(self.attrs.get("complete", False))
 
     @property
-    def scenario(self) -> dict:
+    def scenario(self) -> dict[str, Any]:
         """The resolved scenario the file records (a plain mapping)."""
-        return yaml.safe_load(self.attrs["scenario_yaml"])
+        recorded: dict[str, Any] = yaml.safe_load(self.attrs["scenario_yaml"])
+        return recorded
 
 
-def load_results(path, summary: RunSummary | None = None) -> Results:
+def load_results(path: PathLike, summary: RunSummary | None = None) -> Results:
     """Read a results file into :class:`Results` (arrays, attributes and units)."""
     data = read_results(path)
     attrs = data.pop("attrs")
-    units = {}
+    units: dict[str, str] = {}
+
+    def record_unit(name: str, obj: object) -> None:
+        if isinstance(obj, h5py.Dataset):
+            units[name] = units_of(obj)
+
     with h5py.File(path, "r") as f:
-        f.visititems(lambda name, obj: units.__setitem__(name, units_of(obj)) if isinstance(obj, h5py.Dataset)
-                     else None)
+        f.visititems(record_unit)
     return Results(data, attrs, units, summary, Path(path))
 
 
-def simulate(scenario, overrides: Mapping[str, Any] | list[str] | tuple[str, ...] = (), *, output=None,
-             overwrite: bool = False, progress: bool = False, base_dir=None) -> Results:
+def simulate(scenario: ScenarioLike, overrides: Overrides = (), *, output: PathLike | None = None,
+             overwrite: bool = False, progress: bool = False, base_dir: PathLike | None = None) -> Results:
     """Resolve ``scenario`` with ``overrides``, run it, and return its :class:`Results`.
 
     ``scenario``: a path, a mapping (relative FMU paths in it are relative to ``base_dir``, default
@@ -99,7 +114,11 @@ def simulate(scenario, overrides: Mapping[str, Any] | list[str] | tuple[str, ...
     return results
 
 
-def _resolve(scenario, overrides, base_dir) -> Scenario:
+def _resolve(scenario: ScenarioLike, overrides: Overrides, base_dir: PathLike | None) -> Scenario:
+    if isinstance(overrides, str):  # a str is a sequence too: of one-letter "overrides"
+        raise ScenarioError([f"overrides = {overrides!r}: must be a mapping {{key path: value}} or a list of "
+                             f"'key.path=value' strings, e.g. [{overrides!r}]"], "simulate")
+    path: Path | None
     if isinstance(scenario, Scenario):
         data, source, base_dir, path = scenario.mapping(), scenario.source, scenario.base_dir, scenario.path
     elif isinstance(scenario, Mapping):

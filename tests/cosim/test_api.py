@@ -29,3 +29,9 @@ def test_simulate_refuses_a_bad_override_before_running(tmp_path):
     with pytest.raises(ScenarioError, match="coupling.stepp: unknown key"):
         simulate(SEED, {"coupling.stepp": 1e-5}, output=tmp_path / "never.h5")
     assert not os.path.exists(tmp_path / "never.h5")
+
+
+def test_simulate_refuses_overrides_given_as_one_string(tmp_path):
+    with pytest.raises(ScenarioError, match=r"overrides = 'end_time=1e-4': must be a mapping .* \['end_time=1e-4'\]"):
+        simulate(SEED, "end_time=1e-4", output=tmp_path / "never.h5")  # type: ignore[arg-type]
+    assert not os.path.exists(tmp_path / "never.h5")
