@@ -1,12 +1,18 @@
-"""The how-to guides' examples run as written, and print what the guides say they print.
+"""The tutorial and the how-to guides show what the code does today.
 
-Each guide's ``python`` blocks are run, in order, as one script in a fresh interpreter from the
+- The examples of ``docs/howto/add_effect.md`` and ``add_strategy.md`` run as written and print
+  what the guides say they print. Each guide's ``python`` blocks are run, in order, as one script in a fresh interpreter from the
 checkout: the examples register an effect or a strategy, and a registry entry made here would
 leak into the other tests (and the scenario schema is built from the registries when
 ``cosim.scenario`` is first imported). The guide's ``output`` block that follows its last
 ``python`` block is what the script must print.
+- The tutorial's scenario is the seed changed as its diff shows, and each mistake of its last
+  section gets the message it shows, through the CLI.
+- The study file of ``docs/howto/study.md`` lists the runs it shows, and the variant it shows
+  refused is refused with its message.
 """
 import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -51,3 +57,94 @@ def project_fmus():
 def test_the_examples_run_as_written_and_print_what_the_guide_shows(name, project_fmus, tmp_path):
     stdout, printed = run_example(name, tmp_path)
     assert stdout == printed, f"docs/howto/{name}: the example now prints\n{stdout}"
+
+
+# -- the tutorial's mistakes and the study how-to's file, through the CLI -------------------------------------
+
+TUTORIAL = ROOT / "docs" / "tutorial.md"
+#: a documented command and what it prints: ```output, "$ cosim ARGS", then the lines it prints
+COMMAND = re.compile(r"^```output\n\$ cosim (.*?)\n(.*?)^```", re.S | re.M)
+
+
+def apply_diff(text: str, diff: str) -> str:
+    """``text`` changed as the normal-format ``diff`` output shows (its ``<`` lines become its ``>`` lines)."""
+    for hunk in re.split(r"^\d+(?:,\d+)?c\d+(?:,\d+)?\n", diff, flags=re.M)[1:]:
+        old, new = hunk.split("---\n")
+        old = "".join(line[2:] + "\n" for line in old.splitlines())
+        new = "".join(line[2:] + "\n" for line in new.splitlines())
+        assert text.count(old) == 1, f"the tutorial's diff does not apply: {old!r}"
+        text = text.replace(old, new)
+    return text
+
+
+def without_effects(text: str) -> str:
+    """The scenario with its ``fluid.effects`` section deleted."""
+    kept, section, inside = [], None, False
+    for line in text.splitlines(keepends=True):
+        if line[:1].isalpha():
+            section = line.split(":")[0]
+        inside = section == "fluid" and (line.startswith("  effects:") or (inside and line.startswith("    ")))
+        if not inside:
+            kept.append(line)
+    return "".join(kept)
+
+
+@pytest.fixture
+def tutorial_folder(tmp_path, monkeypatch):
+    """A working folder as the tutorial leaves it: the checkout's scenarios, ``my_piston.yaml`` made
+    from the seed by the tutorial's diff, the two broken scenarios it describes, and a results file
+    of the seed already there."""
+    text = TUTORIAL.read_text()
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    diff = blocks(text[text.index("diff scenarios/seed_piston.yaml my_piston.yaml"):], "output")[0]
+    mine = apply_diff((ROOT / "scenarios" / "seed_piston.yaml").read_text(), diff)
+    (tmp_path / "my_piston.yaml").write_text(mine)
+    (tmp_path / "no_effects.yaml").write_text(without_effects(mine))
+    (tmp_path / "broken.yaml").write_text(blocks(text, "yaml")[0])
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / "seed_piston.h5").write_bytes(b"an earlier run")
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def cli_output(args: str, capsys) -> str:
+    from cosim.cli import main
+    try:
+        main(shlex.split(args))
+    except SystemExit:  # argparse's usage errors
+        pass
+    out, err = capsys.readouterr()
+    return out + err
+
+
+MISTAKES = COMMAND.findall(TUTORIAL.read_text().split("## 3. Mistakes")[1])
+
+
+def test_the_tutorials_scenario_is_the_seed_changed_as_its_diff_shows(tutorial_folder):
+    from cosim.scenario import load_scenario
+    mine = load_scenario(tutorial_folder / "my_piston.yaml")
+    assert (mine.fluid.gamma, mine.fluid.n_particles, mine.coupling.strategy) == (1.6667, 300, "implicit")
+
+
+@pytest.mark.parametrize("args, printed", MISTAKES, ids=[args for args, _ in MISTAKES])
+def test_each_mistake_of_the_tutorial_gets_the_message_it_shows(args, printed, project_fmus, tutorial_folder, capsys):
+    assert cli_output(args, capsys) == printed
+
+
+def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_not_divide(tmp_path, monkeypatch,
+                                                                                          capsys):
+    text = (HOWTO / "study.md").read_text()
+    (study,) = blocks(text, "yaml")
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    (tmp_path / "studies").mkdir()
+    monkeypatch.chdir(tmp_path)
+    documented = dict(COMMAND.findall(text))
+    (tmp_path / "studies" / "my_first_study.yaml").write_text(study)
+    listed = cli_output("study studies/my_first_study.yaml --list", capsys)
+    key = re.compile(r"^  [0-9a-f]{12}  ", re.M)  # a run's cache key: the FMUs' sources are part of it
+    assert key.sub("  KEY  ", listed) == key.sub("  KEY  ", documented["study studies/my_first_study.yaml --list"])
+    wrong = study.replace("values: [2.0e-4, 1.0e-4, 5.0e-5, 2.5e-5]", "values: [1.6e-4, 8.0e-5, 4.0e-5, 2.0e-5]")
+    (tmp_path / "studies" / "my_first_study.yaml").write_text(wrong)
+    refused = cli_output("study studies/my_first_study.yaml", capsys)
+    assert refused == next(printed for args, printed in COMMAND.findall(text)
+                           if args == "study studies/my_first_study.yaml" and "problems" in printed)
