@@ -1,11 +1,11 @@
 """The tutorial and the how-to guides show what the code does today.
 
 - The examples of ``docs/howto/add_effect.md`` and ``add_strategy.md`` run as written and print
-  what the guides say they print. Each guide's ``python`` blocks are run, in order, as one script in a fresh interpreter from the
-checkout: the examples register an effect or a strategy, and a registry entry made here would
-leak into the other tests (and the scenario schema is built from the registries when
-``cosim.scenario`` is first imported). The guide's ``output`` block that follows its last
-``python`` block is what the script must print.
+  what the guides say they print. Each guide's ``python`` blocks are run, in order, as one script
+  in a fresh interpreter from the checkout: the examples register an effect or a strategy, and a
+  registry entry made here would leak into the other tests (and the scenario schema is built from
+  the registries when ``cosim.scenario`` is first imported). The guide's ``output`` block after
+  its last ``python`` block is what the script must print.
 - The tutorial's scenario is the seed changed as its diff shows, and each mistake of its last
   section gets the message it shows, through the CLI.
 - The study file of ``docs/howto/study.md`` lists the runs it shows, and the variant it shows
