@@ -51,11 +51,12 @@ def structure_effects_section() -> EffectMap:
 
 
 PARAMETER_NAMES = Section({
-    **{role: Scalar(str, ABSENT, f"the FMU's parameter for the role '{role}'") for role in PARAMETER_ROLES},
+    **{role: Scalar(str, ABSENT, f"the FMU's parameter for the role '{role}'", nonempty=True)
+       for role in PARAMETER_ROLES},
     "mass": Scalar(str, ABSENT, "the FMU's parameter holding the structure's mass, read, never set (its value in "
                                 "structure.parameters, else the FMU's start value): the kinetic energy m v^2 / 2 of "
                                 "an FMU that reports none, and the added-mass ratio; default: 'mass' when "
-                                "structure.parameters sets a parameter of that name"),
+                                "structure.parameters sets a parameter of that name", nonempty=True),
 }, default={}, doc="a foreign FMU's parameter names for the roles the structure effects set (a role not mapped is not "
                    "set: the FMU's own parameters stand), and for its mass")
 

@@ -109,7 +109,7 @@ STRUCTURE = Section({
                                          "folder, used like a foreign FMU) or the path of an FMU file (*.fmu; "
                                          "relative paths are relative to the scenario file)"),
     "variables": Section({role: Scalar(str, ABSENT, f"the FMU's variable for the role '{role}'",
-                                       nullable=(role == "acceleration"))
+                                       nullable=(role == "acceleration"), nonempty=True)
                           for role in STRUCTURE_ROLES},
                          default={}, doc="role -> the FMU's variable name (defaults: the builtin FMU's names)"),
     "effects": scene_nodes.structure_effects_section(),
@@ -122,7 +122,7 @@ STRUCTURE = Section({
                                       "it where the FMU declares input interpolation: FMI 2.0 canInterpolateInputs, "
                                       "FMI 3.0 intermediate update; default there), 'constant' (held, the FMI "
                                       "default; default for other FMUs)", choices=("linear", "constant")),
-    "energies": Section({term: Scalar(str, ABSENT, f"the FMU's output of the structure's {what} [J]")
+    "energies": Section({term: Scalar(str, ABSENT, f"the FMU's output of the structure's {what} [J]", nonempty=True)
                          for term, what in STRUCTURE_ENERGY_TERMS.items()},
                         default={}, doc="the FMU's outputs of the structure's energies, for the energy balance "
                                         "(defaults: the builtin FMU's kinetic_energy, strain_energy, damping_work); "

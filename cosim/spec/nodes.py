@@ -82,7 +82,8 @@ class Scalar:
     """A single value. ``kind`` is float, int, str or bool; ints are accepted for floats.
 
     ``low``/``high`` bound the value (``low_open``/``high_open`` make the bound strict);
-    ``choices`` restricts it to a set; ``nullable`` admits ``null``.
+    ``choices`` restricts it to a set; ``nullable`` admits ``null``; ``nonempty`` refuses ``""``
+    (a name that must name something).
     """
 
     kind: type
@@ -95,6 +96,7 @@ class Scalar:
     choices: tuple | None = None
     nullable: bool = False
     unit: str = ""
+    nonempty: bool = False
 
     def allowed(self) -> str:
         if self.choices is not None:
@@ -108,6 +110,8 @@ class Scalar:
                 bounds.append(f"{'<' if self.high_open else '<='} {self.high:g}")
             if bounds:
                 text += " " + " and ".join(bounds)
+        if self.nonempty:
+            text = "a non-empty string" if text == _TYPE_NAMES[str] else text
         if self.nullable:
             text += " (or null)"
         return text
@@ -137,6 +141,9 @@ class Scalar:
             if self.kind is float and isinstance(value, str):
                 hint = " (write numbers without quotes, e.g. 1.0e5)"
             problems.add(path, f"{describe(value)} is {type(value).__name__}, expected {self.allowed()}{hint}")
+            return ABSENT
+        if self.kind is str and self.nonempty and not value:
+            problems.add(path, f"an empty name is not allowed; allowed: {self.allowed()}")
             return ABSENT
         if self.kind is str and text_problem(value):
             problems.add(path, f"{describe(value)} {text_problem(value)}; allowed: {self.allowed()} of printable text")

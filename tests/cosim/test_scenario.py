@@ -220,6 +220,14 @@ def test_foreign_fmu_needs_its_variable_names():
     assert ok.structure.path.is_absolute() and ok.structure.path.name == "other.fmu"
 
 
+@pytest.mark.parametrize("key", ["structure.variables.force", "structure.energies.kinetic",
+                                 "structure.parameter_names.stiffness", "structure.parameter_names.mass"])
+def test_an_fmu_name_may_not_be_empty(key):
+    overrides = ["structure.fmu=other.fmu", "structure.variables={force: F, displacement: s, velocity: v}",
+                 f'{key}=""']
+    assert f"{key}: an empty name is not allowed; allowed: a non-empty string" in problems_of(seed_data(), overrides)
+
+
 def test_connections_must_feed_every_input_once():
     data = seed_data()
     data["connections"] = [{"from": "structure.velocity", "to": "structure.force"}]
