@@ -23,6 +23,16 @@ crossed 1e-2 within 2 to 193 steps of its start, before the fluid failed. The on
 stopped is explicit staggering without a predictor on the hard compression, whose O(H) interface
 energy reached 1 % of ``E_0`` (0.8 % of the gross wall work) after 760 steps: a coupling far too
 coarse for its step. ``E_0`` comes from the scenario, so the test works with any FMU.
+
+**Measured stability limits.** :data:`STABILITY_LIMITS` is the one table of what each strategy
+survives, in ``rho c A H / m``, measured on the light piston (``scenarios/hard/light_piston.yaml``,
+200 steps, the fluid's ``ghost_pressure`` wall load, ``coupling.wall_motion: hermite``, the
+builtin structure FMU, which outputs its acceleration) by ``studies/stability/sweep.py light``:
+each explicit limit is the largest stable ratio after five bisections in log(ratio)
+(``docs/measurements/hard.md``, "The explicit stability limit"); implicit coupling with IQN-ILS
+was stable at every ratio of the sweep, 1e-3 to 30, with the first-order first guess. The
+predictors use the structure's acceleration; the limits were measured with an FMU that outputs
+it, so they do not apply to one whose acceleration the master differentiates from the velocity.
 """
 from __future__ import annotations
 
@@ -57,6 +67,36 @@ class AddedMass:
                     "compare it with the structure's mass")
         return (f"rho c A H / m = {self.ratio:.3g} ({gas}, A = {self.area:.4g} m2, H = {self.step:.3g} s, "
                 f"m = {self.mass:.4g} kg)")
+
+
+@dataclass(frozen=True)
+class StabilityLimit:
+    """What one coupling strategy survives: stable for ``low <= rho c A H / m <= high``."""
+
+    strategy: str  #: name in :data:`cosim.strategies.STRATEGIES`
+    options: tuple  #: ``((key, value), ...)``: the strategy's options of the measured runs
+    label: str  #: how the measurement tables name it
+    high: float  #: the largest ratio measured stable
+    low: float = 0.0  #: the smallest ratio the measurement covers with this verdict
+    evaluations_per_step: float = 1.0  #: fluid evaluations per coupling step at the limit (the cost)
+    uses_acceleration: bool = False  #: its predictor reads the structure's acceleration
+    limit_is_measured_edge: bool = True  #: False: ``high`` is the end of the sweep, not an instability
+
+
+#: the measured limits (see the module docstring), cheapest first; the implicit strategy's cost is
+#: the most evaluations per step it needed on average at any ratio of the sweep (3.0 at 1e-3 to 4.8 at 30)
+STABILITY_LIMITS = (
+    StabilityLimit("serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.51,
+                   uses_acceleration=True),
+    StabilityLimit("serial_staggered", (("predictor", "first_order"),), "CSS, 1st-order predictor", 0.875,
+                   uses_acceleration=True),
+    StabilityLimit("serial_staggered", (("predictor", "none"),), "CSS, no predictor", 0.63),
+    StabilityLimit("parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.579,
+                   uses_acceleration=True),
+    StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"), ("reuse", 2)))),
+                   "implicit, iqn-ils reuse 2", 30.0, low=1e-3, evaluations_per_step=4.8,
+                   limit_is_measured_edge=False),
+)
 
 
 def added_mass(scenario, mass: float | None = None) -> AddedMass | None:
