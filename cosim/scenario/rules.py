@@ -14,6 +14,7 @@ import math
 
 from ..scene import COUPLING_MODES, STRUCTURE_EFFECTS
 from ..strategies import COUPLED
+from .auto_strategy import AUTO
 from . import fluid_options, gas_rules
 from .schema import (
     AXIS_SIGN,
@@ -93,11 +94,12 @@ def resolve_mode(scenario: dict, end: str | None, problems) -> str:
 def check_strategy(scenario: dict, end: str | None, problems) -> None:
     """A coupling strategy needs a piston; a piston needs a coupling strategy."""
     strategy = scenario["coupling"]["strategy"]
-    if end is None and strategy in COUPLED:
+    coupled = COUPLED + (AUTO,)
+    if end is None and strategy in coupled:
         problems.add("coupling.strategy", f"{strategy!r} couples a structure but no tube end is a piston; "
                                           "allowed: 'fluid_only' (or make an end 'piston')")
-    if end is not None and strategy not in COUPLED:
-        problems.add("coupling.strategy", f"{strategy!r} ignores the piston; allowed: {', '.join(COUPLED)}")
+    if end is not None and strategy not in coupled:
+        problems.add("coupling.strategy", f"{strategy!r} ignores the piston; allowed: {', '.join(coupled)}")
 
 
 def check_structure(structure: dict, problems) -> None:

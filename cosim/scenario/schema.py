@@ -15,6 +15,7 @@ from ..spec import ABSENT, REQUIRED, ListOf, MapOf, ParameterValue, Scalar, Sect
 from ..spec import reference_table as spec_reference_table
 from ..strategies import STRATEGIES
 from . import fluid_options, gas_rules, scene_nodes
+from .auto_strategy import AUTO, AUTO_OPTIONS
 
 #: the project's structure FMU and its role -> variable map (docs/explanation/design.md, FMU interface)
 BUILTIN_STRUCTURE = "builtin"
@@ -164,7 +165,9 @@ WALL_MOTION = Scalar(str, "hermite", "how the fluid moves its wall between the w
 COUPLING = Section({
     "mode": scene_nodes.COUPLING_MODE,
     "strategy": Scalar(str, "serial_staggered", "coupling strategy (registry cosim.strategies.STRATEGIES; "
-                                                "not used with mode none)", choices=tuple(STRATEGIES)),
+                                                f"not used with mode none); {AUTO!r}: chosen by the plan for the "
+                                                "scene's added-mass ratio rho c A H / m",
+                       choices=tuple(STRATEGIES) + (AUTO,)),
     "step": Scalar(float, REQUIRED, "coupling step H; t_n = start_time + n H", low=0.0, low_open=True, unit="s"),
     "wall_motion": WALL_MOTION,
     "guard": Section({
@@ -192,7 +195,8 @@ COUPLING = Section({
                                     low=0.0, low_open=True, nullable=True),
     }, default={}, doc="divergence guard: non-finite values always stop the run"),
 }, doc="how the two FMUs are coupled; the other keys are the options of the strategy it names",
-    chooser="strategy", variants={name: dict(cls.options) for name, cls in STRATEGIES.items()})
+    chooser="strategy", variants={**{name: dict(cls.options) for name, cls in STRATEGIES.items()},
+                                  AUTO: dict(AUTO_OPTIONS)})
 
 OUTPUT = Section({
     "file": Scalar(str, ABSENT, "results file (HDF5); default results/<scenario file stem>.h5; -o overrides"),

@@ -29,6 +29,7 @@ from ..coupled import Transform
 from ..scene import COUPLING_MODES, STRUCTURE_EFFECTS, CouplingMode
 from ..strategies import STRATEGIES, Strategy
 from . import fluid_options
+from .auto_strategy import AUTO, AUTO_OPTIONS
 from .schema import BUILTIN_STRUCTURE, is_fmu_path, piston_end
 
 
@@ -222,6 +223,9 @@ class CouplingSetup:
     guard: GuardSetup
 
     def make_strategy(self) -> Strategy:
+        if self.strategy == AUTO:
+            raise ValueError(f"coupling.strategy {AUTO!r} is chosen by the plan (cosim.plan.build_plan), "
+                             "not made from the scenario")
         return STRATEGIES[self.strategy](**thawed(self.options))
 
 
@@ -374,7 +378,8 @@ def parameter_roles(structure: dict) -> tuple[ParameterRole, ...]:
 def _coupling(coupling: dict, mode: type[CouplingMode]) -> CouplingSetup:
     requested = coupling["strategy"]
     strategy = requested if mode.needs_structure else "fluid_only"
-    options = {key: coupling[key] for key in STRATEGIES[strategy].options}
+    declared = AUTO_OPTIONS if strategy == AUTO else STRATEGIES[strategy].options
+    options = {key: coupling[key] for key in declared}
     guard = GuardSetup(**{f.name: coupling["guard"][f.name] for f in fields(GuardSetup)})
     return CouplingSetup(mode=mode, strategy=strategy, options=frozen(options), requested_strategy=requested,
                          wall_motion=coupling["wall_motion"], guard=guard)
