@@ -97,6 +97,9 @@ def _extras_text(extras) -> list:
         lines.append(f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
                      f"{report['iterations_max']} ({report['acceleration']['name']}); "
                      f"{report['flagged_steps']} step(s) accepted unconverged")
+    choice = extras.get("strategy_choice")
+    if choice is not None:
+        lines.append(f"  chosen (auto)  {choice['reason']}")
     fmu_log = extras.get("fmu_log")
     if fmu_log is not None:
         lines.append(f"  FMU log        {fmu_log['file']} ({fmu_log['lines']} messages)")
@@ -184,8 +187,9 @@ class _Runner:
         t_wall = time.perf_counter()
         complete, reason, system = False, "running", None
         try:
+            choice = {"strategy_choice": plan.strategy_choice.data()} if plan.strategy_choice is not None else {}
             writer.set_attrs(scenario_yaml=plan.scenario.to_yaml(), scenario_hash=plan.scenario.digest,
-                             strategy=plan.strategy.name, steps_planned=plan.n_steps, **_versions())
+                             strategy=plan.strategy.name, steps_planned=plan.n_steps, **choice, **_versions())
             system = self._instantiate_and_initialise()
             self._loop(system)
             complete, reason = True, f"finished at t = {system.time(self.steps_done):.9g} s"
@@ -411,6 +415,8 @@ class _Runner:
         report = getattr(self.plan.strategy, "report", None)
         if report is not None and self.steps_done:
             extras["strategy"] = report()
+        if self.plan.strategy_choice is not None:
+            extras["strategy_choice"] = self.plan.strategy_choice.data()
         if balance is not None:
             extras["energy_balance"] = balance
         if self.fmu_log is not None and self.fmu_log.path is not None:

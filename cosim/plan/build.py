@@ -5,7 +5,8 @@ gets the configuration of the scene's fluid (only the effects it names); a struc
 built, loaded and checked only when the coupling mode needs one (``none`` never touches it); the
 structure effects become that FMU's parameters (an effect not named sets its parameters to 0);
 the coupling mode chooses the coupled system (``one_way`` holds the fluid's wall) and ``none``
-runs ``fluid_only``.
+runs ``fluid_only``; ``coupling.strategy: auto`` is resolved here, once the structure's mass is
+known (:mod:`.strategy_choice`).
 
 Everything here happens before any FMU is instantiated: a plan that cannot run (a variable the
 FMU lacks, a parameter it does not have, a strategy needing a capability it does not declare)
@@ -25,6 +26,7 @@ from fmus.specs import SPECS
 
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import CAPABILITIES, FMU
+from ..scenario.auto_strategy import AUTO
 from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
 from ..strategies import STRATEGIES
 from ..structure_energy import StructureEnergy
@@ -32,6 +34,7 @@ from . import fmu_settings
 from .energy import mass_of, structure_energy
 from .parameter_values import check_parameter_values
 from .resources import check_memory
+from .strategy_choice import StrategyChoice, choose_strategy
 
 FLUID_FMU = "fsi_fluid"
 STRUCTURE_FMU = "fsi_structure"
@@ -68,6 +71,7 @@ class RunPlan:
     notes: list = field(default_factory=list)  #: what the scene asked for that an FMU cannot do, unused keys
     structure_mass: float | None = None  #: the structure's mass when the scenario or the FMU states it
     structure_energy: StructureEnergy | None = None  #: where the structure's energies come from
+    strategy_choice: StrategyChoice | None = None  #: how ``coupling.strategy: auto`` chose (None: named)
 
     @property
     def sides(self):
@@ -170,12 +174,16 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     if coupling.strategy != coupling.requested_strategy:
         notes.append(f"coupling.strategy {coupling.requested_strategy!r} is not used: coupling.mode 'none' runs "
                      "the fluid alone (fluid_only)")
-    strategy = coupling.make_strategy()
-    _check_capabilities(strategy, [p for p in (fluid_plan, structure_plan) if p is not None])
-    fmu_settings.log_categories(scenario.output.fmu_log, [p for p in (fluid_plan, structure_plan) if p is not None],
-                                notes)
+    sides = [p for p in (fluid_plan, structure_plan) if p is not None]
     mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0] if structure_plan else None
-    return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy)
+    choice = None
+    if coupling.strategy == AUTO:
+        choice = choose_strategy(scenario, mass, sides)
+        scenario = choice.applied_to(scenario)
+    strategy = scenario.coupling.make_strategy()
+    _check_capabilities(strategy, sides)
+    fmu_settings.log_categories(scenario.output.fmu_log, sides, notes)
+    return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy, choice)
 
 
 def _wall_motion(fluid, motion, fluid_params, notes):

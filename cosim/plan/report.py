@@ -27,6 +27,7 @@ def plan_data(plan, estimate=None, unavailable: str | None = None) -> dict:
         "structure_parameters": dict(plan.structure.parameters) if plan.structure is not None else None,
         "strategy": {"name": plan.strategy.name, "summary": plan.strategy.summary,
                      "options": {key: getattr(plan.strategy, key) for key in plan.strategy.options}},
+        "strategy_choice": plan.strategy_choice.data() if plan.strategy_choice is not None else None,
         "coupling_steps": timing.n_steps, "coupling_step_s": timing.H,
         "start_time_s": timing.t0, "end_time_s": timing.t1,
         "n_particles": scenario.fluid.n_particles, "notes": list(plan.notes),
@@ -87,6 +88,8 @@ def plan_text(plan, estimate=None, unavailable: str | None = None) -> str:
     strategy = d["strategy"]
     options = ", ".join(f"{k}: {v}" for k, v in strategy["options"].items())
     lines.append(f"  strategy       {strategy['name']}{f' ({options})' if options else ''}: {strategy['summary']}")
+    if plan.strategy_choice is not None:
+        lines.append(_block("chosen (auto)", plan.strategy_choice.text().splitlines()))
     lines.append(f"  coupling steps {d['coupling_steps']} of {d['coupling_step_s']:g} s, from {d['start_time_s']:g} s "
                  f"to {d['end_time_s']:g} s")
     if estimate is not None:
