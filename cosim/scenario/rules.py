@@ -14,8 +14,8 @@ import math
 
 from ..scene import COUPLING_MODES, STRUCTURE_EFFECTS
 from ..strategies import COUPLED
-from .auto_strategy import AUTO
 from . import fluid_options, gas_rules
+from .auto_strategy import AUTO
 from .schema import (
     AXIS_SIGN,
     BUILTIN_STRUCTURE,

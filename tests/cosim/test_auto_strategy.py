@@ -12,14 +12,13 @@ from types import SimpleNamespace
 
 import h5py
 import pytest
+from cosim_testing import ROOT
 
 from cosim.errors import CapabilityError, ScenarioError
 from cosim.master import run
 from cosim.plan import build_plan, plan_data, plan_text
 from cosim.plan.strategy_choice import choose_strategy
 from cosim.scenario import load_scenario
-
-from cosim_testing import ROOT
 
 LIGHT = ROOT / "scenarios" / "hard" / "light_piston.yaml"
 RHO_C_A_H = 1.0 * math.sqrt(1.4 * 1e5 / 1.0) * 0.01 * 1e-5
@@ -145,7 +144,8 @@ def test_a_foreign_fmus_mass_comes_from_its_mapped_parameter(project_fmus, tmp_p
     (explicit), 1e-6 kg gives 37 and no strategy it supports is stable there."""
     scenario = load_scenario(ROOT / "scenarios" / "seed_piston.yaml", [
         AUTO, "end_time=1e-4", "fluid.n_particles=50", "output.snapshot_times=[]",
-        f"structure.fmu={project_fmus['c_structure']}", *C_MAP, f"structure.parameters={{m: {mass}, d: 0.01, k: 1.0e5}}"])
+        f"structure.fmu={project_fmus['c_structure']}", *C_MAP,
+        f"structure.parameters={{m: {mass}, d: 0.01, k: 1.0e5}}"])
     if outcome == "refused":
         out = tmp_path / "never.h5"
         with pytest.raises(CapabilityError, match="rho c A H / m = 37.4") as info:
