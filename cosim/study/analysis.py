@@ -70,3 +70,62 @@ def pareto_front(cost, error) -> np.ndarray:
         dominated = others & (cost <= cost[i]) & (error <= error[i]) & ((cost < cost[i]) | (error < error[i]))
         front[i] = not dominated.any()
     return front
+
+
+#: a local order below this between the two finest points: the error has stopped falling with h
+FLOOR_ORDER = 0.5
+#: successive local orders within this of each other (largest minus smallest) agree
+ORDER_SPREAD = 0.5
+
+
+@dataclass(frozen=True)
+class AsymptoticRange:
+    """The finest points whose successive local orders agree, and the order fitted over them.
+
+    ``h``/``e``: the points in the range, coarsest first (empty when there is none);
+    ``floor_below``: the h below which the error stopped falling (None: it kept falling);
+    ``why_none``: why there is no range ('' when there is one).
+    """
+
+    h: tuple
+    e: tuple
+    fit: OrderFit | None
+    floor_below: float | None
+    why_none: str
+
+
+def asymptotic_range(h, e) -> AsymptoticRange:
+    """Where a refinement ``(h, e)`` is in its asymptotic range.
+
+    From the finest end, points are dropped while the finest pair's local order is below
+    :data:`FLOOR_ORDER` (a floor: the reference's own error, or another error that does not depend
+    on h); the range is then the longest run of finest points, at least three, whose successive
+    local orders are positive and agree within :data:`ORDER_SPREAD`, and the order is the
+    least-squares slope over it. Three points are the fewest that show two orders agreeing.
+    """
+    h, e = _usable(h, e)
+    order = np.argsort(h)[::-1]
+    h, e = h[order], e[order]
+    if h.size < 3:
+        return AsymptoticRange((), (), None, None, f"{h.size} resolution(s) with a finite, positive error: "
+                                                   "three show whether the local orders agree")
+    local = local_orders(h, e)
+    end, floor_below = h.size, None
+    while end >= 2 and local[end - 2] < FLOOR_ORDER:
+        end -= 1
+        floor_below = float(h[end - 1])
+    start = end - 1
+    while start >= 1 and local[start - 1] > 0.0:
+        window = local[start - 1:end - 1]
+        if max(window) - min(window) > ORDER_SPREAD:
+            break
+        start -= 1
+    if end - start < 3:
+        if end < 2:
+            why = "the error does not fall with h at any resolution"
+        else:
+            shown = ", ".join(f"{p:.2f}" for p in local[:end - 1])
+            why = f"local orders {shown} (coarsest first) disagree: not asymptotic"
+        return AsymptoticRange((), (), None, floor_below, why)
+    hs, es = h[start:end], e[start:end]
+    return AsymptoticRange(tuple(map(float, hs)), tuple(map(float, es)), observed_order(hs, es), floor_below, "")
