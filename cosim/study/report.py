@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..results import read_results
-from . import analysis, metrics
+from . import analysis, metrics, words
 from .reference import TabulatedReference, exact_reference_for, richardson
 from .schema import ERROR_COLUMNS
 
@@ -39,6 +39,7 @@ class StudyReport:
     stale: int = 0
     failed: int = 0
     concurrency: int = 1
+    cost: str = "wall_time_s"  #: the column the Pareto fronts use (:func:`cost_column`)
     out_dir: object = None
     files: list = field(default_factory=list)
 
@@ -48,8 +49,12 @@ class StudyReport:
         for error, groups in self.orders.items():
             for group, fit in groups.items():
                 local = ", ".join(f"{p:.2f}" for p in fit["local"])
-                lines.append(f"  observed order of {error}: {group or 'all runs'}: {fit['order']:.2f} "
-                             f"(least squares over {fit['points']} points; successive, coarsest first: {local or '-'})")
+                asymptotic = fit["asymptotic"]
+                over = (f"{asymptotic['order']:.2f} over the {len(asymptotic['h'])} finest points, the asymptotic "
+                        "range" if asymptotic["h"] else f"none in an asymptotic range ({asymptotic['why_none']})")
+                lines.append(f"  observed order of {error}: {group or 'all runs'}: {over}; {fit['order']:.2f} "
+                             f"by least squares over all {fit['points']} points; successive, coarsest first: "
+                             f"{local or '-'}")
         for group, orders in self.richardson_orders.items():
             text = ", ".join(f"{k} {v:.2f}" for k, v in orders.items())
             lines.append(f"  Richardson orders used ({group or 'all runs'}): {text}")
@@ -109,20 +114,23 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         row["key"] = run.key
         rows.append(row)
 
-    report = StudyReport(study.name, rows, _columns(rows, study, refine), reference_text,
-                         richardson_orders=rich_orders, notes=notes)
     run_rows = [(run, row) for run, row in zip(compared, rows) if run.role == "run"]
+    report = StudyReport(study.name, rows, _columns(rows, study, refine), reference_text,
+                         richardson_orders=rich_orders, notes=notes,
+                         cost=cost_column(analysis_cfg["cost"], [row for _, row in run_rows]))
+    floor = _floor_cause(study.data["reference"])
     for error in analysis_cfg["errors"]:
         column = ERROR_COLUMNS[error]
         ok = [(run, row) for run, row in run_rows if row["status"] == "ok"]
-        cost = np.array([_num(row.get(analysis_cfg["cost"])) for _, row in ok])
+        cost = np.array([_num(row.get(report.cost)) for _, row in ok])
         err = np.array([_num(row.get(column)) for _, row in ok])
         front = analysis.pareto_front(cost, err) if ok else np.zeros(0, bool)
         flags = {id(row): bool(f) for (_, row), f in zip(ok, front)}
         for _, row in run_rows:
             row[f"pareto_{error}"] = flags.get(id(row), False)
         if refine:
-            report.orders[error] = _orders(ok, column, group_by, refine, analysis_cfg["resolution"])
+            cause = "another error's floor" if error == "interface_energy" else floor
+            report.orders[error] = _orders(ok, column, group_by, refine, analysis_cfg["resolution"], cause)
     report.columns = _columns(rows, study, refine)
     return report
 
@@ -180,7 +188,37 @@ def _errors(study, outcomes, results, t_grid, group_by):
     return errors, "none (only the interface energy, whose exact value is 0)", rich_orders, notes
 
 
-def _orders(ok, column, group_by, refine, resolution):
+def cost_column(configured: str, rows) -> str:
+    """The cost column of the fronts: ``configured``, or for ``time`` the CPU time when any run
+    shared the cores with another (``concurrency`` > 1: their wall times distort each other), else
+    the wall time."""
+    if configured != "time":
+        return configured
+    shared = any(_num(row.get("concurrency")) > 1 for row in rows)
+    return "cpu_time_s" if shared else "wall_time_s"
+
+
+def _floor_cause(ref_cfg) -> str:
+    """What an error that stops falling with h has reached, given the study's reference."""
+    if "run" in ref_cfg or "richardson" in ref_cfg:
+        return "the reference's floor"
+    return "another error's floor (the reference is exact)" if ref_cfg.get("exact") else "another error's floor"
+
+
+def _asymptotic(h, e, floor_cause, at) -> dict:
+    """:func:`analysis.asymptotic_range` as plain data, its reason for no order in words; ``at(h)``
+    names a resolution by its axis value."""
+    found = analysis.asymptotic_range(h, e)
+    floor = f"at {floor_cause} finer than {at(found.floor_below)}" if found.floor_below is not None else ""
+    why = found.why_none
+    if why and floor:
+        why = floor if why.startswith("the error does not fall") else f"{floor}; above it {why}"
+    fit = found.fit
+    return {"h": list(found.h), "e": list(found.e), "order": fit.order if fit else math.nan,
+            "log_constant": fit.log_constant if fit else math.nan, "floor": floor, "why_none": why}
+
+
+def _orders(ok, column, group_by, refine, resolution, floor_cause):
     groups = {}
     for run, row in ok:
         groups.setdefault(group_label(run, group_by), []).append((h_of(run.values[refine], resolution),
@@ -192,7 +230,9 @@ def _orders(ok, column, group_by, refine, resolution):
         e = [p[1] for p in points]
         fit = analysis.observed_order(h, e)
         out[label] = {"order": fit.order, "log_constant": fit.log_constant, "points": fit.points,
-                      "local": analysis.local_orders(h, e), "h": h, "e": e}
+                      "local": analysis.local_orders(h, e), "h": h, "e": e,
+                      "asymptotic": _asymptotic(h, e, floor_cause,
+                                                lambda x: words.resolution_text(refine, x, resolution))}
     return out
 
 

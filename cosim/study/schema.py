@@ -86,8 +86,9 @@ ANALYSIS = Section({
     "errors": ListOf(Scalar(str, REQUIRED, "", choices=tuple(ERROR_COLUMNS)), ABSENT,
                      "error measures to plot (default: piston_max against a run or Richardson reference, "
                      "rho_l1 against the exact one)", scalar_ok=True),
-    "cost": Scalar(str, "wall_time_s", "the cost axis of the Pareto plots",
-                   choices=("wall_time_s", "cpu_time_s", "fmu_calls_total")),
+    "cost": Scalar(str, "time", "the cost axis of the Pareto plots and fronts: 'time' is the CPU time per run "
+                                "when runs shared cores (more than one at a time), else the wall time",
+                   choices=("time", "wall_time_s", "cpu_time_s", "fmu_calls_total")),
 }, default={}, doc="tables are always written; this chooses the plots and fits")
 
 STUDY = Section({
