@@ -1,10 +1,13 @@
 """PNG figures of a study: what accuracy costs (Pareto) and how errors converge (orders).
 
 - ``<name>_pareto_<error>.png``: error against cost on log-log axes, one curve per group (the
-  runs along the refine axis joined in order), the non-dominated runs ringed and the Pareto front
-  drawn as a staircase.
+  runs along the refine axis joined in order, each point labelled with its axis value), the
+  non-dominated runs ringed and the Pareto front drawn as a staircase. The cost is the report's
+  (:func:`cosim.study.report.cost_column`: CPU time when runs shared cores), named in the label.
 - ``<name>_order_<error>.png``: error against the resolution h on log-log axes, one curve per
-  group, the least-squares observed order in the legend and its fitted line dashed.
+  group; the observed order is fitted and drawn (dashed) over the asymptotic range only
+  (:func:`cosim.study.analysis.asymptotic_range`), else the legend says why there is none.
+Titles say in words what is plotted; the axis labels give units.
 """
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import words
 from .report import group_label
 from .schema import ERROR_COLUMNS
 
@@ -24,8 +28,26 @@ ERROR_LABELS = {
     "u_l1": "L1 error of velocity [m/s]",
     "p_l1": "L1 error of pressure [Pa]",
 }
-COST_LABELS = {"wall_time_s": "wall time per run [s] (median of the repeats)", "cpu_time_s": "CPU time per run [s]",
-               "fmu_calls_total": "FMU calls per run"}
+
+
+def cost_label(column: str, concurrency) -> str:
+    """The cost axis' label: what it measures, and whether the runs shared the cores."""
+    shared = max((c for c in concurrency if isinstance(c, (int, float)) and c == c), default=1) > 1
+    if column == "cpu_time_s":
+        return "CPU time per run [s]" + (" (runs shared cores: their wall times distort each other)" if shared
+                                         else "")
+    if column == "wall_time_s":
+        return "wall time per run [s], median of the repeats" + (
+            " (runs shared cores: distorted)" if shared else " (one run at a time)")
+    return "FMU calls per run"
+
+
+def point_labels(members, refine, varying) -> list[str]:
+    """Each run's label on the Pareto plot: its refine-axis value (``H = 1.2e-05 s``), else the
+    values of the axes that vary within its curve."""
+    if refine:
+        return [words.value_text(refine, run.values[refine]) for run, _ in members]
+    return [", ".join(run.labels[name] for name in varying) for run, _ in members]
 
 
 def _pyplot():
@@ -45,7 +67,7 @@ def plot_study(study, report, out_dir) -> list[Path]:
     for error in cfg["errors"]:
         column = ERROR_COLUMNS[error]
         points = [(run, row) for run, row in runs if _finite_positive(row.get(column))
-                  and _finite_positive(row.get(cfg["cost"]))]
+                  and _finite_positive(row.get(report.cost))]
         if not points:
             report.notes.append(f"no plot of {error}: no run has a finite, positive {column}")
             continue
@@ -74,44 +96,71 @@ def _groups(points, group_by, refine):
 
 def _pareto(study, report, points, error, column, cfg, group_by, refine, out_dir):
     plt = _pyplot()
-    cost_key = cfg["cost"]
+    cost_key = report.cost
+    varying = [name for name in study.axis_names if name not in group_by]
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     for label, members in _groups(points, group_by, refine).items():
         x = [float(row[cost_key]) for _, row in members]
         y = [float(row[column]) for _, row in members]
-        ax.loglog(x, y, "o-", ms=4, label=label or "runs")
+        line, = ax.loglog(x, y, "o-", ms=4, label=label or "runs")
+        for xi, yi, text in zip(x, y, point_labels(members, refine, varying)):
+            if text:
+                ax.annotate(text, (xi, yi), textcoords="offset points", xytext=(4, 3), fontsize=6,
+                            color=line.get_color())
     front = sorted((float(row[cost_key]), float(row[column])) for _, row in points if row.get(f"pareto_{error}"))
     if front:
         fx, fy = zip(*front)
         ax.loglog(fx, fy, "o", ms=11, mfc="none", mec="k", label="non-dominated (Pareto front)")
         ax.step(fx, fy, where="post", color="k", lw=0.8, alpha=0.6)
-    ax.set_xlabel(COST_LABELS[cost_key])
+    ax.set_xlabel(cost_label(cost_key, [row.get("concurrency") for _, row in points]))
     ax.set_ylabel(ERROR_LABELS[error])
-    concurrency = {row.get("concurrency") for _, row in points}
-    ax.set_title(f"{study.name}: what {error} costs\nreference: {_short(report.reference)}\n"
-                 f"runs at a time: {', '.join(str(c) for c in sorted(concurrency, key=str))}", fontsize=8)
+    ax.set_title(pareto_title(study, report, error), fontsize=8)
     return _save(plt, fig, ax, out_dir / f"{study.name}_pareto_{error}.png")
+
+
+def pareto_title(study, report, error) -> str:
+    """What accuracy costs, in words: the error, the study, the reference."""
+    what = study.data.get("description") or study.name
+    return (f"What {words.ERROR_WORDS[error]} costs\n{_short(what)}\n"
+            f"against {_short(report.reference)}")
+
+
+def order_title(study, report, error, refine) -> str:
+    what = study.data.get("description") or study.name
+    return (f"How {words.ERROR_WORDS[error]} falls with the {words.axis_words(refine)[0]}\n{_short(what)}\n"
+            f"against {_short(report.reference)}; order fitted over the asymptotic range only")
+
+
+def order_legend(label: str, asymptotic: dict, refine: str, resolution: str) -> str:
+    """A curve's legend: its order over the asymptotic range, or why it has none."""
+    name = label or "runs"
+    if not asymptotic["h"]:
+        return f"{name}: no order ({asymptotic['why_none']})"
+    ends = [words.resolution_text(refine, h, resolution) for h in (asymptotic["h"][0], asymptotic["h"][-1])]
+    floor = f"; {asymptotic['floor']}" if asymptotic["floor"] else ""
+    return f"{name}: p = {asymptotic['order']:.2f} from {ends[0]} to {ends[1]}{floor}"
 
 
 def _orders(study, report, error, group_by, refine, out_dir):
     plt = _pyplot()
+    resolution = study.data["analysis"]["resolution"]
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     for label, fit in report.orders[error].items():
         h, e = np.asarray(fit["h"]), np.asarray(fit["e"])
         keep = np.isfinite(e) & (e > 0)
         if not keep.any():
             continue
-        order = fit["order"]
-        text = f"{label or 'runs'}: p = {order:.2f}" if math.isfinite(order) else f"{label or 'runs'}: p = n/a"
-        line, = ax.loglog(h[keep], e[keep], "o-", ms=4, label=text)
-        if math.isfinite(order):
-            hh = np.array([h[keep].min(), h[keep].max()])
-            ax.loglog(hh, np.exp(fit["log_constant"]) * hh ** order, "--", color=line.get_color(), lw=0.8)
-    resolution = study.data["analysis"]["resolution"]
-    ax.set_xlabel(f"h = {refine}" if resolution == "step" else f"h = 1 / {refine}")
+        asymptotic = fit["asymptotic"]
+        line, = ax.loglog(h[keep], e[keep], "o-", ms=4, label=order_legend(label, asymptotic, refine, resolution))
+        if asymptotic["h"]:
+            hh = np.array([min(asymptotic["h"]), max(asymptotic["h"])])
+            ax.loglog(hh, np.exp(asymptotic["log_constant"]) * hh ** asymptotic["order"], "--",
+                      color=line.get_color(), lw=1.2)
+    axis, symbol, unit = words.axis_words(refine)
+    ax.set_xlabel(f"{axis} {symbol} [{unit}]" if resolution == "step" and unit else
+                  f"{axis} {symbol}" if resolution == "step" else f"1 / {symbol} ({axis})")
     ax.set_ylabel(ERROR_LABELS[error])
-    ax.set_title(f"{study.name}: observed order of {error} (least-squares slope)\n"
-                 f"reference: {_short(report.reference)}", fontsize=8)
+    ax.set_title(order_title(study, report, error, refine), fontsize=8)
     return _save(plt, fig, ax, out_dir / f"{study.name}_order_{error}.png")
 
 
