@@ -4,7 +4,7 @@ HDF5 layout::
 
     /           attrs: study (name), study_yaml, reference, notes (JSON), created, version_fsi_fmi
     /runs/<column>     one dataset per table column (float64, or UTF-8 strings), one row per run
-    /orders/<error>    attrs: JSON {group: {order, points, local, h, e}}
+    /orders/<error>    attrs: JSON {group: {order, points, local, h, e, asymptotic}}
 """
 from __future__ import annotations
 
@@ -43,11 +43,14 @@ def write_orders_csv(report, path) -> Path:
     path = Path(path)
     with path.open("w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["error", "group", "observed_order", "points", "successive_orders"])
+        writer.writerow(["error", "group", "observed_order", "points", "successive_orders", "asymptotic_order",
+                         "asymptotic_points", "no_asymptotic_order_because"])
         for error, groups in report.orders.items():
             for group, fit in groups.items():
+                asymptotic = fit["asymptotic"]
                 writer.writerow([error, group, _cell(fit["order"]), fit["points"],
-                                 " ".join(f"{p:.4f}" for p in fit["local"])])
+                                 " ".join(f"{p:.4f}" for p in fit["local"]), _cell(asymptotic["order"]),
+                                 len(asymptotic["h"]), asymptotic["why_none"]])
     return path
 
 
@@ -92,12 +95,15 @@ def write_markdown(report, path, axis_names, errors) -> Path:
             cells["status"] = f"{cells['status']} (warned: energy balance)"
         lines.append(f"| {row['role']} | " + " | ".join(_fmt(cells[c]) for c in columns) + " |")
     if report.orders:
-        lines += ["", "| error | group | observed order (least squares) | successive orders, coarsest pair first |",
-                  "|---|---|---|---|"]
+        lines += ["", "| error | group | observed order (least squares) | successive orders, coarsest pair first "
+                      "| order in the asymptotic range |", "|---|---|---|---|---|"]
         for error, groups in report.orders.items():
             for group, fit in groups.items():
+                asymptotic = fit["asymptotic"]
+                over = (f"{_fmt(asymptotic['order'])} ({len(asymptotic['h'])} finest points)" if asymptotic["h"]
+                        else f"none: {asymptotic['why_none']}")
                 lines.append(f"| {error} | {group or 'all'} | {_fmt(fit['order'])} | "
-                             + ", ".join(f"{p:.2f}" for p in fit["local"]) + " |")
+                             + ", ".join(f"{p:.2f}" for p in fit["local"]) + f" | {over} |")
     if report.notes:
         lines += [""] + [f"Note: {n}" for n in report.notes]
     Path(path).write_text("\n".join(lines) + "\n")
