@@ -78,13 +78,13 @@ class StabilityLimit:
     label: str  #: how the measurement tables name it
     high: float  #: the largest ratio measured stable
     low: float = 0.0  #: the smallest ratio the measurement covers with this verdict
-    evaluations_per_step: float = 1.0  #: fluid evaluations per coupling step at the limit (the cost)
+    iterations_per_step: float = 1.0  #: mean sub-iterations per coupling step, the sweep's it/step (the cost)
     uses_acceleration: bool = False  #: its predictor reads the structure's acceleration
     limit_is_measured_edge: bool = True  #: False: ``high`` is the end of the sweep, not an instability
 
 
 #: the measured limits (see the module docstring), cheapest first; the implicit strategy's cost is
-#: the most evaluations per step it needed on average at any ratio of the sweep (3.0 at 1e-3 to 4.8 at 30)
+#: the most iterations per step it needed on average at any ratio of the sweep (3.0 at 1e-3 to 4.8 at 30)
 STABILITY_LIMITS = (
     StabilityLimit("serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.51,
                    uses_acceleration=True),
@@ -94,7 +94,7 @@ STABILITY_LIMITS = (
     StabilityLimit("parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.579,
                    uses_acceleration=True),
     StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"), ("reuse", 2)))),
-                   "implicit, iqn-ils reuse 2", 30.0, low=1e-3, evaluations_per_step=4.8,
+                   "implicit, iqn-ils reuse 2", 30.0, low=1e-3, iterations_per_step=4.8,
                    limit_is_measured_edge=False),
 )
 

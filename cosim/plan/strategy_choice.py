@@ -4,8 +4,8 @@ Explicit staggering is stable while ``rho c A H / m`` (:func:`cosim.stability.ad
 next to the piston at the start, the piston area, the coupling step, the structure's mass as the
 scenario or the FMU states it) stays below a limit each strategy has measured
 (:data:`cosim.stability.STABILITY_LIMITS`); implicit coupling with rollback is stable at every
-measured ratio but costs several evaluations per step. :func:`choose_strategy` takes the cheapest
-candidate (fewest evaluations per step, then the widest limit) whose limit, times the scenario's
+measured ratio but costs several iterations per step. :func:`choose_strategy` takes the cheapest
+candidate (fewest iterations per step, then the widest limit) whose limit, times the scenario's
 ``coupling.stability_margin``, the ratio respects, among those the FMUs can run: implicit coupling
 needs state saving on both FMUs, a predictor the structure's acceleration output (the limits were
 measured with one). With the mass unknown only the implicit strategy qualifies. When nothing
@@ -53,10 +53,10 @@ class StrategyChoice:
             beyond = ("" if ratio <= chosen.high else
                       f"; {ratio:.3g} is beyond the largest ratio measured stable ({chosen.high:g})")
             return (f"{self.figures.describe()}: no explicit strategy qualifies with the stability margin "
-                    f"{self.margin:g}, so implicit coupling (stable from {chosen.low:g} to {chosen.high:g}, "
-                    f"{chosen.evaluations_per_step:g} evaluations per step at most){beyond}")
+                    f"{self.margin:g}, so implicit coupling (measured stable from {chosen.low:g} to {chosen.high:g}, "
+                    f"at up to {chosen.iterations_per_step:g} iterations per step){beyond}")
         return (f"{self.figures.describe()} <= {self.margin:g} x {chosen.high:g} (the stability margin times the "
-                f"measured limit of {chosen.label}): the cheapest qualifying strategy, one evaluation per step")
+                f"measured limit of {chosen.label}): the cheapest qualifying strategy, one iteration per step")
 
     def text(self) -> str:
         """The choice, why, and why the cheaper candidates were passed over."""
@@ -112,7 +112,7 @@ def choose_strategy(scenario, mass: float | None, sides) -> StrategyChoice:
     figures = added_mass(scenario, mass)
     margin = scenario.coupling.options["stability_margin"]
     has_acceleration = scenario.structure.has_acceleration
-    ranked = sorted(STABILITY_LIMITS, key=lambda limit: (limit.evaluations_per_step, -limit.high))
+    ranked = sorted(STABILITY_LIMITS, key=lambda limit: (limit.iterations_per_step, -limit.high))
     candidates = tuple(Candidate(limit, _judge(limit, figures, margin, sides, has_acceleration)) for limit in ranked)
     chosen = next((c.limit for c in candidates if not c.why_not), None)
     if chosen is None:
