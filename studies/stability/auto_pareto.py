@@ -12,7 +12,8 @@ two-step run first, so imports and compiled kernels load outside the timings). A
 :func:`sweep.verdict` (finished, energy balance within 2 % of the gross wall work).
 
 Checked for every ratio: the auto run is stable, and no other run of the ratio dominates it (cost
-<= and error <=, one strictly) — by doStep calls, and separately by CPU time.
+<= and error <=, one strictly) — by doStep calls, and separately by CPU time (leaving out the
+run of the configuration auto chose: the same run, its CPU time differing by noise only).
 
 Usage::
 
@@ -120,23 +121,33 @@ def analyse(rows: list[dict]) -> list[dict]:
             r["error"] = float(np.max(np.abs(q - q_ref))) / scale if usable else math.inf
         auto = mine[AUTO]
         others = [r for label, r in mine.items() if label not in (AUTO, REFERENCE) and math.isfinite(r["error"])]
+        # the run of the configuration auto chose is auto's twin: same error, its CPU time differs by noise only
+        different = [r for r in others if r["strategy"] != auto.get("chose")]
         out.append({"ratio": ratio, "auto": auto, "others": others,
                     "dominated_by_calls": dominated_by(auto, others, "fluid_do_steps"),
-                    "dominated_by_cpu": dominated_by(auto, others, "cpu_time_s")})
+                    "dominated_by_cpu": dominated_by(auto, different, "cpu_time_s")})
     return out
+
+
+def _dominators(labels, mine) -> str:
+    return ", ".join(f"{label} ({mine[label]['cpu_time_s']:.2f} s, {mine[label]['fluid_do_steps']} doSteps, error "
+                     f"{mine[label]['error']:.1e})" for label in labels) or "none"
 
 
 def table(rows: list[dict]) -> str:
     lines = ["| rho c A H / m | auto chose | verdict | error | fluid doSteps | CPU [s] | dominated by (doSteps) "
-             "| dominated by (CPU time) | most accurate explicit run (error) |", "|---|---|---|---|---|---|---|---|---|"]
+             "| dominated by another configuration (CPU time) | most accurate explicit run (error) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for item in analyse(rows):
         auto = item["auto"]
+        mine = {r["strategy"]: r for r in item["others"]}
         explicit = [r for r in item["others"] if r["strategy"] in sweep.EXPLICIT]
         best = min(explicit, key=lambda r: r["error"], default=None)
         best_text = f"{best['strategy']} ({best['error']:.2e})" if best else "none finished"
         lines.append(f"| {item['ratio']:g} | {auto.get('chose', '?')} | {auto['verdict']} | {auto['error']:.2e} | "
-                     f"{auto['fluid_do_steps']} | {auto['cpu_time_s']:.2f} | {', '.join(item['dominated_by_calls']) or 'none'} "
-                     f"| {', '.join(item['dominated_by_cpu']) or 'none'} | {best_text} |")
+                     f"{auto['fluid_do_steps']} | {auto['cpu_time_s']:.2f} | "
+                     f"{_dominators(item['dominated_by_calls'], mine)} | {_dominators(item['dominated_by_cpu'], mine)} "
+                     f"| {best_text} |")
     return "\n".join(lines)
 
 
