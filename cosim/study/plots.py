@@ -12,6 +12,7 @@ Titles say in words what is plotted; the axis labels give units.
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,9 @@ import numpy as np
 from . import words
 from .report import group_label
 from .schema import ERROR_COLUMNS
+
+#: characters per line of a legend entry
+LEGEND_WIDTH = 110
 
 ERROR_LABELS = {
     "piston_max": "max |q - q_ref| over time [m]",
@@ -128,7 +132,7 @@ def pareto_title(study, report, error) -> str:
 def order_title(study, report, error, refine) -> str:
     what = study.data.get("description") or study.name
     return (f"How {words.ERROR_WORDS[error]} falls with the {words.axis_words(refine)[0]}\n{_short(what)}\n"
-            f"against {_short(report.reference)}; order fitted over the asymptotic range only")
+            f"against {_short(report.reference)}\nthe order is fitted over the asymptotic range only (dashed)")
 
 
 def order_legend(label: str, asymptotic: dict, refine: str, resolution: str) -> str:
@@ -165,14 +169,17 @@ def _orders(study, report, error, group_by, refine, out_dir):
 
 
 def _save(plt, fig, ax, path):
-    """Grid, legend and layout of both kinds of plot; the PNG written and the figure closed."""
+    """Grid, legend and layout of both kinds of plot; the PNG written and the figure closed. The
+    legend goes below the axes, each entry wrapped, so that no reason for a missing order hides
+    the data."""
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    handles, labels = ax.get_legend_handles_labels()
+    ax.legend(handles, [textwrap.fill(label, LEGEND_WIDTH) for label in labels], fontsize=7, loc="upper center",
+              bbox_to_anchor=(0.5, -0.12), ncol=1, frameon=False)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
 
 
-def _short(text: str, width: int = 80) -> str:
+def _short(text: str, width: int = 100) -> str:
     return text if len(text) <= width else text[:width - 3] + "..."

@@ -114,9 +114,19 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         row["key"] = run.key
         rows.append(row)
 
+    return analyse_rows(study, compared, rows, reference_text, rich_orders, notes)
+
+
+def analyse_rows(study, compared, rows, reference_text, rich_orders=None, notes=None) -> StudyReport:
+    """The report of a study's table: ``rows`` (one per run of ``compared``, errors filled) with their
+    Pareto flags, the cost column they use and the observed orders. :func:`build_report` calls it
+    after reading the results; a table already written can be analysed again without them."""
+    analysis_cfg = study.data["analysis"]
+    refine = analysis_cfg.get("refine")
+    group_by = analysis_cfg.get("group_by") or [n for n in study.axis_names if n != refine]
     run_rows = [(run, row) for run, row in zip(compared, rows) if run.role == "run"]
     report = StudyReport(study.name, rows, _columns(rows, study, refine), reference_text,
-                         richardson_orders=rich_orders, notes=notes,
+                         richardson_orders=rich_orders or {}, notes=notes or [],
                          cost=cost_column(analysis_cfg["cost"], [row for _, row in run_rows]))
     floor = _floor_cause(study.data["reference"])
     for error in analysis_cfg["errors"]:
@@ -129,10 +139,25 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         for _, row in run_rows:
             row[f"pareto_{error}"] = flags.get(id(row), False)
         if refine:
-            cause = "another error's floor" if error == "interface_energy" else floor
+            cause = "at another error's floor finer than {at}" if error == "interface_energy" else floor
             report.orders[error] = _orders(ok, column, group_by, refine, analysis_cfg["resolution"], cause)
     report.columns = _columns(rows, study, refine)
     return report
+
+
+def reference_text(study) -> str:
+    """What the study's errors are measured against, in words."""
+    ref_cfg = study.data["reference"]
+    if ref_cfg.get("exact"):
+        return exact_reference_for(study.runs[0].scenario, "the first run").description
+    if "run" in ref_cfg:
+        overrides = ", ".join(f"{k}={v}" for k, v in ref_cfg["run"]["set"].items())
+        return f"the run {ref_cfg['run']['name']!r} ({overrides})"
+    if "richardson" in ref_cfg:
+        order = ref_cfg["richardson"]["order"]
+        return (f"Richardson extrapolation along {ref_cfg['richardson']['axis']} from the two finest runs of each "
+                "group, order " + (f"{order:g} (assumed)" if order is not None else "estimated from the three finest"))
+    return "none (only the interface energy, whose exact value is 0)"
 
 
 def _errors(study, outcomes, results, t_grid, group_by):
@@ -149,8 +174,7 @@ def _errors(study, outcomes, results, t_grid, group_by):
     if "run" in ref_cfg:
         ref_run = study.reference_run
         name = ref_cfg["run"]["name"]
-        overrides = ", ".join(f"{k}={v}" for k, v in ref_cfg["run"]["set"].items())
-        text = f"the run {name!r} ({overrides})"
+        text = reference_text(study)
         ref_ok = outcomes.get(ref_run.key, {}).get("status") == "ok" and results(ref_run) is not None
         reference = TabulatedReference.from_results(results(ref_run), text) if ref_ok else None
         if reference is None:
@@ -162,8 +186,7 @@ def _errors(study, outcomes, results, t_grid, group_by):
         axis = ref_cfg["richardson"]["axis"]
         order = ref_cfg["richardson"]["order"]
         others = [n for n in study.axis_names if n != axis]
-        text = (f"Richardson extrapolation along {axis} from the two finest runs of each group, order "
-                + (f"{order:g} (assumed)" if order is not None else "estimated from the three finest"))
+        text = reference_text(study)
         groups, left_out = {}, {}
         for run in ok:
             groups.setdefault(group_label(run, others), []).append(run)
@@ -185,7 +208,7 @@ def _errors(study, outcomes, results, t_grid, group_by):
         return errors, text, rich_orders, notes
     for run in ok:
         errors[run.key] = metrics.run_errors(results(run), None, t_grid)
-    return errors, "none (only the interface energy, whose exact value is 0)", rich_orders, notes
+    return errors, reference_text(study), rich_orders, notes
 
 
 def cost_column(configured: str, rows) -> str:
@@ -199,17 +222,19 @@ def cost_column(configured: str, rows) -> str:
 
 
 def _floor_cause(ref_cfg) -> str:
-    """What an error that stops falling with h has reached, given the study's reference."""
+    """What an error that stops falling with h has reached, given the study's reference ({at}: the
+    resolution it stops at)."""
     if "run" in ref_cfg or "richardson" in ref_cfg:
-        return "the reference's floor"
-    return "another error's floor (the reference is exact)" if ref_cfg.get("exact") else "another error's floor"
+        return "at the reference's floor finer than {at}"
+    return ("at another error's floor finer than {at} (the reference is exact)" if ref_cfg.get("exact")
+            else "at another error's floor finer than {at}")
 
 
 def _asymptotic(h, e, floor_cause, at) -> dict:
     """:func:`analysis.asymptotic_range` as plain data, its reason for no order in words; ``at(h)``
     names a resolution by its axis value."""
     found = analysis.asymptotic_range(h, e)
-    floor = f"at {floor_cause} finer than {at(found.floor_below)}" if found.floor_below is not None else ""
+    floor = floor_cause.format(at=at(found.floor_below)) if found.floor_below is not None else ""
     why = found.why_none
     if why and floor:
         why = floor if why.startswith("the error does not fall") else f"{floor}; above it {why}"

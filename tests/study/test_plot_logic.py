@@ -93,7 +93,7 @@ def _study_and_report(e_css, e_p2, concurrency=2):
     for row in rows:
         row["pareto_piston_max"] = True
     rep.orders["piston_max"] = report._orders(list(zip(runs, rows)), "piston_max_m", ["scheme"], "coupling.step",
-                                              "step", "the reference's floor")
+                                              "step", "at the reference's floor finer than {at}")
     return study, rep
 
 
