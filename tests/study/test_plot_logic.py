@@ -117,7 +117,8 @@ def test_the_plots_say_what_they_show(monkeypatch, tmp_path):
     assert order.get_xlabel() == "coupling step H [s]"
     legend = [t.get_text() for t in order.get_legend().get_texts()]
     assert legend[0] == "CSS: p = 1.00 from H = 0.00016 s to H = 1e-05 s"
-    assert legend[1] == "CSS + P2: p = 2.00 from H = 0.00016 s to H = 2e-05 s; at the reference's floor finer than H = 2e-05 s"
+    assert legend[1] == ("CSS + P2: p = 2.00 from H = 0.00016 s to H = 2e-05 s; at the reference's floor finer "
+                         "than H = 2e-05 s")
     dashed = [line for line in order.get_lines() if line.get_linestyle() == "--"]
     assert [tuple(line.get_xdata()) for line in dashed] == [(1e-5, 1.6e-4), (2e-5, 1.6e-4)]
 
