@@ -8,8 +8,10 @@ measured ratio but costs several iterations per step. :func:`choose_strategy` ta
 candidate (fewest iterations per step, then the widest limit) whose limit, times the scenario's
 ``coupling.stability_margin``, the ratio respects, among those the FMUs can run: implicit coupling
 needs state saving on both FMUs, a predictor the structure's acceleration output (the limits were
-measured with one). With the mass unknown only the implicit strategy qualifies. When nothing
-qualifies the run is refused before anything starts, with what is allowed.
+measured with one). With the mass unknown only the implicit strategy qualifies. With a wall that
+does not move (``coupling.mode: one_way``) there is no added mass and the cheapest strategy the
+FMUs run is taken. When nothing qualifies the run is refused before anything starts, with what is
+allowed.
 """
 from __future__ import annotations
 
@@ -40,12 +42,16 @@ class StrategyChoice:
     figures: AddedMass
     margin: float
     candidates: tuple
+    moves_wall: bool = True  #: False (coupling.mode one_way): the gas's wall stays put, no added mass
 
     @property
     def reason(self) -> str:
         """Why this strategy, in one sentence."""
         chosen = next(c.limit for c in self.candidates if not c.why_not and c.limit.label == self.label)
         ratio = self.figures.ratio
+        if not self.moves_wall:
+            return (f"the gas's wall does not move (coupling.mode one_way), so no added mass limits explicit "
+                    f"coupling: {chosen.label}, the cheapest strategy these FMUs run")
         if ratio is None:
             return (f"{self.figures.describe()}: with the ratio unknown only implicit coupling, stable at every "
                     "measured ratio, qualifies")
@@ -85,8 +91,10 @@ def _options(limit: StabilityLimit) -> dict:
     return {key: dict(value) if isinstance(value, tuple) else value for key, value in limit.options}
 
 
-def _judge(limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_acceleration: bool) -> str:
-    """Why ``limit``'s strategy cannot run this scene ('' when it can)."""
+def _judge(limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_acceleration: bool,
+           moves_wall: bool) -> str:
+    """Why ``limit``'s strategy cannot run this scene ('' when it can); with a wall that does not
+    move there is no added mass to limit it."""
     strategy = STRATEGIES[limit.strategy](**_options(limit))
     for side in sides:
         missing = strategy.requirements(side.label).missing(side.fmu.capabilities)
@@ -96,7 +104,7 @@ def _judge(limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_
     if limit.uses_acceleration and not has_acceleration:
         return ("its predictor needs the structure's acceleration output (structure.variables.acceleration is "
                 "null) and its limit was measured with one")
-    if not limit.limit_is_measured_edge:
+    if not limit.limit_is_measured_edge or not moves_wall:
         return ""
     ratio = figures.ratio
     if ratio is None:
@@ -113,7 +121,9 @@ def choose_strategy(scenario, mass: float | None, sides) -> StrategyChoice:
     margin = scenario.coupling.options["stability_margin"]
     has_acceleration = scenario.structure.has_acceleration
     ranked = sorted(STABILITY_LIMITS, key=lambda limit: (limit.iterations_per_step, -limit.high))
-    candidates = tuple(Candidate(limit, _judge(limit, figures, margin, sides, has_acceleration)) for limit in ranked)
+    moves_wall = scenario.coupling.mode.moves_wall
+    candidates = tuple(Candidate(limit, _judge(limit, figures, margin, sides, has_acceleration, moves_wall))
+                       for limit in ranked)
     chosen = next((c.limit for c in candidates if not c.why_not), None)
     if chosen is None:
         lines = [f"{c.limit.label}: {c.why_not}" for c in candidates]
@@ -124,4 +134,4 @@ def choose_strategy(scenario, mass: float | None, sides) -> StrategyChoice:
             + "\n  - ".join(lines) + f"\nallowed: name a strategy these FMUs support ({', '.join(ok) or 'none'}), "
             "map the structure's mass (structure.parameter_names.mass), or use a smaller coupling.step "
             "(the ratio is proportional to it)")
-    return StrategyChoice(chosen.strategy, _options(chosen), chosen.label, figures, margin, candidates)
+    return StrategyChoice(chosen.strategy, _options(chosen), chosen.label, figures, margin, candidates, moves_wall)

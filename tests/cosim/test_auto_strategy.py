@@ -156,3 +156,9 @@ def test_a_foreign_fmus_mass_comes_from_its_mapped_parameter(project_fmus, tmp_p
         plan = build_plan(scenario)
         assert plan.strategy.name == outcome and plan.strategy_choice.figures.mass == mass
         plan.close()
+
+
+def test_one_way_coupling_has_no_added_mass_and_gets_the_cheapest_strategy():
+    choice = choose_strategy(light(30.0, "coupling.mode=one_way"), RHO_C_A_H / 30.0, sides(structure={}))
+    assert (choice.strategy, choice.options["predictor"]) == ("serial_staggered", "second_order")
+    assert "the gas's wall does not move (coupling.mode one_way)" in choice.reason
