@@ -77,7 +77,8 @@ def test_auto_is_refused_when_no_strategy_the_fmus_support_is_stable():
         choose_strategy(light(5.0), RHO_C_A_H / 5.0, sides(structure={}))
     text = str(info.value)
     assert "coupling.strategy 'auto': no strategy is known to be stable for this scene (rho c A H / m = 5" in text
-    assert "implicit, iqn-ils reuse 2: the structure FMU 'structure_fmu' declares canGetAndSetFMUstate=\"false\"" in text
+    assert ("implicit, iqn-ils reuse 2: the structure FMU 'structure_fmu' declares "
+            "canGetAndSetFMUstate=\"false\"") in text
     assert "CSS, 2nd-order predictor: rho c A H / m = 5 > 0.5 x its measured limit 1.51" in text
     assert "allowed: name a strategy these FMUs support (serial_staggered, subcycled, parallel)" in text
 
