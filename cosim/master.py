@@ -33,7 +33,7 @@ import h5py
 import numpy as np
 from tqdm import tqdm
 
-from . import __version__, costs, energy_balance, interrupts
+from . import __version__, costs, coupling_error, energy_balance, interrupts
 from .coupled import CoupledSystem, Side
 from .errors import CosimError
 from .fmi import fmpy_version
@@ -97,6 +97,8 @@ def _extras_text(extras) -> list:
         lines.append(f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
                      f"{report['iterations_max']} ({report['acceleration']['name']}); "
                      f"{report['flagged_steps']} step(s) accepted unconverged")
+    if "coupling_error" in extras:
+        lines.append(coupling_error.summary_line(extras["coupling_error"]))
     fmu_log = extras.get("fmu_log")
     if fmu_log is not None:
         lines.append(f"  FMU log        {fmu_log['file']} ({fmu_log['lines']} messages)")
@@ -178,6 +180,9 @@ class _Runner:
         self.guard = None  # the run's DivergenceGuard, once the loop starts
         self.summary = None
         self.fmu_log = None  # the run's FMU log file, when FMU logging is on
+        #: the run's CouplingErrorEstimator, or {"not_available": why}; None before the loop starts
+        self.error_estimator = None
+        self.error_series = None
 
     def run(self):
         plan, writer = self.plan, self.writer
@@ -277,6 +282,7 @@ class _Runner:
         self._record(system, interface, energy, diag_series, coupled)
         guard.start(system)
         strategy.start(system)
+        estimate = self._coupling_error_estimate(system) if coupled else None
         extras_series = None
         # a strategy that iterates logs one row per evaluation (implicit: residual histories)
         iteration_log = getattr(strategy, "iteration_log", None)
@@ -293,6 +299,8 @@ class _Runner:
                 if stop.signum:  # a deferred SIGINT/SIGTERM: stop between two steps
                     stop.check()
                 extras = step(system, n)
+                if estimate is not None:
+                    error_row = estimate(system, n)
                 commit()
                 done = n + 1  # a local: self.steps_done is set once, below
                 if not passes(system):
@@ -311,6 +319,8 @@ class _Runner:
                     append_energy((t, system.work_fluid, system.work_structure))
                     for row, series in diag_series:
                         series.append((t, *row()))
+                    if estimate is not None:
+                        self.error_series.append(error_row)
                 if done % BALANCE_EVERY == 0:  # the guard's energy balance, and the run's other block work
                     self.steps_done = done
                     guard.check_block(system, done)
@@ -323,6 +333,24 @@ class _Runner:
             self.steps_done = done
             if bar is not None:
                 bar.close()
+
+    def _coupling_error_estimate(self, system):
+        """``(system, n) -> row`` of the coupling error estimate after step n, or None (and why)."""
+        plan, strategy = self.plan, self.plan.strategy
+        model, why = coupling_error.error_model(plan.scenario, plan.structure_mass, system)
+        if model is None:
+            self.error_estimator = {"not_available": why}
+            return None
+        estimator = self.error_estimator = coupling_error.CouplingErrorEstimator(model, system)
+        self.error_series = self.writer.add_series("coupling_error", coupling_error.COLUMNS,
+                                                   units=coupling_error.UNITS)
+        self.error_series.append((system.time(0), 0.0, 0.0, 0.0))
+        defect_of, advance = strategy.interface_defect, estimator.step
+
+        def estimate(system, n):
+            defect = defect_of(system)
+            return advance(system, n, defect.velocity, defect.force, defect.chord_bias)
+        return estimate
 
     def _rest_position(self) -> float:
         structure = self.plan.scenario.structure
@@ -392,22 +420,29 @@ class _Runner:
             except ResultsIOError as exc:
                 complete, reason = False, f"{reason}; then {exc}"
         effects = costs.effect_names(effect_costs)
+        max_displacement = _max_abs_displacement(writer, self._rest_position())
         summary = RunSummary(
             results=str(writer.path), complete=complete, reason=reason, strategy=self.plan.strategy.name,
             steps_done=self.steps_done, steps_planned=self.plan.n_steps, wall_time_s=wall_time, fmu_calls=calls,
             fluid_work_J=system.work_fluid if system else 0.0,
             structure_work_J=system.work_structure if system else 0.0,
             interface_energy_J=system.interface_energy if system else 0.0,
-            max_abs_displacement_m=_max_abs_displacement(writer, self._rest_position()), effects=effects,
-            snapshots=n_snapshots,
-            extras=self._extras(balance), effect_costs=effect_costs,
+            max_abs_displacement_m=max_displacement, effects=effects, snapshots=n_snapshots,
+            extras=self._extras(balance, max_displacement), effect_costs=effect_costs,
             warnings=self.guard.final_warnings(balance) if complete and self.guard is not None else [])
         writer.set_attrs(wall_time_s=wall_time, steps_done=self.steps_done, fmu_calls=calls, effects=effects,
                          summary=summary.__dict__, warnings=summary.warnings)
+        if self.error_series is not None and writer.fault is None:
+            with writer.writing():  # the totals beside the per-step estimate
+                for key, value in summary.extras["coupling_error"].items():
+                    self.error_series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
         return summary
 
-    def _extras(self, balance) -> dict:
+    def _extras(self, balance, max_displacement) -> dict:
         extras = {}
+        estimator = self.error_estimator
+        if estimator is not None:
+            extras["coupling_error"] = estimator if isinstance(estimator, dict) else estimator.totals(max_displacement)
         report = getattr(self.plan.strategy, "report", None)
         if report is not None and self.steps_done:
             extras["strategy"] = report()

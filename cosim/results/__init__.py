@@ -13,6 +13,8 @@ Layout (documented in ``docs/readme_cosim.md``)::
     /diagnostics/fluid/<output>, /diagnostics/structure/<output>  (every other FMU output)
     /strategy/<name>  per-step extras a strategy reports (iterations, residuals)
     /strategy/history/  one row per evaluation of an iterating strategy (residual histories)
+    /coupling_error/  time, force_defect, displacement, force: the coupling error estimate
+                      (cosim.coupling_error); its totals as the group's attributes
     /fluid/           time (snapshots), particle, x, rho, u, p, e   (time x particle)
 
 Every series is a resizable 1-D dataset with ``time`` as its dimension scale; the snapshots of

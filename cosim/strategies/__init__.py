@@ -5,7 +5,7 @@
 :class:`cosim.coupled.CoupledSystem`, and its options (declared on its class) reach the scenario
 schema and ``cosim schema`` by themselves.
 """
-from .base import Requirements, Strategy
+from .base import InterfaceDefect, Requirements, Strategy
 from .fluid_only import FluidOnly
 from .implicit import Implicit
 from .parallel import Parallel
@@ -18,4 +18,4 @@ STRATEGIES = {cls.name: cls for cls in (SerialStaggered, SubCycled, Parallel, Im
 #: strategies that couple a structure (all but fluid_only)
 COUPLED = tuple(name for name in STRATEGIES if name != FluidOnly.name)
 
-__all__ = ["STRATEGIES", "COUPLED", "PREDICTORS", "Requirements", "Strategy"]
+__all__ = ["STRATEGIES", "COUPLED", "PREDICTORS", "InterfaceDefect", "Requirements", "Strategy"]

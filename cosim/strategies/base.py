@@ -37,6 +37,18 @@ PREDICTOR = Scalar(str, "none", "structural predictor of the wall motion given t
                    choices=("none", "first_order", "second_order"))
 
 
+@dataclass(frozen=True)
+class InterfaceDefect:
+    """What a coupling step left inconsistent at its end ``t_{n+1}`` (structure coordinates):
+    the input of :mod:`cosim.coupling_error`."""
+
+    velocity: float  #: the wall velocity the fluid was given minus the structure's velocity [m/s]
+    force: float  #: the force the structure was given minus the force the fluid made [N]
+    #: the mean over the step of the structure's force minus the fluid's curved force, per unit of
+    #: the force's second difference over the step: 1/12 for a force ramped linearly over the step
+    chord_bias: float = 1.0 / 12.0
+
+
 class Strategy:
     """Base class. Subclasses set ``name``, ``summary``, ``options`` and implement :meth:`step`.
 
@@ -65,3 +77,10 @@ class Strategy:
     def step(self, system, n: int) -> dict:
         """Advance both sides from tick ``n`` to ``n + 1``; return per-step extras to record."""
         raise NotImplementedError
+
+    def interface_defect(self, system) -> InterfaceDefect | None:
+        """The step's defect, called after :meth:`step` and before the master commits it; None
+        for a strategy that couples nothing. This one is an explicit scheme's: the wall velocity the
+        fluid was given (the predictor's) against the structure's corrected one, and the force the
+        structure was given (a held or lagged force) against the fluid's at the step's end."""
+        return InterfaceDefect(system.v_fluid - system.v_end, system.F_end - system.force(system.p_end))

@@ -14,3 +14,7 @@ class FluidOnly(Strategy):
     def step(self, system, n):
         system.advance_fluid(system.time(n), system.step(n), 0.0, 0.0)
         return None
+
+    def interface_defect(self, system):
+        """None: rigid walls, nothing is coupled."""
+        return None

@@ -46,7 +46,7 @@ import math
 
 from ..acceleration import ConvergenceCriterion, InterfaceLayout, Quantity, Tolerance, create
 from ..errors import CosimError
-from .base import PREDICTOR, Requirements, Strategy
+from .base import PREDICTOR, InterfaceDefect, Requirements, Strategy
 from .implicit_options import DEFAULT_ACCELERATION, OPTIONS, QUANTITIES, resolved_tolerances
 from .predictors import PREDICTORS
 
@@ -113,11 +113,18 @@ class Implicit(Strategy):
         finally:
             system.free(token)
         self._iterations.append(k)
+        self._last_correction = v - v_before
         if not converged:
             self._max_iterations_reached(n, t1, norms)
         return {"iterations": float(k), "converged": float(converged),
                 "residual_displacement": norms["displacement"], "residual_velocity": norms["velocity"],
                 "residual_force": norms["force"]}
+
+    def interface_defect(self, system):
+        """The last correction: the structure's velocity change over the last evaluation (the
+        distance left to the fixed point, to first order) and the force residual, given force
+        minus the force the fluid made with the wall following the structure."""
+        return InterfaceDefect(self._last_correction, system.F_end - system.force(system.p_end))
 
     def _max_iterations_reached(self, n, t1, norms):
         limits = self.tolerance_table

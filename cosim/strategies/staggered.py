@@ -20,7 +20,7 @@ interpolated over the step, not held. With one sub-step each it is CSS.
 from __future__ import annotations
 
 from ..spec import Scalar
-from .base import PREDICTOR, Strategy
+from .base import PREDICTOR, InterfaceDefect, Strategy
 from .predictors import PREDICTORS
 
 
@@ -55,6 +55,7 @@ class SubCycled(Strategy):
 
     def start(self, system):
         self._predict = PREDICTORS[self.predictor]
+        self._chord_bias = chord_bias(self.fluid_substeps, self.structure_substeps)
 
     def step(self, system, n):
         t_n, H = system.time(n), system.H
@@ -70,6 +71,28 @@ class SubCycled(Strategy):
             p = _interpolate(samples_t, samples_p, t0 + h - t_n)
             system.advance_structure(t0, h, system.force(p))
         return None
+
+    def interface_defect(self, system):
+        """The explicit defect; the structure's force ramps between its sub-steps' ends,
+        interpolated between the fluid's sub-step samples (:func:`chord_bias`)."""
+        defect = super().interface_defect(system)
+        return InterfaceDefect(defect.velocity, defect.force, self._chord_bias)
+
+
+def chord_bias(fluid_substeps: int, structure_substeps: int, points: int = 4096) -> float:
+    """The mean over a step of the force the structure gets minus ``f(t) = t^2 / 2`` on
+    ``[0, 1]``: the force sampled at the fluid's sub-step ends, interpolated linearly at the
+    structure's, ramped linearly over each structure sub-step (the midpoint rule on ``points``
+    cells; 1/12 with one sub-step each)."""
+    fluid_t = [k / fluid_substeps for k in range(fluid_substeps + 1)]
+    fluid_f = [0.5 * t * t for t in fluid_t]
+    nodes_t = [j / structure_substeps for j in range(structure_substeps + 1)]
+    nodes_f = [_interpolate(fluid_t, fluid_f, t) for t in nodes_t]
+    total = 0.0
+    for i in range(points):
+        t = (i + 0.5) / points
+        total += _interpolate(nodes_t, nodes_f, t) - 0.5 * t * t
+    return total / points
 
 
 def _interpolate(ts, ys, t):

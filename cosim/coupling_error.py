@@ -1,0 +1,182 @@
+"""The coupling error of a run, estimated as it goes: the interface displacement and force errors
+the partitioned scheme makes against the same two solvers coupled exactly.
+
+**The defect.** After every coupling step the strategy reports what its step left inconsistent
+at ``t_{n+1}`` (:meth:`cosim.strategies.Strategy.interface_defect`): the wall velocity the fluid
+was given minus the structure's velocity, ``dv`` (an explicit scheme's predictor against the
+corrected state; the implicit scheme's last correction), and the force the structure was given
+minus the force the fluid made, ``dF`` (a held or lagged force; the implicit force residual).
+Had the fluid followed the structure, its force would have differed by ``Z_F dv``, with
+``Z_F = dF/dv = -|a_F a_v| rho c`` the gas's acoustic impedance on the piston (``a_F``, ``a_v``
+the factors of the force and wall-velocity connections; ``rho c`` from the wall pressure along the
+isentrope of the gas next to the piston: ``rho = rho_0 (p / p_0)^(1/gamma)``, ``c^2 = gamma p / rho``,
+the impedance of van Brummelen's added mass, :mod:`cosim.stability`). So the force the structure
+felt was wrong by the defect
+
+    D(t) = dF(t) + Z_F dv(t),
+
+at the communication points, linear between them as the exchanged data are (the force given at
+the start of a step is the previous end for an FMU ramping its input, the step's own otherwise),
+plus, over each step, the error of that linear ramp against the curved force:
+``(F_{n+1} - 2 F_n + F_{n-1}) / 12``, the mean of chord minus curve, from the fluid's forces (a
+sub-cycled strategy's own factor in place of 1/12).
+
+**The error it causes.** Linearised about the run, the error ``e = q - q_exact`` of the piston
+of the seed paper's eq. (28), ``m q'' + c q' + k (q - r) + k3 (q - r)^3 = F``, driven by that
+force error, with the gas's answer to the error's own motion (``Z_F e'``), obeys
+
+    m e'' + (c - Z_F) e' + (k + 3 k3 (q - r)^2) e = D(t),   e(t_0) = e'(t_0) = 0,
+
+which the estimator integrates over every step (Crank–Nicolson, sub-stepped so that each
+sub-step resolves the error's fastest time scale). Its estimates: the displacement error ``e``
+and the error of the force the structure was given, ``D + Z_F e'``, per step; the largest of
+each over the run.
+
+What the model leaves out, so what the estimate cannot see: the waves the error sends into the gas
+and that come back (the tube's length), the gas's stiffness against a displaced wall, and the
+fluid's and structure's own time-stepping errors, which are not the coupling's.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: columns of the per-step series ``/coupling_error``
+COLUMNS = ("time", "force_defect", "displacement", "force")
+UNITS = {"force_defect": "N", "displacement": "m", "force": "N"}
+#: a Crank–Nicolson sub-step of the error equation resolves this fraction of its fastest scale
+RESOLUTION = 0.25
+
+
+@dataclass(frozen=True)
+class ErrorModel:
+    """The linear error equation's coefficients: the structure's and the gas's next to the piston."""
+
+    mass: float
+    damping: float
+    stiffness: float
+    stiffness_cubic: float
+    rest_position: float
+    gamma: float
+    density: float  #: rho_0 of the gas next to the piston at the start [kg/m3]
+    pressure: float  #: p_0 there [Pa]
+    coupling_factor: float  #: |a_F a_v|: [N per (Pa m/s)] of the structure's velocity
+
+    def impedance(self, p: float) -> float:
+        """``dF/dv`` [N s/m] at wall pressure ``p``: ``-|a_F a_v| rho c`` along the isentrope."""
+        p = max(p, 1e-12 * self.pressure)
+        rho = self.density * (p / self.pressure) ** (1.0 / self.gamma)
+        return -self.coupling_factor * math.sqrt(self.gamma * p * rho)
+
+
+def error_model(scenario, mass: float | None, system) -> tuple[ErrorModel | None, str]:
+    """``(model, "")`` for a two-way piston run whose structure's ``mass`` (None: unknown), damping
+    and stiffness the master knows (the values the structure effects give the FMU through its
+    mapped parameters), with the connections of ``system`` (a :class:`cosim.coupled.CoupledSystem`);
+    else ``(None, why not)``."""
+    interface = scenario.interface
+    if interface is None or not scenario.coupling.mode.moves_wall:
+        return None, "no coupling error: the wall does not move"
+    roles = {row.role: row for row in scenario.structure.parameter_roles}
+    # an unmapped cubic stiffness the scene leaves at 0 is taken as 0, as the energy balance does
+    unknown = [f"{role} (structure.parameter_names.{role})" for role in ("stiffness", "damping", "stiffness_cubic")
+               if roles[role].fmu_name is None and (role != "stiffness_cubic" or roles[role].value != 0.0)]
+    if mass is None:
+        unknown.insert(0, "mass (structure.parameter_names.mass)")
+    if unknown:
+        return None, f"the master does not know the structure's {', '.join(unknown)}"
+    region = scenario.fluid.region_at(interface.end)
+    factor = abs(system.to_force.factor * system.to_wall_v.factor)
+    cubic = roles["stiffness_cubic"].value if roles["stiffness_cubic"].fmu_name else 0.0
+    return ErrorModel(mass, roles["damping"].value, roles["stiffness"].value, cubic,
+                      scenario.structure.rest_position, scenario.fluid.gamma, region.rho, region.p, factor), ""
+
+
+class CouplingErrorEstimator:
+    """Integrates the error equation over the run; one :meth:`step` per coupling step, before the
+    step is committed (it reads the step's start values ``q, v, p, F`` and its end values)."""
+
+    def __init__(self, model: ErrorModel, system):
+        self.model = model
+        self.force = system.force
+        self.linear_hold = system.linear_hold
+        self.e = self.w = 0.0  #: displacement error [m] and its rate [m/s]
+        self.max_displacement = self.max_force = self.max_defect = 0.0
+        self.t_max_displacement = self.t_max_force = system.time(0)
+        self._defect_start = 0.0  #: D at t_n from the end of the step before
+        self._fluid_forces = [system.force(system.p)]  #: F(p_{n-1}), F(p_n)
+        self.impedance_range = [math.inf, -math.inf]
+
+    def step(self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
+             ) -> tuple:
+        """Advance the error over step ``n`` given the step's defect at ``t_{n+1}`` and the mean of
+        the structure's force against the curved one per unit second difference (``chord_bias``,
+        :class:`cosim.strategies.InterfaceDefect`); the step's row."""
+        model = self.model
+        h = system.step(n)
+        z = model.impedance(system.p_end)
+        zmag = -z
+        self.impedance_range = [min(self.impedance_range[0], zmag), max(self.impedance_range[1], zmag)]
+        f_end = self.force(system.p_end)
+        forces = self._fluid_forces
+        bias = chord_bias * (f_end - 2.0 * forces[-1] + forces[-2]) if len(forces) > 1 else 0.0
+        forces.append(f_end)
+        del forces[:-2]
+        d_end = force_defect + z * velocity_defect
+        d_start = self._defect_start
+        if not self.linear_hold:  # the structure held the step's end force from its start
+            d_start += system.F_end - system.F
+        rest = system.q - model.rest_position
+        stiffness = model.stiffness + 3.0 * model.stiffness_cubic * rest * rest
+        self._integrate(h, model.mass, model.damping - z, stiffness, d_start + bias, d_end + bias)
+        self._defect_start = d_end
+        t1 = system.time(n + 1)
+        force_error = d_end + z * self.w
+        if abs(self.e) > self.max_displacement:
+            self.max_displacement, self.t_max_displacement = abs(self.e), t1
+        if abs(force_error) > self.max_force:
+            self.max_force, self.t_max_force = abs(force_error), t1
+        self.max_defect = max(self.max_defect, abs(d_end))
+        return (t1, d_end, self.e, force_error)
+
+    def _integrate(self, h, m, c, k, d0, d1):
+        """Crank–Nicolson on ``m w' = D - c w - k e``, ``e' = w``, with ``D`` linear from d0 to d1."""
+        fastest = max(c / m, math.sqrt(max(k, 0.0) / m), 1e-300)
+        count = max(1, math.ceil(h * fastest / RESOLUTION))
+        dt = h / count
+        e, w = self.e, self.w
+        # (I - dt/2 J) x_1 = (I + dt/2 J) x_0 + dt/2 (f_0 + f_1), J = [[0, 1], [-k/m, -c/m]]
+        a, b = -k / m, -c / m
+        half = 0.5 * dt
+        det = 1.0 - half * b - half * half * a
+        for i in range(count):
+            f0 = (d0 + (d1 - d0) * i / count) / m
+            f1 = (d0 + (d1 - d0) * (i + 1) / count) / m
+            re = e + half * w
+            rw = w + half * (a * e + b * w) + half * (f0 + f1)
+            # solve [[1, -half], [-half a, 1 - half b]] [e, w] = [re, rw]
+            e = ((1.0 - half * b) * re + half * rw) / det
+            w = (rw + half * a * re) / det
+        self.e, self.w = e, w
+
+    def totals(self, max_abs_displacement: float | None = None) -> dict:
+        """The run's figures, for the summary and the results file's attributes."""
+        low, high = self.impedance_range
+        out = {"max_displacement_m": self.max_displacement, "t_max_displacement_s": self.t_max_displacement,
+               "max_force_N": self.max_force, "t_max_force_s": self.t_max_force,
+               "final_displacement_m": self.e, "max_force_defect_N": self.max_defect,
+               "impedance_Ns_per_m": [low, high] if low <= high else []}
+        if max_abs_displacement:
+            out["relative_displacement"] = self.max_displacement / max_abs_displacement
+        return out
+
+
+def summary_line(totals: dict) -> str:
+    """The run summary's line for the estimate (or why there is none)."""
+    if "not_available" in totals:
+        return f"  coupling error not estimated: {totals['not_available']}"
+    relative = totals.get("relative_displacement")
+    share = f" ({relative:.2e} of max |displacement|)" if relative is not None else ""
+    return (f"  coupling error estimated: displacement {totals['max_displacement_m']:.3g} m{share} at "
+            f"t = {totals['t_max_displacement_s']:.6g} s, force {totals['max_force_N']:.3g} N at "
+            f"t = {totals['t_max_force_s']:.6g} s")

@@ -1,0 +1,193 @@
+"""Validation of the coupling error estimate: the estimate of every run against its error measured
+against a fine reference run.
+
+For each case (the seed scenario and hard cases from ``scenarios/``), every strategy of
+:data:`STRATEGIES` that the case runs stably, at every coupling step of :data:`STEPS`, is run once;
+the case's reference is the same scene with implicit coupling at :data:`REFERENCE_STEP`. A run's
+measured coupling error is the largest difference of its piston displacement (and of the force on
+the piston) from the reference's, on the run's own communication points; its estimate is the
+``max_displacement_m`` (``max_force_N``) of its ``/coupling_error`` totals. The ratio estimate /
+measured of every run is written to ``studies/coupling_error/results.json``, the scatter plot to
+``docs/figures/coupling_error_estimate.png`` and the tables to standard output (the markdown of
+``docs/readme_coupling_error.md``).
+
+Usage::
+
+    python studies/coupling_error_estimate.py run [--workers 2]
+    python studies/coupling_error_estimate.py report          # tables and plot from the JSON
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing
+import sys
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = Path(__file__).resolve().parent / "coupling_error" / "results.json"
+FIGURE = ROOT / "docs" / "figures" / "coupling_error_estimate.png"
+
+SUBCYCLED = ("coupling.strategy=subcycled", "coupling.predictor=second_order", "coupling.fluid_substeps=2",
+             "coupling.structure_substeps=2")
+STRATEGIES = {
+    "CSS, no predictor": ("coupling.strategy=serial_staggered", "coupling.predictor=none"),
+    "CSS, 2nd-order predictor": ("coupling.strategy=serial_staggered", "coupling.predictor=second_order"),
+    "parallel, 2nd-order predictor": ("coupling.strategy=parallel", "coupling.predictor=second_order"),
+    "sub-cycled 2/2, 2nd-order predictor": SUBCYCLED,
+    "implicit, iqn-ils": ("coupling.strategy=implicit", "coupling.predictor=second_order"),
+}
+#: case -> (scenario file, overrides of every run, the strategies it runs stably at these steps)
+CASES = {
+    "seed_piston": ("scenarios/seed_piston.yaml", ("end_time=0.01",), tuple(STRATEGIES)),
+    "strong_shock": ("scenarios/hard/strong_shock.yaml", (), tuple(STRATEGIES)),
+    "hard_compression": ("scenarios/hard/hard_compression.yaml", ("end_time=6.0e-3",),
+                         ("CSS, 2nd-order predictor", "implicit, iqn-ils")),
+    "light_piston": ("scenarios/hard/light_piston.yaml", (), ("implicit, iqn-ils",)),
+}
+STEPS = (1.0e-5, 2.0e-5, 4.0e-5)
+REFERENCE_STEP = 1.25e-6
+REFERENCE = ("coupling.strategy=implicit", "coupling.predictor=first_order")
+
+
+def run_one(case: str, label: str, overrides: tuple) -> dict:
+    """One run in a scratch folder: its outcome, its interface history and its estimate."""
+    from cosim.master import run
+    from cosim.results import read_results
+    from cosim.scenario import load_scenario
+    path, fixed, _ = CASES[case]
+    scenario = load_scenario(ROOT / path, list(fixed) + list(overrides) + ["output.snapshot_times=[]"])
+    row = {"case": case, "strategy": label, "overrides": list(overrides), "H": scenario.timing.H}
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory() as scratch:
+        out = Path(scratch) / "run.h5"
+        try:
+            summary = run(scenario, out, overwrite=True, progress=False)
+            row["outcome"] = "finished"
+            row["estimate"] = summary.extras["coupling_error"]
+        except Exception as exc:  # noqa: BLE001 - a study records every way a run ends
+            row["outcome"], row["reason"] = "failed", f"{type(exc).__name__}: {str(exc)[:200]}"
+        res = read_results(out)
+    row["cpu_wall_s"] = time.perf_counter() - start
+    for key in ("time", "displacement", "force"):
+        row[key] = res[f"interface/{key}"].tolist()
+    if "coupling_error/displacement" in res:
+        row["estimated_displacement"] = res["coupling_error/displacement"].tolist()
+    print(f"{case:17s} {label:36s} H = {row['H']:.3g} s: {row['outcome']} in {row['cpu_wall_s']:.1f} s",
+          file=sys.stderr, flush=True)
+    return row
+
+
+def jobs() -> list[tuple]:
+    out = []
+    for case, (_, _, labels) in CASES.items():
+        out.append((case, "reference", REFERENCE + (f"coupling.step={REFERENCE_STEP!r}",)))
+        out += [(case, label, STRATEGIES[label] + (f"coupling.step={H!r}",)) for label in labels for H in STEPS]
+    return out
+
+
+def run_all(workers: int) -> list[dict]:
+    todo = jobs()
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        rows = list(pool.map(run_one, *zip(*todo)))
+    return rows
+
+
+def measured_errors(rows: list[dict]) -> list[dict]:
+    """Each finished run's measured displacement and force errors against its case's reference."""
+    refs = {row["case"]: row for row in rows if row["strategy"] == "reference" and row["outcome"] == "finished"}
+    out = []
+    for row in rows:
+        if row["strategy"] == "reference" or row["outcome"] != "finished" or row["case"] not in refs:
+            continue
+        ref = refs[row["case"]]
+        t = np.asarray(row["time"])
+        q = np.interp(t, ref["time"], ref["displacement"])
+        f = np.interp(t, ref["time"], ref["force"])
+        estimate = row["estimate"]
+        if "max_displacement_m" not in estimate:
+            continue
+        measured_q = float(np.max(np.abs(np.asarray(row["displacement"]) - q)))
+        measured_f = float(np.max(np.abs(np.asarray(row["force"]) - f)))
+        out.append({"case": row["case"], "strategy": row["strategy"], "H": row["H"],
+                    "estimated_displacement": estimate["max_displacement_m"], "measured_displacement": measured_q,
+                    "ratio_displacement": estimate["max_displacement_m"] / measured_q,
+                    "estimated_force": estimate["max_force_N"], "measured_force": measured_f,
+                    "ratio_force": estimate["max_force_N"] / measured_f,
+                    "max_abs_displacement": float(np.max(np.abs(row["displacement"]))),
+                    "cpu_wall_s": row["cpu_wall_s"]})
+    return out
+
+
+def report(rows: list[dict]) -> None:
+    errors = measured_errors(rows)
+    failed = [row for row in rows if row["outcome"] != "finished"]
+    print("| case | strategy | H [s] | estimated max displacement error [m] | measured [m] | ratio | "
+          "estimated max force error [N] | measured [N] | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for e in errors:
+        print(f"| {e['case']} | {e['strategy']} | {e['H']:.3g} | {e['estimated_displacement']:.3g} | "
+              f"{e['measured_displacement']:.3g} | {e['ratio_displacement']:.2f} | {e['estimated_force']:.3g} | "
+              f"{e['measured_force']:.3g} | {e['ratio_force']:.2f} |")
+    for name in ("displacement", "force"):
+        ratios = np.array([e[f"ratio_{name}"] for e in errors])
+        inside = np.mean((ratios >= 1 / 3) & (ratios <= 3)) if ratios.size else math.nan
+        if ratios.size:
+            print(f"\n{name}: {ratios.size} runs, ratio estimate/measured min {ratios.min():.3g}, "
+                  f"median {np.median(ratios):.3g}, max {ratios.max():.3g}; within a factor 3: {inside:.0%}")
+    for row in failed:
+        print(f"\nnot finished: {row['case']} {row['strategy']} H = {row['H']:.3g}: {row.get('reason', '')}")
+    plot(errors)
+
+
+def plot(errors: list[dict]) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    markers = dict(zip(STRATEGIES, "osD^v"))
+    colours = dict(zip(CASES, ("C0", "C1", "C2", "C3")))
+    for ax, name, unit in zip(axes, ("displacement", "force"), ("m", "N")):
+        values = [(e[f"measured_{name}"], e[f"estimated_{name}"]) for e in errors]
+        for e, (x, y) in zip(errors, values):
+            ax.loglog(x, y, markers[e["strategy"]], color=colours[e["case"]], mfc="none")
+            ax.annotate(f"{e['H'] * 1e6:.0f}", (x, y), textcoords="offset points", xytext=(4, 2), fontsize=6)
+        low = min(min(v) for v in values) / 2
+        high = max(max(v) for v in values) * 2
+        line = np.array([low, high])
+        ax.loglog(line, line, "k-", lw=0.8, label="estimate = measured")
+        ax.loglog(line, 3 * line, "k:", lw=0.8, label="factor 3")
+        ax.loglog(line, line / 3, "k:", lw=0.8)
+        ax.set_xlabel(f"measured largest {name} error against the reference [{unit}]")
+        ax.set_ylabel(f"estimated largest {name} error [{unit}]")
+        ax.set_title(f"Coupling error estimate of the piston {name}")
+    handles = [plt.Line2D([], [], ls="", marker=markers[s], color="k", mfc="none", label=s) for s in STRATEGIES]
+    handles += [plt.Line2D([], [], ls="", marker="s", color=c, label=case) for case, c in colours.items()]
+    axes[0].legend(handles=handles + axes[0].get_legend_handles_labels()[0][:2], fontsize=7, loc="upper left")
+    fig.text(0.5, 0.01, "labels: coupling step H in microseconds", ha="center", fontsize=8)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    FIGURE.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(FIGURE, dpi=130)
+    print(f"\nplot: {FIGURE.relative_to(ROOT)}")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("what", choices=("run", "report"))
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args(argv)
+    if args.what == "run":
+        rows = run_all(args.workers)
+        RESULTS.parent.mkdir(parents=True, exist_ok=True)
+        RESULTS.write_text(json.dumps(rows))
+    report(json.loads(RESULTS.read_text()))
+
+
+if __name__ == "__main__":
+    main()
