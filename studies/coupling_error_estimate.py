@@ -3,10 +3,14 @@ against a fine reference run.
 
 For each case (the seed scenario and hard cases from ``scenarios/``), every strategy of
 :data:`STRATEGIES` that the case runs stably, at every coupling step of :data:`STEPS`, is run once;
-the case's reference is the same scene with implicit coupling at :data:`REFERENCE_STEP`. A run's
+the case's reference is the same scene with implicit coupling at :data:`REFERENCE_STEP`, and
+every run's structure FMU steps at most :data:`REFERENCE_STEP` inside a coupling step. A run's
 measured coupling error is the largest difference of its piston displacement (and of the force on
 the piston) from the reference's, on the run's own communication points; its estimate is the
-``max_displacement_m`` (``max_force_N``) of its ``/coupling_error`` totals. The ratio estimate /
+``max_displacement_m`` (``max_force_N``) of its ``/coupling_error`` totals. Each case's floor is
+the difference its reference makes with the fluid's CFL number halved (:data:`FLOOR`): the
+fluid's own time integration, which no coupling estimate is meant to see; a run whose measured
+error is below :data:`ABOVE_FLOOR` times the floor is marked as at the floor. The ratio estimate /
 measured of every run is written to ``studies/coupling_error/results.json``, the scatter plot to
 ``docs/figures/coupling_error_estimate.png`` and the tables to standard output (the markdown of
 ``docs/readme_coupling_error.md``).
@@ -51,9 +55,21 @@ CASES = {
                          ("CSS, 2nd-order predictor", "implicit, iqn-ils")),
     "light_piston": ("scenarios/hard/light_piston.yaml", (), ("implicit, iqn-ils",)),
 }
+#: a case's own coupling steps, where those of STEPS do not suit it (the light piston's implicit
+#: iterations do not converge at rho c A H / m = 20 and 40: H = 2e-5 and 4e-5 s)
+CASE_STEPS = {"light_piston": (2.5e-6, 5.0e-6, 1.0e-5)}
 STEPS = (1.0e-5, 2.0e-5, 4.0e-5)
 REFERENCE_STEP = 1.25e-6
+#: every run's structure takes the reference's step inside each coupling step: its own time
+#: integration error is then the same in every run and the reference, and the measured error the
+#: coupling's (the builtin FMU's default sub-step is 1e-5 s, whose HHT error would be measured too)
+SAME_SOLVER_STEPS = (f"structure.parameters.max_step={REFERENCE_STEP!r}",)
 REFERENCE = ("coupling.strategy=implicit", "coupling.predictor=first_order")
+#: the reference again with the fluid's CFL number halved: how far the fluid's own time integration
+#: moves the piston, the floor below which no coupling error can be measured against the reference
+FLOOR = REFERENCE + ("fluid.courant=0.15",)
+#: a run's coupling error is measurable when its measured error is at least this times the floor
+ABOVE_FLOOR = 2.0
 
 
 def run_one(case: str, label: str, overrides: tuple) -> dict:
@@ -62,7 +78,8 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
     from cosim.results import read_results
     from cosim.scenario import load_scenario
     path, fixed, _ = CASES[case]
-    scenario = load_scenario(ROOT / path, list(fixed) + list(overrides) + ["output.snapshot_times=[]"])
+    scenario = load_scenario(ROOT / path, list(fixed) + list(SAME_SOLVER_STEPS) + list(overrides)
+                             + ["output.snapshot_times=[]"])
     row = {"case": case, "strategy": label, "overrides": list(overrides), "H": scenario.timing.H}
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as scratch:
@@ -77,8 +94,9 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
     row["cpu_wall_s"] = time.perf_counter() - start
     for key in ("time", "displacement", "force"):
         row[key] = res[f"interface/{key}"].tolist()
-    if "coupling_error/displacement" in res:
-        row["estimated_displacement"] = res["coupling_error/displacement"].tolist()
+    for key in ("displacement", "force"):
+        if f"coupling_error/{key}" in res:
+            row[f"estimated_{key}"] = res[f"coupling_error/{key}"].tolist()
     print(f"{case:17s} {label:36s} H = {row['H']:.3g} s: {row['outcome']} in {row['cpu_wall_s']:.1f} s",
           file=sys.stderr, flush=True)
     return row
@@ -88,7 +106,9 @@ def jobs() -> list[tuple]:
     out = []
     for case, (_, _, labels) in CASES.items():
         out.append((case, "reference", REFERENCE + (f"coupling.step={REFERENCE_STEP!r}",)))
-        out += [(case, label, STRATEGIES[label] + (f"coupling.step={H!r}",)) for label in labels for H in STEPS]
+        out.append((case, "floor", FLOOR + (f"coupling.step={REFERENCE_STEP!r}",)))
+        out += [(case, label, STRATEGIES[label] + (f"coupling.step={H!r}",)) for label in labels
+                for H in CASE_STEPS.get(case, STEPS)]
     return out
 
 
@@ -99,50 +119,73 @@ def run_all(workers: int) -> list[dict]:
     return rows
 
 
+def _difference(row: dict, ref: dict, key: str) -> np.ndarray:
+    return np.asarray(row[key]) - np.interp(row["time"], ref["time"], ref[key])
+
+
 def measured_errors(rows: list[dict]) -> list[dict]:
-    """Each finished run's measured displacement and force errors against its case's reference."""
-    refs = {row["case"]: row for row in rows if row["strategy"] == "reference" and row["outcome"] == "finished"}
+    """Each finished run's measured displacement and force errors against its case's reference
+    (largest and root-mean-square over the run's communication points), beside its estimates and
+    its case's floor."""
+    finished = [row for row in rows if row["outcome"] == "finished"]
+    refs = {row["case"]: row for row in finished if row["strategy"] == "reference"}
+    floors = {row["case"]: row for row in finished if row["strategy"] == "floor"}
     out = []
-    for row in rows:
-        if row["strategy"] == "reference" or row["outcome"] != "finished" or row["case"] not in refs:
+    for row in finished:
+        if row["strategy"] in ("reference", "floor") or row["case"] not in refs:
             continue
-        ref = refs[row["case"]]
-        t = np.asarray(row["time"])
-        q = np.interp(t, ref["time"], ref["displacement"])
-        f = np.interp(t, ref["time"], ref["force"])
-        estimate = row["estimate"]
+        ref, estimate = refs[row["case"]], row["estimate"]
         if "max_displacement_m" not in estimate:
             continue
-        measured_q = float(np.max(np.abs(np.asarray(row["displacement"]) - q)))
-        measured_f = float(np.max(np.abs(np.asarray(row["force"]) - f)))
-        out.append({"case": row["case"], "strategy": row["strategy"], "H": row["H"],
-                    "estimated_displacement": estimate["max_displacement_m"], "measured_displacement": measured_q,
-                    "ratio_displacement": estimate["max_displacement_m"] / measured_q,
-                    "estimated_force": estimate["max_force_N"], "measured_force": measured_f,
-                    "ratio_force": estimate["max_force_N"] / measured_f,
-                    "max_abs_displacement": float(np.max(np.abs(row["displacement"]))),
-                    "cpu_wall_s": row["cpu_wall_s"]})
+        entry = {"case": row["case"], "strategy": row["strategy"], "H": row["H"], "cpu_wall_s": row["cpu_wall_s"],
+                 "max_abs_displacement": float(np.max(np.abs(row["displacement"])))}
+        for key in ("displacement", "force"):
+            measured = _difference(row, ref, key)
+            estimated = np.asarray(row[f"estimated_{key}"])
+            floor = _difference(floors[row["case"]], ref, key) if row["case"] in floors else None
+            entry[f"estimated_{key}"] = float(np.max(np.abs(estimated)))
+            entry[f"measured_{key}"] = float(np.max(np.abs(measured)))
+            entry[f"ratio_{key}"] = entry[f"estimated_{key}"] / entry[f"measured_{key}"]
+            entry[f"rms_ratio_{key}"] = float(np.sqrt(np.mean(estimated ** 2) / np.mean(measured ** 2)))
+            entry[f"floor_{key}"] = float(np.max(np.abs(floor))) if floor is not None else math.nan
+            entry[f"measurable_{key}"] = bool(entry[f"measured_{key}"] >= ABOVE_FLOOR * entry[f"floor_{key}"])
+        out.append(entry)
     return out
+
+
+def _distribution(errors: list[dict], key: str, measurable_only: bool) -> str:
+    ratios = np.array([e[key] for e in errors if e[f"measurable_{key.rsplit('_', 1)[1]}"] or not measurable_only])
+    if not ratios.size:
+        return "no runs"
+    inside = np.mean((ratios >= 1 / 3) & (ratios <= 3))
+    return (f"{ratios.size} runs: min {ratios.min():.3g}, median {np.median(ratios):.3g}, max {ratios.max():.3g}; "
+            f"within a factor 3: {inside:.0%}")
 
 
 def report(rows: list[dict]) -> None:
     errors = measured_errors(rows)
-    failed = [row for row in rows if row["outcome"] != "finished"]
     print("| case | strategy | H [s] | estimated max displacement error [m] | measured [m] | ratio | "
-          "estimated max force error [N] | measured [N] | ratio |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "estimated max force error [N] | measured [N] | ratio | ratio of RMS force |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for e in errors:
+        mark = {key: "" if e[f"measurable_{key}"] else " (floor)" for key in ("displacement", "force")}
         print(f"| {e['case']} | {e['strategy']} | {e['H']:.3g} | {e['estimated_displacement']:.3g} | "
-              f"{e['measured_displacement']:.3g} | {e['ratio_displacement']:.2f} | {e['estimated_force']:.3g} | "
-              f"{e['measured_force']:.3g} | {e['ratio_force']:.2f} |")
-    for name in ("displacement", "force"):
-        ratios = np.array([e[f"ratio_{name}"] for e in errors])
-        inside = np.mean((ratios >= 1 / 3) & (ratios <= 3)) if ratios.size else math.nan
-        if ratios.size:
-            print(f"\n{name}: {ratios.size} runs, ratio estimate/measured min {ratios.min():.3g}, "
-                  f"median {np.median(ratios):.3g}, max {ratios.max():.3g}; within a factor 3: {inside:.0%}")
-    for row in failed:
-        print(f"\nnot finished: {row['case']} {row['strategy']} H = {row['H']:.3g}: {row.get('reason', '')}")
+              f"{e['measured_displacement']:.3g}{mark['displacement']} | {e['ratio_displacement']:.2f} | "
+              f"{e['estimated_force']:.3g} | {e['measured_force']:.3g}{mark['force']} | {e['ratio_force']:.2f} | "
+              f"{e['rms_ratio_force']:.2f} |")
+    print("\n| case | floor: displacement [m] | floor: force [N] |")
+    print("|---|---|---|")
+    for case in CASES:
+        floor = next((e for e in errors if e["case"] == case), None)
+        if floor is not None:
+            print(f"| {case} | {floor['floor_displacement']:.3g} | {floor['floor_force']:.3g} |")
+    print()
+    for key in ("ratio_displacement", "ratio_force", "rms_ratio_force"):
+        print(f"- {key}, every run: {_distribution(errors, key, False)}")
+        print(f"- {key}, runs above {ABOVE_FLOOR:g} x the floor: {_distribution(errors, key, True)}")
+    for row in rows:
+        if row["outcome"] != "finished":
+            print(f"\nnot finished: {row['case']} {row['strategy']} H = {row['H']:.3g}: {row.get('reason', '')}")
     plot(errors)
 
 
@@ -156,7 +199,9 @@ def plot(errors: list[dict]) -> None:
     for ax, name, unit in zip(axes, ("displacement", "force"), ("m", "N")):
         values = [(e[f"measured_{name}"], e[f"estimated_{name}"]) for e in errors]
         for e, (x, y) in zip(errors, values):
-            ax.loglog(x, y, markers[e["strategy"]], color=colours[e["case"]], mfc="none")
+            measurable = e[f"measurable_{name}"]
+            ax.loglog(x, y, markers[e["strategy"]], color=colours[e["case"]],
+                      mfc=colours[e["case"]] if measurable else "none")
             ax.annotate(f"{e['H'] * 1e6:.0f}", (x, y), textcoords="offset points", xytext=(4, 2), fontsize=6)
         low = min(min(v) for v in values) / 2
         high = max(max(v) for v in values) * 2
@@ -170,7 +215,8 @@ def plot(errors: list[dict]) -> None:
     handles = [plt.Line2D([], [], ls="", marker=markers[s], color="k", mfc="none", label=s) for s in STRATEGIES]
     handles += [plt.Line2D([], [], ls="", marker="s", color=c, label=case) for case, c in colours.items()]
     axes[0].legend(handles=handles + axes[0].get_legend_handles_labels()[0][:2], fontsize=7, loc="upper left")
-    fig.text(0.5, 0.01, "labels: coupling step H in microseconds", ha="center", fontsize=8)
+    fig.text(0.5, 0.01, f"labels: coupling step H in microseconds; filled: measured error above {ABOVE_FLOOR:g} x the "
+             "floor (the fluid's own time integration), hollow: at the floor", ha="center", fontsize=8)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     FIGURE.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(FIGURE, dpi=130)
