@@ -7,17 +7,17 @@ the case's reference is the same scene with implicit coupling at :data:`REFERENC
 every run's structure FMU steps at most :data:`REFERENCE_STEP` inside a coupling step. A run's
 measured coupling error is the largest difference of its piston displacement (and of the force on
 the piston) from the reference's, on the run's own communication points; its estimate is the
-``max_displacement_m`` (``max_force_N``) of its ``/coupling_error`` totals. Each case's floor is
-the difference its reference makes with the fluid's CFL number halved (:data:`FLOOR`): the
-fluid's own time integration, which no coupling estimate is meant to see; a run whose measured
-error is below :data:`ABOVE_FLOOR` times the floor is marked as at the floor. The ratio estimate /
-measured of every run is written to ``studies/coupling_error/results.json``, the scatter plot to
-``docs/figures/coupling_error_estimate.png`` and the tables to standard output (the markdown of
-``docs/readme_coupling_error.md``).
+``max_displacement_m`` (``max_force_N``) of its ``/coupling_error`` totals. The floor of a case at
+a step is how far one run of it moves when the fluid's CFL number is halved (:data:`FLOOR_COURANT`):
+the fluid's own time integration, which no coupling estimate is meant to see; a run whose measured
+error is below :data:`ABOVE_FLOOR` times the floor is marked as at the floor. Every run's histories
+go to ``studies/coupling_error/results.json`` (several MB, not kept in git), its figures to
+``errors.json`` beside it, the scatter plot to ``docs/figures/coupling_error_estimate.png`` and the
+tables to standard output (the markdown of ``docs/readme_coupling_error.md``).
 
 Usage::
 
-    python studies/coupling_error_estimate.py run [--workers 2]
+    python studies/coupling_error_estimate.py run [--workers 2] [--resume]
     python studies/coupling_error_estimate.py report          # tables and plot from the JSON
 """
 from __future__ import annotations
@@ -35,7 +35,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-RESULTS = Path(__file__).resolve().parent / "coupling_error" / "results.json"
+RESULTS = Path(__file__).resolve().parent / "coupling_error" / "results.json"  #: every run's histories (not kept in git)
+ERRORS = RESULTS.with_name("errors.json")  #: the figures of every run: estimates, measured errors, floors
 FIGURE = ROOT / "docs" / "figures" / "coupling_error_estimate.png"
 
 SUBCYCLED = ("coupling.strategy=subcycled", "coupling.predictor=second_order", "coupling.fluid_substeps=2",
@@ -65,9 +66,12 @@ REFERENCE_STEP = 1.25e-6
 #: coupling's (the builtin FMU's default sub-step is 1e-5 s, whose HHT error would be measured too)
 SAME_SOLVER_STEPS = (f"structure.parameters.max_step={REFERENCE_STEP!r}",)
 REFERENCE = ("coupling.strategy=implicit", "coupling.predictor=first_order")
-#: the reference again with the fluid's CFL number halved: how far the fluid's own time integration
-#: moves the piston, the floor below which no coupling error can be measured against the reference
-FLOOR = REFERENCE + ("fluid.courant=0.15",)
+#: each case's floor at each coupling step: the strategy of FLOOR_STRATEGY again with the fluid's
+#: CFL number halved. How far that moves the piston is the fluid's own time integration error at
+#: that step, which no coupling estimate is meant to see and below which no coupling error is
+#: measurable against the reference
+FLOOR_COURANT = "fluid.courant=0.15"
+FLOOR_STRATEGY = {"light_piston": "implicit, iqn-ils"}  # the others: CSS with the 2nd-order predictor
 #: a run's coupling error is measurable when its measured error is at least this times the floor
 ABOVE_FLOOR = 2.0
 
@@ -106,17 +110,22 @@ def jobs() -> list[tuple]:
     out = []
     for case, (_, _, labels) in CASES.items():
         out.append((case, "reference", REFERENCE + (f"coupling.step={REFERENCE_STEP!r}",)))
-        out.append((case, "floor", FLOOR + (f"coupling.step={REFERENCE_STEP!r}",)))
+        floor = FLOOR_STRATEGY.get(case, "CSS, 2nd-order predictor")
+        out += [(case, f"floor: {floor}", STRATEGIES[floor] + (f"coupling.step={H!r}", FLOOR_COURANT))
+                for H in CASE_STEPS.get(case, STEPS)]
         out += [(case, label, STRATEGIES[label] + (f"coupling.step={H!r}",)) for label in labels
                 for H in CASE_STEPS.get(case, STEPS)]
     return out
 
 
-def run_all(workers: int) -> list[dict]:
-    todo = jobs()
+def run_all(workers: int, keep: list[dict]) -> list[dict]:
+    """Every job not among the rows ``keep`` (an earlier run's, to resume it), and those rows."""
+    done = {(row["case"], row["strategy"], tuple(row["overrides"])): row for row in keep}
+    todo = [job for job in jobs() if (job[0], job[1], tuple(job[2])) not in done]
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        rows = list(pool.map(run_one, *zip(*todo)))
-    return rows
+        rows = list(pool.map(run_one, *zip(*todo))) if todo else []
+    wanted = {(case, label, tuple(overrides)) for case, label, overrides in jobs()}
+    return [row for key, row in done.items() if key in wanted] + rows
 
 
 def _difference(row: dict, ref: dict, key: str) -> np.ndarray:
@@ -129,10 +138,14 @@ def measured_errors(rows: list[dict]) -> list[dict]:
     its case's floor."""
     finished = [row for row in rows if row["outcome"] == "finished"]
     refs = {row["case"]: row for row in finished if row["strategy"] == "reference"}
-    floors = {row["case"]: row for row in finished if row["strategy"] == "floor"}
+    runs = {(row["case"], row["strategy"], row["H"]): row for row in finished}
+    floors = {}  # (case, H) -> how far halving the fluid's CFL number moves that run
+    for (case, label, H), row in runs.items():
+        if label.startswith("floor: ") and (case, label[len("floor: "):], H) in runs:
+            floors[case, H] = row, runs[case, label[len("floor: "):], H]
     out = []
     for row in finished:
-        if row["strategy"] in ("reference", "floor") or row["case"] not in refs:
+        if row["strategy"] == "reference" or row["strategy"].startswith("floor") or row["case"] not in refs:
             continue
         ref, estimate = refs[row["case"]], row["estimate"]
         if "max_displacement_m" not in estimate:
@@ -142,7 +155,8 @@ def measured_errors(rows: list[dict]) -> list[dict]:
         for key in ("displacement", "force"):
             measured = _difference(row, ref, key)
             estimated = np.asarray(row[f"estimated_{key}"])
-            floor = _difference(floors[row["case"]], ref, key) if row["case"] in floors else None
+            pair = floors.get((row["case"], row["H"]))
+            floor = _difference(pair[0], pair[1], key) if pair is not None else None
             entry[f"estimated_{key}"] = float(np.max(np.abs(estimated)))
             entry[f"measured_{key}"] = float(np.max(np.abs(measured)))
             entry[f"ratio_{key}"] = entry[f"estimated_{key}"] / entry[f"measured_{key}"]
@@ -164,6 +178,7 @@ def _distribution(errors: list[dict], key: str, measurable_only: bool) -> str:
 
 def report(rows: list[dict]) -> None:
     errors = measured_errors(rows)
+    ERRORS.write_text(json.dumps(errors, indent=1))
     print("| case | strategy | H [s] | estimated max displacement error [m] | measured [m] | ratio | "
           "estimated max force error [N] | measured [N] | ratio | ratio of RMS force |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -173,12 +188,13 @@ def report(rows: list[dict]) -> None:
               f"{e['measured_displacement']:.3g}{mark['displacement']} | {e['ratio_displacement']:.2f} | "
               f"{e['estimated_force']:.3g} | {e['measured_force']:.3g}{mark['force']} | {e['ratio_force']:.2f} | "
               f"{e['rms_ratio_force']:.2f} |")
-    print("\n| case | floor: displacement [m] | floor: force [N] |")
-    print("|---|---|---|")
-    for case in CASES:
-        floor = next((e for e in errors if e["case"] == case), None)
-        if floor is not None:
-            print(f"| {case} | {floor['floor_displacement']:.3g} | {floor['floor_force']:.3g} |")
+    print("\n| case | H [s] | floor: displacement [m] | floor: force [N] |")
+    print("|---|---|---|---|")
+    shown = set()
+    for e in errors:
+        if (e["case"], e["H"]) not in shown:
+            shown.add((e["case"], e["H"]))
+            print(f"| {e['case']} | {e['H']:.3g} | {e['floor_displacement']:.3g} | {e['floor_force']:.3g} |")
     print()
     for key in ("ratio_displacement", "ratio_force", "rms_ratio_force"):
         print(f"- {key}, every run: {_distribution(errors, key, False)}")
@@ -227,9 +243,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("what", choices=("run", "report"))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--resume", action="store_true", help="keep the runs of the results file that are still "
+                                                              "wanted, make only the others")
     args = parser.parse_args(argv)
     if args.what == "run":
-        rows = run_all(args.workers)
+        rows = run_all(args.workers, json.loads(RESULTS.read_text()) if args.resume and RESULTS.exists() else [])
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
         RESULTS.write_text(json.dumps(rows))
     report(json.loads(RESULTS.read_text()))
