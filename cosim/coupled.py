@@ -86,6 +86,7 @@ class CoupledSystem:
         #: c of a structure whose damper's energy the master integrates (``dissipated``); 0: it does not
         self.dissipation = float(dissipation)
         self.t_start, self.H = float(t_start), float(H)
+        self.H_prev = self.H  #: the step before the current one (they differ with an adaptive step)
         self.grid = TimeGrid(t_start, H, t_end)
         self.linear_hold = linear_hold
         self.has_acceleration = has_acceleration

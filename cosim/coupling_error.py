@@ -38,6 +38,7 @@ fluid's and structure's own time-stepping errors, which are not the coupling's.
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 
@@ -106,6 +107,7 @@ class CouplingErrorEstimator:
         self._defect_start = 0.0  #: D at t_n from the end of the step before
         self._fluid_forces = [system.force(system.p)]  #: F(p_{n-1}), F(p_n)
         self.impedance_range = [math.inf, -math.inf]
+        self.local_error = 0.0  #: the displacement amplitude the last step's defect adds [m]
 
     def step(self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
              ) -> tuple:
@@ -128,7 +130,12 @@ class CouplingErrorEstimator:
             d_start += system.F_end - system.F
         rest = system.q - model.rest_position
         stiffness = model.stiffness + 3.0 * model.stiffness_cubic * rest * rest
-        self._integrate(h, model.mass, model.damping - z, stiffness, d_start + bias, d_end + bias)
+        damping = model.damping - z
+        self._integrate(h, model.mass, damping, stiffness, d_start + bias, d_end + bias)
+        # the displacement amplitude this step's defect alone adds: its impulse over m and the
+        # error's fastest rate (its frequency, or its decay rate when the gas damps it faster)
+        rate = max(math.sqrt(max(stiffness, 0.0) / model.mass), damping / model.mass, 1e-300)
+        self.local_error = abs(0.5 * (d_start + d_end) + bias) * h / (model.mass * rate)
         self._defect_start = d_end
         t1 = system.time(n + 1)
         force_error = d_end + z * self.w
@@ -169,6 +176,41 @@ class CouplingErrorEstimator:
         if max_abs_displacement:
             out["relative_displacement"] = self.max_displacement / max_abs_displacement
         return out
+
+
+class RunEstimate:
+    """One run's estimate: the estimator bound to the run's strategy and to its results series
+    ``/coupling_error`` (``writer``: the run's :class:`cosim.results.ResultsWriter`)."""
+
+    def __init__(self, scenario, mass: float | None, system, strategy, writer):
+        model, self.why_not = error_model(scenario, mass, system)
+        self.estimator = self.series = None
+        if model is None:
+            return
+        self.estimator = CouplingErrorEstimator(model, system)
+        self.series = writer.add_series("coupling_error", COLUMNS, units=UNITS)
+        self.series.append((system.time(0), 0.0, 0.0, 0.0))
+        self._defect_of, self._advance = strategy.interface_defect, self.estimator.step
+
+    @property
+    def active(self) -> bool:
+        return self.estimator is not None
+
+    def after_step(self, system, n: int) -> tuple:
+        """The row of step ``n``, after the strategy's step and before the master commits it."""
+        defect = self._defect_of(system)
+        return self._advance(system, n, defect.velocity, defect.force, defect.chord_bias)
+
+    def totals(self, max_abs_displacement: float | None) -> dict:
+        return self.estimator.totals(max_abs_displacement) if self.active else {"not_available": self.why_not}
+
+    def write_totals(self, writer, totals: dict) -> None:
+        """The totals as attributes of ``/coupling_error`` (lists as JSON)."""
+        if not self.active or writer.fault is not None:
+            return
+        with writer.writing():
+            for key, value in totals.items():
+                self.series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
 
 
 def summary_line(totals: dict) -> str:

@@ -33,7 +33,7 @@ import h5py
 import numpy as np
 from tqdm import tqdm
 
-from . import __version__, costs, coupling_error, energy_balance, interrupts
+from . import __version__, costs, coupling_error, energy_balance, interrupts, step_control
 from .coupled import CoupledSystem, Side
 from .errors import CosimError
 from .fmi import fmpy_version
@@ -99,6 +99,8 @@ def _extras_text(extras) -> list:
                      f"{report['flagged_steps']} step(s) accepted unconverged")
     if "coupling_error" in extras:
         lines.append(coupling_error.summary_line(extras["coupling_error"]))
+    if "step_control" in extras:
+        lines.append(step_control.summary_line(extras["step_control"]))
     fmu_log = extras.get("fmu_log")
     if fmu_log is not None:
         lines.append(f"  FMU log        {fmu_log['file']} ({fmu_log['lines']} messages)")
@@ -180,9 +182,8 @@ class _Runner:
         self.guard = None  # the run's DivergenceGuard, once the loop starts
         self.summary = None
         self.fmu_log = None  # the run's FMU log file, when FMU logging is on
-        #: the run's CouplingErrorEstimator, or {"not_available": why}; None before the loop starts
-        self.error_estimator = None
-        self.error_series = None
+        self.coupling_error = None  # the run's coupling_error.RunEstimate, once the loop starts
+        self.adaptive = None  # the run's step_control.AdaptiveRun with coupling.step_control
 
     def run(self):
         plan, writer = self.plan, self.writer
@@ -282,13 +283,20 @@ class _Runner:
         self._record(system, interface, energy, diag_series, coupled)
         guard.start(system)
         strategy.start(system)
-        estimate = self._coupling_error_estimate(system) if coupled else None
+        if coupled:
+            self.coupling_error = coupling_error.RunEstimate(plan.scenario, plan.structure_mass, system, strategy,
+                                                             writer)
+        estimate = self.coupling_error if coupled and self.coupling_error.active else None
+        error_row = None
+        adaptive = self._adaptive(system, estimate)
         extras_series = None
         # a strategy that iterates logs one row per evaluation (implicit: residual histories)
         iteration_log = getattr(strategy, "iteration_log", None)
         history = writer.add_series("strategy/history", strategy.history_names) if iteration_log is not None else None
         bar = _progress_bar(plan.n_steps) if self.progress else None
         n_steps, step, commit, passes = plan.n_steps, strategy.step, system.commit, guard.step_test()
+        if adaptive is not None:
+            n_steps = sys.maxsize  # until the grid reaches the stop time
         ticks, nan = system.grid.ticks, math.nan
         append_interface, append_energy = interface.append, energy.append
         record_all = every == 1
@@ -298,9 +306,15 @@ class _Runner:
             for n in range(n_steps):
                 if stop.signum:  # a deferred SIGINT/SIGTERM: stop between two steps
                     stop.check()
+                if adaptive is not None:
+                    if adaptive.finished:
+                        break
+                    adaptive.begin_step(n)
                 extras = step(system, n)
                 if estimate is not None:
-                    error_row = estimate(system, n)
+                    error_row = estimate.after_step(system, n)
+                if adaptive is not None:
+                    adaptive.end_step(n)
                 commit()
                 done = n + 1  # a local: self.steps_done is set once, below
                 if not passes(system):
@@ -312,7 +326,7 @@ class _Runner:
                     if extras_series is None:
                         extras_series = writer.add_series("strategy", ["time"] + sorted(extras))
                     extras_series.append((system.time(done),) + tuple(extras[k] for k in extras_series.names[1:]))
-                if record_all or done % every == 0 or done == n_steps:
+                if record_all or done % every == 0 or done == n_steps or (adaptive and adaptive.finished):
                     t = ticks[done]
                     append_interface((t, system.q, system.v, system.a, system.p, system.F if coupled else nan,
                                       system.q_fluid, system.v_fluid))
@@ -320,7 +334,7 @@ class _Runner:
                     for row, series in diag_series:
                         series.append((t, *row()))
                     if estimate is not None:
-                        self.error_series.append(error_row)
+                        estimate.series.append(error_row)
                 if done % BALANCE_EVERY == 0:  # the guard's energy balance, and the run's other block work
                     self.steps_done = done
                     guard.check_block(system, done)
@@ -334,23 +348,16 @@ class _Runner:
             if bar is not None:
                 bar.close()
 
-    def _coupling_error_estimate(self, system):
-        """``(system, n) -> row`` of the coupling error estimate after step n, or None (and why)."""
-        plan, strategy = self.plan, self.plan.strategy
-        model, why = coupling_error.error_model(plan.scenario, plan.structure_mass, system)
-        if model is None:
-            self.error_estimator = {"not_available": why}
+    def _adaptive(self, system, estimate):
+        """The run's :class:`~cosim.step_control.AdaptiveRun` (``coupling.step_control``), else None."""
+        settings = self.plan.scenario.coupling.step_control
+        if settings is None:
             return None
-        estimator = self.error_estimator = coupling_error.CouplingErrorEstimator(model, system)
-        self.error_series = self.writer.add_series("coupling_error", coupling_error.COLUMNS,
-                                                   units=coupling_error.UNITS)
-        self.error_series.append((system.time(0), 0.0, 0.0, 0.0))
-        defect_of, advance = strategy.interface_defect, estimator.step
-
-        def estimate(system, n):
-            defect = defect_of(system)
-            return advance(system, n, defect.velocity, defect.force, defect.chord_bias)
-        return estimate
+        if estimate is None:
+            raise CosimError("coupling.step_control needs the coupling error estimate, which this run cannot "
+                             f"make: {self.coupling_error.why_not}; allowed: coupling.step_control: null")
+        self.adaptive = step_control.AdaptiveRun(settings, system, estimate, self.writer, self._rest_position())
+        return self.adaptive
 
     def _rest_position(self) -> float:
         structure = self.plan.scenario.structure
@@ -423,7 +430,9 @@ class _Runner:
         max_displacement = _max_abs_displacement(writer, self._rest_position())
         summary = RunSummary(
             results=str(writer.path), complete=complete, reason=reason, strategy=self.plan.strategy.name,
-            steps_done=self.steps_done, steps_planned=self.plan.n_steps, wall_time_s=wall_time, fmu_calls=calls,
+            steps_done=self.steps_done, wall_time_s=wall_time, fmu_calls=calls,
+            # an adaptive run that finished planned the steps it took
+            steps_planned=self.steps_done if self.adaptive is not None and complete else self.plan.n_steps,
             fluid_work_J=system.work_fluid if system else 0.0,
             structure_work_J=system.work_structure if system else 0.0,
             interface_energy_J=system.interface_energy if system else 0.0,
@@ -432,17 +441,16 @@ class _Runner:
             warnings=self.guard.final_warnings(balance) if complete and self.guard is not None else [])
         writer.set_attrs(wall_time_s=wall_time, steps_done=self.steps_done, fmu_calls=calls, effects=effects,
                          summary=summary.__dict__, warnings=summary.warnings)
-        if self.error_series is not None and writer.fault is None:
-            with writer.writing():  # the totals beside the per-step estimate
-                for key, value in summary.extras["coupling_error"].items():
-                    self.error_series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
+        if self.coupling_error is not None:
+            self.coupling_error.write_totals(writer, summary.extras["coupling_error"])
         return summary
 
     def _extras(self, balance, max_displacement) -> dict:
         extras = {}
-        estimator = self.error_estimator
-        if estimator is not None:
-            extras["coupling_error"] = estimator if isinstance(estimator, dict) else estimator.totals(max_displacement)
+        if self.coupling_error is not None:
+            extras["coupling_error"] = self.coupling_error.totals(max_displacement)
+        if self.adaptive is not None:
+            extras["step_control"] = self.adaptive.report()
         report = getattr(self.plan.strategy, "report", None)
         if report is not None and self.steps_done:
             extras["strategy"] = report()

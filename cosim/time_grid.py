@@ -91,3 +91,53 @@ class TimeGrid:
         points = [self.time(n)] + [self.t_start + (n + k / count) * self.H for k in range(1, count)]
         points.append(self.time(n + 1))
         return reachable_steps(points)
+
+
+class AdaptiveGrid(TimeGrid):
+    """Ticks made one step at a time (an adaptive coupling step): :meth:`advance` appends the next.
+
+    A step that would leave less than ``min_step`` before ``t_end`` is stretched onto ``t_end``
+    when that keeps it within ``max_step``, else it stops half way to ``t_end``: the last tick is
+    the stop time exactly, and no step is a sliver. ``n_steps`` counts the ticks made so far.
+    """
+
+    def __init__(self, t_start: float, t_end: float, min_step: float, max_step: float):
+        super().__init__(t_start, t_end - t_start, t_end, n_steps=0)
+        self.min_step, self.max_step = float(min_step), float(max_step)
+        self.ticks, self.steps = array("d", [self.t_start]), array("d")
+
+    @property
+    def finished(self) -> bool:
+        return self.ticks[-1] >= self.t_end
+
+    def advance(self, h: float) -> float:
+        """Append the tick after the last one, about ``h`` later; the exact step taken."""
+        t = self.ticks[-1]
+        left = self.t_end - t
+        if left <= h or left - h < self.min_step:
+            target = self.t_end if left <= max(h, self.max_step) else t + 0.5 * left
+        else:
+            target = t + h
+        step = exact_step(t, target) if target == self.t_end else None
+        if step is None:
+            if target == self.t_end:
+                raise CosimError(f"no floating-point step size takes an FMU from t = {t!r} exactly to the stop "
+                                 f"time {target!r}")
+            step = target - t
+        self.ticks.append(t + step)
+        self.steps.append(step)
+        self.n_steps = len(self.steps)
+        self.H = step
+        return step
+
+    def time(self, n: int) -> float:
+        return self.ticks[n]
+
+    def step(self, n: int) -> float:
+        return self.steps[n]
+
+    def sub_steps(self, n: int, count: int) -> list[tuple[float, float]]:
+        if count == 1:
+            return [(self.time(n), self.step(n))]
+        t0, t1 = self.time(n), self.time(n + 1)
+        return reachable_steps([t0] + [t0 + k * (t1 - t0) / count for k in range(1, count)] + [t1])

@@ -26,7 +26,7 @@ from fmus.specs import SPECS
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import CAPABILITIES, FMU
 from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
-from ..strategies import STRATEGIES
+from ..strategies import STRATEGIES, Requirements
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
 from .energy import mass_of, structure_energy
@@ -171,7 +171,14 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
         notes.append(f"coupling.strategy {coupling.requested_strategy!r} is not used: coupling.mode 'none' runs "
                      "the fluid alone (fluid_only)")
     strategy = coupling.make_strategy()
-    _check_capabilities(strategy, [p for p in (fluid_plan, structure_plan) if p is not None])
+    if coupling.step_control is not None:
+        control = coupling.step_control
+        notes.append(f"coupling.step_control: the step adapts from {scenario.timing.H:g} s within "
+                     f"[{control['min_step']:g}, {control['max_step']:g}] s to a displacement error of "
+                     f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m, forward only (no "
+                     "rollback); the step counts and costs planned are those of the first step")
+    _check_capabilities(strategy, [p for p in (fluid_plan, structure_plan) if p is not None],
+                        coupling.step_control is not None)
     fmu_settings.log_categories(scenario.output.fmu_log, [p for p in (fluid_plan, structure_plan) if p is not None],
                                 notes)
     mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0] if structure_plan else None
@@ -314,13 +321,21 @@ def _side(fmu, label, inputs, outputs, parameters, problems, where, set_by=None)
     return SidePlan(label, fmu, inputs, outputs, parameters, diagnostics)
 
 
-def _check_capabilities(strategy, sides):
+def _check_capabilities(strategy, sides, step_control=False):
     lines = []
     for side in sides:
         missing = strategy.requirements(side.label).missing(side.fmu.capabilities)
         for flag in missing:
             lines.append(f"strategy '{strategy.name}' needs {side.fmu.flag_name(flag)}=\"true\" but the {side.label} "
                          f"FMU '{side.fmu.name}' ({side.fmu.path.name}) declares it false")
+    variable = Requirements(variable_steps=True)
+    refusing = [side for side in sides if step_control and variable.missing(side.fmu.capabilities)]
+    if refusing:
+        flag = refusing[0].fmu.flag_name(variable.missing(refusing[0].fmu.capabilities)[0])
+        names = ", ".join(f"the {side.label} FMU '{side.fmu.name}' ({side.fmu.path.name})" for side in refusing)
+        verb = "declares" if len(refusing) == 1 else "declare"
+        raise CapabilityError(f"cannot start the run: coupling.step_control needs {flag}=\"true\" but {names} "
+                              f"{verb} it false; allowed: coupling.step_control: null (a fixed step)")
     if lines:
         ok = [name for name, cls in STRATEGIES.items()
               if all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides)

@@ -98,6 +98,11 @@ def check_strategy(scenario: dict, end: str | None, problems) -> None:
                                           "allowed: 'fluid_only' (or make an end 'piston')")
     if end is not None and strategy not in COUPLED:
         problems.add("coupling.strategy", f"{strategy!r} ignores the piston; allowed: {', '.join(COUPLED)}")
+    mode = scenario["coupling"].get("mode")
+    if scenario["coupling"].get("step_control") and (end is None or mode not in (None, "two_way")):
+        problems.add("coupling.step_control", f"adapts the step to the coupling error of a moving piston, but "
+                                              f"{'no tube end is a piston' if end is None else f'coupling.mode is {mode!r}'}"
+                                              "; allowed: null (a fixed step), or a piston with coupling.mode two_way")
 
 
 def check_structure(structure: dict, problems) -> None:
@@ -319,6 +324,17 @@ def check_step(t0: float, t1: float, step: float, problems) -> None:
                                       f"steps ({n:.6g}); allowed: e.g. {(t1 - t0) / near!r} ({near} steps)")
 
 
+def check_step_control(coupling: dict, problems) -> None:
+    """The first step within the controller's bounds."""
+    control = coupling.get("step_control")
+    if not control or not control.get("min_step", 0.0) <= control.get("max_step", math.inf):
+        return
+    step = coupling["step"]
+    if not control["min_step"] <= step <= control["max_step"]:
+        problems.add("coupling.step", f"{step!r} is outside coupling.step_control's bounds; allowed: "
+                                      f"{control['min_step']!r} ... {control['max_step']!r} (min_step ... max_step)")
+
+
 def check_times(scenario: dict, problems) -> None:
     """A whole number of coupling steps, snapshots inside the run; the guard's default displacement."""
     t0, t1 = scenario.get("start_time"), scenario.get("end_time")
@@ -334,6 +350,7 @@ def check_times(scenario: dict, problems) -> None:
         return
     if coupling is not None and "step" in coupling:
         check_step(t0, t1, coupling["step"], problems)
+        check_step_control(coupling, problems)
     output = scenario.get("output", {})
     for i, ts in enumerate(output.get("snapshot_times", [])):
         if not t0 <= ts <= t1:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from fmus.specs import SPECS
 
 from ..guard import BALANCE_EVERY
+from ..step_control import OPTIONS as STEP_CONTROL
 from ..spec import ABSENT, REQUIRED, ListOf, MapOf, ParameterValue, Scalar, Section
 from ..spec import reference_table as spec_reference_table
 from ..strategies import STRATEGIES
@@ -167,6 +168,7 @@ COUPLING = Section({
                                                 "not used with mode none)", choices=tuple(STRATEGIES)),
     "step": Scalar(float, REQUIRED, "coupling step H; t_n = start_time + n H", low=0.0, low_open=True, unit="s"),
     "wall_motion": WALL_MOTION,
+    "step_control": STEP_CONTROL,
     "guard": Section({
         "max_displacement": Scalar(float, None, "stop when the piston's displacement from its rest position "
                                                 "(structure.rest_position), along the tube, exceeds this (default: "

@@ -220,6 +220,7 @@ class CouplingSetup:
     requested_strategy: str  #: ``coupling.strategy`` as the scenario gives it
     wall_motion: str  #: the fluid FMU's wall path between communication points
     guard: GuardSetup
+    step_control: Mapping[str, Any] | None = None  #: ``coupling.step_control`` (None: the step is fixed)
 
     def make_strategy(self) -> Strategy:
         return STRATEGIES[self.strategy](**thawed(self.options))
@@ -376,8 +377,10 @@ def _coupling(coupling: dict, mode: type[CouplingMode]) -> CouplingSetup:
     strategy = requested if mode.needs_structure else "fluid_only"
     options = {key: coupling[key] for key in STRATEGIES[strategy].options}
     guard = GuardSetup(**{f.name: coupling["guard"][f.name] for f in fields(GuardSetup)})
+    control = coupling.get("step_control")
     return CouplingSetup(mode=mode, strategy=strategy, options=frozen(options), requested_strategy=requested,
-                         wall_motion=coupling["wall_motion"], guard=guard)
+                         wall_motion=coupling["wall_motion"], guard=guard,
+                         step_control=frozen(control) if control is not None else None)
 
 
 def _output(output: dict) -> OutputSetup:

@@ -1,0 +1,106 @@
+"""The adaptive coupling step (``coupling.step_control``): its checks, its grid, and runs of every
+strategy against the exact coupled solution of the stand-in FMUs."""
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from cosim.errors import CapabilityError, CosimError, ScenarioError
+from cosim.plan.build import _check_capabilities
+from cosim.step_control import StepController
+from cosim.strategies import COUPLED, STRATEGIES
+from cosim.time_grid import AdaptiveGrid
+
+from cosim_testing import rigid, seed
+from test_coupling_error import GAS, KNOWN, OPTIONS
+from test_master_exact import END, max_error, standin_run
+
+
+def control(tolerance, absolute=0.0, min_step=1e-7, max_step=1e-3):
+    return (f"coupling.step_control={{tolerance: {tolerance!r}, absolute: {absolute!r}, min_step: {min_step!r}, "
+            f"max_step: {max_step!r}}}")
+
+
+@pytest.mark.parametrize("overrides,key,text", [
+    ((control(0.0),), "coupling.step_control.tolerance", "out of range"),
+    ((control(1e-3, min_step=1e-4, max_step=1e-5),), "coupling.step_control.min_step", "min_step <= max_step"),
+    ((control(1e-3, min_step=2e-5, max_step=1e-4),), "coupling.step", "outside coupling.step_control's bounds"),
+    ((control(1e-3), "coupling.mode=one_way"), "coupling.step_control", "coupling.mode is 'one_way'"),
+])
+def test_bad_settings_are_refused_before_anything_runs(overrides, key, text):
+    with pytest.raises(ScenarioError) as info:
+        seed(*overrides)
+    assert any(p.startswith(f"{key}:") and text in p for p in info.value.problems), info.value.problems
+
+
+def test_a_rigid_tube_has_nothing_to_control():
+    with pytest.raises(ScenarioError) as info:
+        rigid(control(1e-3, max_step=1e-3))
+    assert any(p.startswith("coupling.step_control:") and "no tube end is a piston" in p
+               for p in info.value.problems)
+
+
+def test_fmus_refusing_variable_steps_are_refused():
+    def side(label, flags):
+        fmu = SimpleNamespace(capabilities=flags, name=f"{label}_fmu", path=SimpleNamespace(name=f"{label}.fmu"),
+                              flag_name=lambda flag: flag)
+        return SimpleNamespace(label=label, fmu=fmu)
+    sides = [side("fluid", {"canHandleVariableCommunicationStepSize": True}), side("structure", {})]
+    strategy = STRATEGIES["serial_staggered"]()
+    _check_capabilities(strategy, sides)  # a fixed step: fine
+    with pytest.raises(CapabilityError, match=r"coupling.step_control needs canHandleVariableCommunicationStepSize=\"true\" but the "
+                                              r"structure FMU 'structure_fmu' \(structure.fmu\) declares it false"):
+        _check_capabilities(strategy, sides, step_control=True)
+
+
+def test_adaptive_grid_lands_on_the_stop_time_without_a_sliver():
+    grid = AdaptiveGrid(0.0, 1e-3, min_step=1e-6, max_step=1e-4)
+    while not grid.finished:
+        grid.advance(3.3e-5)
+    ticks = np.array(grid.ticks)
+    assert ticks[-1] == 1e-3 and np.all(np.diff(ticks) >= 1e-6)
+    assert all(t + h == t1 for t, h, t1 in zip(grid.ticks, grid.steps, grid.ticks[1:]))
+    subs = grid.sub_steps(3, 3)
+    assert subs[0][0] == grid.time(3) and subs[-1][0] + subs[-1][1] == grid.time(4)
+
+
+def test_controller_shrinks_on_a_large_error_and_grows_on_none():
+    settings = {"tolerance": 1e-3, "absolute": 0.0, "min_step": 1e-7, "max_step": 1e-3, "safety": 0.9}
+    controller = StepController(settings, 0.0, 1.0)
+    smaller, ratio = controller.next_step(1e-5, 1.0, 1.0)  # budget 1e-3 * 1e-5: ratio 1e8
+    assert ratio == pytest.approx(1e8) and smaller == pytest.approx(1e-5 / 5)
+    larger, ratio = controller.next_step(1e-5, 0.0, 1.0)
+    assert ratio == 0.0 and larger == pytest.approx(5e-5)
+    assert controller.over_tolerance == 1
+
+
+def test_achieved_error_follows_the_tolerance(standins, tmp_path):
+    """Explicit staggering without a predictor: the achieved error within a factor 3 of the tolerance."""
+    achieved = []
+    for tolerance in (1e-3, 1e-4):
+        summary, res = standin_run(standins, tmp_path, "coupling.predictor=none", "coupling.step=1e-5", GAS, KNOWN,
+                                   control(tolerance, absolute=tolerance * 1e-2))
+        scale = np.max(np.abs(res["interface/displacement"]))
+        achieved.append(max_error(res) / (tolerance * scale + tolerance * 1e-2))
+        assert res["interface/time"][-1] == END and summary.complete
+        steps = res["step_control/step"]
+        assert steps.size == summary.steps_done and steps.min() < steps.max()
+        assert np.sum(steps) == pytest.approx(END)
+        assert "forward adaptation only, no rollback" in summary.text()
+    assert all(1 / 3 <= a <= 1.0 for a in achieved), achieved
+
+
+@pytest.mark.parametrize("name", COUPLED)
+def test_every_strategy_runs_within_the_tolerance(standins, tmp_path, name):
+    summary, res = standin_run(standins, tmp_path, f"coupling.strategy={name}", "coupling.step=1e-5", GAS, KNOWN,
+                               *OPTIONS[name], control(1e-3, absolute=1e-5))
+    scale = np.max(np.abs(res["interface/displacement"]))
+    assert max_error(res) <= 3 * (1e-3 * scale + 1e-5)
+    assert summary.extras["step_control"]["steps"] == summary.steps_done
+    assert math.isclose(res["interface/time"][-1], END, rel_tol=0, abs_tol=0)
+
+
+def test_without_an_estimate_the_controller_stops_before_the_first_step(standins, tmp_path):
+    with pytest.raises(CosimError, match="coupling.step_control needs the coupling error estimate"):
+        standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3))
