@@ -70,23 +70,30 @@ class ErrorModel:
         return -self.coupling_factor * math.sqrt(self.gamma * p * rho)
 
 
-def error_model(scenario, mass: float | None, system) -> tuple[ErrorModel | None, str]:
-    """``(model, "")`` for a two-way piston run whose structure's ``mass`` (None: unknown), damping
-    and stiffness the master knows (the values the structure effects give the FMU through its
-    mapped parameters), with the connections of ``system`` (a :class:`cosim.coupled.CoupledSystem`);
-    else ``(None, why not)``."""
-    interface = scenario.interface
-    if interface is None or not scenario.coupling.mode.moves_wall:
-        return None, "no coupling error: the wall does not move"
+def why_not_estimated(scenario, mass: float | None) -> str:
+    """Why a run of ``scenario`` whose structure has ``mass`` (None: unknown) makes no estimate;
+    ``""`` when it makes one."""
+    if scenario.interface is None or not scenario.coupling.mode.moves_wall:
+        return "no coupling error: the wall does not move"
     roles = {row.role: row for row in scenario.structure.parameter_roles}
     # an unmapped cubic stiffness the scene leaves at 0 is taken as 0, as the energy balance does
     unknown = [f"{role} (structure.parameter_names.{role})" for role in ("stiffness", "damping", "stiffness_cubic")
                if roles[role].fmu_name is None and (role != "stiffness_cubic" or roles[role].value != 0.0)]
     if mass is None:
         unknown.insert(0, "mass (structure.parameter_names.mass)")
-    if unknown:
-        return None, f"the master does not know the structure's {', '.join(unknown)}"
-    region = scenario.fluid.region_at(interface.end)
+    return f"the master does not know the structure's {', '.join(unknown)}" if unknown else ""
+
+
+def error_model(scenario, mass: float | None, system) -> tuple[ErrorModel | None, str]:
+    """``(model, "")`` for a two-way piston run whose structure's ``mass`` (None: unknown), damping
+    and stiffness the master knows (the values the structure effects give the FMU through its
+    mapped parameters), with the connections of ``system`` (a :class:`cosim.coupled.CoupledSystem`);
+    else ``(None, why not)``."""
+    why = why_not_estimated(scenario, mass)
+    if why:
+        return None, why
+    roles = {row.role: row for row in scenario.structure.parameter_roles}
+    region = scenario.fluid.region_at(scenario.interface.end)
     factor = abs(system.to_force.factor * system.to_wall_v.factor)
     cubic = roles["stiffness_cubic"].value if roles["stiffness_cubic"].fmu_name else 0.0
     return ErrorModel(mass, roles["damping"].value, roles["stiffness"].value, cubic,

@@ -27,6 +27,7 @@ from ..errors import CapabilityError, ScenarioError
 from ..fmi import CAPABILITIES, FMU
 from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
 from ..strategies import STRATEGIES, Requirements
+from ..coupling_error import why_not_estimated
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
 from .energy import mass_of, structure_energy
@@ -182,6 +183,10 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     fmu_settings.log_categories(scenario.output.fmu_log, [p for p in (fluid_plan, structure_plan) if p is not None],
                                 notes)
     mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0] if structure_plan else None
+    unestimated = why_not_estimated(scenario, mass) if coupling.step_control is not None else ""
+    if unestimated:
+        raise ScenarioError([f"coupling.step_control: needs the coupling error estimate, which this run cannot make: "
+                             f"{unestimated}; allowed: null (a fixed step)"], f"{scenario.source} against its FMUs")
     return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy)
 
 

@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from cosim.errors import CapabilityError, CosimError, ScenarioError
+from cosim.errors import CapabilityError, ScenarioError
 from cosim.plan.build import _check_capabilities
 from cosim.step_control import StepController
 from cosim.strategies import COUPLED, STRATEGIES
@@ -101,6 +101,9 @@ def test_every_strategy_runs_within_the_tolerance(standins, tmp_path, name):
     assert math.isclose(res["interface/time"][-1], END, rel_tol=0, abs_tol=0)
 
 
-def test_without_an_estimate_the_controller_stops_before_the_first_step(standins, tmp_path):
-    with pytest.raises(CosimError, match="coupling.step_control needs the coupling error estimate"):
-        standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3))
+def test_without_an_estimate_the_plan_refuses_it(standins, tmp_path):
+    with pytest.raises(ScenarioError) as info:
+        standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3), name="never.h5")
+    assert any("coupling.step_control: needs the coupling error estimate" in p
+               and "structure.parameter_names.stiffness" in p for p in info.value.problems)
+    assert not (tmp_path / "never.h5").exists()
