@@ -355,7 +355,7 @@ class _Runner:
             return None
         if estimate is None:
             raise CosimError("coupling.step_control needs the coupling error estimate, which this run cannot "
-                             f"make: {self.coupling_error.why_not}; allowed: coupling.step_control: null")
+                             f"make: {self.coupling_error.why_not}; allowed: no coupling.step_control (a fixed step)")
         self.adaptive = step_control.AdaptiveRun(settings, system, estimate, self.writer, self._rest_position())
         return self.adaptive
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from .spec import Scalar, Section
+from .spec import ABSENT, REQUIRED, Scalar, Section
 from .time_grid import AdaptiveGrid
 
 #: the factor of one step change is kept within [1 / MAX_GROWTH, MAX_GROWTH]
@@ -40,7 +40,7 @@ def _check(section: dict, path: str, problems) -> None:
 
 
 OPTIONS = Section({
-    "tolerance": Scalar(float, 1e-3, "largest coupling error of the piston's displacement (the estimate of "
+    "tolerance": Scalar(float, REQUIRED, "largest coupling error of the piston's displacement (the estimate of "
                                      "cosim.coupling_error), relative to its largest |displacement| so far",
                         low=0.0, low_open=True),
     "absolute": Scalar(float, 0.0, "absolute floor of the displacement tolerance, added to the relative part",
@@ -48,9 +48,9 @@ OPTIONS = Section({
     "min_step": Scalar(float, 1.0e-7, "smallest coupling step", low=0.0, low_open=True, unit="s"),
     "max_step": Scalar(float, 1.0e-3, "largest coupling step", low=0.0, low_open=True, unit="s"),
     "safety": Scalar(float, 0.9, "safety factor of the next step", low=0.0, low_open=True, high=1.0),
-}, default=None, doc="adaptive coupling step (cosim.step_control): coupling.step is the first step; a PI "
+}, default=ABSENT, doc="adaptive coupling step (cosim.step_control): coupling.step is the first step; a PI "
                      "controller keeps the estimated displacement error within the tolerance, adapting forward "
-                     "only (a step over its share is kept, the next is smaller); null: the step is fixed",
+                     "only (a step over its share is kept, the next is smaller); absent: the step is fixed",
     post=_check)
 
 

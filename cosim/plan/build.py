@@ -186,7 +186,7 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     unestimated = why_not_estimated(scenario, mass) if coupling.step_control is not None else ""
     if unestimated:
         raise ScenarioError([f"coupling.step_control: needs the coupling error estimate, which this run cannot make: "
-                             f"{unestimated}; allowed: null (a fixed step)"], f"{scenario.source} against its FMUs")
+                             f"{unestimated}; allowed: no coupling.step_control (a fixed step)"], f"{scenario.source} against its FMUs")
     return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy)
 
 
@@ -340,7 +340,7 @@ def _check_capabilities(strategy, sides, step_control=False):
         names = ", ".join(f"the {side.label} FMU '{side.fmu.name}' ({side.fmu.path.name})" for side in refusing)
         verb = "declares" if len(refusing) == 1 else "declare"
         raise CapabilityError(f"cannot start the run: coupling.step_control needs {flag}=\"true\" but {names} "
-                              f"{verb} it false; allowed: coupling.step_control: null (a fixed step)")
+                              f"{verb} it false; allowed: no coupling.step_control (a fixed step)")
     if lines:
         ok = [name for name, cls in STRATEGIES.items()
               if all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides)

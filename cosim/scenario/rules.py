@@ -102,7 +102,7 @@ def check_strategy(scenario: dict, end: str | None, problems) -> None:
     if scenario["coupling"].get("step_control") and (end is None or mode not in (None, "two_way")):
         problems.add("coupling.step_control", f"adapts the step to the coupling error of a moving piston, but "
                                               f"{'no tube end is a piston' if end is None else f'coupling.mode is {mode!r}'}"
-                                              "; allowed: null (a fixed step), or a piston with coupling.mode two_way")
+                                              "; allowed: no coupling.step_control (a fixed step), or a piston with coupling.mode two_way")
 
 
 def check_structure(structure: dict, problems) -> None:
