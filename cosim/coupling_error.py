@@ -38,6 +38,7 @@ fluid's and structure's own time-stepping errors, which are not the coupling's.
 """
 from __future__ import annotations
 
+import copy
 import json
 import math
 from dataclasses import dataclass
@@ -172,6 +173,13 @@ class CouplingErrorEstimator:
             e = ((1.0 - half * b) * re + half * rw) / det
             w = (rw + half * a * re) / det
         self.e, self.w = e, w
+
+    def state(self) -> dict:
+        """The estimator's running values, for a rolled-back step (:meth:`set_state`)."""
+        return {key: copy.copy(value) for key, value in vars(self).items() if key not in ("model", "force")}
+
+    def set_state(self, state: dict) -> None:
+        vars(self).update({key: copy.copy(value) for key, value in state.items()})
 
     def totals(self, max_abs_displacement: float | None = None) -> dict:
         """The run's figures, for the summary and the results file's attributes."""

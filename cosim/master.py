@@ -42,6 +42,7 @@ from .guard import BALANCE_EVERY, DivergenceGuard
 from .plan import RunPlan, build_plan, initial_wall_problem, results_size
 from .results import ENERGY, ENERGY_DERIVED, INTERFACE, STRUCTURE_ENERGY, ResultsIOError, ResultsTarget, ResultsWriter
 from .snapshots import merge_snapshots
+from .strategies import Requirements
 
 log = logging.getLogger(__name__)
 
@@ -314,6 +315,9 @@ class _Runner:
                 if estimate is not None:
                     error_row = estimate.after_step(system, n)
                 if adaptive is not None:
+                    while adaptive.retry(n):  # rejected and rolled back: redo it, smaller
+                        extras = step(system, n)
+                        error_row = estimate.after_step(system, n)
                     adaptive.end_step(n)
                 commit()
                 done = n + 1  # a local: self.steps_done is set once, below
@@ -356,7 +360,12 @@ class _Runner:
         if estimate is None:
             raise CosimError("coupling.step_control needs the coupling error estimate, which this run cannot "
                              f"make: {self.coupling_error.why_not}; allowed: no coupling.step_control (a fixed step)")
-        self.adaptive = step_control.AdaptiveRun(settings, system, estimate, self.writer, self._rest_position())
+        state = Requirements(state_saving=True)
+        cannot = [f"the {side.label} FMU '{side.fmu.name}' declares {side.fmu.flag_name(flag)}=\"false\""
+                  for side in self.plan.sides for flag in state.missing(side.fmu.capabilities)]
+        why = f"no rollback: {', '.join(cannot)}" if cannot else ""
+        self.adaptive = step_control.AdaptiveRun(settings, system, self.plan.strategy, estimate, self.writer,
+                                                 self._rest_position(), why)
         return self.adaptive
 
     def _rest_position(self) -> float:

@@ -110,14 +110,17 @@ class AdaptiveGrid(TimeGrid):
     def finished(self) -> bool:
         return self.ticks[-1] >= self.t_end
 
+    def target(self, t: float, h: float) -> float:
+        """The tick after ``t`` for a wanted step ``h``: ``t + h``, or the stop time, or half way to it."""
+        left = self.t_end - t
+        if left <= h or left - h < self.min_step:
+            return self.t_end if left <= max(h, self.max_step) else t + 0.5 * left
+        return t + h
+
     def advance(self, h: float) -> float:
         """Append the tick after the last one, about ``h`` later; the exact step taken."""
         t = self.ticks[-1]
-        left = self.t_end - t
-        if left <= h or left - h < self.min_step:
-            target = self.t_end if left <= max(h, self.max_step) else t + 0.5 * left
-        else:
-            target = t + h
+        target = self.target(t, h)
         step = exact_step(t, target) if target == self.t_end else None
         if step is None:
             if target == self.t_end:
@@ -129,6 +132,12 @@ class AdaptiveGrid(TimeGrid):
         self.n_steps = len(self.steps)
         self.H = step
         return step
+
+    def retract(self) -> None:
+        """Remove the last tick (a rejected step, to be redone with another size)."""
+        self.ticks.pop()
+        self.steps.pop()
+        self.n_steps = len(self.steps)
 
     def time(self, n: int) -> float:
         return self.ticks[n]

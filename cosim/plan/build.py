@@ -176,8 +176,9 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
         control = coupling.step_control
         notes.append(f"coupling.step_control: the step adapts from {scenario.timing.H:g} s within "
                      f"[{control['min_step']:g}, {control['max_step']:g}] s to a displacement error of "
-                     f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m, forward only (no "
-                     "rollback); the step counts and costs planned are those of the first step")
+                     f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m (a step over its share "
+                     "is redone from the FMUs' saved state when both can save it, else kept); the step counts and "
+                     "costs planned are those of the first step")
     _check_capabilities(strategy, [p for p in (fluid_plan, structure_plan) if p is not None],
                         coupling.step_control is not None)
     fmu_settings.log_categories(scenario.output.fmu_log, [p for p in (fluid_plan, structure_plan) if p is not None],

@@ -68,26 +68,41 @@ def test_adaptive_grid_lands_on_the_stop_time_without_a_sliver():
 def test_controller_shrinks_on_a_large_error_and_grows_on_none():
     settings = {"tolerance": 1e-3, "absolute": 0.0, "min_step": 1e-7, "max_step": 1e-3, "safety": 0.9}
     controller = StepController(settings, 0.0, 1.0)
-    smaller, ratio = controller.next_step(1e-5, 1.0, 1.0)  # budget 1e-3 * 1e-5: ratio 1e8
-    assert ratio == pytest.approx(1e8) and smaller == pytest.approx(1e-5 / 5)
-    larger, ratio = controller.next_step(1e-5, 0.0, 1.0)
-    assert ratio == 0.0 and larger == pytest.approx(5e-5)
-    assert controller.over_tolerance == 1
+    ratio = controller.ratio(1e-5, 1.0, 1.0)  # budget 1e-3 * 1e-5
+    assert ratio == pytest.approx(1e8)
+    assert controller.smaller(1e-5, ratio) == pytest.approx(1e-5 / 5)
+    assert controller.accept(1e-5, ratio) == pytest.approx(1e-5 / 5) and controller.over_tolerance == 1
+    assert controller.ratio(1e-5, 0.0, 1.0) == 0.0 and controller.accept(1e-5, 0.0) == pytest.approx(5e-5)
+    state = controller.state()
+    controller.accept(1e-5, 0.5)
+    controller.set_state(state)
+    assert controller.state() == state and len(controller.steps) == 2
 
 
-def test_achieved_error_follows_the_tolerance(standins, tmp_path):
-    """Explicit staggering without a predictor: the achieved error within a factor 3 of the tolerance."""
+@pytest.mark.parametrize("structure,rollback", [("oscillator", True), ("oscillator_nostate", False)])
+def test_achieved_error_follows_the_tolerance(standins, tmp_path, structure, rollback):
+    """Explicit staggering without a predictor: the achieved error within a factor 3 of the
+    tolerance, steps over their share rejected and redone where both FMUs can save their state."""
     achieved = []
     for tolerance in (1e-3, 1e-4):
         summary, res = standin_run(standins, tmp_path, "coupling.predictor=none", "coupling.step=1e-5", GAS, KNOWN,
-                                   control(tolerance, absolute=tolerance * 1e-2))
+                                   control(tolerance, absolute=tolerance * 1e-2), structure=structure)
         scale = np.max(np.abs(res["interface/displacement"]))
         achieved.append(max_error(res) / (tolerance * scale + tolerance * 1e-2))
         assert res["interface/time"][-1] == END and summary.complete
         steps = res["step_control/step"]
         assert steps.size == summary.steps_done and steps.min() < steps.max()
         assert np.sum(steps) == pytest.approx(END)
-        assert "forward adaptation only, no rollback" in summary.text()
+        report = summary.extras["step_control"]
+        assert report["rollback"] is rollback
+        if rollback:
+            assert report["rejected"] == res["step_control/rejected"].sum() > 0
+            assert report["over_tolerance"] == 0 and np.all(res["step_control/error_ratio"] <= 1.0)
+            assert "rejected and redone from the FMUs' saved state" in summary.text()
+        else:
+            assert report["rejected"] == 0 and report["over_tolerance"] > 0
+            assert "forward adaptation only, no rollback: the structure FMU 'exact_oscillator' declares " \
+                   "canGetAndSetFMUstate=\"false\"" in summary.text()
     assert all(1 / 3 <= a <= 1.0 for a in achieved), achieved
 
 
