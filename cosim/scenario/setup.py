@@ -221,6 +221,7 @@ class CouplingSetup:
     requested_strategy: str  #: ``coupling.strategy`` as the scenario gives it
     wall_motion: str  #: the fluid FMU's wall path between communication points
     guard: GuardSetup
+    step_control: Mapping[str, Any] | None = None  #: ``coupling.step_control`` (None: the step is fixed)
 
     def make_strategy(self) -> Strategy:
         if self.strategy == AUTO:
@@ -381,8 +382,10 @@ def _coupling(coupling: dict, mode: type[CouplingMode]) -> CouplingSetup:
     declared = AUTO_OPTIONS if strategy == AUTO else STRATEGIES[strategy].options
     options = {key: coupling[key] for key in declared}
     guard = GuardSetup(**{f.name: coupling["guard"][f.name] for f in fields(GuardSetup)})
+    control = coupling.get("step_control")
     return CouplingSetup(mode=mode, strategy=strategy, options=frozen(options), requested_strategy=requested,
-                         wall_motion=coupling["wall_motion"], guard=guard)
+                         wall_motion=coupling["wall_motion"], guard=guard,
+                         step_control=frozen(control) if control is not None else None)
 
 
 def _output(output: dict) -> OutputSetup:

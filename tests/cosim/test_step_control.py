@@ -1,0 +1,124 @@
+"""The adaptive coupling step (``coupling.step_control``): its checks, its grid, and runs of every
+strategy against the exact coupled solution of the stand-in FMUs."""
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from cosim.errors import CapabilityError, ScenarioError
+from cosim.plan.build import _check_capabilities
+from cosim.step_control import StepController
+from cosim.strategies import COUPLED, STRATEGIES
+from cosim.time_grid import AdaptiveGrid
+
+from cosim_testing import rigid, seed
+from test_coupling_error import GAS, KNOWN, OPTIONS
+from test_master_exact import END, max_error, standin_run
+
+
+def control(tolerance, absolute=0.0, min_step=1e-7, max_step=1e-3):
+    return (f"coupling.step_control={{tolerance: {tolerance!r}, absolute: {absolute!r}, min_step: {min_step!r}, "
+            f"max_step: {max_step!r}}}")
+
+
+@pytest.mark.parametrize("overrides,key,text", [
+    ((control(0.0),), "coupling.step_control.tolerance", "out of range"),
+    ((control(1e-3, min_step=1e-4, max_step=1e-5),), "coupling.step_control.min_step", "min_step <= max_step"),
+    ((control(1e-3, min_step=2e-5, max_step=1e-4),), "coupling.step", "outside coupling.step_control's bounds"),
+    ((control(1e-3), "coupling.mode=one_way"), "coupling.step_control", "coupling.mode is 'one_way'"),
+])
+def test_bad_settings_are_refused_before_anything_runs(overrides, key, text):
+    with pytest.raises(ScenarioError) as info:
+        seed(*overrides)
+    assert any(p.startswith(f"{key}:") and text in p for p in info.value.problems), info.value.problems
+
+
+def test_a_rigid_tube_has_nothing_to_control():
+    with pytest.raises(ScenarioError) as info:
+        rigid(control(1e-3, max_step=1e-3))
+    assert any(p.startswith("coupling.step_control:") and "no tube end is a piston" in p
+               for p in info.value.problems)
+
+
+def test_fmus_refusing_variable_steps_are_refused():
+    def side(label, flags):
+        fmu = SimpleNamespace(capabilities=flags, name=f"{label}_fmu", path=SimpleNamespace(name=f"{label}.fmu"),
+                              flag_name=lambda flag: flag)
+        return SimpleNamespace(label=label, fmu=fmu)
+    sides = [side("fluid", {"canHandleVariableCommunicationStepSize": True}), side("structure", {})]
+    strategy = STRATEGIES["serial_staggered"]()
+    _check_capabilities(strategy, sides)  # a fixed step: fine
+    with pytest.raises(CapabilityError, match=r"coupling.step_control needs canHandleVariableCommunicationStepSize=\"true\" but the "
+                                              r"structure FMU 'structure_fmu' \(structure.fmu\) declares it false"):
+        _check_capabilities(strategy, sides, step_control=True)
+
+
+def test_adaptive_grid_lands_on_the_stop_time_without_a_sliver():
+    grid = AdaptiveGrid(0.0, 1e-3, min_step=1e-6, max_step=1e-4)
+    while not grid.finished:
+        grid.advance(3.3e-5)
+    ticks = np.array(grid.ticks)
+    assert ticks[-1] == 1e-3 and np.all(np.diff(ticks) >= 1e-6)
+    assert all(t + h == t1 for t, h, t1 in zip(grid.ticks, grid.steps, grid.ticks[1:]))
+    subs = grid.sub_steps(3, 3)
+    assert subs[0][0] == grid.time(3) and subs[-1][0] + subs[-1][1] == grid.time(4)
+
+
+def test_controller_shrinks_on_a_large_error_and_grows_on_none():
+    settings = {"tolerance": 1e-3, "absolute": 0.0, "min_step": 1e-7, "max_step": 1e-3, "safety": 0.9}
+    controller = StepController(settings, 0.0, 1.0)
+    ratio = controller.ratio(1e-5, 1.0, 1.0)  # budget 1e-3 * 1e-5
+    assert ratio == pytest.approx(1e8)
+    assert controller.smaller(1e-5, ratio) == pytest.approx(1e-5 / 5)
+    assert controller.accept(1e-5, ratio) == pytest.approx(1e-5 / 5) and controller.over_tolerance == 1
+    assert controller.ratio(1e-5, 0.0, 1.0) == 0.0 and controller.accept(1e-5, 0.0) == pytest.approx(5e-5)
+    state = controller.state()
+    controller.accept(1e-5, 0.5)
+    controller.set_state(state)
+    assert controller.state() == state and len(controller.steps) == 2
+
+
+@pytest.mark.parametrize("structure,rollback", [("oscillator", True), ("oscillator_nostate", False)])
+def test_achieved_error_follows_the_tolerance(standins, tmp_path, structure, rollback):
+    """Explicit staggering without a predictor: the achieved error within a factor 3 of the
+    tolerance, steps over their share rejected and redone where both FMUs can save their state."""
+    achieved = []
+    for tolerance in (1e-3, 1e-4):
+        summary, res = standin_run(standins, tmp_path, "coupling.predictor=none", "coupling.step=1e-5", GAS, KNOWN,
+                                   control(tolerance, absolute=tolerance * 1e-2), structure=structure)
+        scale = np.max(np.abs(res["interface/displacement"]))
+        achieved.append(max_error(res) / (tolerance * scale + tolerance * 1e-2))
+        assert res["interface/time"][-1] == END and summary.complete
+        steps = res["step_control/step"]
+        assert steps.size == summary.steps_done and steps.min() < steps.max()
+        assert np.sum(steps) == pytest.approx(END)
+        report = summary.extras["step_control"]
+        assert report["rollback"] is rollback
+        if rollback:
+            assert report["rejected"] == res["step_control/rejected"].sum() > 0
+            assert report["over_tolerance"] == 0 and np.all(res["step_control/error_ratio"] <= 1.0)
+            assert "rejected and redone from the FMUs' saved state" in summary.text()
+        else:
+            assert report["rejected"] == 0 and report["over_tolerance"] > 0
+            assert "forward adaptation only, no rollback: the structure FMU 'exact_oscillator' declares " \
+                   "canGetAndSetFMUstate=\"false\"" in summary.text()
+    assert all(1 / 3 <= a <= 1.0 for a in achieved), achieved
+
+
+@pytest.mark.parametrize("name", COUPLED)
+def test_every_strategy_runs_within_the_tolerance(standins, tmp_path, name):
+    summary, res = standin_run(standins, tmp_path, f"coupling.strategy={name}", "coupling.step=1e-5", GAS, KNOWN,
+                               *OPTIONS[name], control(1e-3, absolute=1e-5))
+    scale = np.max(np.abs(res["interface/displacement"]))
+    assert max_error(res) <= 3 * (1e-3 * scale + 1e-5)
+    assert summary.extras["step_control"]["steps"] == summary.steps_done
+    assert math.isclose(res["interface/time"][-1], END, rel_tol=0, abs_tol=0)
+
+
+def test_without_an_estimate_the_plan_refuses_it(standins, tmp_path):
+    with pytest.raises(ScenarioError) as info:
+        standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3), name="never.h5")
+    assert any("coupling.step_control: needs the coupling error estimate" in p
+               and "structure.parameter_names.stiffness" in p for p in info.value.problems)
+    assert not (tmp_path / "never.h5").exists()
