@@ -16,6 +16,8 @@ from .params import ConfigError, Param, lookup, resolve_params
 WALL_KINDS = ("fixed", "moving")
 SPACINGS = ("equal_mass", "equal_spacing")
 PAIR_SMOOTHING = {"arithmetic": 0, "eq25": 1, "harmonic": 2}
+#: h_ii / h_i of each pair rule: the smoothing scale a particle interacts over
+SELF_PAIR_H = {"arithmetic": 1.0, "eq25": 0.5, "harmonic": 1.0}
 
 
 def _summaries(registry) -> str:
@@ -33,9 +35,9 @@ OPTIONS = (
     Param("density", str, "summation", "density form: " + _summaries(DENSITY_MODELS),
           choices=tuple(DENSITY_MODELS)),
     Param("spacing", str, "equal_mass", "initial particle placement", choices=SPACINGS),
-    Param("courant", float, 0.3, "Courant factor of the CFL step, eq. (26)", low=0.0, high=1.0,
+    Param("courant", float, 1.0, "Courant factor of the CFL step, eq. (26)", low=0.0, high=1.0,
           low_open=True),
-    Param("integrator", str, "ssp_rk2", "time integrator of the SPH equations",
+    Param("integrator", str, "ssp_rk3", "time integrator of the SPH equations",
           choices=tuple(INTEGRATORS)),
     Param("h_factor", float, 1.3, "initial h / initial particle spacing", low=0.5, high=10.0,
           low_open=True),
@@ -47,11 +49,14 @@ OPTIONS = (
           choices=tuple(ENERGY_EQUATIONS)),
     Param("conservative_energy_step", bool, True,
           "give each step's pair work to the internal energy with the step's mean velocity"),
+    Param("force_step_factor", float, 0.3, "C_f of the force criterion dt <= C_f sqrt(h / |a|) and of the "
+          "wall-approach limit", low=0.0, high=1.0, low_open=True),
     Param("energy_step_factor", float, 0.3, "C_e of the energy-step criterion dt <= C_e e / |de/dt|",
           low=0.0, high=1.0, low_open=True),
     Param("min_step_fraction", float, 1e-4, "stop when a step falls below this fraction of the "
           "initial CFL step (0: never)", low=0.0, high=1.0, high_open=True),
     Param("max_substeps", int, 10_000_000, "safety limit of CFL sub-steps per advance", low=1),
+    Param("threads", int, 1, "threads of the kernels that have a parallel form (1: serial)", low=1),
 )
 _DEFAULT = {p.name: p.default for p in OPTIONS}
 
@@ -138,9 +143,15 @@ class FluidConfig:
         ``{effect name: {parameter: value}}`` from :data:`fluid.effects.EFFECTS`; an effect not
         listed is off and never evaluated.
     courant : float
-        Courant factor in (0, 1] of the CFL condition (26).
+        Courant factor in (0, 1] of the CFL condition (26), dt = courant min_i h_ii / s_i over
+        each particle's own smoothing scale h_ii (h_i; h_i / 2 with ``pair_h="eq25"``).
     integrator : str
-        Name in :data:`fluid.integrators.INTEGRATORS`.
+        Name in :data:`fluid.integrators.INTEGRATORS`.  The default, SSP-RK3 at ``courant``
+        1.0, is more accurate than SSP-RK2 at 0.3 in a third of its steps: Sod L1(rho) at
+        400 / 1600 / 3200 particles 1.84e-3 / 4.97e-4 / 3.43e-4 in 158 / 628 / 1253 steps,
+        against 1.88e-3 / 5.12e-4 / 4.04e-4 in 528 / 2093 / 4177 (docs/readme_fluid.md, "Time
+        step"): SSP-RK2's step is limited by its own time error, not by stability (its L1 at
+        3200 particles is 5.4e-4 at courant 0.5, 1.8e-3 at 1, 5e-2 at 1.5; SSP-RK3's 8e-4 at 2).
     h_factor : float
         Initial smoothing length over the initial particle spacing, h0 = h_factor * dx.
     pair_h : {"arithmetic", "eq25", "harmonic"}
@@ -164,10 +175,16 @@ class FluidConfig:
         conserves the total energy exactly (:mod:`fluid.conservative_step`; measured on a
         pressure ratio of 1e4: the closed tube's energy error falls from 2.4e-5 to round-off).
         ``False``: each stage's rate with its own velocities (the plain Runge–Kutta step).
+    force_step_factor : float
+        C_f in (0, 1] of the force criterion dt <= C_f sqrt(h_i/|a_i|) of the forces that act on
+        single particles (a body force, the wall repulsion (27) and its contact limit) and of
+        the wall-approach limit (no wall closes more than C_f of its gap to the nearest particle
+        in one step): limits of accuracy at a contact, not of acoustic stability, so they keep
+        their own factor whatever ``courant`` (:func:`fluid.step_kernels.time_step`).
     energy_step_factor : float
         C_e in (0, 1] of the energy-step criterion dt <= C_e e_i / |de_i/dt| (particles whose e
         falls), beside the CFL condition (26): no step takes more than that fraction of a
-        particle's internal energy (:func:`fluid.core_kernels.time_step`).
+        particle's internal energy (:func:`fluid.step_kernels.time_step`).
     min_step_fraction : float
         The integration stops with a :class:`fluid.SimulationError` naming the particle, its
         state and the likely cause as soon as a step falls below this fraction of the CFL step
@@ -176,6 +193,14 @@ class FluidConfig:
         (hard compression; docs/readme_fluid.md, "Robustness"), 240 times the default.
     max_substeps : int
         Safety limit of CFL sub-steps in one ``advance``.
+    threads : int
+        Threads of the kernels that have a parallel form (:mod:`fluid.parallel_kernels`: the
+        pair list, summation density, equation of state, pressure and artificial viscosity,
+        Runge–Kutta update, time step, conservative energy step, smoothing length); 1 (default)
+        is serial and uses the ahead-of-time kernels (:mod:`fluid.compiled`).  The results equal
+        the serial ones to round-off.  Threads pay only for large N on cores of their own: each
+        stage has ~15 parallel regions that wait for every thread (docs/readme_fluid.md,
+        "Threads": on a 2-core machine with another job on it they were slower at every N).
     """
 
     regions: tuple
@@ -194,9 +219,11 @@ class FluidConfig:
     wall_pressure: str = _DEFAULT["wall_pressure"]
     energy_equation: str = _DEFAULT["energy_equation"]
     conservative_energy_step: bool = _DEFAULT["conservative_energy_step"]
+    force_step_factor: float = _DEFAULT["force_step_factor"]
     energy_step_factor: float = _DEFAULT["energy_step_factor"]
     min_step_fraction: float = _DEFAULT["min_step_fraction"]
     max_substeps: int = _DEFAULT["max_substeps"]
+    threads: int = _DEFAULT["threads"]
 
     def __post_init__(self):
         regions = tuple(self.regions)

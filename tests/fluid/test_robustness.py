@@ -162,8 +162,10 @@ def test_the_repulsion_signal_speed_follows_its_force():
     solver._particle_set()
     solver._rates()
     repulsion = solver._ws.wall_force[0] / ws.m[0]
-    assert ws.signal[0] == pytest.approx(max(ws.c[0], np.sqrt(ws.h[0] * abs(repulsion))), rel=1e-12)
-    assert ws.signal[1] == ws.c[1]  # outside r0: no limit
+    # the force criterion's signal speed, apart from the CFL condition's (sound speed here)
+    assert ws.force_signal[0] == pytest.approx(np.sqrt(ws.h[0] * abs(repulsion)), rel=1e-12)
+    assert ws.signal[0] == ws.c[0]
+    assert ws.force_signal[1] == 0.0 and ws.signal[1] == ws.c[1]  # outside r0: no limit
 
 
 def test_a_piston_driven_in_at_mach_two_with_repulsion_stays_physical_and_impermeable():
@@ -196,6 +198,7 @@ def test_particles_outside_counts_and_measures_every_particle_beyond_a_wall():
 def test_the_stage_record_keeps_earlier_stages_when_its_ghost_rows_grow():
     from types import SimpleNamespace
 
+    from fluid import compiled
     from fluid.conservative_step import StageRecord
 
     record = StageRecord(2, 3)
@@ -203,7 +206,8 @@ def test_the_stage_record_keeps_earlier_stages_when_its_ghost_rows_grow():
                             ea=np.zeros(1), eb=np.zeros(1), count=0)
     for k, n_ghosts in ((0, 5), (1, 40)):
         ws = SimpleNamespace(pairs=pairs, v=np.arange(3.0) + k, n_real=3, n_total=3 + n_ghosts,
-                             ghost_src=np.arange(n_ghosts) % 3, ghost_side=np.arange(n_ghosts) % 2)
+                             ghost_src=np.arange(n_ghosts) % 3, ghost_side=np.arange(n_ghosts) % 2,
+                             kernels=compiled, parallel=False)
         record.keep(k, ws)
     assert record.ghost_src.shape[1] >= 40
     assert list(record.n_ghosts) == [5, 40]
