@@ -294,8 +294,11 @@ def test_a_move_refused_at_the_end_keeps_the_results_beside_the_target(tmp_path,
     (["fluid.regions[0].p=1e308"], 1, "overflow"),
     (["structure.parameters.mass=0"], 1, "structure.parameters.mass: 0 is outside what FMU"),
     (["structure.parameters.alpha=0.5"], 1, "allowed: >= -0.333333 and <= 0"),
+    # no wall treatment at all: the dense gas's last particle, pushed by its one-sided pressure, crosses the
+    # fixed wall within the first steps (at Courant 0.3 the wall-approach limit collapsed the step first)
     pytest.param(["fluid.effects={}"], 0, "cost estimate  not available: the cost probe could not run this scene "
-                                          "(SimulationError): time step collapse", marks=pytest.mark.slow),
+                                          "(SimulationError): impermeability lost: a particle is at or beyond the "
+                                          "right wall", marks=pytest.mark.slow),
     pytest.param(["fluid.effects.variable_smoothing_length=null"], 0, "cost estimate  not available",
                  marks=pytest.mark.slow),
 ])

@@ -87,7 +87,7 @@ def test_every_chunk_is_wider_than_the_longest_neighbour_span():
 
 @pytest.mark.parametrize("threads", [0, -2, 1.5, True])
 def test_a_bad_thread_count_is_refused(threads):
-    with pytest.raises(ConfigError, match=r"threads = .*: allowed is an integer >= 1"):
+    with pytest.raises(ConfigError, match=r"threads = .*: allowed is an integer in \[1, inf\)"):
         sod_config(100, threads=threads)
 
 

@@ -268,7 +268,7 @@ def test_a_run_the_guard_warned_about_is_marked_in_the_tables(study_file, tmp_pa
 def test_isolated_jobs_run_in_fresh_processes_forked_from_one_kept_run_server():
     from cosim.study import worker
     scenario = load_scenario(RIGID, ["end_time=2.0e-5", "fluid.n_particles=50", "output.snapshot_times=[]"])
-    payload = {"key": "k" * 16, "title": "rigid", "scenario": scenario.data, "source": scenario.source,
+    payload = {"key": "k" * 16, "title": "rigid", "scenario": scenario.mapping(), "source": scenario.source,
                "base_dir": str(scenario.base_dir), "repeats": 1, "warmup": False}
     first, second = worker.execute_isolated(payload), worker.execute_isolated(payload)
     assert first["status"] == second["status"] == "ok" and first["complete"] and second["results"]
@@ -276,7 +276,7 @@ def test_isolated_jobs_run_in_fresh_processes_forked_from_one_kept_run_server():
     servers = list(worker._idle_servers)
     assert len(servers) == 1  # ... forked from the same server, kept between the jobs
     assert all(not os.path.exists(f"/proc/{outcome['pid']}") for outcome in (first, second))
-    broken = dict(payload, scenario=dict(scenario.data, end_time="soon"))
-    with pytest.raises(RuntimeError, match=r"(?s)the run process for 'rigid' exited with status 1 on .*TypeError"):
+    broken = dict(payload, scenario=dict(scenario.mapping(), end_time="soon"))
+    with pytest.raises(RuntimeError, match=r"(?s)the run process for 'rigid' exited with status 1 on .*ScenarioError: .*end_time: 'soon' is str"):
         worker.execute_isolated(broken)
     assert worker._idle_servers == servers  # a failed job does not take its server down
