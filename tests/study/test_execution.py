@@ -277,6 +277,7 @@ def test_isolated_jobs_run_in_fresh_processes_forked_from_one_kept_run_server():
     assert len(servers) == 1  # ... forked from the same server, kept between the jobs
     assert all(not os.path.exists(f"/proc/{outcome['pid']}") for outcome in (first, second))
     broken = dict(payload, scenario=dict(scenario.mapping(), end_time="soon"))
-    with pytest.raises(RuntimeError, match=r"(?s)the run process for 'rigid' exited with status 1 on .*ScenarioError: .*end_time: 'soon' is str"):
+    failure = r"(?s)the run process for 'rigid' exited with status 1 on .*ScenarioError: .*end_time: 'soon' is str"
+    with pytest.raises(RuntimeError, match=failure):
         worker.execute_isolated(broken)
     assert worker._idle_servers == servers  # a failed job does not take its server down
