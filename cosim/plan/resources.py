@@ -4,8 +4,8 @@ disk space of its results (:func:`results_size`, checked against the results fol
 The fluid FMU holds every particle's state, its work arrays, neighbour lists and saved states in
 the master's process; the snapshots are read back into memory when they are merged into the
 results. :data:`BYTES_PER_PARTICLE` was measured as the growth of the peak resident set of a
-solver with one saved state between 0.4 and 1.6 million particles (530 B; 570 B at 1.6 million
-with the fixed part), rounded up.
+solver with one saved state between 0.4 and 1.6 million particles (633 B; 626 B from 0.4 to 0.8
+million: ``python benchmarks/fluid/bench_memory.py``), rounded up.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from ..errors import ScenarioError
 from ..results import ENERGY, ENERGY_DERIVED, INTERFACE, SNAPSHOT_FIELDS
 
 #: resident bytes per fluid particle (solver, work arrays, neighbour lists, one saved state)
-BYTES_PER_PARTICLE = 600
+BYTES_PER_PARTICLE = 700
 #: bytes per particle and snapshot: the five recorded fields, float64
 BYTES_PER_SNAPSHOT_PARTICLE = 5 * 8
 #: the process without particles: Python, numpy, numba's compiled kernels, h5py, the FMUs loaded
