@@ -4,8 +4,8 @@ disk space of its results (:func:`results_size`, checked against the results fol
 The fluid FMU holds every particle's state, its work arrays, neighbour lists and saved states in
 the master's process; the snapshots are read back into memory when they are merged into the
 results. :data:`BYTES_PER_PARTICLE` was measured as the growth of the peak resident set of a
-solver with one saved state between 0.4 and 1.6 million particles (633 B; 626 B from 0.4 to 0.8
-million: ``python benchmarks/fluid/bench_memory.py``), rounded up.
+solver with one saved state from 0.4 to 0.8 and to 1.6 million particles (626 B and 635 B:
+``python benchmarks/fluid/bench_memory.py --sizes 400000 800000 1600000 --steps 6``), rounded up.
 """
 from __future__ import annotations
 
