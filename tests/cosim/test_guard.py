@@ -31,11 +31,11 @@ def light(ratio, *overrides):
 
 @pytest.mark.slow
 def test_saturated_oscillation_of_explicit_staggering_is_stopped_by_the_energy_balance(project_fmus, tmp_path):
-    """CSS with the first-order predictor at rho c A H / m = 2.5 (its explicit limit is 0.875,
-    docs/readme_hard.md): the wall shakes at +-250 m/s while the interface energy stays at 1.05 % of
-    E_0, below the 2 % the interface-energy test allows; the closed system's energy is 6.6 % off by
+    """CSS with the first-order predictor at rho c A H / m = 2.5 (its explicit limit is 0.8,
+    docs/readme_hard.md): the wall shakes (up to 400 m/s) while the interface energy stays at 0.67 %
+    of E_0, below the 2 % the interface-energy test allows; the closed system's energy is 6.6 % off by
     step 64 (the sweeps' stable runs stay below 0.92 %). At ratio 2 the oscillation saturates and
-    decays with the current fluid (4 % energy error by 2 ms, below the 5 % allowed)."""
+    decays with the current fluid (4.8 % energy error by 2 ms, below the 5 % allowed)."""
     out = tmp_path / "fo2.h5"
     with pytest.raises(DivergenceError) as info:
         run(light(2.5, "coupling.predictor=first_order"), out, progress=False)
@@ -91,9 +91,9 @@ def test_first_order_error_on_a_large_exchange_is_not_called_an_instability(proj
 
 
 def test_a_saturated_oscillation_that_finishes_ends_with_a_warning(project_fmus, tmp_path):
-    """CSS with the first-order predictor at rho c A H / m = 2 (its limit is 0.875): the wall shakes
-    at +-250 m/s, then the oscillation decays; the balance error, 4.0e-2 of E_0 + G, passes the
-    stopping test, but it is 1.15 of the gross work of the gas on the piston."""
+    """CSS with the first-order predictor at rho c A H / m = 2 (its limit is 0.8): the wall shakes
+    (up to 450 m/s), then the oscillation decays; the balance error, 4.8e-2 of E_0 + G, passes the
+    stopping test, but it is 0.74 of the gross work of the gas on the piston."""
     out = tmp_path / "fo2.h5"
     summary = run(light(2.0, "coupling.predictor=first_order"), out, progress=False)
     assert summary.complete
