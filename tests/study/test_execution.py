@@ -244,7 +244,7 @@ def test_cli_coupled_study_with_a_reference_run_two_at_a_time(study_file, tmp_pa
 @pytest.mark.slow
 def test_a_run_the_guard_warned_about_is_marked_in_the_tables(study_file, tmp_path):
     """CSS with the first-order predictor at rho c A H / m = 2 finishes with an energy balance off by
-    1.15 of the gas's work on the piston (tests/cosim/test_guard.py): its row carries the warning."""
+    0.74 of the gas's work on the piston (tests/cosim/test_guard.py): its row carries the warning."""
     light = ROOT / "scenarios" / "hard" / "light_piston.yaml"
     path = study_file(f"""
         name: warned
