@@ -17,9 +17,13 @@ def region_shares(fluid: dict) -> list[float]:
     package places them before rounding to whole particles."""
     regions = fluid["regions"]
     widths = [r["x_end"] - r["x_start"] for r in regions]
-    weights = [r["rho"] * w for r, w in zip(regions, widths)] if fluid["spacing"] == "equal_mass" else widths
+    if fluid["spacing"] == "equal_mass":  # densities over the largest: a mass near the float limit stays finite
+        densest = max(r["rho"] for r in regions)
+        weights = [r["rho"] / densest * w for r, w in zip(regions, widths)]
+    else:
+        weights = widths
     total = math.fsum(weights)
-    return [fluid["n_particles"] * w / total for w in weights]
+    return [fluid["n_particles"] * (w / total) for w in weights]
 
 
 def check_gas(fluid: dict, path: str, problems) -> None:

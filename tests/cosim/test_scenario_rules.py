@@ -93,6 +93,20 @@ def test_decimal_round_off_at_an_edge_is_accepted():
     assert fluid_config_of(data).regions[1].x_start == fluid_config_of(data).regions[0].x_end
 
 
+# --- particle shares: equal mass, whatever the scale of the densities --------------------------
+def test_the_particle_shares_of_dense_regions_do_not_overflow():
+    """n rho_i w_i / sum(rho w) overflowed to inf for rho near the float limit (a zero first CFL step
+    and a ZeroDivisionError in the sub-step rule); the shares depend only on the density ratios."""
+    from cosim.scenario.gas_rules import initial_cfl_step, region_shares
+    data = seed_data()
+    data["fluid"]["regions"][0]["rho"], data["fluid"]["regions"][1]["rho"] = 1e307, 1e308  # the seed's 1 : 10
+    scaled = resolve_data(data)  # accepted: no error of the rules
+    fluid_section = scaled.mapping()["fluid"]
+    shares = region_shares(fluid_section)
+    assert shares == pytest.approx([500 / 11, 5000 / 11], rel=1e-15)
+    assert 0.0 < initial_cfl_step(fluid_section) < math.inf
+
+
 # --- Aitken: the dynamic factor is clipped to [relaxation_min, relaxation_max] -----------------
 def aitken_factors(a, **options):
     """Relaxation factors of the first two updates on the scalar map H(x) = a x + 1 from x = 0.
