@@ -18,8 +18,11 @@ import math
 
 from numba import njit
 
-from .kernels import kernel_w_dw
-from .neighbours import pair_smoothing_length
+from .kernel_functions import kernel_w_dw
+from .neighbour_kernels import pair_smoothing_length
+# the step kernels were defined here: callers import them from this module too
+from .step_kernels import (cfl_step, largest, nearest_to_wall, rk_stage,  # noqa: F401
+                           time_step)
 
 
 @njit(cache=True)
@@ -46,17 +49,31 @@ def summation_density(rho, m, h, ghost_src, n_real, n_total, kernel_id, pair_h_i
     The self term uses the pair rule too (h_ii), so that every W in the sum has the same
     smoothing scale; with (25) as printed h_ii = h_i / 2.
     """
+    self_density(rho[:n_real], m[:n_real], h[:n_real], kernel_id, pair_h_id)
+    density_pairs(rho, m, n_real, pair_i, pair_j, pair_w, 0, n_pairs)
+    copy_to_ghosts(rho, ghost_src, n_real, n_total)
+
+
+@njit(cache=True, error_model="numpy")  # no zero-division branch: the loop vectorises
+def self_density(rho, m, h, kernel_id, pair_h_id):
+    """rho_i = m_i W(0, h_ii), the self term of (10), over equal-length views."""
     w0_unit = self_kernel_unit(kernel_id)
-    for i in range(n_real):
+    for i in range(rho.size):
         rho[i] = m[i] * (w0_unit / pair_smoothing_length(pair_h_id, h[i], h[i]))
-    for k in range(n_pairs):
+
+
+@njit(cache=True)
+def density_pairs(rho, m, n_real, pair_i, pair_j, pair_w, first, last):
+    """The pair sum of (10) over pairs ``first .. last-1``, added to rho of real particles (the
+    pair arrays as views from 0, as every range function here: faster loops)."""
+    pair_i, pair_j, pair_w = pair_i[first:last], pair_j[first:last], pair_w[first:last]
+    for k in range(last - first):
         i = pair_i[k]
         j = pair_j[k]
         w = pair_w[k]
         rho[i] += m[j] * w
         if j < n_real:
             rho[j] += m[i] * w
-    copy_to_ghosts(rho, ghost_src, n_real, n_total)
 
 
 @njit(cache=True, error_model="numpy")
@@ -108,7 +125,16 @@ def equation_of_state(rho, e, gamma, ghost_src, n_real, n_total, p, c, signal, p
     """
     for g in range(n_total - n_real):
         e[n_real + g] = e[ghost_src[g]]
-    for k in range(n_total):
+    equation_of_state_in(rho, e, gamma, p, c, signal, p_over_rho2, 0, n_total)
+
+
+@njit(cache=True, error_model="numpy")
+def equation_of_state_in(rho, e, gamma, p, c, signal, p_over_rho2, first, last):
+    """:func:`equation_of_state` for the particles ``first .. last-1`` (their e complete), on
+    views from 0 (a loop from a variable start is not vectorised)."""
+    rho, e, p, c = rho[first:last], e[first:last], p[first:last], c[first:last]
+    signal, p_over_rho2 = signal[first:last], p_over_rho2[first:last]
+    for k in range(last - first):
         pk = (gamma - 1.0) * rho[k] * e[k]
         ck = math.sqrt(gamma * max(pk, 0.0) / rho[k])  # c = 0 where p <= 0
         p[k] = pk
@@ -195,13 +221,29 @@ def pressure_and_artificial_viscosity(acc, dedt, signal, m, v, rho, c, h, p_over
         dedt[i] = 0.0
     wall_force[:] = 0.0
     wall_power[:] = 0.0
+    pressure_and_viscosity_pairs(acc, dedt, signal, m, v, rho, c, h, p_over_rho2, own_share,
+                                 n_real, pair_i, pair_j, pair_dx, pair_gw, 0, n_pairs, pair_h_id,
+                                 a, b, phi_factor, ghost_side, wall_force, wall_power, pair_ea,
+                                 pair_eb)
+
+
+@njit(cache=True, error_model="numpy")
+def pressure_and_viscosity_pairs(acc, dedt, signal, m, v, rho, c, h, p_over_rho2, own_share,
+                                 n_real, pair_i, pair_j, pair_dx, pair_gw, first, last,
+                                 pair_h_id, a, b, phi_factor, ghost_side, wall_force, wall_power,
+                                 pair_ea, pair_eb):
+    """The pair loop of :func:`pressure_and_artificial_viscosity` over pairs ``first ..
+    last-1``, adding to ``acc``, ``dedt``, ``signal``, ``wall_force`` and ``wall_power``."""
+    pair_i, pair_j, pair_dx, pair_gw = (pair_i[first:last], pair_j[first:last],
+                                        pair_dx[first:last], pair_gw[first:last])
+    pair_ea, pair_eb = pair_ea[first:last], pair_eb[first:last]
     sound_factor = 1.0 + 0.6 * a
     other_share = 1.0 - own_share
-    run = pair_i[0] if n_pairs > 0 else 0
+    run = pair_i[0] if last > first else 0
     acc_run = 0.0
     dedt_run = 0.0
     signal_run = 0.0
-    for k in range(n_pairs):
+    for k in range(last - first):
         i = pair_i[k]
         j = pair_j[k]
         if i != run:
@@ -251,74 +293,7 @@ def pressure_and_artificial_viscosity(acc, dedt, signal, m, v, rho, c, h, p_over
             force = -m[i] * m[j] * f
             wall_force[side] += force
             wall_power[side] += force * v[i] + m[i] * coefficient_i * vij
-    if n_pairs > 0:
+    if last > first:
         acc[run] += acc_run
         dedt[run] += dedt_run
         signal[run] = max(signal[run], signal_run)
-
-
-@njit(cache=True)
-def largest(values, n):
-    """max(values[:n]) (a compiled loop costs less than numpy's call overhead at this size)."""
-    top = values[0]
-    for k in range(1, n):
-        top = max(top, values[k])
-    return top
-
-
-@njit(cache=True)
-def time_step(h, signal, e, dedt, n_real, courant, energy_factor):
-    """Time step of the CFL condition (26) and of the energy-step criterion; the limiting particle.
-
-    dt = min(courant * min_i h_i / signal_i, energy_factor * min_i e_i / (-de_i/dt)), the second
-    over the particles whose internal energy falls (de_i/dt < 0): a step may take at most the
-    fraction ``energy_factor`` of a particle's e, so an explicit step cannot overshoot e below
-    zero where (26) alone would allow it (the standard SPH energy criterion; it does not touch
-    the total energy, unlike clipping e).  Returns ``(dt, i, by_energy)``: the particle whose
-    limit is the smallest and whether that limit is the energy criterion.
-    """
-    dt_cfl = math.inf
-    i_cfl = -1
-    for i in range(n_real):
-        if signal[i] > 0.0:
-            dt_i = h[i] / signal[i]
-            if dt_i < dt_cfl:
-                dt_cfl = dt_i
-                i_cfl = i
-    dt_cfl *= courant
-    dt_energy = math.inf
-    i_energy = -1
-    for i in range(n_real):
-        if dedt[i] < 0.0:
-            dt_i = e[i] / -dedt[i]
-            if dt_i < dt_energy:
-                dt_energy = dt_i
-                i_energy = i
-    dt_energy *= energy_factor
-    if dt_energy < dt_cfl:
-        return dt_energy, i_energy, True
-    return dt_cfl, i_cfl, False
-
-
-@njit(cache=True)
-def cfl_step(h, signal, n_real, courant):
-    """Time step by the CFL condition (26) alone: dt = courant * min_i h_i / signal_i."""
-    dt = math.inf
-    for i in range(n_real):
-        if signal[i] > 0.0:
-            dt = min(dt, h[i] / signal[i])
-    return courant * dt
-
-
-@njit(cache=True)
-def nearest_to_wall(x, v, n_real, wall_x, side):
-    """``(i, gap, velocity)`` of the real particle nearest to wall ``side`` (0 = left): its
-    distance into the gas (negative when beyond the wall) and its velocity towards the gas."""
-    best = 0
-    gap = math.inf
-    for i in range(n_real):
-        d = x[i] - wall_x if side == 0 else wall_x - x[i]
-        if d < gap:
-            gap = d
-            best = i
-    return best, gap, v[best] if side == 0 else -v[best]

@@ -179,8 +179,9 @@ def test_a_failed_run_is_recorded_and_the_study_goes_on(study_file, tmp_path):
     ok, failed = report.rows
     assert report.failed == 1 and ok["status"] == "ok" and ok["rho_l1"] > 0
     assert failed["status"] == "failed"
-    assert re.match(r"diverged at t = 1e-05 s \(step 1\): \|wall pressure\| = 1000\d\d Pa exceeds the guard "
-                    r"50000 Pa \(coupling.guard\)", failed["error"]), failed["error"]
+    message = re.match(r"diverged at t = 1e-05 s \(step 1\): \|wall pressure\| = ([0-9.]+) Pa exceeds the guard "
+                       r"50000 Pa \(coupling.guard\)", failed["error"])
+    assert message and abs(float(message.group(1)) / 1e5 - 1.0) < 1e-3, failed["error"]  # the gas at rest: 1e5 Pa
     assert np.isnan(failed["wall_time_s"]) and "rho_l1" not in failed
     with open(tmp_path / "out" / "guarded.csv") as f:
         assert "exceeds the guard 50000 Pa" in f.read()
@@ -243,7 +244,7 @@ def test_cli_coupled_study_with_a_reference_run_two_at_a_time(study_file, tmp_pa
 @pytest.mark.slow
 def test_a_run_the_guard_warned_about_is_marked_in_the_tables(study_file, tmp_path):
     """CSS with the first-order predictor at rho c A H / m = 2 finishes with an energy balance off by
-    1.15 of the gas's work on the piston (tests/cosim/test_guard.py): its row carries the warning."""
+    0.74 of the gas's work on the piston (tests/cosim/test_guard.py): its row carries the warning."""
     light = ROOT / "scenarios" / "hard" / "light_piston.yaml"
     path = study_file(f"""
         name: warned
@@ -262,3 +263,21 @@ def test_a_run_the_guard_warned_about_is_marked_in_the_tables(study_file, tmp_pa
     with open(tmp_path / "out" / "warned.csv") as f:
         assert "coupling.guard.warn_energy_error" in f.read()
     assert "ok (warned: energy balance)" in (tmp_path / "out" / "warned.md").read_text()
+
+
+def test_isolated_jobs_run_in_fresh_processes_forked_from_one_kept_run_server():
+    from cosim.study import worker
+    scenario = load_scenario(RIGID, ["end_time=2.0e-5", "fluid.n_particles=50", "output.snapshot_times=[]"])
+    payload = {"key": "k" * 16, "title": "rigid", "scenario": scenario.mapping(), "source": scenario.source,
+               "base_dir": str(scenario.base_dir), "repeats": 1, "warmup": False}
+    first, second = worker.execute_isolated(payload), worker.execute_isolated(payload)
+    assert first["status"] == second["status"] == "ok" and first["complete"] and second["results"]
+    assert first["pid"] != second["pid"] != os.getpid()  # each run in a process of its own
+    servers = list(worker._idle_servers)
+    assert len(servers) == 1  # ... forked from the same server, kept between the jobs
+    assert all(not os.path.exists(f"/proc/{outcome['pid']}") for outcome in (first, second))
+    broken = dict(payload, scenario=dict(scenario.mapping(), end_time="soon"))
+    failure = r"(?s)the run process for 'rigid' exited with status 1 on .*ScenarioError: .*end_time: 'soon' is str"
+    with pytest.raises(RuntimeError, match=failure):
+        worker.execute_isolated(broken)
+    assert worker._idle_servers == servers  # a failed job does not take its server down
