@@ -6,16 +6,20 @@ import math
 
 from numba import njit
 
+from .arrays import FloatArray, IntArray
+
 
 @njit(cache=True)
-def mean_velocity_shift(v_start, v, keep_v, n_stages, n_real, shift):
+def mean_velocity_shift(v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int,
+                        n_real: int, shift: FloatArray) -> None:
     """shift[k, i] = vbar_i - v_i^(k), vbar = (v^n + v^(n+1))/2: how far each stage's velocity
     is from the step's mean one."""
     mean_velocity_shift_in(v_start, v, keep_v, n_stages, 0, n_real, shift)
 
 
 @njit(cache=True)
-def mean_velocity_shift_in(v_start, v, keep_v, n_stages, first, last, shift):
+def mean_velocity_shift_in(v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int,
+                           first: int, last: int, shift: FloatArray) -> None:
     """:func:`mean_velocity_shift` for the particles ``first .. last-1`` (on views from 0)."""
     v_start, v = v_start[first:last], v[first:last]
     for k in range(n_stages):
@@ -25,7 +29,7 @@ def mean_velocity_shift_in(v_start, v, keep_v, n_stages, first, last, shift):
 
 
 @njit(cache=True)
-def same_pairs(n_pairs, i0, j0, i1, j1):
+def same_pairs(n_pairs: int, i0: IntArray, j0: IntArray, i1: IntArray, j1: IntArray) -> bool:
     """Whether two stages' pair lists hold the same pairs in the same order (the usual case:
     the canonical order is a function of x and h, which change little within a step)."""
     for p in range(n_pairs):
@@ -35,8 +39,10 @@ def same_pairs(n_pairs, i0, j0, i1, j1):
 
 
 @njit(cache=True)
-def conserve_stage_pairs(weight_dt, shift, n_pairs, pair_i, pair_j, pair_ea, pair_eb, n_real,
-                         ghost_src, ghost_side, m, e, wall_work):
+def conserve_stage_pairs(weight_dt: float, shift: FloatArray, n_pairs: int, pair_i: IntArray,
+                         pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, n_real: int,
+                         ghost_src: IntArray, ghost_side: IntArray, m: FloatArray, e: FloatArray,
+                         wall_work: FloatArray) -> None:
     """Move one stage's pair work from its velocities to the step's mean ones
     (:mod:`fluid.conservative_step`): e_i += b_k dt A_p (shift_i - shift_j), e_j += b_k dt B_p
     (shift_i - shift_j); a mirror ghost (velocity 2 v_wall - v_source, the wall's prescribed)
@@ -47,8 +53,11 @@ def conserve_stage_pairs(weight_dt, shift, n_pairs, pair_i, pair_j, pair_ea, pai
 
 
 @njit(cache=True)
-def conserve_pair_range(weight_dt, shift, first, last, pair_i, pair_j, pair_ea, pair_eb, n_real,
-                        ghost_src, ghost_side, m, e, wall_work):
+def conserve_pair_range(weight_dt: float, shift: FloatArray, first: int, last: int,
+                        pair_i: IntArray, pair_j: IntArray, pair_ea: FloatArray,
+                        pair_eb: FloatArray, n_real: int, ghost_src: IntArray,
+                        ghost_side: IntArray, m: FloatArray, e: FloatArray, wall_work: FloatArray
+                        ) -> None:
     """:func:`conserve_stage_pairs` over pairs ``first .. last-1``."""
     pair_i, pair_j = pair_i[first:last], pair_j[first:last]
     pair_ea, pair_eb = pair_ea[first:last], pair_eb[first:last]
@@ -68,13 +77,13 @@ def conserve_pair_range(weight_dt, shift, first, last, pair_i, pair_j, pair_ea, 
 
 
 @njit(cache=True)
-def first_non_positive(e, n_real):
+def first_non_positive(e: FloatArray, n_real: int) -> int:
     """The first particle whose e is not > 0 (or not finite), else -1."""
     return first_non_positive_in(e, 0, n_real)
 
 
 @njit(cache=True)
-def first_non_positive_in(e, first, last):
+def first_non_positive_in(e: FloatArray, first: int, last: int) -> int:
     """:func:`first_non_positive` among the particles ``first .. last-1``."""
     values = e[first:last]
     for i in range(last - first):
@@ -84,9 +93,11 @@ def first_non_positive_in(e, first, last):
 
 
 @njit(cache=True)
-def keep_stage(k, v, ghost_src, ghost_side, n_real, n_ghosts, keep_v, keep_src, keep_side,
-               keep_n_ghosts, copy_pairs, n_pairs, pair_i, pair_j, pair_ea, pair_eb, keep_i,
-               keep_j, keep_ea, keep_eb):
+def keep_stage(k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray, n_real: int,
+               n_ghosts: int, keep_v: FloatArray, keep_src: IntArray, keep_side: IntArray,
+               keep_n_ghosts: IntArray, copy_pairs: bool, n_pairs: int, pair_i: IntArray,
+               pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, keep_i: IntArray,
+               keep_j: IntArray, keep_ea: FloatArray, keep_eb: FloatArray) -> None:
     """Stage ``k``'s velocities, ghosts and (with ``copy_pairs``) pair list and coefficients, in
     one compiled call; the rows must be long enough."""
     for i in range(n_real):
@@ -104,9 +115,12 @@ def keep_stage(k, v, ghost_src, ghost_side, n_real, n_ghosts, keep_v, keep_src, 
 
 
 @njit(cache=True)
-def conserve_step(w_dt, v_start, v, keep_v, shift, counts, rec_i, rec_j, rec_ea, rec_eb, live_i,
-                  live_j, live_ea, live_eb, n_real, keep_src, keep_side, keep_n_ghosts, m, e,
-                  wall_work):
+def conserve_step(w_dt: FloatArray, v_start: FloatArray, v: FloatArray, keep_v: FloatArray,
+                  shift: FloatArray, counts: IntArray, rec_i: IntArray, rec_j: IntArray,
+                  rec_ea: FloatArray, rec_eb: FloatArray, live_i: IntArray, live_j: IntArray,
+                  live_ea: FloatArray, live_eb: FloatArray, n_real: int, keep_src: IntArray,
+                  keep_side: IntArray, keep_n_ghosts: IntArray, m: FloatArray, e: FloatArray,
+                  wall_work: FloatArray) -> int:
     """The whole correction of a step in one compiled call: the velocity shifts, one fused pass
     over the pairs when every stage has the same pairs and ghosts (the usual case), else one pass
     per stage; returns :func:`first_non_positive` of the result.
@@ -144,8 +158,11 @@ def conserve_step(w_dt, v_start, v, keep_v, shift, counts, rec_i, rec_j, rec_ea,
 
 
 @njit(cache=True)
-def conserve_stages_same_pairs(w_dt, shift, n_pairs, pair_i, pair_j, rec_ea, rec_eb, live_ea,
-                               live_eb, n_real, ghost_src, ghost_side, m, e, wall_work):
+def conserve_stages_same_pairs(w_dt: FloatArray, shift: FloatArray, n_pairs: int, pair_i: IntArray,
+                               pair_j: IntArray, rec_ea: FloatArray, rec_eb: FloatArray,
+                               live_ea: FloatArray, live_eb: FloatArray, n_real: int,
+                               ghost_src: IntArray, ghost_side: IntArray, m: FloatArray,
+                               e: FloatArray, wall_work: FloatArray) -> None:
     """:func:`conserve_stage_pairs` of every stage in one pass, when they all have the same pairs
     and ghosts (the stages before the last in the rows of ``rec_ea`` / ``rec_eb``): written out
     for two and three stages (a loop over the stages inside the pair loop measured slower than
@@ -168,8 +185,11 @@ def conserve_stages_same_pairs(w_dt, shift, n_pairs, pair_i, pair_j, rec_ea, rec
 
 
 @njit(cache=True)
-def fused_two_stages(w0, w1, s0, s1, n_pairs, pair_i, pair_j, ea0, eb0, ea1, eb1, n_real,
-                     ghost_src, ghost_side, m, e, wall_work):
+def fused_two_stages(w0: float, w1: float, s0: FloatArray, s1: FloatArray, n_pairs: int,
+                     pair_i: IntArray, pair_j: IntArray, ea0: FloatArray, eb0: FloatArray,
+                     ea1: FloatArray, eb1: FloatArray, n_real: int, ghost_src: IntArray,
+                     ghost_side: IntArray, m: FloatArray, e: FloatArray, wall_work: FloatArray
+                     ) -> None:
     """Two stages' :func:`conserve_pair_range` in one pass (stage weights w_k = b_k dt, velocity
     shifts s_k)."""
     for p in range(n_pairs):
@@ -193,8 +213,12 @@ def fused_two_stages(w0, w1, s0, s1, n_pairs, pair_i, pair_j, ea0, eb0, ea1, eb1
 
 
 @njit(cache=True)
-def fused_three_stages(w0, w1, w2, s0, s1, s2, n_pairs, pair_i, pair_j, ea0, eb0, ea1, eb1, ea2,
-                       eb2, n_real, ghost_src, ghost_side, m, e, wall_work):
+def fused_three_stages(w0: float, w1: float, w2: float, s0: FloatArray, s1: FloatArray,
+                       s2: FloatArray, n_pairs: int, pair_i: IntArray, pair_j: IntArray,
+                       ea0: FloatArray, eb0: FloatArray, ea1: FloatArray, eb1: FloatArray,
+                       ea2: FloatArray, eb2: FloatArray, n_real: int, ghost_src: IntArray,
+                       ghost_side: IntArray, m: FloatArray, e: FloatArray, wall_work: FloatArray
+                       ) -> None:
     """Three stages' :func:`conserve_pair_range` in one pass (SSP-RK3)."""
     for p in range(n_pairs):
         i = pair_i[p]

@@ -11,6 +11,7 @@ from numba import njit
 
 import numpy as np
 
+from .arrays import FloatArray
 from .kernels import (GAUSSIAN_SUPPORT, QUARTIC_ID, QUARTIC_SUPPORT, WIDE_GAUSSIAN_ID,
                       WIDE_GAUSSIAN_SUPPORT)
 
@@ -25,7 +26,7 @@ GAUSSIAN_UNIT_NORM = 1.0 / math.sqrt(math.pi)
 
 
 @njit(cache=True)
-def quartic_norm(h, dim):
+def quartic_norm(h: float, dim: int) -> float:
     """c_d of the 4th-degree kernel, eq. (12): 1/h, 15/(7 pi h^2), 315/(208 pi h^3)."""
     if dim == 1:
         return 1.0 / h
@@ -35,13 +36,13 @@ def quartic_norm(h, dim):
 
 
 @njit(cache=True)
-def gaussian_norm(h, dim):
+def gaussian_norm(h: float, dim: int) -> float:
     """Normalisation 1 / (pi^(d/2) h^d) of the Gaussian kernel (Monaghan 1985, ref. [2])."""
     return 1.0 / (math.pi ** (0.5 * dim) * h ** dim)
 
 
 @njit(cache=True)
-def kernel_w_dw(kernel_id, r, h, dim):
+def kernel_w_dw(kernel_id: int, r: float, h: float, dim: int) -> tuple[float, float]:
     """Kernel value W(r, h) and radial derivative dW/dr, eqs. (8), (9), (12).
 
     Parameters
@@ -70,14 +71,15 @@ def kernel_w_dw(kernel_id, r, h, dim):
 
 
 @njit(cache=True)
-def kernel_values(kernel_id, r, h, dim, w_out, dw_out):
+def kernel_values(kernel_id: int, r: FloatArray, h: FloatArray, dim: int, w_out: FloatArray,
+                  dw_out: FloatArray) -> None:
     """Vectorised :func:`kernel_w_dw` over arrays ``r`` and ``h`` (tests, interpolation)."""
     for k in range(r.shape[0]):
         w_out[k], dw_out[k] = kernel_w_dw(kernel_id, r[k], h[k], dim)
 
 
 @njit(cache=True)
-def exp_negative(t):
+def exp_negative(t: float) -> float:
     """exp(-t) for 0 <= t < 44: exp(-t) = 2^-m exp(-r) with m = round(t / ln 2) and
     |r| <= ln 2 / 2 (Cody–Waite reduction), exp(-r) by its Taylor polynomial to degree 13
     (truncation below 1e-17).

@@ -6,13 +6,14 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .arrays import FloatArray, IntArray
 from .kernel_functions import GAUSSIAN_UNIT_NORM, exp_negative, kernel_w_dw
 from .kernels import GAUSSIAN_ID, GAUSSIAN_SUPPORT, WIDE_GAUSSIAN_ID, WIDE_GAUSSIAN_SUPPORT
 from .neighbours import ARITHMETIC_ID, EQ25_ID
 
 
 @njit(cache=True)
-def pair_smoothing_length(pair_h_id, hi, hj):
+def pair_smoothing_length(pair_h_id: int, hi: float, hj: float) -> float:
     """h_ij by (19) (arithmetic mean), (25) as written (h_i h_j/(h_i+h_j)) or the harmonic mean."""
     if pair_h_id == ARITHMETIC_ID:
         return 0.5 * (hi + hj)
@@ -22,7 +23,7 @@ def pair_smoothing_length(pair_h_id, hi, hj):
 
 
 @njit(cache=True, error_model="numpy")
-def pair_kernel(kernel_id, dx, hij):
+def pair_kernel(kernel_id: int, dx: float, hij: float) -> tuple[float, float]:
     """W_ij and dW_ij/dx_i (eq. 9 in 1D) of a pair at x_ij = ``dx`` with smoothing length h_ij.
 
     Evaluated as the unit kernel, W(r, h) = W(r/h, 1)/h and dW/dr = W'(r/h, 1)/h^2 (every kernel
@@ -46,7 +47,7 @@ def pair_kernel(kernel_id, dx, hij):
 
 
 @njit(cache=True, error_model="numpy")
-def gaussian_pair(dx, hij, support):
+def gaussian_pair(dx: float, hij: float, support: float) -> tuple[float, float]:
     """:func:`pair_kernel` of a Gaussian truncated at ``support`` h, branch-free (selects) so that
     a loop of it vectorises."""
     inv_h = 1.0 / hij
@@ -58,7 +59,7 @@ def gaussian_pair(dx, hij, support):
 
 
 @njit(cache=True)
-def sort_by_position(x, n_total, cell):
+def sort_by_position(x: FloatArray, n_total: int, cell: float) -> IntArray:
     """Permutation sorting x: counting sort into cells of size ``cell`` (O(N)), then an
     insertion sort that only has to reorder particles within a cell."""
     xmin = x[0]
@@ -93,8 +94,9 @@ def sort_by_position(x, n_total, cell):
 
 
 @njit(cache=True)
-def build_pairs(x, h, n_total, n_real, kernel_id, support, pair_h_id,
-                pair_i, pair_j, pair_dx, pair_w, pair_gw):
+def build_pairs(x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int,
+                support: float, pair_h_id: int, pair_i: IntArray, pair_j: IntArray,
+                pair_dx: FloatArray, pair_w: FloatArray, pair_gw: FloatArray) -> int:
     """Fill the pair arrays for the first ``n_total`` particles; return the number of pairs.
 
     Particles are ordered along x on an auxiliary cell grid (:func:`sort_by_position`), then
@@ -167,7 +169,8 @@ def build_pairs(x, h, n_total, n_real, kernel_id, support, pair_h_id,
 
 
 @njit(cache=True)
-def brute_force_pair_count(x, h, n_total, n_real, support, pair_h_id):
+def brute_force_pair_count(x: FloatArray, h: FloatArray, n_total: int, n_real: int, support: float,
+                           pair_h_id: int) -> int:
     """O(N^2) reference count of interacting pairs (tests only)."""
     count = 0
     for i in range(n_total):

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from .arrays import FloatArray, IntArray
 from .conservative_kernels import conserve_pair_range, first_non_positive_in
 from .conservative_kernels import keep_stage as serial_keep_stage
 from .conservative_kernels import mean_velocity_shift_in
@@ -31,10 +32,14 @@ from .verlet_kernels import (add_ghost_pairs, kernel_values_of, select_real_pair
 
 
 @njit(cache=True, parallel=True)
-def pairs_from_kept_ranges(x, h, order, in_index_order, right_count, left_count, span, end_ranks,
-                           n_real, n_total, kernel_id, support, pair_h_id, chunk_ranks,
-                           chunk_candidates, chunk_pairs, scratch_i, scratch_j, scratch_dx,
-                           scratch_hij, pair_i, pair_j, pair_dx, pair_w, pair_gw):
+def pairs_from_kept_ranges(x: FloatArray, h: FloatArray, order: IntArray, in_index_order: bool,
+                           right_count: IntArray, left_count: IntArray, span: IntArray,
+                           end_ranks: IntArray, n_real: int, n_total: int, kernel_id: int,
+                           support: float, pair_h_id: int, chunk_ranks: IntArray,
+                           chunk_candidates: IntArray, chunk_pairs: IntArray, scratch_i: IntArray,
+                           scratch_j: IntArray, scratch_dx: FloatArray, scratch_hij: FloatArray,
+                           pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
+                           pair_w: FloatArray, pair_gw: FloatArray) -> tuple[bool, int]:
     """:func:`fluid.verlet_kernels.pairs_from_kept_ranges` by chunks: each chunk checks its
     ranks and selects its pairs into the scratch arrays, from its first candidate's place
     (``chunk_candidates``: no chunk has more pairs than candidates); then, from the counts'
@@ -69,8 +74,11 @@ def pairs_from_kept_ranges(x, h, order, in_index_order, right_count, left_count,
 
 
 @njit(cache=True)
-def select_chunk(x, h, order, in_index_order, right_count, left_count, span, n_real, support,
-                 pair_h_id, first, last, offset, write, pair_i, pair_j, pair_dx, pair_hij):
+def select_chunk(x: FloatArray, h: FloatArray, order: IntArray, in_index_order: bool,
+                 right_count: IntArray, left_count: IntArray, span: IntArray, n_real: int,
+                 support: float, pair_h_id: int, first: int, last: int, offset: int, write: bool,
+                 pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray, pair_hij: FloatArray
+                 ) -> int:
     if in_index_order:
         return select_real_pairs_in_index_order(x, h, right_count, left_count, span, n_real,
                                                 support, pair_h_id, first, last, offset, write,
@@ -81,8 +89,10 @@ def select_chunk(x, h, order, in_index_order, right_count, left_count, span, n_r
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def summation_density(rho, m, h, ghost_src, n_real, n_total, kernel_id, pair_h_id, pair_i, pair_j,
-                      pair_w, n_pairs, chunk_ranks, chunk_pairs):
+def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: IntArray,
+                      n_real: int, n_total: int, kernel_id: int, pair_h_id: int, pair_i: IntArray,
+                      pair_j: IntArray, pair_w: FloatArray, n_pairs: int, chunk_ranks: IntArray,
+                      chunk_pairs: IntArray) -> None:
     """:func:`fluid.core_kernels.summation_density`: the self terms by chunks of particles, the
     pairs by chunks of pairs (two colours)."""
     for c in prange(chunk_ranks.size - 1):
@@ -99,8 +109,9 @@ def summation_density(rho, m, h, ghost_src, n_real, n_total, kernel_id, pair_h_i
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def equation_of_state(rho, e, gamma, ghost_src, n_real, n_total, p, c, signal, p_over_rho2,
-                      chunk_ranks):
+def equation_of_state(rho: FloatArray, e: FloatArray, gamma: float, ghost_src: IntArray,
+                      n_real: int, n_total: int, p: FloatArray, c: FloatArray, signal: FloatArray,
+                      p_over_rho2: FloatArray, chunk_ranks: IntArray) -> None:
     """:func:`fluid.core_kernels.equation_of_state` by chunks of particles (ghosts alone)."""
     for g in range(n_total - n_real):
         e[n_real + g] = e[ghost_src[g]]
@@ -111,10 +122,16 @@ def equation_of_state(rho, e, gamma, ghost_src, n_real, n_total, p, c, signal, p
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def pressure_and_artificial_viscosity(acc, dedt, signal, m, v, rho, c, h, p_over_rho2, own_share,
-                                      n_real, pair_i, pair_j, pair_dx, pair_gw, n_pairs,
-                                      pair_h_id, a, b, phi_factor, ghost_side, wall_force,
-                                      wall_power, pair_ea, pair_eb, chunk_ranks, chunk_pairs):
+def pressure_and_artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal: FloatArray,
+                                      m: FloatArray, v: FloatArray, rho: FloatArray, c: FloatArray,
+                                      h: FloatArray, p_over_rho2: FloatArray, own_share: float,
+                                      n_real: int, pair_i: IntArray, pair_j: IntArray,
+                                      pair_dx: FloatArray, pair_gw: FloatArray, n_pairs: int,
+                                      pair_h_id: int, a: float, b: float, phi_factor: float,
+                                      ghost_side: IntArray, wall_force: FloatArray,
+                                      wall_power: FloatArray, pair_ea: FloatArray,
+                                      pair_eb: FloatArray, chunk_ranks: IntArray,
+                                      chunk_pairs: IntArray) -> None:
     """:func:`fluid.core_kernels.pressure_and_artificial_viscosity` by chunks of pairs."""
     for chunk in prange(chunk_ranks.size - 1):  # (c is the sound speed)
         first, last = chunk_ranks[chunk], chunk_ranks[chunk + 1]
@@ -138,9 +155,12 @@ def pressure_and_artificial_viscosity(acc, dedt, signal, m, v, rho, c, h, p_over
 
 
 @njit(cache=True, parallel=True)
-def rk_stage(alpha, beta_dt, n, x0, v0, e0, rho0, x, v, e, rho, acc, dedt, drho, integrate_rho,
-             save_start, weight_dt, wall_force, wall_power, wall_impulse, wall_work, check,
-             check_energy, chunk_ranks):
+def rk_stage(alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArray, e0: FloatArray,
+             rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray, rho: FloatArray,
+             acc: FloatArray, dedt: FloatArray, drho: FloatArray, integrate_rho: bool,
+             save_start: bool, weight_dt: float, wall_force: FloatArray, wall_power: FloatArray,
+             wall_impulse: FloatArray, wall_work: FloatArray, check: bool, check_energy: bool,
+             chunk_ranks: IntArray) -> int:
     """:func:`fluid.step_kernels.rk_stage` by chunks of particles; the same first bad particle."""
     for side in range(2):
         wall_impulse[side] += weight_dt * wall_force[side]
@@ -157,7 +177,7 @@ def rk_stage(alpha, beta_dt, n, x0, v0, e0, rho0, x, v, e, rho, acc, dedt, drho,
 
 
 @njit(cache=True)
-def first_found(per_chunk):
+def first_found(per_chunk: IntArray) -> int:
     """The first chunk's result that is >= 0 (chunks in order), else -1."""
     for c in range(per_chunk.size):
         if per_chunk[c] >= 0:
@@ -166,8 +186,9 @@ def first_found(per_chunk):
 
 
 @njit(cache=True, parallel=True)
-def time_step(h, signal, force_signal, force_limited, e, dedt, n_real, courant, force_factor,
-              energy_factor, chunk_ranks):
+def time_step(h: FloatArray, signal: FloatArray, force_signal: FloatArray, force_limited: bool,
+              e: FloatArray, dedt: FloatArray, n_real: int, courant: float, force_factor: float,
+              energy_factor: float, chunk_ranks: IntArray) -> tuple[float, int, int]:
     """:func:`fluid.step_kernels.time_step` by chunks; the minima combined in chunk order (the
     same step and particle)."""
     n_chunks = chunk_ranks.size - 1
@@ -188,9 +209,12 @@ def time_step(h, signal, force_signal, force_limited, e, dedt, n_real, courant, 
 
 
 @njit(cache=True, parallel=True)
-def keep_stage(k, v, ghost_src, ghost_side, n_real, n_ghosts, keep_v, keep_src, keep_side,
-               keep_n_ghosts, copy_pairs, n_pairs, pair_i, pair_j, pair_ea, pair_eb, keep_i,
-               keep_j, keep_ea, keep_eb, chunk_ranks):
+def keep_stage(k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray, n_real: int,
+               n_ghosts: int, keep_v: FloatArray, keep_src: IntArray, keep_side: IntArray,
+               keep_n_ghosts: IntArray, copy_pairs: bool, n_pairs: int, pair_i: IntArray,
+               pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, keep_i: IntArray,
+               keep_j: IntArray, keep_ea: FloatArray, keep_eb: FloatArray, chunk_ranks: IntArray
+               ) -> None:
     """:func:`fluid.conservative_kernels.keep_stage`: the ghosts by the serial kernel, the
     velocities and pairs by chunks (any split of the pairs serves a copy)."""
     serial_keep_stage(k, v, ghost_src, ghost_side, 0, n_ghosts, keep_v, keep_src, keep_side,
@@ -209,7 +233,8 @@ def keep_stage(k, v, ghost_src, ghost_side, n_real, n_ghosts, keep_v, keep_src, 
 
 
 @njit(cache=True, parallel=True)
-def mean_velocity_shift(v_start, v, keep_v, n_stages, n_real, shift, chunk_ranks):
+def mean_velocity_shift(v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int,
+                        n_real: int, shift: FloatArray, chunk_ranks: IntArray) -> None:
     """:func:`fluid.conservative_kernels.mean_velocity_shift` by chunks of particles."""
     for c in prange(chunk_ranks.size - 1):
         mean_velocity_shift_in(v_start, v, keep_v, n_stages, chunk_ranks[c], chunk_ranks[c + 1],
@@ -217,8 +242,10 @@ def mean_velocity_shift(v_start, v, keep_v, n_stages, n_real, shift, chunk_ranks
 
 
 @njit(cache=True, parallel=True)
-def conserve_stage_pairs(weight_dt, shift, n_pairs, pair_i, pair_j, pair_ea, pair_eb, n_real,
-                         ghost_src, ghost_side, m, e, wall_work, chunk_pairs):
+def conserve_stage_pairs(weight_dt: float, shift: FloatArray, n_pairs: int, pair_i: IntArray,
+                         pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, n_real: int,
+                         ghost_src: IntArray, ghost_side: IntArray, m: FloatArray, e: FloatArray,
+                         wall_work: FloatArray, chunk_pairs: IntArray) -> None:
     """:func:`fluid.conservative_kernels.conserve_stage_pairs` by chunks of pairs (two colours;
     the ghost pairs, which add to the wall's work, alone)."""
     n_chunks = chunk_pairs.size - 1
@@ -233,7 +260,7 @@ def conserve_stage_pairs(weight_dt, shift, n_pairs, pair_i, pair_j, pair_ea, pai
 
 
 @njit(cache=True, parallel=True)
-def first_non_positive(e, n_real, chunk_ranks):
+def first_non_positive(e: FloatArray, n_real: int, chunk_ranks: IntArray) -> int:
     """:func:`fluid.conservative_kernels.first_non_positive` by chunks; the same particle."""
     n_chunks = chunk_ranks.size - 1
     found = np.empty(n_chunks, dtype=np.int64)
@@ -243,7 +270,8 @@ def first_non_positive(e, n_real, chunk_ranks):
 
 
 @njit(cache=True, parallel=True)
-def variable_smoothing_length(h, h0, rho0, rho, n_real, chunk_ranks):
+def variable_smoothing_length(h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray,
+                              n_real: int, chunk_ranks: IntArray) -> None:
     """:func:`fluid.effect_kernels.variable_smoothing_length` in 1D by chunks of particles."""
     for c in prange(chunk_ranks.size - 1):
         first, last = chunk_ranks[c], chunk_ranks[c + 1]
@@ -251,7 +279,7 @@ def variable_smoothing_length(h, h0, rho0, rho, n_real, chunk_ranks):
 
 
 @njit(cache=True)
-def smoothing_length_1d(h, h0, rho0, rho):
+def smoothing_length_1d(h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray) -> None:
     """h = h0 rho0 / rho, eq. (24) in 1D, on views (a loop from 0 vectorises)."""
     for i in range(h.size):
         h[i] = h0[i] * rho0[i] / rho[i]

@@ -6,12 +6,14 @@ import math
 
 from numba import njit
 
+from .arrays import FloatArray
+
 #: what :func:`time_step`'s limit code names
 CFL_LIMIT, FORCE_LIMIT, ENERGY_LIMIT = 0, 1, 2
 
 
 @njit(cache=True)
-def largest(values, n):
+def largest(values: FloatArray, n: int) -> float:
     """max(values[:n]) (a compiled loop costs less than numpy's call overhead at this size)."""
     top = values[0]
     for k in range(1, n):
@@ -20,7 +22,7 @@ def largest(values, n):
 
 
 @njit(cache=True)
-def smallest_ratio(h, signal, first, last):
+def smallest_ratio(h: FloatArray, signal: FloatArray, first: int, last: int) -> tuple[float, int]:
     """``(min_i h_i / signal_i, i)`` over the particles ``first .. last-1`` with signal_i > 0,
     the first such i on ties; ``(inf, -1)`` if none."""
     best = math.inf
@@ -35,7 +37,8 @@ def smallest_ratio(h, signal, first, last):
 
 
 @njit(cache=True)
-def smallest_energy_ratio(e, dedt, first, last):
+def smallest_energy_ratio(e: FloatArray, dedt: FloatArray, first: int, last: int
+                          ) -> tuple[float, int]:
     """``(min_i e_i / -de_i/dt, i)`` over the particles ``first .. last-1`` whose e falls."""
     best = math.inf
     at = -1
@@ -49,7 +52,9 @@ def smallest_energy_ratio(e, dedt, first, last):
 
 
 @njit(cache=True)
-def step_limits_in(h, signal, force_signal, force_limited, e, dedt, first, last):
+def step_limits_in(h: FloatArray, signal: FloatArray, force_signal: FloatArray,
+                   force_limited: bool, e: FloatArray, dedt: FloatArray, first: int, last: int
+                   ) -> tuple[float, int, float, int, float, int]:
     """The three ratios of :func:`time_step` over particles ``first .. last-1``:
     ``(cfl, i_cfl, force, i_force, energy, i_energy)`` (force ``(inf, -1)`` unless
     ``force_limited``)."""
@@ -62,8 +67,9 @@ def step_limits_in(h, signal, force_signal, force_limited, e, dedt, first, last)
 
 
 @njit(cache=True)
-def step_from_limits(cfl, i_cfl, force, i_force, energy, i_energy, courant, force_factor,
-                     energy_factor):
+def step_from_limits(cfl: float, i_cfl: int, force: float, i_force: int, energy: float,
+                     i_energy: int, courant: float, force_factor: float, energy_factor: float
+                     ) -> tuple[float, int, int]:
     """:func:`time_step`'s result from the smallest ratios."""
     dt, at, limit = courant * cfl, i_cfl, CFL_LIMIT
     if force_factor * force < dt:
@@ -74,8 +80,9 @@ def step_from_limits(cfl, i_cfl, force, i_force, energy, i_energy, courant, forc
 
 
 @njit(cache=True)
-def time_step(h, signal, force_signal, force_limited, e, dedt, n_real, courant, force_factor,
-              energy_factor):
+def time_step(h: FloatArray, signal: FloatArray, force_signal: FloatArray, force_limited: bool,
+              e: FloatArray, dedt: FloatArray, n_real: int, courant: float, force_factor: float,
+              energy_factor: float) -> tuple[float, int, int]:
     """Time step of the CFL condition (26), the force criterion and the energy-step criterion.
 
     dt = min(courant * min_i h_i / signal_i, force_factor * min_i h_i / force_signal_i,
@@ -97,14 +104,15 @@ def time_step(h, signal, force_signal, force_limited, e, dedt, n_real, courant, 
 
 
 @njit(cache=True)
-def cfl_step(h, signal, n_real, courant):
+def cfl_step(h: FloatArray, signal: FloatArray, n_real: int, courant: float) -> float:
     """Time step by the CFL condition (26) alone: dt = courant * min_i h_i / signal_i."""
     dt, _ = smallest_ratio(h, signal, 0, n_real)
     return courant * dt
 
 
 @njit(cache=True)
-def nearest_to_wall(x, v, n_real, wall_x, side):
+def nearest_to_wall(x: FloatArray, v: FloatArray, n_real: int, wall_x: float, side: int
+                    ) -> tuple[int, float, float]:
     """``(i, gap, velocity)`` of the real particle nearest to wall ``side`` (0 = left): its
     distance into the gas (negative when beyond the wall) and its velocity towards the gas."""
     best = 0
@@ -118,9 +126,12 @@ def nearest_to_wall(x, v, n_real, wall_x, side):
 
 
 @njit(cache=True)
-def rk_stage(alpha, beta_dt, n, x0, v0, e0, rho0, x, v, e, rho, acc, dedt, drho, integrate_rho,
-             save_start, weight_dt, wall_force, wall_power, wall_impulse, wall_work, check,
-             check_energy):
+def rk_stage(alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArray, e0: FloatArray,
+             rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray, rho: FloatArray,
+             acc: FloatArray, dedt: FloatArray, drho: FloatArray, integrate_rho: bool,
+             save_start: bool, weight_dt: float, wall_force: FloatArray, wall_power: FloatArray,
+             wall_impulse: FloatArray, wall_work: FloatArray, check: bool, check_energy: bool
+             ) -> int:
     """One Shu–Osher stage in place on (x, v, e[, rho]); dx/dt = v is eq. (23).
 
     With ``save_start`` (the first stage, which starts from U(n)) the state is first copied to
@@ -140,8 +151,11 @@ def rk_stage(alpha, beta_dt, n, x0, v0, e0, rho0, x, v, e, rho, acc, dedt, drho,
 
 
 @njit(cache=True)
-def rk_update(alpha, beta_dt, first, last, x0, v0, e0, rho0, x, v, e, rho, acc, dedt, drho,
-              integrate_rho, save_start, check, check_energy):
+def rk_update(alpha: float, beta_dt: float, first: int, last: int, x0: FloatArray, v0: FloatArray,
+              e0: FloatArray, rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray,
+              rho: FloatArray, acc: FloatArray, dedt: FloatArray, drho: FloatArray,
+              integrate_rho: bool, save_start: bool, check: bool, check_energy: bool
+              ) -> tuple[int, int]:
     """The particle loop of :func:`rk_stage` over ``first .. last-1``: ``(bad, bad_rho)``, the
     first particle whose x, v (or e) and the first whose integrated rho is not physical (-1 if
     none).  On views from 0: a loop from a variable start is not vectorised."""

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 from numba import njit
 
+from .arrays import FloatArray, IntArray
 from .kernels import GAUSSIAN_ID, GAUSSIAN_SUPPORT, WIDE_GAUSSIAN_ID, WIDE_GAUSSIAN_SUPPORT
 from .neighbour_kernels import gaussian_pair, pair_kernel, pair_smoothing_length
 
 
 @njit(cache=True)
-def count_ranges(x, h, order, n_real, reach_factor, right_count, left_count, span, end_ranks):
+def count_ranges(x: FloatArray, h: FloatArray, order: IntArray, n_real: int, reach_factor: float,
+                 right_count: IntArray, left_count: IntArray, span: IntArray, end_ranks: IntArray
+                 ) -> int:
     """Neighbours of each rank within ``reach_factor * h_i`` on each side (contiguous ranks),
     the candidate span of each rank (a+1 .. a+span_a covers a's own right range and every b
     whose left range reaches a) and the end ranks of :func:`add_ghost_pairs`.  Returns the
@@ -46,8 +49,11 @@ def count_ranges(x, h, order, n_real, reach_factor, right_count, left_count, spa
 
 
 @njit(cache=True)
-def select_real_pairs(x, h, order, right_count, left_count, span, n_real, support, pair_h_id,
-                      first, last, offset, write, pair_i, pair_j, pair_dx, pair_hij):
+def select_real_pairs(x: FloatArray, h: FloatArray, order: IntArray, right_count: IntArray,
+                      left_count: IntArray, span: IntArray, n_real: int, support: float,
+                      pair_h_id: int, first: int, last: int, offset: int, write: bool,
+                      pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray, pair_hij: FloatArray
+                      ) -> int:
     """Check (i) and (ii) of :mod:`fluid.verlet_list` and select the candidates within support of
     the ranks ``first .. last-1``, in one pass; with ``write``, into the arrays from ``offset``.
 
@@ -92,9 +98,11 @@ def select_real_pairs(x, h, order, right_count, left_count, span, n_real, suppor
 
 
 @njit(cache=True)
-def select_real_pairs_in_index_order(x, h, right_count, left_count, span, n_real, support,
-                                     pair_h_id, first, last, offset, write, pair_i, pair_j,
-                                     pair_dx, pair_hij):
+def select_real_pairs_in_index_order(x: FloatArray, h: FloatArray, right_count: IntArray,
+                                     left_count: IntArray, span: IntArray, n_real: int,
+                                     support: float, pair_h_id: int, first: int, last: int,
+                                     offset: int, write: bool, pair_i: IntArray, pair_j: IntArray,
+                                     pair_dx: FloatArray, pair_hij: FloatArray) -> int:
     """:func:`select_real_pairs` when the order is the identity (rank = index), the usual case
     in 1D: the particles are placed in index order and do not overtake each other.  The same
     pairs in the same order, without the order lookups (measured 10 % faster).
@@ -128,7 +136,8 @@ def select_real_pairs_in_index_order(x, h, right_count, left_count, span, n_real
 
 
 @njit(cache=True)
-def pair_kernel_values(kernel_id, n_pairs, pair_dx, pair_w, pair_gw):
+def pair_kernel_values(kernel_id: int, n_pairs: int, pair_dx: FloatArray, pair_w: FloatArray,
+                       pair_gw: FloatArray) -> None:
     """W and dW/dx_i of the selected pairs, whose h_ij the selection left in ``pair_w``.
 
     A loop of its own, without the selection's branches, so that successive kernel evaluations
@@ -145,7 +154,8 @@ def pair_kernel_values(kernel_id, n_pairs, pair_dx, pair_w, pair_gw):
 
 
 @njit(cache=True, error_model="numpy")
-def kernel_values_of(kernel_id, dx, hij, w, gw):
+def kernel_values_of(kernel_id: int, dx: FloatArray, hij: FloatArray, w: FloatArray, gw: FloatArray
+                     ) -> None:
     """W and dW/dx_i of the pairs at ``dx`` with smoothing lengths ``hij`` into ``w``, ``gw``:
     :func:`pair_kernel_values` out of place, on equal-length views (views from 0, not ranges: a
     loop from a variable start measured 6x slower, not vectorised; and in place, where ``hij`` is
@@ -160,7 +170,7 @@ def kernel_values_of(kernel_id, dx, hij, w, gw):
 
 
 @njit(cache=True)
-def first_rank_above(x, order, n_real, value):
+def first_rank_above(x: FloatArray, order: IntArray, n_real: int, value: float) -> int:
     """Smallest rank whose x exceeds ``value`` (n_real if none): a binary search."""
     lo = 0
     hi = n_real
@@ -174,8 +184,10 @@ def first_rank_above(x, order, n_real, value):
 
 
 @njit(cache=True)
-def add_ghost_pairs(x, h, order, end_ranks, n_real, n_total, kernel_id, support, pair_h_id,
-                    count, pair_i, pair_j, pair_dx, pair_w, pair_gw):
+def add_ghost_pairs(x: FloatArray, h: FloatArray, order: IntArray, end_ranks: IntArray,
+                    n_real: int, n_total: int, kernel_id: int, support: float, pair_h_id: int,
+                    count: int, pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
+                    pair_w: FloatArray, pair_gw: FloatArray) -> int:
     """Append the pairs of each ghost with the real particles within support, by rank.
 
     A pair is within support * h_ij <= support * max(h_ghost, h_real), so a real particle pairs
@@ -227,9 +239,12 @@ def add_ghost_pairs(x, h, order, end_ranks, n_real, n_total, kernel_id, support,
 
 
 @njit(cache=True)
-def pairs_from_kept_ranges(x, h, order, in_index_order, right_count, left_count, span,
-                           end_ranks, n_real, n_total, kernel_id, support, pair_h_id, pair_i,
-                           pair_j, pair_dx, pair_w, pair_gw):
+def pairs_from_kept_ranges(x: FloatArray, h: FloatArray, order: IntArray, in_index_order: bool,
+                           right_count: IntArray, left_count: IntArray, span: IntArray,
+                           end_ranks: IntArray, n_real: int, n_total: int, kernel_id: int,
+                           support: float, pair_h_id: int, pair_i: IntArray, pair_j: IntArray,
+                           pair_dx: FloatArray, pair_w: FloatArray, pair_gw: FloatArray
+                           ) -> tuple[bool, int]:
     """A stage's whole pair list in one compiled call (each call costs ~1 us of dispatch).
 
     Returns ``(False, 0)`` if the kept ranges no longer hold (a search is needed), else
