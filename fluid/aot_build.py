@@ -16,15 +16,17 @@ import importlib
 import sys
 import tempfile
 from pathlib import Path
+from typing import Any
 
 
 def build(path: Path) -> Path:
-    from numba.pycc import CC
     import numba.pycc.compiler as pycc_compiler
+    from numba.core.compiler import Compiler
+    from numba.pycc import CC
 
     from . import compiled
 
-    error_models = {}
+    error_models: dict[object, str] = {}
     cc = CC(path.name.split(".")[0])
     cc.target_cpu = "host"
     cc.verbose = False
@@ -36,11 +38,14 @@ def build(path: Path) -> Path:
             cc.export(name, compiled.numba_signature(compact))(dispatcher.py_func)
     original = pycc_compiler.compile_extra
 
-    def with_own_options(typingctx, targetctx, func, args, return_type, flags, locals, library):
+    # numba's own signature (pipeline_class included), its compiler's objects typed as numba does
+    def with_own_options(typingctx: Any, targetctx: Any, func: Any, args: Any, return_type: Any,
+                         flags: Any, locals: Any, library: Any = None,
+                         pipeline_class: Any = Compiler) -> Any:
         own = flags.copy()
         own.error_model = error_models[func]
         return original(typingctx, targetctx, func, args, return_type, own, locals=locals,
-                        library=library)
+                        library=library, pipeline_class=pipeline_class)
 
     pycc_compiler.compile_extra = with_own_options
     try:
@@ -58,7 +63,7 @@ def build(path: Path) -> Path:
     return path
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) > 1:
         print("usage: python -m fluid.aot_build [PATH]", file=sys.stderr)

@@ -39,6 +39,8 @@ import platform
 import subprocess
 import sys
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 MODE_ENV = "FSI_FMI_KERNELS"
 DIR_ENV = "FSI_FMI_KERNEL_DIR"
@@ -107,7 +109,7 @@ ENTRY_POINTS = {
 
 def numba_signature(compact: str) -> str:
     """``"(f, i)(F, i)"`` -> ``"Tuple((float64, int64))(float64[::1], int64)"``."""
-    def types(text: str) -> list:
+    def types(text: str) -> list[str]:
         return [_TYPES[t.strip()] for t in text.split(",") if t.strip()]
 
     if compact.startswith("("):  # a tuple result
@@ -183,8 +185,10 @@ def module_path(digest: str) -> Path:
     return kernel_cache_dir() / (module_name(digest) + importlib.machinery.EXTENSION_SUFFIXES[0])
 
 
-def _import_extension(name: str, path: Path):
+def _import_extension(name: str, path: Path) -> ModuleType:
     spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"{path} is not an extension module this Python can load")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -194,7 +198,7 @@ class AotUnavailable(RuntimeError):
     """The AOT module cannot be built or loaded here (the message says why)."""
 
 
-def ensure_aot_module(build: bool = True):
+def ensure_aot_module(build: bool = True) -> ModuleType:
     """The AOT module for the current sources, built first (under a lock) if needed."""
     digest = source_hash()
     path = module_path(digest)
@@ -223,7 +227,7 @@ def ensure_aot_module(build: bool = True):
 
 
 @contextlib.contextmanager
-def _locked(lock_path: Path):
+def _locked(lock_path: Path) -> Iterator[None]:
     import fcntl
     with open(lock_path, "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
@@ -233,7 +237,7 @@ def _locked(lock_path: Path):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
-def _jit_functions() -> dict:
+def _jit_functions() -> dict[str, Callable[..., Any]]:
     functions = {}
     for module, names in ENTRY_POINTS.items():
         source = importlib.import_module(f"{__package__}.{module}")
@@ -241,7 +245,7 @@ def _jit_functions() -> dict:
     return functions
 
 
-def _load() -> tuple[dict, str]:
+def _load() -> tuple[dict[str, Callable[..., Any]], str]:
     """``({name: function}, source)``: source is ``"aot"`` or ``"jit"``."""
     mode = _mode()
     if mode != "jit":
@@ -261,3 +265,33 @@ def _load() -> tuple[dict, str]:
 _FUNCTIONS, SOURCE = _load()
 globals().update(_FUNCTIONS)
 
+if TYPE_CHECKING:  # the names bound above from _load(), with the kernels' own signatures
+    from .conservative_kernels import conserve_step as conserve_step
+    from .conservative_kernels import keep_stage as keep_stage
+    from .core_kernels import continuity_rate as continuity_rate
+    from .core_kernels import copy_to_ghosts as copy_to_ghosts
+    from .core_kernels import equation_of_state as equation_of_state
+    from .core_kernels import pressure_and_artificial_viscosity as pressure_and_artificial_viscosity
+    from .core_kernels import pressure_force as pressure_force
+    from .core_kernels import shepard_normalise as shepard_normalise
+    from .core_kernels import summation_density as summation_density
+    from .effect_kernels import artificial_conduction as artificial_conduction
+    from .effect_kernels import artificial_viscosity as artificial_viscosity
+    from .effect_kernels import body_force as body_force
+    from .effect_kernels import ghost_pressure_push as ghost_pressure_push
+    from .effect_kernels import make_mirror_ghosts as make_mirror_ghosts
+    from .effect_kernels import strain_rate as strain_rate
+    from .effect_kernels import variable_smoothing_length as variable_smoothing_length
+    from .effect_kernels import viscous_stress as viscous_stress
+    from .effect_kernels import wall_interpolation as wall_interpolation
+    from .effect_kernels import wall_repulsion as wall_repulsion
+    from .kernel_functions import kernel_values as kernel_values
+    from .neighbour_kernels import build_pairs as build_pairs
+    from .neighbour_kernels import sort_by_position as sort_by_position
+    from .step_kernels import cfl_step as cfl_step
+    from .step_kernels import largest as largest
+    from .step_kernels import nearest_to_wall as nearest_to_wall
+    from .step_kernels import rk_stage as rk_stage
+    from .step_kernels import time_step as time_step
+    from .verlet_kernels import count_ranges as count_ranges
+    from .verlet_kernels import pairs_from_kept_ranges as pairs_from_kept_ranges

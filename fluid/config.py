@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 from .density import DENSITY_MODELS
 from .effects import EFFECTS
@@ -20,7 +20,7 @@ PAIR_SMOOTHING = {"arithmetic": 0, "eq25": 1, "harmonic": 2}
 SELF_PAIR_H = {"arithmetic": 1.0, "eq25": 0.5, "harmonic": 1.0}
 
 
-def _summaries(registry) -> str:
+def _summaries(registry: Mapping[str, type]) -> str:
     return "; ".join(f"{name}: {(cls.__doc__ or '').strip().splitlines()[0]}" for name, cls in registry.items())
 
 
@@ -62,11 +62,11 @@ _DEFAULT = {p.name: p.default for p in OPTIONS}
 
 # Measured on Sod (README, "Sod"): variable h is needed in the rarefaction, where a constant h
 # loses its neighbours as the gas expands and the profile breaks.
-DEFAULT_EFFECTS = {"artificial_viscosity": {}, "mirror_particles": {},
+DEFAULT_EFFECTS: dict[str, dict[str, Any]] = {"artificial_viscosity": {}, "mirror_particles": {},
                    "variable_smoothing_length": {}}
 
 
-def _number(name: str, value: Any, allowed: str, ok) -> float:
+def _number(name: str, value: Any, allowed: str, ok: Callable[[float], bool]) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
             or not ok(value):
         raise ConfigError(f"{name} = {value!r}: allowed is {allowed}")
@@ -83,7 +83,7 @@ class GasRegion:
     u: float
     p: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("x_start", "x_end", "u"):
             object.__setattr__(self, name, _number(f"GasRegion.{name}", getattr(self, name),
                                                    "a finite number", lambda v: True))
@@ -225,7 +225,7 @@ class FluidConfig:
     max_substeps: int = _DEFAULT["max_substeps"]
     threads: int = _DEFAULT["threads"]
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         regions = tuple(self.regions)
         if not regions or not all(isinstance(r, GasRegion) for r in regions):
             raise ConfigError(f"regions = {self.regions!r}: allowed is a non-empty sequence of "

@@ -31,13 +31,22 @@ particles; ``conservative_energy_step=False`` switches it off.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from . import compiled
+from .arrays import FloatArray, IntArray
 from .relocated import forward
 
+#: a stage's pair list: i, j and the energy coefficients A_p, B_p
+PairArrays = tuple[IntArray, IntArray, FloatArray, FloatArray]
 
-def __getattr__(name):
+if TYPE_CHECKING:
+    from .workspace import Workspace
+
+
+def __getattr__(name: str) -> Any:
     """The compiled passes live in :mod:`fluid.conservative_kernels`."""
     return forward(__name__, "conservative_kernels", name)
 
@@ -51,7 +60,7 @@ class StageRecord:
     pair arrays (two sets of pair arrays made the neighbour search 30 % slower: cache).
     """
 
-    def __init__(self, n_stages: int, n_real: int):
+    def __init__(self, n_stages: int, n_real: int) -> None:
         self.n_stages = n_stages
         self.count = np.zeros(n_stages, dtype=np.int64)
         self.weight_dt = np.zeros(n_stages)
@@ -60,10 +69,11 @@ class StageRecord:
         self.n_ghosts = np.zeros(n_stages, dtype=np.int64)
         self._ghost_rows(16)
         self._pair_rows(4 * n_real)
-        self._live = None
-        self.chunk_pairs = [None] * n_stages  # each stage's pair chunks, with threads
+        self._live: PairArrays | None = None
+        # each stage's pair chunks, with threads
+        self.chunk_pairs: list[IntArray | None] = [None] * n_stages
 
-    def _grown(self, name: str, shape, dtype):
+    def _grown(self, name: str, shape: tuple[int, int], dtype: type[np.generic]) -> np.ndarray:
         new = np.zeros(shape, dtype=dtype)
         old = getattr(self, name, None)
         if old is not None:  # keep the stages of this step already recorded
@@ -81,7 +91,7 @@ class StageRecord:
         self.ea = self._grown("ea", rows, np.float64)
         self.eb = self._grown("eb", rows, np.float64)
 
-    def keep(self, k: int, ws) -> None:
+    def keep(self, k: int, ws: Workspace) -> None:
         pairs = ws.pairs
         self.count[k] = pairs.count
         n_ghosts = ws.n_total - ws.n_real
@@ -98,19 +108,25 @@ class StageRecord:
                               pairs.count, pairs.i, pairs.j, pairs.ea, pairs.eb, self.i, self.j,
                               self.ea, self.eb)
 
-    def _stage_pairs(self, k: int):
+    def _stage_pairs(self, k: int) -> PairArrays:
         if k == self.n_stages - 1:
-            return self._live
+            return self._recorded_live()
         return self.i[k], self.j[k], self.ea[k], self.eb[k]
 
-    def conserve(self, weights, dt, v_start, ws, wall_work) -> int:
+    def _recorded_live(self) -> PairArrays:
+        if self._live is None:
+            raise RuntimeError("the conservative step needs the last stage kept (StageRecord.keep)")
+        return self._live
+
+    def conserve(self, weights: FloatArray, dt: float, v_start: FloatArray, ws: Workspace,
+                 wall_work: FloatArray) -> int:
         """Apply the step's correction; the first particle left with e <= 0, else -1."""
         n = ws.n_real
         if not ws.parallel:
             np.multiply(weights, dt, out=self.weight_dt)
             return compiled.conserve_step(self.weight_dt, v_start, ws.v, self.v, self.shift,
                                           self.count, self.i, self.j, self.ea, self.eb,
-                                          *self._live, n, self.ghost_src, self.ghost_side,
+                                          *self._recorded_live(), n, self.ghost_src, self.ghost_side,
                                           self.n_ghosts, ws.m, ws.e, wall_work)
         kernels = ws.kernels
         kernels.mean_velocity_shift(v_start, ws.v, self.v, self.n_stages, n, self.shift)

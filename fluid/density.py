@@ -6,29 +6,35 @@ time and supplies ``rate(ws)``.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from .compiled import continuity_rate, copy_to_ghosts, shepard_normalise
+from .params import Param
+
+if TYPE_CHECKING:
+    from .workspace import Workspace
 
 
 class DensityModel:
     """Base of the density registry entries."""
 
-    PARAMS = ()
+    PARAMS: tuple[Param, ...] = ()
     INTEGRATED = False
 
-    def __init__(self, params: dict):
+    def __init__(self, params: dict[str, Any]) -> None:
         self.params = params
 
-    def compute(self, ws) -> None:  # pragma: no cover - interface
+    def compute(self, ws: Workspace) -> None:  # pragma: no cover - interface
         raise NotImplementedError
 
-    def rate(self, ws) -> None:
+    def rate(self, ws: Workspace) -> None:
         """Density rate (only for integrated models)."""
 
 
 class SummationDensity(DensityModel):
     """Density by summation over the neighbours, eq. (10)."""
 
-    def compute(self, ws) -> None:
+    def compute(self, ws: Workspace) -> None:
         pairs = ws.pairs
         ws.kernels.summation_density(ws.rho, ws.m, ws.h, ws.ghost_src, ws.n_real, ws.n_total,
                                      ws.kernel_id, ws.pair_h_id, pairs.i, pairs.j, pairs.w,
@@ -46,7 +52,7 @@ class NormalisedDensity(DensityModel):
     L1(rho) = 9.4e-2 at 400 particles, against 1.9e-3 for (10).
     """
 
-    def compute(self, ws) -> None:
+    def compute(self, ws: Workspace) -> None:
         pairs = ws.pairs
         ws.kernels.summation_density(ws.rho, ws.m, ws.h, ws.ghost_src, ws.n_real, ws.n_total,
                                      ws.kernel_id, ws.pair_h_id, pairs.i, pairs.j, pairs.w,
@@ -60,10 +66,10 @@ class ContinuityDensity(DensityModel):
 
     INTEGRATED = True
 
-    def compute(self, ws) -> None:
+    def compute(self, ws: Workspace) -> None:
         copy_to_ghosts(ws.rho, ws.ghost_src, ws.n_real, ws.n_total)
 
-    def rate(self, ws) -> None:
+    def rate(self, ws: Workspace) -> None:
         pairs = ws.pairs
         continuity_rate(ws.drho, ws.m, ws.v, ws.n_real, pairs.i, pairs.j, pairs.gw, pairs.count)
 

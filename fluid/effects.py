@@ -12,39 +12,52 @@ receives the solver workspace (arrays and the pair list; see :mod:`fluid.core_ke
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
-from .compiled import (artificial_conduction, artificial_viscosity, body_force, make_mirror_ghosts,
-                       strain_rate, viscous_stress, wall_repulsion)
+from .arrays import FloatArray
+from .compiled import (
+    artificial_conduction,
+    artificial_viscosity,
+    body_force,
+    make_mirror_ghosts,
+    strain_rate,
+    viscous_stress,
+    wall_repulsion,
+)
 from .params import ConfigError, Param
+
+if TYPE_CHECKING:
+    from .workspace import InitialSetup, Workspace
 
 
 class Effect:
     """Base of the effect registry entries."""
 
-    PARAMS: tuple = ()
+    PARAMS: tuple[Param, ...] = ()
     PHASE = "rates"
     #: whether ``apply`` raises ``ws.force_signal`` (the force criterion's signal speed)
     FORCE_LIMITED = False
 
-    def __init__(self, params: dict, setup):
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         """``setup`` is the solver's :class:`fluid.workspace.InitialSetup` (spacing at walls, c0)."""
         self.params = params
 
-    def apply(self, ws) -> None:  # pragma: no cover - interface
+    def apply(self, ws: Workspace) -> None:  # pragma: no cover - interface
         raise NotImplementedError
 
-    def energy(self, ws) -> dict:
+    def energy(self, ws: Workspace) -> dict[str, float]:
         """Energies this effect adds to the balance (e.g. a potential), ``{name: J/m^2}``."""
         return {}
 
-    def signal_floor(self, h: np.ndarray):
+    def signal_floor(self, h: FloatArray) -> float | FloatArray:
         """The smallest signal speed of the CFL condition (26) this effect imposes on each
         particle (0 when none); the solver's initial step, the reference of the collapse test,
         includes it."""
         return 0.0
 
-    def force_signal_floor(self, h: np.ndarray):
+    def force_signal_floor(self, h: FloatArray) -> float | FloatArray:
         """The same for the force criterion (``FluidConfig.force_step_factor``): the smallest
         sqrt(h |a|) this effect imposes (0 when none)."""
         return 0.0
@@ -60,11 +73,11 @@ class ArtificialViscosity(Effect):
               low=0.0, low_open=True, high=1.0),
     )
 
-    def __init__(self, params, setup):
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
         self.a, self.b, self.phi_factor = params["a"], params["b"], params["phi_factor"]
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         p = ws.pairs
         artificial_viscosity(ws.acc, ws.dedt, ws.signal, ws.m, ws.v, ws.rho, ws.c, ws.h,
                              ws.n_real, p.i, p.j, p.dx, p.gw, p.count, ws.pair_h_id, self.a,
@@ -77,11 +90,11 @@ class PhysicalViscosity(Effect):
 
     PARAMS = (Param("mu", float, 1.8e-5, "dynamic viscosity [Pa s]", low=0.0),)
 
-    def __init__(self, params, setup):
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
         self.mu = params["mu"]
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         p = ws.pairs
         strain_rate(ws.scratch, ws.m, ws.v, ws.rho, ws.n_real, p.i, p.j, p.gw, p.count,
                     ws.ghost_src, ws.n_total)
@@ -109,7 +122,7 @@ class WallRepulsion(Effect):
     )
     FORCE_LIMITED = True
 
-    def __init__(self, params, setup):
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
         if params["n1"] <= params["n2"]:
             raise ConfigError(f"effects.wall_repulsion.n1 = {params['n1']!r}: allowed is an "
@@ -119,7 +132,7 @@ class WallRepulsion(Effect):
         self.strength = params["strength_factor"] * setup.sound_speed_max ** 2
         self.n1, self.n2 = float(params["n1"]), float(params["n2"])
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         wall_repulsion(ws.acc, ws.force_signal, ws.m, ws.x, ws.v, ws.h, ws.n_real, ws.wall_x,
                        ws.wall_v, ws.wall_active, self.r0, self.strength, self.n1, self.n2,
                        ws.wall_force, ws.wall_power)
@@ -134,7 +147,7 @@ class MirrorParticles(Effect):
 
     PHASE = "ghosts"
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         ws.make_ghosts(make_mirror_ghosts)
 
 
@@ -143,7 +156,7 @@ class VariableSmoothingLength(Effect):
 
     PHASE = "smoothing"
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         ws.kernels.variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 1)
 
 
@@ -164,11 +177,11 @@ class HeatConduction(Effect):
               low=0.0),
     )
 
-    def __init__(self, params, setup):
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
         self.alpha, self.alpha_pressure = params["alpha"], params["alpha_pressure"]
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         p = ws.pairs
         artificial_conduction(ws.dedt, ws.signal, ws.m, ws.v, ws.e, ws.rho, ws.p, ws.c,
                               ws.n_real, p.i, p.j, p.dx, p.gw, p.count, self.alpha,
@@ -186,17 +199,17 @@ class BodyForce(Effect):
     PARAMS = (Param("g", float, -9.80665, "acceleration along +x [m/s^2]"),)
     FORCE_LIMITED = True
 
-    def __init__(self, params, setup):
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
         self.g = params["g"]
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: Workspace) -> None:
         body_force(ws.acc, ws.force_signal, ws.h, ws.n_real, self.g)
 
-    def force_signal_floor(self, h):
+    def force_signal_floor(self, h: FloatArray) -> float | FloatArray:
         return np.sqrt(h * abs(self.g))  # the free-fall limit of :func:`body_force`
 
-    def energy(self, ws) -> dict:
+    def energy(self, ws: Workspace) -> dict[str, float]:
         n = ws.n_real
         return {"potential_energy": float(-self.g * np.dot(ws.m[:n], ws.x[:n]))}
 

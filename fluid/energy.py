@@ -28,6 +28,10 @@ L1(p) 1 % (500) to 3 % (4000) larger.  The paper's (22) stays selectable.
 """
 from __future__ import annotations
 
+from typing import Any
+
+from .params import Param
+
 
 class EnergyEquation:
     """Base of the energy-equation registry entries.
@@ -37,10 +41,10 @@ class EnergyEquation:
     the pair's two shares always add up to the work of (21).
     """
 
-    PARAMS = ()
+    PARAMS: tuple[Param, ...] = ()
     OWN_SHARE = 0.5
 
-    def __init__(self, params: dict):
+    def __init__(self, params: dict[str, Any]) -> None:
         self.params = params
 
 

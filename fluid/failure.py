@@ -8,8 +8,12 @@ is driven into the gas, and a state that is no longer finite.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from .workspace import Workspace
 
 SIDES = ("left", "right")
 
@@ -23,13 +27,13 @@ class SimulationError(RuntimeError):
 CLOSE = 0.05
 
 
-def particle_state(ws, i: int) -> str:
+def particle_state(ws: Workspace, i: int) -> str:
     """``particle 149 (x = ..., rho = ..., u = ..., p = ..., e = ..., h = ...)``."""
     return (f"particle {i} (x = {ws.x[i]:.6g} m, rho = {ws.rho[i]:.4g} kg/m3, u = {ws.v[i]:.4g} m/s, "
             f"p = {ws.p[i]:.4g} Pa, e = {ws.e[i]:.4g} J/kg, h = {ws.h[i]:.4g} m)")
 
 
-def _nearest_neighbour(ws, i: int) -> tuple[int, float]:
+def _nearest_neighbour(ws: Workspace, i: int) -> tuple[int, float]:
     n = ws.n_real
     gaps = np.abs(ws.x[:n] - ws.x[i])
     gaps[i] = math.inf
@@ -37,7 +41,7 @@ def _nearest_neighbour(ws, i: int) -> tuple[int, float]:
     return j, float(gaps[j]) if n > 1 else math.inf
 
 
-def likely_causes(ws, i: int, energy_equation: str, by_energy: bool = False) -> list[str]:
+def likely_causes(ws: Workspace, i: int, energy_equation: str, by_energy: bool = False) -> list[str]:
     """The causes the state of particle ``i`` points to, most specific first."""
     causes = []
     values = (ws.x[i], ws.v[i], ws.e[i], ws.rho[i], ws.h[i])
@@ -78,7 +82,7 @@ def likely_causes(ws, i: int, energy_equation: str, by_energy: bool = False) -> 
     return causes
 
 
-def failure_message(ws, t: float, i: int, what: str, energy_equation: str,
+def failure_message(ws: Workspace, t: float, i: int, what: str, energy_equation: str,
                     by_energy: bool = False) -> str:
     """``what`` at time ``t``, the state of particle ``i`` and its likely causes."""
     if i < 0 or i >= ws.n_real:

@@ -1,15 +1,23 @@
 """Initial particles from piecewise-constant gas regions."""
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
+import numpy as np
+import numpy.typing as npt
+
+from .arrays import FloatArray, IntArray
 from .params import ConfigError
 
+if TYPE_CHECKING:
+    from .config import GasRegion
 
-def apportion(n_total: int, shares) -> np.ndarray:
+
+def apportion(n_total: int, shares: npt.ArrayLike) -> IntArray:
     """Split ``n_total`` into whole numbers proportional to ``shares`` (largest remainder), each >= 1."""
-    shares = np.asarray(shares, dtype=float)
-    ideal = n_total * shares / shares.sum()
+    weights = np.asarray(shares, dtype=float)
+    ideal = n_total * weights / weights.sum()
     counts = np.maximum(np.floor(ideal).astype(np.int64), 1)
     while counts.sum() > n_total:
         # only possible after the >= 1 floor: take from the region furthest above its share
@@ -20,7 +28,8 @@ def apportion(n_total: int, shares) -> np.ndarray:
     return counts
 
 
-def place_particles(regions, n_particles: int, spacing: str, gamma: float):
+def place_particles(regions: Sequence[GasRegion], n_particles: int, spacing: str,
+                    gamma: float) -> dict[str, FloatArray]:
     """Positions, masses, densities, velocities and specific energies of the real particles.
 
     Each region [x_start, x_end] of length L and density rho gets n_k particles at the centres
@@ -35,7 +44,7 @@ def place_particles(regions, n_particles: int, spacing: str, gamma: float):
     if np.any(counts < 1):
         raise ConfigError(f"n_particles = {n_particles!r}: allowed is enough particles for one "
                           "per region")
-    parts = {"x": [], "m": [], "rho": [], "u": [], "e": [], "dx": []}
+    parts: dict[str, list[FloatArray]] = {"x": [], "m": [], "rho": [], "u": [], "e": [], "dx": []}
     for region, n in zip(regions, counts):
         dx = (region.x_end - region.x_start) / n
         parts["x"].append(region.x_start + (np.arange(n) + 0.5) * dx)

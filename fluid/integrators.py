@@ -8,10 +8,13 @@ compiled stage update is :func:`fluid.step_kernels.rk_stage`.
 """
 from __future__ import annotations
 
+from typing import Any
+
+from .params import Param
 from .relocated import forward
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     """The compiled stage update, ``rk_stage``, lives in :mod:`fluid.step_kernels`."""
     return forward(__name__, "step_kernels", name)
 
@@ -19,17 +22,17 @@ def __getattr__(name):
 class Integrator:
     """Base of the integrator registry entries."""
 
-    PARAMS = ()
-    ALPHA: tuple = ()
-    BETA: tuple = ()
-    STAGE_TIMES: tuple = ()
-    WEIGHTS: tuple = ()
+    PARAMS: tuple[Param, ...] = ()
+    ALPHA: tuple[float, ...] = ()
+    BETA: tuple[float, ...] = ()
+    STAGE_TIMES: tuple[float, ...] = ()
+    WEIGHTS: tuple[float, ...] = ()
 
-    def __init__(self, params: dict):
+    def __init__(self, params: dict[str, Any]) -> None:
         self.params = params
 
     @property
-    def stages(self):
+    def stages(self) -> tuple[tuple[float, float, float, float], ...]:
         """``(alpha, beta, c, b)`` per stage."""
         return tuple(zip(self.ALPHA, self.BETA, self.STAGE_TIMES, self.WEIGHTS))
 

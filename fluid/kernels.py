@@ -6,8 +6,13 @@ support radius in units of h and a Python-level evaluator used by tests.
 """
 from __future__ import annotations
 
-import numpy as np
+from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
+from .arrays import FloatArray
+from .params import Param
 from .relocated import forward
 
 QUARTIC_ID = 0
@@ -21,7 +26,7 @@ GAUSSIAN_SUPPORT = 3.0
 WIDE_GAUSSIAN_SUPPORT = 3.5
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     """The compiled kernel functions live in :mod:`fluid.kernel_functions`."""
     return forward(__name__, "kernel_functions", name)
 
@@ -31,19 +36,19 @@ class Kernel:
 
     KERNEL_ID = -1
     SUPPORT = 0.0
-    PARAMS = ()
+    PARAMS: tuple[Param, ...] = ()
 
     @classmethod
-    def evaluate(cls, r, h, dim: int = 1):
+    def evaluate(cls, r: npt.ArrayLike, h: npt.ArrayLike, dim: int = 1) -> tuple[FloatArray, FloatArray]:
         """W and dW/dr at distances ``r`` for smoothing lengths ``h`` (broadcast arrays)."""
         if dim not in (1, 2, 3):
             raise ValueError(f"dim = {dim!r}: allowed are 1, 2, 3")
-        r, h = np.broadcast_arrays(np.asarray(r, dtype=float), np.asarray(h, dtype=float))
-        r_flat, h_flat = np.ascontiguousarray(r).ravel(), np.ascontiguousarray(h).ravel()
+        rs, hs = np.broadcast_arrays(np.asarray(r, dtype=float), np.asarray(h, dtype=float))
+        r_flat, h_flat = np.ascontiguousarray(rs).ravel(), np.ascontiguousarray(hs).ravel()
         w, dw = np.empty_like(r_flat), np.empty_like(r_flat)
         from .compiled import kernel_values  # noqa: PLC0415 - compiled imports this module
         kernel_values(cls.KERNEL_ID, r_flat, h_flat, dim, w, dw)
-        return w.reshape(r.shape), dw.reshape(r.shape)
+        return w.reshape(rs.shape), dw.reshape(rs.shape)
 
 
 class QuarticKernel(Kernel):

@@ -13,9 +13,11 @@ dimension-generic (:mod:`fluid.kernels`).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
+from .arrays import FloatArray
 from .relocated import forward
 
 ARITHMETIC_ID = 0
@@ -23,7 +25,7 @@ EQ25_ID = 1
 HARMONIC_ID = 2
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     """The compiled search functions live in :mod:`fluid.neighbour_kernels` (which imports
     this module's constants: :mod:`fluid.compiled` is imported here, not at the top)."""
     return forward(__name__, "neighbour_kernels", name)
@@ -32,7 +34,7 @@ def __getattr__(name):
 class PairList:
     """Growable pair arrays reused from stage to stage (no allocation in the steady state)."""
 
-    def __init__(self, capacity: int):
+    def __init__(self, capacity: int) -> None:
         self._allocate(max(int(capacity), 16))
         self.count = 0
 
@@ -43,7 +45,8 @@ class PairList:
         self.w = np.empty(capacity)
         self.gw = np.empty(capacity)
 
-    def build(self, x, h, n_total, n_real, kernel_id, support, pair_h_id) -> int:
+    def build(self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float,
+              pair_h_id: int) -> int:
         """Run the full search (``build_pairs``), growing the arrays when they are too small."""
         from .compiled import build_pairs  # noqa: PLC0415 - see __getattr__
         n = build_pairs(x, h, n_total, n_real, kernel_id, support, pair_h_id,

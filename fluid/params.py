@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any, Mapping, Protocol, TypeVar
 
 
 class ConfigError(ValueError):
@@ -80,7 +80,7 @@ class Param:
             raise ConfigError(f"{where} = {value!r}: allowed is {self.allowed()}")
         return value
 
-    def to_mapping(self) -> dict:
+    def to_mapping(self) -> dict[str, Any]:
         """Plain-data description (for a scenario schema or a planner)."""
         return {"name": self.name, "type": self.kind.__name__, "default": self.default,
                 "low": self.low, "high": self.high, "low_open": self.low_open,
@@ -88,7 +88,16 @@ class Param:
                 "choices": None if self.choices is None else list(self.choices)}
 
 
-def resolve_params(owner: str, params: tuple[Param, ...], given: Mapping[str, Any] | None) -> dict:
+class Registered(Protocol):
+    """What every registry entry declares: its parameters (and its docstring)."""
+
+    PARAMS: tuple[Param, ...]
+
+
+Entry = TypeVar("Entry")  #: the entries of one registry
+
+
+def resolve_params(owner: str, params: tuple[Param, ...], given: Mapping[str, Any] | None) -> dict[str, Any]:
     """Complete ``given`` with defaults and validate every entry against ``params``."""
     given = {} if given is None else given
     if not isinstance(given, Mapping):
@@ -100,14 +109,14 @@ def resolve_params(owner: str, params: tuple[Param, ...], given: Mapping[str, An
     return {p.name: p.check(given.get(p.name, p.default), owner) for p in params}
 
 
-def lookup(registry: Mapping[str, type], what: str, name: Any) -> type:
+def lookup(registry: Mapping[str, Entry], what: str, name: Any) -> Entry:
     """Registry entry for ``name`` or a :class:`ConfigError` listing the allowed names."""
     if not isinstance(name, str) or name not in registry:
         raise ConfigError(f"{what} = {name!r}: allowed are {sorted(registry)}")
     return registry[name]
 
 
-def describe_registry(registry: Mapping[str, type]) -> dict:
+def describe_registry(registry: Mapping[str, type[Registered]]) -> dict[str, dict[str, Any]]:
     """``{name: {"doc": ..., "params": [...]}}`` for every entry of a registry."""
     return {name: {"doc": (cls.__doc__ or "").strip().splitlines()[0],
                    "params": [p.to_mapping() for p in cls.PARAMS]}

@@ -3,9 +3,10 @@ holds them (``from fluid.neighbours import build_pairs`` keeps working)."""
 from __future__ import annotations
 
 import importlib
+from typing import Any
 
 
-def forward(module: str, kernel_module: str, name: str):
+def forward(module: str, kernel_module: str, name: str) -> Any:
     """For a module's ``__getattr__``: ``name`` from ``fluid.<kernel_module>`` (importing that
     imports numba), or AttributeError; dunder names are never forwarded (``from m import x``
     looks up ``m.__path__``)."""

@@ -14,10 +14,14 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+import numpy.typing as npt
+
+from .arrays import FloatArray
 
 _RELATIVE_TOLERANCE = 1e-14  # quadratic convergence: the error after this change is round-off
 _MAX_NEWTON_ITERATIONS = 100
@@ -25,7 +29,7 @@ _EPSILON = float(np.finfo(float).eps)
 _PVRS_PRESSURE_RATIO = 2.0  # Toro's Quser: below this ratio the linearised guess is trusted
 
 
-def _require(name: str, value: float, allowed: str, ok: bool) -> None:
+def _require(name: str, value: object, allowed: str, ok: bool) -> None:
     if not ok:
         raise ValueError(f"{name} = {value!r} is not allowed: {allowed}")
 
@@ -44,7 +48,7 @@ class GasState:
     u: float
     p: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, allowed, positive in (("rho", "the density must be a finite number > 0", True),
                                         ("u", "the velocity must be a finite number", False),
                                         ("p", "the pressure must be a finite number > 0", True)):
@@ -62,7 +66,11 @@ class GasState:
         return GasState(self.rho, -self.u, self.p)
 
 
-def _as_state(value, name: str) -> GasState:
+#: a state as given: a GasState or its (rho, u, p)
+StateLike = GasState | Sequence[float]
+
+
+def _as_state(value: StateLike, name: str) -> GasState:
     if isinstance(value, GasState):
         return value
     try:
@@ -78,10 +86,10 @@ def _as_state(value, name: str) -> GasState:
 class FlowFields(NamedTuple):
     """Sampled fields: density, velocity, pressure and specific internal energy e = p/((gamma-1) rho)."""
 
-    rho: np.ndarray
-    u: np.ndarray
-    p: np.ndarray
-    e: np.ndarray
+    rho: FloatArray
+    u: FloatArray
+    p: FloatArray
+    e: FloatArray
 
 
 @dataclass(frozen=True)
@@ -182,7 +190,8 @@ def _mirror(wave: Wave) -> Wave:
     return Wave(wave.kind, -wave.head_speed, -wave.tail_speed)
 
 
-def _sample_left_side(s, state, wave, rho_star, p_star, u_star_side, gamma):
+def _sample_left_side(s: FloatArray, state: GasState, wave: Wave, rho_star: float, p_star: float,
+                      u_star_side: float, gamma: float) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Left half of the self-similar solution W(s = x/t) (Toro Sec. 4.5, Fig. 4.14, fan (4.56))."""
     undisturbed = s < wave.head_speed
     rho = np.where(undisturbed, state.rho, rho_star)
@@ -249,7 +258,7 @@ class RiemannSolution:
         speed = self.left_wave.head_speed if x < x0 else self.right_wave.head_speed
         return (x - x0) / speed if (x - x0) * speed > 0.0 else math.inf
 
-    def sample(self, x, t: float, x0: float = 0.0) -> FlowFields:
+    def sample(self, x: npt.ArrayLike, t: float, x0: float = 0.0) -> FlowFields:
         """Exact fields of the self-similar solution W((x - x0) / t) (Toro Sec. 4.5), vectorised.
 
         Parameters
@@ -291,7 +300,7 @@ class RiemannSolution:
         return FlowFields(rho, u, p, e)
 
 
-def solve_riemann(left, right, gamma: float = 1.4) -> RiemannSolution:
+def solve_riemann(left: StateLike, right: StateLike, gamma: float = 1.4) -> RiemannSolution:
     """Solve the Riemann problem of the ideal-gas Euler equations exactly (Toro ch. 4).
 
     Parameters
@@ -336,7 +345,7 @@ class ShockSolution:
     behind: GasState
 
 
-def piston_shock(gas, piston_velocity: float, gamma: float = 1.4,
+def piston_shock(gas: StateLike, piston_velocity: float, gamma: float = 1.4,
                  gas_side: str = "right") -> ShockSolution:
     """Shock driven by a rigid piston moving at constant velocity into a uniform gas.
 
@@ -386,7 +395,8 @@ def piston_shock(gas, piston_velocity: float, gamma: float = 1.4,
     return ShockSolution(speed, gas, GasState(rho_behind, float(piston_velocity), p_behind))
 
 
-def reflected_shock(pre_shock, post_shock, gamma: float = 1.4, rtol: float = 1e-6) -> ShockSolution:
+def reflected_shock(pre_shock: StateLike, post_shock: StateLike, gamma: float = 1.4,
+                    rtol: float = 1e-6) -> ShockSolution:
     """Shock reflected from a rigid fixed wall when an incident shock arrives there.
 
     The reflected shock runs back into the post-shock gas and brings it to rest: it is

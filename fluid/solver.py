@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
+from typing import Any, Callable
 
 import numpy as np
 
@@ -21,7 +23,7 @@ from .config import PAIR_SMOOTHING, SELF_PAIR_H, FluidConfig
 from .conservative_step import StageRecord
 from .compiled import cfl_step, pressure_force
 from .density import DENSITY_MODELS
-from .effects import EFFECTS
+from .effects import EFFECTS, ArtificialViscosity
 from .energy import ENERGY_EQUATIONS
 from .failure import SimulationError, failure_message
 from .initial import place_particles
@@ -57,7 +59,7 @@ class SPHSolver:
     exactly on its ``t_end`` (the last two sub-steps share the remainder when one would be tiny).
     """
 
-    def __init__(self, config: FluidConfig):
+    def __init__(self, config: FluidConfig) -> None:
         if not isinstance(config, FluidConfig):
             raise ConfigError(f"config = {config!r}: allowed is a FluidConfig "
                               "(use FluidConfig.from_mapping for plain data)")
@@ -105,13 +107,13 @@ class SPHSolver:
         # The artificial viscosity shares the pressure term's pass over the pairs when nothing is
         # evaluated between them (a later effect may read or raise the signal speed it sets).
         rates = self._phase["rates"]
-        self._viscosity_with_pressure = bool(rates) and isinstance(
-            rates[0][1], EFFECTS["artificial_viscosity"])
-        self._separate_rates = rates[1:] if self._viscosity_with_pressure else rates
+        first = rates[0][1] if rates else None
+        self._fused_viscosity = first if isinstance(first, ArtificialViscosity) else None
+        self._separate_rates = rates[1:] if self._fused_viscosity is not None else rates
         self.t = 0.0
         self.steps = 0
-        self._evaluations = {}
-        self._seconds = {}
+        self._evaluations: dict[str, int] = {}
+        self._seconds: dict[str, float] = {}
         self._wall_work = np.zeros(2)
         self._wall_impulse = np.zeros(2)
         self._wall_pressure_work = np.zeros(2)
@@ -134,13 +136,13 @@ class SPHSolver:
         self._smallest_step = math.inf  # the smallest step limit met so far (before landing)
 
     # ------------------------------------------------------------------ evaluation
-    def _timed(self, name: str, fn, *args):
+    def _timed(self, name: str, fn: Callable[..., object], *args: Any) -> None:
         start = time.perf_counter()
         fn(*args)
         self._seconds[name] = self._seconds.get(name, 0.0) + time.perf_counter() - start
         self._evaluations[name] = self._evaluations.get(name, 0) + 1
 
-    def _timed_together(self, names: tuple, fn, *args):
+    def _timed_together(self, names: tuple[str, ...], fn: Callable[..., object], *args: Any) -> None:
         """Time a fused evaluation of several components: each counts one evaluation, their
         time is recorded jointly under ``"a+b"`` (it cannot be split)."""
         start = time.perf_counter()
@@ -172,8 +174,9 @@ class SPHSolver:
         """Rates of every term of (20)–(23) at the current state (after :meth:`_particle_set`)."""
         ws = self._ws
         p = ws.pairs
-        if self._viscosity_with_pressure:
-            name, av = self._phase["rates"][0]
+        av = self._fused_viscosity
+        if av is not None:
+            name = self._phase["rates"][0][0]
             self._timed_together(("pressure", name), ws.kernels.pressure_and_artificial_viscosity,
                                  ws.acc, ws.dedt, ws.signal, ws.m, ws.v, ws.rho, ws.c, ws.h,
                                  ws.p_over_rho2, self._own_share, ws.n_real, p.i, p.j, p.dx,
@@ -203,11 +206,11 @@ class SPHSolver:
             self._particle_set(smoothing=False)
             self._particle_set_current = True
 
-    def _set_walls(self, t: float, paths) -> None:
+    def _set_walls(self, t: float, paths: Sequence[WallPath | None]) -> None:
         ws = self._ws
-        for side in range(2):
-            if self._moving[side]:
-                ws.wall_x[side], ws.wall_v[side] = paths[side].at(t)
+        for side, path in enumerate(paths):
+            if path is not None:  # a moving wall's (advance refuses a path for a fixed one)
+                ws.wall_x[side], ws.wall_v[side] = path.at(t)
 
     def _refresh(self) -> None:
         """Make density, pressure and ghosts consistent with the current positions."""
@@ -342,7 +345,7 @@ class SPHSolver:
                                                    * self._wall_pressure.value(ws, side))
 
     # ------------------------------------------------------------------ outputs
-    def _side(self, side) -> int:
+    def _side(self, side: str) -> int:
         if side not in SIDES:
             raise ConfigError(f"side = {side!r}: allowed are {list(SIDES)}")
         return SIDES.index(side)

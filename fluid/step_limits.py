@@ -6,17 +6,29 @@ is the solver's message maker (:func:`fluid.failure.failure_message` with its st
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Protocol
 
 from .compiled import nearest_to_wall
 from .failure import SIDES, SimulationError
+
+if TYPE_CHECKING:
+    from .workspace import Workspace
+
+
+class FailureMessage(Protocol):
+    """The solver's message maker: ``what`` at time ``t`` about particle ``particle``."""
+
+    def __call__(self, what: str, t: float, particle: int, by_energy: bool = False) -> str: ...
 
 
 #: the names of :func:`fluid.step_kernels.time_step`'s limit codes, for messages
 LIMIT_NAMES = ("CFL condition (26)", "force criterion", "energy-step criterion")
 
 
-def wall_approach_limit(ws, dt: float, limiting: int, limit: str, closing, factor: float,
-                        t: float, failure):
+def wall_approach_limit(ws: Workspace, dt: float, limiting: int, limit: str,
+                        closing: Sequence[float], factor: float, t: float,
+                        failure: FailureMessage) -> tuple[float, int, str]:
     """Limit the step so that no wall closes more than ``factor`` (the force criterion's,
     ``FluidConfig.force_step_factor``) of its gap to the nearest particle in one step, and stop
     when a particle is already at or beyond a wall.
@@ -39,7 +51,7 @@ def wall_approach_limit(ws, dt: float, limiting: int, limit: str, closing, facto
 
 
 def check_step(dt: float, smallest: float, initial_step: float, min_step_fraction: float,
-               t: float, limiting: int, limit: str, failure) -> None:
+               t: float, limiting: int, limit: str, failure: FailureMessage) -> None:
     """Stop on a time step that is not finite and positive, or has collapsed below ``smallest``
     (``min_step_fraction`` of the initial CFL step)."""
     by_energy = limit == LIMIT_NAMES[2]

@@ -28,10 +28,12 @@ among the few real particles that can reach them
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from . import compiled
+from .arrays import FloatArray
 from .neighbours import PairList
 from .relocated import forward
 
@@ -43,7 +45,7 @@ from .relocated import forward
 DEFAULT_SKIN = 1.1
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     """The compiled functions of the reused search live in :mod:`fluid.verlet_kernels`."""
     return forward(__name__, "verlet_kernels", name)
 
@@ -67,7 +69,7 @@ class VerletPairList(PairList):
         start, set at each stage) let the pair kernels split it among the threads.
     """
 
-    def __init__(self, n_real: int, capacity: int, skin: float = DEFAULT_SKIN, threads: int = 1):
+    def __init__(self, n_real: int, capacity: int, skin: float = DEFAULT_SKIN, threads: int = 1) -> None:
         if not skin > 1.0:
             raise ValueError(f"skin = {skin!r}: allowed is a number > 1")
         self.skin = float(skin)
@@ -94,7 +96,7 @@ class VerletPairList(PairList):
         self.ea = np.empty(capacity)
         self.eb = np.empty(capacity)
 
-    def _search(self, x, h, n_real, support) -> None:
+    def _search(self, x: FloatArray, h: FloatArray, n_real: int, support: float) -> None:
         hmin = float(h[:n_real].min())
         self.order[:] = compiled.sort_by_position(x, n_real, support * hmin)
         self.in_index_order = bool(np.array_equal(self.order, np.arange(n_real)))
@@ -115,7 +117,8 @@ class VerletPairList(PairList):
                 self.scratch = (np.empty(size, dtype=np.int64), np.empty(size, dtype=np.int64),
                                 np.empty(size), np.empty(size))
 
-    def _pairs(self, x, h, n_total, n_real, kernel_id, support, pair_h_id):
+    def _pairs(self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float,
+               pair_h_id: int) -> tuple[bool, int]:
         if self.threads > 1:
             from .parallel_kernels import pairs_from_kept_ranges  # noqa: PLC0415 - numba
             return pairs_from_kept_ranges(
@@ -128,7 +131,8 @@ class VerletPairList(PairList):
             self.end_ranks, n_real, n_total, kernel_id, support, pair_h_id, self.i, self.j, self.dx,
             self.w, self.gw)
 
-    def build(self, x, h, n_total, n_real, kernel_id, support, pair_h_id) -> int:
+    def build(self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float,
+              pair_h_id: int) -> int:
         """Pairs within support of the first ``n_total`` particles (reals first); their number."""
         args = (x, h, n_total, n_real, kernel_id, support, pair_h_id)
         held, n = self._pairs(*args) if self._kept else (False, 0)

@@ -42,18 +42,24 @@ pressure-ratio shock reflected from a wall at rest (exact reflected pressure 3.6
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from . import compiled
+from .params import Param
 from .relocated import forward
 
+if TYPE_CHECKING:
+    from .workspace import Workspace
 
-def __getattr__(name):
+
+def __getattr__(name: str) -> Any:
     """The compiled ghost push, ``ghost_pressure_push``, lives in :mod:`fluid.effect_kernels`."""
     return forward(__name__, "effect_kernels", name)
 
 
-def mls_value(ws, side: int, limited: bool) -> float:
+def mls_value(ws: Workspace, side: int, limited: bool) -> float:
     """The linear MLS fit of the real particles' pressure at wall ``side``."""
     return float(compiled.wall_interpolation(ws.p, ws.x, ws.m, ws.rho, ws.h, ws.n_real,
                                              ws.wall_x[side], ws.kernel_id, ws.support, limited))
@@ -67,17 +73,17 @@ class WallPressure:
     force, so the solver evaluates the rates at the current state first (once per state).
     """
 
-    PARAMS = ()
+    PARAMS: tuple[Param, ...] = ()
     NEEDS_PAIRS = False
     NEEDS_RATES = False
 
-    def __init__(self, params: dict):
+    def __init__(self, params: dict[str, Any]) -> None:
         self.params = params
 
-    def calibrate(self, ws) -> None:
+    def calibrate(self, ws: Workspace) -> None:
         """Called once on the initial particle set (pairs, density and pressure current)."""
 
-    def value(self, ws, side: int) -> float:  # pragma: no cover - interface
+    def value(self, ws: Workspace, side: int) -> float:  # pragma: no cover - interface
         raise NotImplementedError
 
 
@@ -86,7 +92,7 @@ class GhostPressure(WallPressure):
 
     NEEDS_PAIRS = True
 
-    def calibrate(self, ws) -> None:
+    def calibrate(self, ws: Workspace) -> None:
         # the push of a unit pressure on the initial lattice: the kernel's lattice bias; a wall
         # without mirror ghosts (mirror_particles off) has no push to read: the limited fit
         self.unit_push = np.ones(2)
@@ -97,12 +103,12 @@ class GhostPressure(WallPressure):
                 self.unit_push[side] = unit
                 self.has_ghosts[side] = True
 
-    def _push(self, ws, side: int):
+    def _push(self, ws: Workspace, side: int) -> tuple[float, float]:
         pairs = ws.pairs
         return compiled.ghost_pressure_push(ws.m, ws.rho, ws.p_over_rho2, ws.n_real, pairs.j,
                                             pairs.i, pairs.gw, pairs.count, ws.ghost_side, side)
 
-    def value(self, ws, side: int) -> float:
+    def value(self, ws: Workspace, side: int) -> float:
         if not self.has_ghosts[side]:
             return mls_value(ws, side, limited=True)
         push, _ = self._push(ws, side)
@@ -115,7 +121,7 @@ class WallForcePressure(WallPressure):
     NEEDS_PAIRS = True
     NEEDS_RATES = True
 
-    def value(self, ws, side: int) -> float:
+    def value(self, ws: Workspace, side: int) -> float:
         force = float(ws.wall_force[side])  # along +x, on the gas
         return force if side == 0 else -force
 
@@ -125,7 +131,7 @@ class MlsPressure(WallPressure):
 
     LIMITED = False
 
-    def value(self, ws, side: int) -> float:
+    def value(self, ws: Workspace, side: int) -> float:
         return mls_value(ws, side, self.LIMITED)
 
 

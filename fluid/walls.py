@@ -25,7 +25,7 @@ class WallPath:
     v1: float
     kind: str = "linear"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("t0", "t1", "x0", "x1", "v0", "v1"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
@@ -37,15 +37,15 @@ class WallPath:
             raise ConfigError(f"WallPath.kind = {self.kind!r}: allowed are 'linear', 'hermite'")
 
     @classmethod
-    def linear(cls, t0, t1, x0, x1, v0, v1) -> "WallPath":
+    def linear(cls, t0: float, t1: float, x0: float, x1: float, v0: float, v1: float) -> WallPath:
         return cls(float(t0), float(t1), float(x0), float(x1), float(v0), float(v1), "linear")
 
     @classmethod
-    def hermite(cls, t0, t1, x0, x1, v0, v1) -> "WallPath":
+    def hermite(cls, t0: float, t1: float, x0: float, x1: float, v0: float, v1: float) -> WallPath:
         return cls(float(t0), float(t1), float(x0), float(x1), float(v0), float(v1), "hermite")
 
     @classmethod
-    def at_rest(cls, t0, t1, x) -> "WallPath":
+    def at_rest(cls, t0: float, t1: float, x: float) -> WallPath:
         return cls(float(t0), float(t1), float(x), float(x), 0.0, 0.0, "linear")
 
     def velocity_range(self) -> tuple[float, float]:
