@@ -1,5 +1,7 @@
 """The compiled kernels' two sources (fluid.compiled): the AOT module and numba's JIT agree bit for
 bit, the signature table matches what the solver passes, and an AOT process never imports numba."""
+import ast
+import importlib
 import json
 import os
 import subprocess
@@ -121,3 +123,40 @@ def test_the_moved_functions_are_still_found_under_their_old_modules():
                for f in (keep_stage, rk_stage, kernel_w_dw, build_pairs))
     with pytest.raises(AttributeError, match="has no attribute 'no_such_kernel'"):
         fluid.neighbours.no_such_kernel  # noqa: B018
+
+
+#: the Python annotation of each compact type of compiled.ENTRY_POINTS (numba ignores the
+#: annotations; mypy reads them through numba's typed Dispatcher)
+ANNOTATIONS = {"F": "FloatArray", "F2": "FloatArray", "I": "IntArray", "I2": "IntArray",
+               "B": "BoolArray", "f": "float", "i": "int", "b": "bool", "v": "None"}
+
+
+def _compact_parts(compact: str) -> tuple[list[str], list[str]]:
+    if compact.startswith("("):
+        close = compact.index(")")
+        results, arguments = compact[1:close].split(","), compact[close + 2:-1]
+    else:
+        head, _, tail = compact.partition("(")
+        results, arguments = [head], tail[:-1]
+    return [r.strip() for r in results], [a.strip() for a in arguments.split(",") if a.strip()]
+
+
+@pytest.mark.parametrize("module, name", [(m, n) for m, names in compiled.ENTRY_POINTS.items()
+                                          for n in names])
+def test_every_entry_point_is_annotated_with_its_declared_signature(module, name):
+    function = getattr(importlib.import_module(f"fluid.{module}"), name).py_func
+    results, arguments = _compact_parts(compiled.ENTRY_POINTS[module][name])
+    annotations = dict(function.__annotations__)
+    returned = annotations.pop("return")
+    assert list(annotations.values()) == [ANNOTATIONS[a] for a in arguments]
+    expected = [ANNOTATIONS[r] for r in results]
+    assert returned == (expected[0] if len(expected) == 1 else f"tuple[{', '.join(expected)}]")
+
+
+def test_the_type_checker_sees_every_entry_point_and_nothing_else():
+    tree = ast.parse(Path(compiled.__file__).read_text())
+    guarded = [node for node in tree.body if isinstance(node, ast.If)
+               and isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING"]
+    seen = {(imp.module, alias.name) for block in guarded for imp in block.body
+            if isinstance(imp, ast.ImportFrom) for alias in imp.names}
+    assert seen == {(m, n) for m, names in compiled.ENTRY_POINTS.items() for n in names}
