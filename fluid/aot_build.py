@@ -38,7 +38,7 @@ def build(path: Path) -> Path:
             cc.export(name, compiled.numba_signature(compact))(dispatcher.py_func)
     original = pycc_compiler.compile_extra
 
-    # numba's own signature (pipeline_class included), its compiler's objects typed as numba does
+    # numba's signature of compile_extra (pipeline_class included); numba leaves it unannotated
     def with_own_options(typingctx: Any, targetctx: Any, func: Any, args: Any, return_type: Any,
                          flags: Any, locals: Any, library: Any = None,
                          pipeline_class: Any = Compiler) -> Any:

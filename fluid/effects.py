@@ -17,15 +17,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .arrays import FloatArray
-from .compiled import (
-    artificial_conduction,
-    artificial_viscosity,
-    body_force,
-    make_mirror_ghosts,
-    strain_rate,
-    viscous_stress,
-    wall_repulsion,
-)
+from .compiled import (artificial_conduction, artificial_viscosity, body_force, make_mirror_ghosts,
+                       strain_rate, viscous_stress, wall_repulsion)
 from .params import ConfigError, Param
 
 if TYPE_CHECKING:
