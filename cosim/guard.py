@@ -28,11 +28,9 @@ explicit staggering, or a coupling step too coarse for its scheme's order.
 
 A run that passes every test can still end with an energy balance far off the energy the gas
 exchanged with the piston: explicit staggering just above its stability limit settles into a
-limit cycle that the energy in play, dominated by E_0, hides (measured: CSS with the first-order
-predictor at rho c A H / m = 2 ends with a balance error of 0.74 G but 4.8e-2 (E_0 + G)).
-:meth:`DivergenceGuard.final_warnings` then warns: the error against ``warn_energy_error`` G
-(the sweeps' stable runs stay below 2.0e-2 G and the first-order stiff spring at 2.2e-2 G; explicit
-runs well above their limits measure 0.17-0.96 G, the near vacuum's impulsive start 0.62-2.9 G).
+limit cycle that the energy in play, dominated by E_0, hides. :meth:`DivergenceGuard.final_warnings`
+then warns when the balance error exceeds ``warn_energy_error`` of the gross work G
+(``docs/explanation/coupling.md`` shows where the stability sweeps' runs fall against it).
 """
 from __future__ import annotations
 

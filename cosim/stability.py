@@ -14,15 +14,11 @@ ambient pressure form a passive system. The coupling scheme's interface energy
 scheme created (or destroyed) that the physics did not. A stable scheme keeps it a small error,
 growing like the energy exchanged times the scheme's order in H; an unstable one amplifies the
 interface motion by a factor |lambda| > 1 every step, and ``|E_int|`` grows geometrically. The
-guard stops the run when ``|E_int|`` exceeds ``coupling.guard.max_interface_energy`` (default
-1 %) of the gas's initial energy ``E_0 = A sum_regions (p / (gamma - 1) + rho u^2 / 2)
-(x_end - x_start)``, the energy the whole closed system started with. Measured
-(``studies/stability/sweep.py``, 165 runs): every run that closed its energy balance kept
-``|E_int| <= 7.3e-5 E_0``; runs that finished outside it reached 7e-3 ``E_0``; every unstable run
-crossed 1e-2 within 2 to 193 steps of its start, before the fluid failed. The one stable run it
-stopped is explicit staggering without a predictor on the hard compression, whose O(H) interface
-energy reached 1 % of ``E_0`` (0.8 % of the gross wall work) after 760 steps: a coupling far too
-coarse for its step. ``E_0`` comes from the scenario, so the test works with any FMU.
+guard stops the run when ``|E_int|`` exceeds ``coupling.guard.max_interface_energy`` of the energy
+in play, the gas's initial energy ``E_0 = A sum_regions (p / (gamma - 1) + rho u^2 / 2)
+(x_end - x_start)`` plus the gross work of the gas on the wall so far (:mod:`cosim.guard`). ``E_0``
+comes from the scenario, so the test works with any FMU; how the default threshold separates the
+stable runs of the stability sweeps from the unstable ones is in ``docs/explanation/coupling.md``.
 
 **Measured stability limits.** :data:`STABILITY_LIMITS` is the one table of what each strategy
 survives, in ``rho c A H / m``, measured on the light piston (``scenarios/hard/light_piston.yaml``,
@@ -30,9 +26,11 @@ survives, in ``rho c A H / m``, measured on the light piston (``scenarios/hard/l
 builtin structure FMU, which outputs its acceleration) by ``studies/stability/sweep.py light``:
 each explicit limit is the largest stable ratio after five bisections in log(ratio)
 (``docs/measurements/hard.md``, "The explicit stability limit"); implicit coupling with IQN-ILS
-was stable at every ratio of the sweep, 1e-3 to 30, with the first-order first guess. The
-predictors use the structure's acceleration; the limits were measured with an FMU that outputs
-it, so they do not apply to one whose acceleration the master differentiates from the velocity.
+and the first-order first guess converged at every ratio of the sweep and kept the closed system's
+energy balance within its tolerance up to the entry's ``high``; above it the entry is still the
+fallback, and the choice says the ratio lies beyond what was measured. The predictors use the
+structure's acceleration; the limits were measured with an FMU that outputs it, so they do not
+apply to one whose acceleration the master differentiates from the velocity.
 """
 from __future__ import annotations
 
@@ -84,17 +82,17 @@ class StabilityLimit:
 
 
 #: the measured limits (see the module docstring), cheapest first; the implicit strategy's cost is
-#: the most iterations per step it needed on average at any ratio of the sweep (3.0 at 1e-3 to 4.8 at 30)
+#: the most evaluations per step it needed on average at a ratio within its limit
 STABILITY_LIMITS = (
-    StabilityLimit("serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.51,
+    StabilityLimit("serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.86,
                    uses_acceleration=True),
-    StabilityLimit("serial_staggered", (("predictor", "first_order"),), "CSS, 1st-order predictor", 0.875,
+    StabilityLimit("serial_staggered", (("predictor", "first_order"),), "CSS, 1st-order predictor", 0.8,
                    uses_acceleration=True),
-    StabilityLimit("serial_staggered", (("predictor", "none"),), "CSS, no predictor", 0.63),
-    StabilityLimit("parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.579,
+    StabilityLimit("serial_staggered", (("predictor", "none"),), "CSS, no predictor", 0.685),
+    StabilityLimit("parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.65,
                    uses_acceleration=True),
-    StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"), ("reuse", 2)))),
-                   "implicit, iqn-ils reuse 2", 30.0, low=1e-3, iterations_per_step=4.8,
+    StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"),))),
+                   "implicit, iqn-ils", 10.0, low=1e-3, iterations_per_step=5.9,
                    limit_is_measured_edge=False),
 )
 

@@ -3,8 +3,8 @@
 The light piston's gas next to the piston (rho = 1 kg/m3, p = 1e5 Pa, gamma = 1.4), its area
 (0.01 m2) and step (1e-5 s) give rho c A H = 3.742e-5 kg; the mass sets the ratio. The expected
 choices follow from the limits measured in docs/measurements/hard.md (CSS with the 2nd-order
-predictor stable up to 1.51, implicit IQN-ILS over the whole sweep) and the default margin 0.5:
-explicit up to 0.755, implicit above.
+predictor stable up to 1.86, implicit IQN-ILS up to 10 and the fallback beyond) and the default
+margin 0.5: explicit up to 0.93, implicit above.
 """
 import json
 import math
@@ -41,14 +41,14 @@ def sides(fluid=STATE, structure=STATE):
 @pytest.mark.parametrize("ratio,margin,strategy,predictor", [
     (1e-3, 0.5, "serial_staggered", "second_order"),
     (0.1, 0.5, "serial_staggered", "second_order"),
-    (0.75, 0.5, "serial_staggered", "second_order"),
-    (0.76, 0.5, "implicit", "first_order"),
+    (0.92, 0.5, "serial_staggered", "second_order"),
+    (0.94, 0.5, "implicit", "first_order"),
     (1.0, 0.5, "implicit", "first_order"),
     (10.0, 0.5, "implicit", "first_order"),
     (30.0, 0.5, "implicit", "first_order"),
-    (1.2, 0.9, "serial_staggered", "second_order"),
-    (1.4, 0.9, "implicit", "first_order"),
-    (1.5, 1.0, "serial_staggered", "second_order"),
+    (1.6, 0.9, "serial_staggered", "second_order"),
+    (1.7, 0.9, "implicit", "first_order"),
+    (1.85, 1.0, "serial_staggered", "second_order"),
 ])
 def test_auto_picks_explicit_below_the_margin_times_the_limit_else_implicit(ratio, margin, strategy, predictor):
     scenario = light(ratio, f"coupling.stability_margin={margin}")
@@ -57,14 +57,14 @@ def test_auto_picks_explicit_below_the_margin_times_the_limit_else_implicit(rati
     assert (choice.strategy, choice.options["predictor"]) == (strategy, predictor)
     assert f"rho c A H / m = {ratio:.3g}" in choice.reason
     if strategy == "implicit":
-        assert choice.options["acceleration"] == {"name": "iqn-ils", "reuse": 2}
+        assert choice.options["acceleration"] == {"name": "iqn-ils"}
         assert "not CSS, 2nd-order predictor" in choice.text()
 
 
 def test_a_ratio_beyond_the_measured_range_still_gets_implicit_and_says_so():
     choice = choose_strategy(light(100.0), RHO_C_A_H / 100.0, sides())
     assert choice.strategy == "implicit"
-    assert "beyond the largest ratio measured stable (30)" in choice.reason
+    assert "beyond the largest ratio measured stable (10)" in choice.reason
 
 
 def test_without_state_saving_auto_stays_explicit_where_that_is_stable():
@@ -77,9 +77,9 @@ def test_auto_is_refused_when_no_strategy_the_fmus_support_is_stable():
         choose_strategy(light(5.0), RHO_C_A_H / 5.0, sides(structure={}))
     text = str(info.value)
     assert "coupling.strategy 'auto': no strategy is known to be stable for this scene (rho c A H / m = 5" in text
-    assert ("implicit, iqn-ils reuse 2: the structure FMU 'structure_fmu' declares "
+    assert ("implicit, iqn-ils: the structure FMU 'structure_fmu' declares "
             "canGetAndSetFMUstate=\"false\"") in text
-    assert "CSS, 2nd-order predictor: rho c A H / m = 5 > 0.5 x its measured limit 1.51" in text
+    assert "CSS, 2nd-order predictor: rho c A H / m = 5 > 0.5 x its measured limit 1.86" in text
     assert "allowed: name a strategy these FMUs support (serial_staggered, subcycled, parallel)" in text
 
 
@@ -115,11 +115,11 @@ def test_cosim_plan_prints_the_choice_and_why():
     plan = build_plan(light(10.0), build=False)
     assert plan.strategy.name == "implicit" and plan.scenario.coupling.requested_strategy == "auto"
     text = plan_text(plan)
-    assert "chosen (auto)  implicit (predictor: first_order, acceleration: {'name': 'iqn-ils', 'reuse': 2})" in text
+    assert "chosen (auto)  implicit (predictor: first_order, acceleration: {'name': 'iqn-ils'})" in text
     assert "rho c A H / m = 10 (rho = 1 kg/m3, c = 374.2 m/s" in text
     data = plan_data(plan)["strategy_choice"]
     assert data["strategy"] == "implicit" and data["added_mass_ratio"] == pytest.approx(10.0)
-    assert data["passed_over"]["CSS, 2nd-order predictor"] == "rho c A H / m = 10 > 0.5 x its measured limit 1.51"
+    assert data["passed_over"]["CSS, 2nd-order predictor"] == "rho c A H / m = 10 > 0.5 x its measured limit 1.86"
 
 
 def test_the_run_records_the_choice_in_its_summary_and_results(tmp_path):
