@@ -56,7 +56,8 @@ class StrategyChoice:
             return (f"{self.figures.describe()}: with the ratio unknown only implicit coupling, stable at every "
                     "measured ratio, qualifies")
         if chosen.strategy == "implicit":
-            beyond = ("" if ratio <= chosen.high else
+            # a ratio equal to the limit in the digits shown is not beyond it
+            beyond = ("" if float(f"{ratio:.3g}") <= chosen.high else
                       f"; {ratio:.3g} is beyond the largest ratio measured stable ({chosen.high:g})")
             return (f"{self.figures.describe()}: no explicit strategy qualifies with the stability margin "
                     f"{self.margin:g}, so implicit coupling (measured stable from {chosen.low:g} to {chosen.high:g}, "
