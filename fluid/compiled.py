@@ -8,7 +8,7 @@ The kernels are written once, as numba ``@njit(cache=True)`` functions in the ke
   kernels they call are compiled into them).  Importing it needs neither numba nor LLVM, so a
   fresh process goes from ``import fluid`` to its first step without the ~0.5 s of CPU that
   importing numba costs and the ~0.6 s of loading some thirty kernels from numba's cache
-  (docs/readme_fluid.md, "Cold start");
+  (docs/measurements/fluid.md, "Cold start");
 - numba's just-in-time compiler with its disk cache, the fallback.
 
 Both compile the same Python source through the same numba pipeline with the same options

@@ -149,7 +149,7 @@ class FluidConfig:
         Name in :data:`fluid.integrators.INTEGRATORS`.  The default, SSP-RK3 at ``courant``
         1.0, is more accurate than SSP-RK2 at 0.3 in a third of its steps: Sod L1(rho) at
         400 / 1600 / 3200 particles 1.84e-3 / 4.97e-4 / 3.43e-4 in 158 / 628 / 1253 steps,
-        against 1.88e-3 / 5.12e-4 / 4.04e-4 in 528 / 2093 / 4177 (docs/readme_fluid.md, "Time
+        against 1.88e-3 / 5.12e-4 / 4.04e-4 in 528 / 2093 / 4177 (docs/measurements/fluid.md, "Time
         step"): SSP-RK2's step is limited by its own time error, not by stability (its L1 at
         3200 particles is 5.4e-4 at courant 0.5, 1.8e-3 at 1, 5e-2 at 1.5; SSP-RK3's 8e-4 at 2).
     h_factor : float
@@ -199,7 +199,7 @@ class FluidConfig:
         Runge–Kutta update, time step, conservative energy step, smoothing length); 1 (default)
         is serial and uses the ahead-of-time kernels (:mod:`fluid.compiled`).  The results equal
         the serial ones to round-off.  Threads pay only for large N on cores of their own: each
-        stage has ~15 parallel regions that wait for every thread (docs/readme_fluid.md,
+        stage has ~15 parallel regions that wait for every thread (docs/measurements/fluid.md,
         "Threads": on a 2-core machine with another job on it they were slower at every N).
     """
 

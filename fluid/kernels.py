@@ -75,7 +75,7 @@ class WideGaussianKernel(Kernel):
     that does not converge), the shock falls 0.2 mm behind and so does its reflection from a
     wall.  Truncated at 3.5h the moment is within 2e-5 of -1: the plateau error converges
     (-9e-5 at 400 particles, -6.7e-6 at 3200), Sod's L1(rho) is 1-13 % lower, for a third more
-    pairs (20 % more time at 3204 particles; docs/readme_fluid.md, "Contacts and walls").
+    pairs (20 % more time at 3204 particles; docs/measurements/fluid.md, "Contacts and walls").
     """
 
     KERNEL_ID = WIDE_GAUSSIAN_ID

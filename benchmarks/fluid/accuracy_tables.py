@@ -1,4 +1,4 @@
-"""Accuracy tables of docs/readme_fluid.md: Fig. 7 (500...4000 particles), Sod convergence and
+"""Accuracy tables of docs/measurements/fluid.md: Fig. 7 (500...4000 particles), Sod convergence and
 variants, the time-step study (integrator x Courant factor), wall heating at a moving piston.
 
 Run:  .venv/bin/python benchmarks/fluid/accuracy_tables.py [--part fig7|sod|step|wall|energy]
