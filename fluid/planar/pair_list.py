@@ -15,6 +15,8 @@ h_ij <= max(h_i, h_j) <= G h0_owner; so the candidates hold while, for every par
 
 and the search is redone when they do not.  ``skin`` only sets how often that happens, never
 which pairs are found: the candidates are filtered exactly (r < support * h_ij) at every stage.
+(In a periodic direction the skin shrinks, not below 1, where the search radius would reach
+half the period.)
 
 Ghost pairs (real particle i, mirror ghost g of source s) need no search: reflection across a
 wall moves a point of the gas side away from every other point of it, |x_i - M x_s| >= |x_i -
@@ -148,6 +150,7 @@ class PlanarPairList:
         self.n_cand = 0
         self.x0, self.y0, self.h0 = np.empty(n_real), np.empty(n_real), np.empty(n_real)
         self.valid = False
+        self.search_skin = skin
         self.count = 0
         self.searches = 0
 
@@ -156,15 +159,23 @@ class PlanarPairList:
             setattr(self, name, np.empty(capacity, dtype=np.int64 if name in "ij" else float))
 
     def _search(self, x, y, h, n_real, support, low, period) -> int:
-        n = candidate_pairs(x, y, h, n_real, self.skin * support, low, period, self.cell_factor,
+        # the skin shrinks where the search radius would reach half a period (not below 1)
+        skin = self.skin
+        periods = period[period > 0.0]
+        if periods.size:
+            skin = min(skin, 0.999 * periods.min() / (2.0 * support * h[:n_real].max()))
+            if skin < 1.0:
+                return PERIOD_TOO_SHORT
+        n = candidate_pairs(x, y, h, n_real, skin * support, low, period, self.cell_factor,
                             4 * n_real + 16, self.cand_i, self.cand_j)
         if n < PERIOD_TOO_SHORT:
             self.cand_i = np.empty(int(math.ceil(1.25 * -n)), dtype=np.int64)
             self.cand_j = np.empty_like(self.cand_i)
-            n = candidate_pairs(x, y, h, n_real, self.skin * support, low, period,
-                                self.cell_factor, 4 * n_real + 16, self.cand_i, self.cand_j)
+            n = candidate_pairs(x, y, h, n_real, skin * support, low, period, self.cell_factor,
+                                4 * n_real + 16, self.cand_i, self.cand_j)
         if n == PERIOD_TOO_SHORT:
             return n
+        self.search_skin = skin
         self.n_cand = n
         self.x0[:], self.y0[:], self.h0[:] = x[:n_real], y[:n_real], h[:n_real]
         self.valid = True
@@ -176,7 +187,7 @@ class PlanarPairList:
         """The pairs of the current state (searching again when the candidates may not hold);
         returns their number or :data:`PERIOD_TOO_SHORT`."""
         if not (self.valid and candidates_hold(x, y, h, n_real, self.x0, self.y0, self.h0,
-                                               self.skin, support, period)):
+                                               self.search_skin, support, period)):
             if self._search(x, y, h, n_real, support, low, period) == PERIOD_TOO_SHORT:
                 return PERIOD_TOO_SHORT
         more_i, more_j = ghost_candidates(n_real, n_total - n_real, ghost_src, self.n_cand,
@@ -192,7 +203,7 @@ class PlanarPairList:
 
     def state(self) -> dict:
         """Copies of the candidates and their reference (a saved state holds them)."""
-        return {"valid": self.valid, "n_cand": self.n_cand,
+        return {"valid": self.valid, "n_cand": self.n_cand, "search_skin": self.search_skin,
                 "cand_i": self.cand_i[:self.n_cand].copy(),
                 "cand_j": self.cand_j[:self.n_cand].copy(),
                 "x0": self.x0.copy(), "y0": self.y0.copy(), "h0": self.h0.copy()}
@@ -203,5 +214,5 @@ class PlanarPairList:
             self.cand_i = np.empty(n, dtype=np.int64)
             self.cand_j = np.empty_like(self.cand_i)
         self.cand_i[:n], self.cand_j[:n] = state["cand_i"], state["cand_j"]
-        self.n_cand, self.valid = n, state["valid"]
+        self.n_cand, self.valid, self.search_skin = n, state["valid"], state["search_skin"]
         self.x0[:], self.y0[:], self.h0[:] = state["x0"], state["y0"], state["h0"]

@@ -15,6 +15,17 @@ NOH_TIME = 0.6
 SEDOV_TIME = 0.1
 #: e of the cold gas of Noh's and Sedov's problems (PySPH's examples: 2.5e-11 and 1e-9)
 COLD = 1e-9
+#: the scheme for Noh's implosion (measured at 100 x 100, docs/readme_planar.md): artificial
+#: heat conduction against the wall heating at the origin, which with the defaults leaves the
+#: centre at 8.9 instead of 16 and puts the shock 9 % ahead (alpha = 3: 11.6 and 3.5 %)
+NOH_SCHEME = {"effects": {"artificial_viscosity": {}, "variable_smoothing_length": {},
+                          "heat_conduction": {"alpha": 3.0}}}
+#: the scheme for Sedov's blast (measured at 104 x 104): into a cold square lattice the defaults
+#: shoot rows of particles ahead of the shock along the lattice axes and diagonals (112
+#: particles beyond 1.07 r_s at t = 0.1, L1(rho) 0.315, growing with resolution); the harmonic
+#: pair h, the paper's energy equation (22) and b = 2 keep 64 there and give L1(rho) 0.232
+SEDOV_SCHEME = {"pair_h": "harmonic", "energy_equation": "eq22",
+                "effects": {"artificial_viscosity": {"b": 2.0}, "variable_smoothing_length": {}}}
 
 
 def end_walls(x_left: float, x_right: float, moving_left: bool = False) -> tuple:
@@ -45,9 +56,9 @@ def closed_box(cells: int, rho: float = 1.0, p: float = 1.0, **overrides) -> Pla
 def noh(cells: int = 100, **overrides):
     """Noh's implosion as in ``pysph.examples.gas_dynamics.noh``: a cells x cells lattice at
     the cell centres of [-1, 1]^2, rho = 1, speed 1 towards the origin, gamma = 5/3, free
-    outer boundary.  Returns ``(config, particles)``."""
-    overrides.setdefault("gamma", 5.0 / 3.0)
-    overrides.setdefault("min_step_fraction", 0.0)
+    outer boundary, with :data:`NOH_SCHEME` unless ``overrides`` say otherwise.  Returns
+    ``(config, particles)``."""
+    overrides = {**NOH_SCHEME, "gamma": 5.0 / 3.0, "min_step_fraction": 0.0, **overrides}
     config = PlanarConfig(blocks=(GasBlock(-1.0, 1.0, -1.0, 1.0, 1.0, 1.0),),
                           spacing=2.0 / cells, **overrides)
     particles = lattice(config.blocks, config.spacing, config.gamma)
@@ -62,9 +73,9 @@ def sedov(cells: int = 104, energy: float = 1.0, **overrides):
     spacing 1.04/cells with a particle at the origin (x, y in (k - cells/2 + 1) dx), rho = 1,
     gamma = 5/3, free outer boundary; ``energy`` deposited in the particles within 4.8 dx of
     the origin with the profile of the cubic spline of h = 2.4 dx (the example's initial
-    conditions), the rest cold.  Returns ``(config, particles)``."""
-    overrides.setdefault("gamma", 5.0 / 3.0)
-    overrides.setdefault("min_step_fraction", 0.0)
+    conditions), the rest cold; with :data:`SEDOV_SCHEME` unless ``overrides`` say otherwise.
+    Returns ``(config, particles)``."""
+    overrides = {**SEDOV_SCHEME, "gamma": 5.0 / 3.0, "min_step_fraction": 0.0, **overrides}
     dx = 1.04 / cells
     low = -(cells // 2 - 1) * dx - 0.5 * dx
     config = PlanarConfig(blocks=(GasBlock(low, low + cells * dx, low, low + cells * dx,
