@@ -319,9 +319,13 @@ class PlanarSolver:
             self._rates_current = True
         return self._load.load(self._ws, w)
 
+    def face_length(self, name: str) -> float:
+        """Length [m] of wall ``name``'s face in contact with the gas (:func:`face_lengths`)."""
+        return float(self.face_lengths[self._wall_index(name)])
+
     def wall_pressure(self, name: str) -> float:
         """Mean pressure on wall ``name`` [Pa]: :meth:`wall_load` over its face length."""
-        return self.wall_load(name) / self.face_lengths[self._wall_index(name)]
+        return self.wall_load(name) / self.face_length(name)
 
     def wall_position(self, name: str) -> tuple[float, float]:
         """Current ``(displacement along the normal, velocity along the normal)`` of a wall."""

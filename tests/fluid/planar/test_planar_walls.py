@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from fluid import WallPath
+from fluid import FluidConfig, GasRegion, SPHSolver, WallPath
 from fluid.planar import GasBlock, PlanarConfig, PlanarSolver, PlanarWall
 from fluid.planar.initial import lattice
 from fluid.planar.problems import closed_box, end_walls
-from fluid.riemann import GasState, piston_shock
+from fluid.riemann import GasState, piston_shock, reflected_shock, solve_riemann
 from fluid.verification import front_position, plateau_value
 
 GAS = GasState(1.0, 0.0, 1.0)
@@ -121,3 +121,30 @@ def test_inclined_piston_in_a_closed_channel_drives_the_exact_shock():
     behind = (PISTON_SPEED * t_end + 0.03, shock - 0.03)
     assert plateau_value(along, speed, *behind) == pytest.approx(PISTON_SPEED, rel=0.02)
     assert solver.diagnostics()["particles_outside"] == 0
+
+
+def test_seed_channel_piston_load_follows_the_1d_solver_and_the_exact_reflection():
+    """The seed case (§5) as a channel 16 spacings high, periodic across, the piston held: the
+    shock reaches it at 0.83 ms and reflects; the planar piston pressure against the 1D solver at
+    the same spacing and against the exact reflected pressure."""
+    dx, height = 0.01, 0.16
+    blocks = (GasBlock(0.0, 0.5, 0.0, height, 1.0, 1e5), GasBlock(0.5, 1.0, 0.0, height, 10.0, 1e6))
+    planar = PlanarSolver(PlanarConfig(blocks=blocks, spacing=dx, periodic={"y": (0.0, height)},
+                                       walls=end_walls(0.0, 1.0, moving_left=True)))
+    line = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 0.5, 1.0, 0.0, 1e5),
+                                          GasRegion(0.5, 1.0, 10.0, 0.0, 1e6)),
+                                 n_particles=100, spacing="equal_spacing", left_wall="moving"))
+    history = []
+    for k in range(1, 121):
+        t = k * 1e-5
+        planar.advance(t, walls={"left": WallPath.at_rest(planar.t, t, 0.0)})
+        line.advance(t, left=WallPath.at_rest(line.t, t, 0.0))
+        history.append((planar.wall_pressure("left"), line.wall_pressure("left")))
+    history = np.array(history)
+    star = solve_riemann((1.0, 0.0, 1e5), (10.0, 0.0, 1e6), gamma=1.4)
+    exact = reflected_shock(GasState(1.0, 0.0, 1e5),
+                            GasState(star.rho_star_left, star.u_star, star.p_star), gamma=1.4)
+    assert history[-1, 0] == pytest.approx(exact.behind.p, rel=0.02)  # measured -1.5 %
+    assert history[-1, 0] == pytest.approx(history[-1, 1], rel=0.015)  # measured -0.9 %
+    impulse = history.sum(axis=0)  # equal steps: the sums stand for the impulses
+    assert impulse[0] == pytest.approx(impulse[1], rel=0.02)  # measured +1.3 %

@@ -1,0 +1,163 @@
+"""``fsi_planar_fluid``: the planar SPH gas of :mod:`fluid.planar` as an FMI 2.0 co-simulation FMU.
+
+A thin adapter (no physics here): the ``config`` parameter (JSON) goes to
+:meth:`fluid.planar.PlanarConfig.from_mapping`; ``doStep`` calls
+:meth:`fluid.planar.PlanarSolver.advance`, which sub-cycles with its own CFL steps (paper
+eq. 26) and lands exactly on the step's end.
+
+Piston motion (the contract with the master, that of :mod:`fmus.fluid_fmu`)
+-------------------------------------------------------------------------------
+The configuration has exactly one moving wall, the piston.  The inputs are its displacement q
+along its normal into the gas from its configured position, and its velocity, *at the end* of
+the coming step; over ``doStep(t_n, h)`` the piston moves from the inputs of the previous
+communication point (for the first step: the values at ``fmi2ExitInitializationMode``) to the
+current ones, each linearly in t (``wall_motion = "linear"``) or along the cubic Hermite through
+both positions and velocities (``"hermite"``).  Outputs: the piston load (``wall_force``, the
+pressure integrated over its face per unit depth, :meth:`fluid.planar.PlanarSolver.wall_load`),
+its mean pressure and face length, and the gas's sums per unit piston area (:mod:`fmus.planar_spec`).
+
+Time: the solver's clock starts at 0 at the FMI start time.  State saving is complete
+(:meth:`fluid.planar.PlanarSolver.save_state`, the wall inputs of the last communication point,
+every variable's value); the cost report ``component_costs`` counts rolled-back work, as in
+:mod:`fmus.fluid_fmu`.
+"""
+from __future__ import annotations
+
+import json
+import math
+
+from pythonfmu import Fmi2Slave
+
+from fluid import SimulationError
+from fluid.planar import PlanarConfig, PlanarSolver
+from fmus.adapter_support import check_parameters, fmi_call, register_interface, reject
+from fmus.fluid_fmu import TIME_TOLERANCE, _WALL_PATHS, _added, _subtracted
+from fmus.planar_spec import PLANAR_FLUID
+
+SPEC = PLANAR_FLUID
+_STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
+
+
+class FsiPlanarFluid(Fmi2Slave):
+    """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
+    :data:`fmus.planar_spec.PLANAR_FLUID`)."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.modelName = SPEC.name
+        self.description = SPEC.description
+        register_interface(self, SPEC)
+        self._start_time = 0.0
+        self._solver = None
+        self._piston = ""
+        self._wall_start = (0.0, 0.0)  # (q, v) at the current communication point
+        self._cost_offset = {"evaluations": {}, "seconds": {}}
+
+    @property
+    def component_costs(self) -> str:
+        """JSON of the components' evaluations and seconds in the steps, rolled-back work included."""
+        solver = getattr(self, "_solver", None)  # read by register_interface before __init__ ends
+        if solver is None:
+            return "{}"
+        d = solver.diagnostics()
+        return json.dumps({key: {k: v for k, v in _added(d[key], self._cost_offset[key]).items() if v}
+                           for key in ("evaluations", "seconds")}, sort_keys=True)
+
+    @component_costs.setter
+    def component_costs(self, value):
+        """Computed when read, never stored (register_interface sets every variable's start)."""
+
+    @fmi_call()
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._start_time = float(start_time)
+
+    @fmi_call()
+    def exit_initialization_mode(self):
+        check_parameters(self, SPEC, "fmi2ExitInitializationMode")
+        where = f"{SPEC.name}: fmi2ExitInitializationMode"
+        try:
+            mapping = json.loads(self.config)
+        except json.JSONDecodeError as exc:
+            reject(self, f"{where}: parameter config = {self.config!r} is not allowed: allowed is a JSON "
+                         f"object for fluid.planar.PlanarConfig.from_mapping ({exc})")
+        config = PlanarConfig.from_mapping(mapping)
+        moving = [w.name for w in config.walls if w.motion == "moving"]
+        if len(moving) != 1:
+            reject(self, f"{where}: parameter config has {len(moving)} moving walls {moving}: allowed is "
+                         "exactly one (the piston the wall inputs drive)")
+        self._piston = moving[0]
+        self._solver = PlanarSolver(config)
+        initial = self._solver.diagnostics()
+        self._cost_offset = {key: _subtracted({}, initial[key]) for key in ("evaluations", "seconds")}
+        self._wall_start = self._checked_wall_inputs(where)
+        self._publish()
+
+    @fmi_call(failed=False)
+    def do_step(self, current_time, step_size):
+        solver = self._solver
+        if solver is None:
+            reject(self, f"{SPEC.name}: fmi2DoStep before fmi2ExitInitializationMode")
+        if not (step_size > 0.0 and math.isfinite(step_size)):
+            reject(self, f"{SPEC.name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
+                         "allowed values are > 0 and finite")
+        now = self._start_time + solver.t
+        if abs(current_time - now) > TIME_TOLERANCE * max(abs(now), step_size):
+            reject(self, f"{SPEC.name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
+                         f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
+                         "step from another time")
+        wall_end = self._checked_wall_inputs(f"{SPEC.name}: fmi2DoStep")
+        t_start, t_end = solver.t, current_time + step_size - self._start_time
+        path = _WALL_PATHS[self.wall_motion](t_start, t_end, self._wall_start[0], wall_end[0],
+                                             self._wall_start[1], wall_end[1])
+        try:
+            solver.advance(t_end, walls={self._piston: path})
+        except SimulationError as exc:
+            reject(self, f"{SPEC.name}: fmi2DoStep from t = {current_time!r}: {exc}")
+        self._wall_start = wall_end
+        self._publish()
+        return True
+
+    def _checked_wall_inputs(self, where):
+        values = (float(self.wall_displacement), float(self.wall_velocity))
+        for name, value in zip(("wall_displacement", "wall_velocity"), values):
+            if not math.isfinite(value):
+                reject(self, f"{where}: input {name} = {value!r} is not allowed: allowed values are finite")
+        return values
+
+    def _publish(self):
+        solver, piston = self._solver, self._piston
+        d = solver.diagnostics()
+        length = solver.face_length(piston)
+        normal = next(w.normal for w in solver.config.walls if w.name == piston)
+        self.wall_force = solver.wall_load(piston)
+        self.face_length = length
+        self.wall_pressure = self.wall_force / length
+        self.total_energy = d["total_energy"] / length
+        self.mass = d["mass"] / length
+        self.momentum = (d["momentum_x"] * normal[0] + d["momentum_y"] * normal[1]) / length
+        self.min_density = d["min_rho"]
+        self.min_pressure = d["min_p"]
+        self.min_energy = d["min_e"]
+        self.steps = int(d["steps"])
+        self.particles_outside = float(d["particles_outside"])
+        self.max_penetration = d["max_penetration"]
+        self.wall_work = d[f"wall_work_{piston}"] / length
+
+    # ------------------------------------------------------------------ state
+    @fmi_call()
+    def _get_fmu_state(self):
+        return {"variables": {name: getattr(self, name) for name in _STORED_VARIABLES},
+                "solver": None if self._solver is None else self._solver.save_state(),
+                "wall_start": self._wall_start}
+
+    @fmi_call()
+    def _set_fmu_state(self, state):
+        for name, value in state["variables"].items():
+            setattr(self, name, value)
+        if state["solver"] is not None and self._solver is not None:
+            now = self._solver.diagnostics()
+            for key in ("evaluations", "seconds"):
+                self._cost_offset[key] = _added(self._cost_offset[key],
+                                                _subtracted(now[key], state["solver"][key]))
+            self._solver.restore_state(state["solver"])
+        self._wall_start = state["wall_start"]
