@@ -40,6 +40,8 @@ from ..kernels import kernel_w_dw
 from ..neighbours import pair_smoothing_length
 from .search import CELL_FACTOR, PERIOD_TOO_SHORT, _wrap, candidate_pairs
 
+#: dtype of the pair and candidate indices (half the memory of int64; ample for 2^31 particles)
+INDEX = np.int32
 #: candidates within this many support radii.  Measured on Noh's implosion at 100 x 100
 #: (docs/readme_planar.md, "Performance"): the search then runs every few steps.
 DEFAULT_SKIN = 1.2
@@ -68,7 +70,7 @@ def ghost_candidates(n_real, n_ghosts, ghost_src, n_cand, cand_i, cand_j):
     """``(i, j)`` arrays of the pairs of real particles with ghosts that may interact: each
     ghost with its source, and each candidate's particles with the other one's ghosts."""
     if n_ghosts == 0:
-        return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
+        return np.empty(0, dtype=INDEX), np.empty(0, dtype=INDEX)
     first = np.zeros(n_real + 1, dtype=np.int64)  # the ghosts of source s: by_source[first[s]:]
     for g in range(n_ghosts):
         first[ghost_src[g] + 1] += 1
@@ -82,8 +84,8 @@ def ghost_candidates(n_real, n_ghosts, ghost_src, n_cand, cand_i, cand_j):
     count = n_ghosts
     for c in range(n_cand):
         count += first[cand_j[c] + 1] - first[cand_j[c]] + first[cand_i[c] + 1] - first[cand_i[c]]
-    out_i = np.empty(count, dtype=np.int64)
-    out_j = np.empty(count, dtype=np.int64)
+    out_i = np.empty(count, dtype=INDEX)
+    out_j = np.empty(count, dtype=INDEX)
     for g in range(n_ghosts):
         out_i[g] = ghost_src[g]
         out_j[g] = n_real + g
@@ -145,7 +147,7 @@ class PlanarPairList:
                  cell_factor: float = CELL_FACTOR):
         self.skin, self.cell_factor = skin, cell_factor
         self._allocate(max(int(capacity), 16))
-        self.cand_i = np.empty(max(int(capacity), 16), dtype=np.int64)
+        self.cand_i = np.empty(max(int(skin * skin * capacity), 16), dtype=INDEX)
         self.cand_j = np.empty_like(self.cand_i)
         self.n_cand = 0
         self.x0, self.y0, self.h0 = np.empty(n_real), np.empty(n_real), np.empty(n_real)
@@ -156,7 +158,7 @@ class PlanarPairList:
 
     def _allocate(self, capacity: int) -> None:
         for name in self.ARRAYS:
-            setattr(self, name, np.empty(capacity, dtype=np.int64 if name in "ij" else float))
+            setattr(self, name, np.empty(capacity, dtype=INDEX if name in "ij" else float))
 
     def _search(self, x, y, h, n_real, support, low, period) -> int:
         # the skin shrinks where the search radius would reach half a period (not below 1)
@@ -169,7 +171,7 @@ class PlanarPairList:
         n = candidate_pairs(x, y, h, n_real, skin * support, low, period, self.cell_factor,
                             4 * n_real + 16, self.cand_i, self.cand_j)
         if n < PERIOD_TOO_SHORT:
-            self.cand_i = np.empty(int(math.ceil(1.25 * -n)), dtype=np.int64)
+            self.cand_i = np.empty(int(math.ceil(1.25 * -n)), dtype=INDEX)
             self.cand_j = np.empty_like(self.cand_i)
             n = candidate_pairs(x, y, h, n_real, skin * support, low, period, self.cell_factor,
                                 4 * n_real + 16, self.cand_i, self.cand_j)
@@ -211,7 +213,7 @@ class PlanarPairList:
     def set_state(self, state: dict) -> None:
         n = state["n_cand"]
         if n > self.cand_i.size:
-            self.cand_i = np.empty(n, dtype=np.int64)
+            self.cand_i = np.empty(n, dtype=INDEX)
             self.cand_j = np.empty_like(self.cand_i)
         self.cand_i[:n], self.cand_j[:n] = state["cand_i"], state["cand_j"]
         self.n_cand, self.valid, self.search_skin = n, state["valid"], state["search_skin"]

@@ -28,7 +28,7 @@ class PlanarWorkspace:
         self.wall_power = np.zeros(n_walls)
         self.low = np.asarray(low, dtype=float)
         self.period = np.asarray(period, dtype=float)
-        self.pairs = PlanarPairList(n_real, 30 * n_real)
+        self.pairs = PlanarPairList(n_real, 26 * n_real)  # ~23 pairs a particle at h = 1.3 dx
 
     def _allocate(self, ghost_capacity: int) -> None:
         size = self.n_real + ghost_capacity
