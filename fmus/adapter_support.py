@@ -13,6 +13,8 @@ call: fmi2Error or fmi2Fatal, with the Python instance intact.
 from __future__ import annotations
 
 import functools
+import json
+import math
 import traceback
 
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
@@ -91,3 +93,70 @@ def _log(slave, message: str, status: Fmi2Status) -> None:
     # the master's logger treats the message as a printf format
     category = "logStatusError" if status == Fmi2Status.error else "logStatusFatal"
     slave.log(message.replace("%", "%%"), status, category)
+
+
+class ComponentCosts:
+    """The ``component_costs`` output of a solver's adapter: the JSON of the solver's
+    per-component ``evaluations`` and ``seconds`` spent in the communication steps, computed
+    when read.  The initial particle set is left out (it is also where the process loads the
+    compiled kernels), and the work of every rolled-back branch is kept: a restored state takes
+    the solver's counters back with it, so the adapter adds what the abandoned branch did."""
+
+    _solver = None
+    _cost_offset = {"evaluations": {}, "seconds": {}}
+
+    @property
+    def component_costs(self) -> str:
+        """JSON of the components' evaluations and seconds in the steps, rolled-back work included."""
+        solver = getattr(self, "_solver", None)  # read by register_interface before __init__ ends
+        if solver is None:
+            return "{}"
+        d = solver.diagnostics()
+        return json.dumps({key: {k: v for k, v in added(d[key], self._cost_offset[key]).items() if v}
+                           for key in ("evaluations", "seconds")}, sort_keys=True)
+
+    @component_costs.setter
+    def component_costs(self, value):
+        """Computed when read, never stored (register_interface sets every variable's start)."""
+
+    def _start_cost_report(self) -> None:
+        """Count from now on: called once the solver has made its initial particle set."""
+        initial = self._solver.diagnostics()
+        self._cost_offset = {key: subtracted({}, initial[key]) for key in ("evaluations", "seconds")}
+
+    def _keep_abandoned_costs(self, saved_solver_state: dict) -> None:
+        """Before restoring ``saved_solver_state``: keep the work done since it was saved."""
+        now = self._solver.diagnostics()
+        for key in ("evaluations", "seconds"):
+            self._cost_offset[key] = added(self._cost_offset[key],
+                                           subtracted(now[key], saved_solver_state[key]))
+
+
+def added(a: dict, b: dict) -> dict:
+    return {k: a.get(k, 0) + b.get(k, 0) for k in set(a) | set(b)}
+
+
+def subtracted(a: dict, b: dict) -> dict:
+    return {k: a.get(k, 0) - b.get(k, 0) for k in set(a) | set(b)}
+
+
+def check_step_call(slave, name: str, now: float, current_time: float, step_size: float,
+                    tolerance: float) -> None:
+    """Reject a doStep with a step size that is not > 0 and finite, or a communication point
+    other than the FMU's time ``now`` (relative ``tolerance``)."""
+    if not (step_size > 0.0 and math.isfinite(step_size)):
+        reject(slave, f"{name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
+                      "allowed values are > 0 and finite")
+    if abs(current_time - now) > tolerance * max(abs(now), step_size):
+        reject(slave, f"{name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
+                      f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
+                      "step from another time")
+
+
+def checked_wall_inputs(slave, where: str) -> tuple:
+    """The wall inputs ``(wall_displacement, wall_velocity)``, or a rejection if not finite."""
+    values = (float(slave.wall_displacement), float(slave.wall_velocity))
+    for name, value in zip(("wall_displacement", "wall_velocity"), values):
+        if not math.isfinite(value):
+            reject(slave, f"{where}: input {name} = {value!r} is not allowed: allowed values are finite")
+    return values

@@ -32,24 +32,25 @@ every variable's value.
 from __future__ import annotations
 
 import json
-import math
 
 from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from fluid import FluidConfig, SimulationError, SPHSolver, WallPath
-from fmus.adapter_support import check_parameters, fmi_call, register_interface, reject
+from fmus.adapter_support import (ComponentCosts, check_parameters, check_step_call,
+                                  checked_wall_inputs, fmi_call, register_interface, reject)
 from fmus.snapshots import Snapshot, SnapshotFile, parse_snapshot_times
 from fmus.specs import FLUID
 
 #: Relative tolerance on currentCommunicationPoint against the FMU's own time.
 TIME_TOLERANCE = 1e-9
-_WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
+#: how the wall moves over a step between the inputs at its ends (parameter wall_motion)
+WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 #: what a saved state holds: every variable but the cost report (computed from the counters)
 _STORED_VARIABLES = tuple(v.name for v in FLUID.variables if v.name != "component_costs")
 
 
-class FsiFluid(Fmi2Slave):
+class FsiFluid(ComponentCosts, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid` (interface: :data:`fmus.specs.FLUID`)."""
 
     def __init__(self, **kwargs):
@@ -68,20 +69,6 @@ class FsiFluid(Fmi2Slave):
         self._file = None
         # added to the solver's counters: minus the initial particle set, plus abandoned branches
         self._cost_offset = {"evaluations": {}, "seconds": {}}
-
-    @property
-    def component_costs(self) -> str:
-        """JSON of the components' evaluations and seconds in the steps, rolled-back work included."""
-        solver = getattr(self, "_solver", None)  # read by register_interface before __init__ ends
-        if solver is None:
-            return "{}"
-        d = solver.diagnostics()
-        return json.dumps({key: {k: v for k, v in _added(d[key], self._cost_offset[key]).items() if v}
-                           for key in ("evaluations", "seconds")}, sort_keys=True)
-
-    @component_costs.setter
-    def component_costs(self, value):
-        """Computed when read, never stored (register_interface sets every variable's start)."""
 
     @fmi_call()
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
@@ -108,10 +95,9 @@ class FsiFluid(Fmi2Slave):
         self._moving = bool(moving)
         self._side = moving[0] if moving else "left"
         self._solver = SPHSolver(config)
-        initial = self._solver.diagnostics()
-        self._cost_offset = {key: _subtracted({}, initial[key]) for key in ("evaluations", "seconds")}
+        self._start_cost_report()
         self._wall_initial_x = config.x_left if self._side == "left" else config.x_right
-        self._wall_start = self._checked_wall_inputs(where)
+        self._wall_start = checked_wall_inputs(self, where)
         if self._moving and self._wall_start[0] != 0.0:
             self.log(f"{where}: wall_displacement = {self._wall_start[0]!r} at the start time: the wall "
                      "starts at its configured position and reaches it over the first step",
@@ -128,21 +114,15 @@ class FsiFluid(Fmi2Slave):
         solver = self._solver
         if solver is None:
             reject(self, f"{FLUID.name}: fmi2DoStep before fmi2ExitInitializationMode")
-        if not (step_size > 0.0 and math.isfinite(step_size)):
-            reject(self, f"{FLUID.name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
-                         "allowed values are > 0 and finite")
-        now = self._start_time + solver.t
-        if abs(current_time - now) > TIME_TOLERANCE * max(abs(now), step_size):
-            reject(self, f"{FLUID.name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
-                         f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
-                         "step from another time")
-        wall_end = self._checked_wall_inputs(f"{FLUID.name}: fmi2DoStep")
+        check_step_call(self, FLUID.name, self._start_time + solver.t, current_time, step_size,
+                        TIME_TOLERANCE)
+        wall_end = checked_wall_inputs(self, f"{FLUID.name}: fmi2DoStep")
         t_start, t_end = solver.t, current_time + step_size - self._start_time
         path = None
         if self._moving:
             x0 = self._wall_initial_x + self._wall_start[0]
             x1 = self._wall_initial_x + wall_end[0]
-            path = _WALL_PATHS[self.wall_motion](t_start, t_end, x0, x1, self._wall_start[1], wall_end[1])
+            path = WALL_PATHS[self.wall_motion](t_start, t_end, x0, x1, self._wall_start[1], wall_end[1])
         walls = {self._side: path} if self._moving else {}
         try:
             for stop in self._stops_within(t_start, t_end):
@@ -162,13 +142,6 @@ class FsiFluid(Fmi2Slave):
             self._file = None
 
     # ------------------------------------------------------------------ helpers
-    def _checked_wall_inputs(self, where):
-        values = (float(self.wall_displacement), float(self.wall_velocity))
-        for name, value in zip(("wall_displacement", "wall_velocity"), values):
-            if not math.isfinite(value):
-                reject(self, f"{where}: input {name} = {value!r} is not allowed: allowed values are finite")
-        return values
-
     def _stops_within(self, t_start, t_end):
         """Solver times to integrate to within (t_start, t_end]: the snapshot times, then t_end."""
         inner = [t - self._start_time for t in self._snapshot_times]
@@ -212,20 +185,9 @@ class FsiFluid(Fmi2Slave):
         for name, value in state["variables"].items():
             setattr(self, name, value)
         if state["solver"] is not None and self._solver is not None:
-            now = self._solver.diagnostics()
-            for key in ("evaluations", "seconds"):
-                self._cost_offset[key] = _added(self._cost_offset[key],
-                                                _subtracted(now[key], state["solver"][key]))
+            self._keep_abandoned_costs(state["solver"])
             self._solver.restore_state(state["solver"])
         self._wall_start = state["wall_start"]
         self._snapshots = dict(state["snapshots"])
         if self._file is not None:
             self._file.synchronise(self._snapshots)
-
-
-def _added(a: dict, b: dict) -> dict:
-    return {k: a.get(k, 0) + b.get(k, 0) for k in set(a) | set(b)}
-
-
-def _subtracted(a: dict, b: dict) -> dict:
-    return {k: a.get(k, 0) - b.get(k, 0) for k in set(a) | set(b)}

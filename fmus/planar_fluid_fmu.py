@@ -24,21 +24,21 @@ every variable's value); the cost report ``component_costs`` counts rolled-back 
 from __future__ import annotations
 
 import json
-import math
 
 from pythonfmu import Fmi2Slave
 
 from fluid import SimulationError
 from fluid.planar import PlanarConfig, PlanarSolver
-from fmus.adapter_support import check_parameters, fmi_call, register_interface, reject
-from fmus.fluid_fmu import TIME_TOLERANCE, _WALL_PATHS, _added, _subtracted
+from fmus.adapter_support import (ComponentCosts, check_parameters, check_step_call,
+                                  checked_wall_inputs, fmi_call, register_interface, reject)
+from fmus.fluid_fmu import TIME_TOLERANCE, WALL_PATHS
 from fmus.planar_spec import PLANAR_FLUID
 
 SPEC = PLANAR_FLUID
 _STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
 
 
-class FsiPlanarFluid(Fmi2Slave):
+class FsiPlanarFluid(ComponentCosts, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
     :data:`fmus.planar_spec.PLANAR_FLUID`)."""
 
@@ -52,20 +52,6 @@ class FsiPlanarFluid(Fmi2Slave):
         self._piston = ""
         self._wall_start = (0.0, 0.0)  # (q, v) at the current communication point
         self._cost_offset = {"evaluations": {}, "seconds": {}}
-
-    @property
-    def component_costs(self) -> str:
-        """JSON of the components' evaluations and seconds in the steps, rolled-back work included."""
-        solver = getattr(self, "_solver", None)  # read by register_interface before __init__ ends
-        if solver is None:
-            return "{}"
-        d = solver.diagnostics()
-        return json.dumps({key: {k: v for k, v in _added(d[key], self._cost_offset[key]).items() if v}
-                           for key in ("evaluations", "seconds")}, sort_keys=True)
-
-    @component_costs.setter
-    def component_costs(self, value):
-        """Computed when read, never stored (register_interface sets every variable's start)."""
 
     @fmi_call()
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
@@ -87,9 +73,8 @@ class FsiPlanarFluid(Fmi2Slave):
                          "exactly one (the piston the wall inputs drive)")
         self._piston = moving[0]
         self._solver = PlanarSolver(config)
-        initial = self._solver.diagnostics()
-        self._cost_offset = {key: _subtracted({}, initial[key]) for key in ("evaluations", "seconds")}
-        self._wall_start = self._checked_wall_inputs(where)
+        self._start_cost_report()
+        self._wall_start = checked_wall_inputs(self, where)
         self._publish()
 
     @fmi_call(failed=False)
@@ -97,17 +82,11 @@ class FsiPlanarFluid(Fmi2Slave):
         solver = self._solver
         if solver is None:
             reject(self, f"{SPEC.name}: fmi2DoStep before fmi2ExitInitializationMode")
-        if not (step_size > 0.0 and math.isfinite(step_size)):
-            reject(self, f"{SPEC.name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
-                         "allowed values are > 0 and finite")
-        now = self._start_time + solver.t
-        if abs(current_time - now) > TIME_TOLERANCE * max(abs(now), step_size):
-            reject(self, f"{SPEC.name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
-                         f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
-                         "step from another time")
-        wall_end = self._checked_wall_inputs(f"{SPEC.name}: fmi2DoStep")
+        check_step_call(self, SPEC.name, self._start_time + solver.t, current_time, step_size,
+                        TIME_TOLERANCE)
+        wall_end = checked_wall_inputs(self, f"{SPEC.name}: fmi2DoStep")
         t_start, t_end = solver.t, current_time + step_size - self._start_time
-        path = _WALL_PATHS[self.wall_motion](t_start, t_end, self._wall_start[0], wall_end[0],
+        path = WALL_PATHS[self.wall_motion](t_start, t_end, self._wall_start[0], wall_end[0],
                                              self._wall_start[1], wall_end[1])
         try:
             solver.advance(t_end, walls={self._piston: path})
@@ -116,13 +95,6 @@ class FsiPlanarFluid(Fmi2Slave):
         self._wall_start = wall_end
         self._publish()
         return True
-
-    def _checked_wall_inputs(self, where):
-        values = (float(self.wall_displacement), float(self.wall_velocity))
-        for name, value in zip(("wall_displacement", "wall_velocity"), values):
-            if not math.isfinite(value):
-                reject(self, f"{where}: input {name} = {value!r} is not allowed: allowed values are finite")
-        return values
 
     def _publish(self):
         solver, piston = self._solver, self._piston
@@ -155,9 +127,6 @@ class FsiPlanarFluid(Fmi2Slave):
         for name, value in state["variables"].items():
             setattr(self, name, value)
         if state["solver"] is not None and self._solver is not None:
-            now = self._solver.diagnostics()
-            for key in ("evaluations", "seconds"):
-                self._cost_offset[key] = _added(self._cost_offset[key],
-                                                _subtracted(now[key], state["solver"][key]))
+            self._keep_abandoned_costs(state["solver"])
             self._solver.restore_state(state["solver"])
         self._wall_start = state["wall_start"]

@@ -19,11 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from fluid import FluidConfig, GasRegion, SPHSolver
+from fluid import SPHSolver
 from fluid.noh import NohSolution
 from fluid.planar import PlanarSolver
 from fluid.planar.measures import noh_errors, radial_profile, sedov_errors
-from fluid.planar.problems import NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel
+from fluid.planar.problems import (NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel,
+                                   sod_line)
 from fluid.riemann import solve_riemann
 from fluid.sedov import SedovSolution
 from fluid.verification import l1_error
@@ -49,9 +50,7 @@ def sod_table() -> None:
         seconds = time.perf_counter() - start
         f = solver.fields()
         planar = l1_error(f["rho"], SOD.sample(f["x"], SOD_TIME).rho)
-        line = SPHSolver(FluidConfig(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0),
-                                              GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)),
-                                     n_particles=cells, spacing="equal_spacing"))
+        line = SPHSolver(sod_line(cells))
         line.advance(SOD_TIME)
         g = line.fields()
         reference = l1_error(g["rho"], SOD.sample(g["x"], SOD_TIME).rho)

@@ -22,6 +22,15 @@ _INSIDE_SLACK = 1e-9
 
 DEFAULT_EFFECTS = {"artificial_viscosity": {}, "mirror_particles": {},
                    "variable_smoothing_length": {}}
+#: the numeric parameters besides the spacing: what is allowed (those of fluid.FluidConfig)
+_NUMBERS = {
+    "gamma": ("a number > 1", lambda v: v > 1),
+    "courant": ("a number in (0, 1]", lambda v: 0 < v <= 1),
+    "h_factor": ("a number in (0.5, 10]", lambda v: 0.5 < v <= 10),
+    "energy_step_factor": ("a number in (0, 1]", lambda v: 0 < v <= 1),
+    "min_step_fraction": ("a number in [0, 1) (0: never stop on a small step)",
+                          lambda v: 0 <= v < 1),
+}
 
 
 def _finite(name: str, value: Any) -> float:
@@ -186,20 +195,8 @@ class PlanarConfig:
         if len(set(names)) != len(names):
             raise ConfigError(f"walls names = {names!r}: allowed are distinct names")
         object.__setattr__(self, "walls", walls)
-        object.__setattr__(self, "gamma", _number("gamma", self.gamma, "a number > 1",
-                                                  lambda v: v > 1))
-        object.__setattr__(self, "courant", _number("courant", self.courant,
-                                                    "a number in (0, 1]", lambda v: 0 < v <= 1))
-        object.__setattr__(self, "h_factor", _number("h_factor", self.h_factor,
-                                                     "a number in (0.5, 10]",
-                                                     lambda v: 0.5 < v <= 10))
-        object.__setattr__(self, "energy_step_factor",
-                           _number("energy_step_factor", self.energy_step_factor,
-                                   "a number in (0, 1]", lambda v: 0 < v <= 1))
-        object.__setattr__(self, "min_step_fraction",
-                           _number("min_step_fraction", self.min_step_fraction,
-                                   "a number in [0, 1) (0: never stop on a small step)",
-                                   lambda v: 0 <= v < 1))
+        for name, (allowed, ok) in _NUMBERS.items():
+            object.__setattr__(self, name, _number(name, getattr(self, name), allowed, ok))
         if isinstance(self.max_substeps, bool) or not isinstance(self.max_substeps, int) \
                 or self.max_substeps < 1:
             raise ConfigError(f"max_substeps = {self.max_substeps!r}: allowed is an integer >= 1")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..config import FluidConfig, GasRegion
 from .config import GasBlock, PlanarConfig, PlanarWall
 from .initial import lattice
 
@@ -43,6 +44,13 @@ def sod_channel(cells: int, height_cells: int = 20, **overrides) -> PlanarConfig
               GasBlock(0.0, 0.5, 0.0, height, **SOD_RIGHT))
     return PlanarConfig(blocks=blocks, spacing=dx, walls=end_walls(-0.5, 0.5),
                         periodic={"y": (0.0, height)}, **overrides)
+
+
+def sod_line(cells: int) -> FluidConfig:
+    """The same tube for the 1D solver at the same spacing (equal spacing)."""
+    return FluidConfig(regions=(GasRegion(-0.5, 0.0, SOD_LEFT["rho"], 0.0, SOD_LEFT["p"]),
+                                GasRegion(0.0, 0.5, SOD_RIGHT["rho"], 0.0, SOD_RIGHT["p"])),
+                       n_particles=cells, spacing="equal_spacing")
 
 
 def closed_box(cells: int, rho: float = 1.0, p: float = 1.0, **overrides) -> PlanarConfig:

@@ -23,11 +23,13 @@ from ..failure import SimulationError
 from ..integrators import INTEGRATORS
 from ..kernels import KERNELS
 from ..params import ConfigError
+from ..solver import SPHSolver
 from ..step_limits import check_step
 from ..walls import WallPath
 from .config import AXES, PlanarConfig
 from .effects import PLANAR_EFFECTS, PlanarSetup
 from .failure import failure_message
+from .geometry import face_lengths, perpendicular_pairs
 from .initial import checked_particles, lattice
 from .kernels import nearest_to_wall, pair_rates, rk_stage, summation_density, wrap_positions
 from .search import PERIOD_TOO_SHORT
@@ -35,32 +37,6 @@ from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
 _STATE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "p", "c")
-
-
-def face_lengths(config: PlanarConfig, init: dict) -> np.ndarray:
-    """Each wall's face in contact with the gas [m]: the period when the wall lies along a
-    periodic direction, else the extent along the wall of the initial particles within a
-    kernel support of it, plus one spacing (the particles sit half a spacing from the ends)."""
-    reach = KERNELS[config.kernel].SUPPORT * config.h_factor * config.spacing
-    lengths = []
-    for wall in config.walls:
-        tx, ty = -wall.normal[1], wall.normal[0]
-        axis = "x" if abs(ty) < 1e-12 else "y" if abs(tx) < 1e-12 else None
-        if axis in config.periodic:
-            low, high = config.periodic[axis]
-            lengths.append(high - low)
-            continue
-        near = wall.distance(init["x"], init["y"]) < reach
-        along = init["x"][near] * tx + init["y"][near] * ty
-        lengths.append(float(along.max() - along.min()) + config.spacing if near.any() else 0.0)
-    return np.array(lengths)
-
-
-def _corners(walls) -> list:
-    """Index pairs of perpendicular walls (they get corner ghosts)."""
-    return [(a, b) for a in range(len(walls)) for b in range(a + 1, len(walls))
-            if abs(walls[a].normal[0] * walls[b].normal[0]
-                   + walls[a].normal[1] * walls[b].normal[1]) < 1e-12]
 
 
 class PlanarSolver:
@@ -95,7 +71,7 @@ class PlanarSolver:
         period = [np.subtract(*config.periodic[a][::-1]) if a in config.periodic else 0.0
                   for a in AXES]
         ws = PlanarWorkspace(n, 64, [(*w.point, *w.normal, 0.0) for w in walls],
-                             _corners(walls), low, period)
+                             perpendicular_pairs(walls), low, period)
         kernel = KERNELS[config.kernel]
         ws.kernel_id, ws.support = kernel.KERNEL_ID, kernel.SUPPORT
         ws.pair_h_id = PAIR_SMOOTHING[config.pair_h]
@@ -179,15 +155,8 @@ class PlanarSolver:
         for name, eff in self._separate_rates:
             self._timed((name,), eff.apply, ws)
 
-    def _evaluate_stage(self, t: float) -> None:
-        try:
-            self._particle_set()
-            self._rates()
-        except (ZeroDivisionError, FloatingPointError, OverflowError) as exc:
-            thinnest = int(np.argmin(self._ws.rho[:self._ws.n_real]))
-            raise SimulationError(self._failure(
-                f"{type(exc).__name__} ({exc}) in a right-hand-side evaluation: the state is no "
-                "longer physical", t, thinnest)) from exc
+    #: particle set and rates; an arithmetic fault in a kernel becomes a SimulationError
+    _evaluate_stage = SPHSolver._evaluate_stage
 
     def _failure(self, what: str, t: float, particle: int, by_energy: bool = False) -> str:
         return failure_message(self._ws, t, particle, what, self._wall_names, by_energy)

@@ -9,12 +9,12 @@ from pathlib import Path
 import fmpy
 import numpy as np
 import pytest
-from fmpy.fmi2 import FMU2Slave
 
 from fluid import WallPath
 from fluid.planar import PlanarConfig, PlanarSolver
 from fmus.build import build_python_fmu
 from fmus.planar_spec import PLANAR_FLUID, SEED_PLANAR_CONFIG
+from fmu_test_support import open_slave
 
 H = 1.0e-5
 #: the seed channel at 20 mm spacing, 0.32 m high (800 particles): a fast FMU
@@ -39,12 +39,11 @@ def unzipped(tmp_path_factory):
 
 
 class Slave:
+    """The FMU with its log recorded (``fmu_test_support``), addressed through its own spec."""
+
     def __init__(self, folder):
-        description = fmpy.read_model_description(folder)
-        self.fmu = FMU2Slave(guid=description.guid, unzipDirectory=folder,
-                             modelIdentifier=description.coSimulation.modelIdentifier,
-                             instanceName="planar")
-        self.fmu.instantiate()
+        self.logged = open_slave(Path(folder), PLANAR_FLUID.name)
+        self.fmu = self.logged.fmu
 
     def vr(self, name):
         return [PLANAR_FLUID.value_reference(name)]
@@ -111,7 +110,7 @@ def test_restored_state_repeats_bit_for_bit(slave):
     assert np.array_equal(first, again)
 
 
-def test_a_configuration_without_a_piston_is_refused(slave, capfd):
+def test_a_configuration_without_a_piston_is_refused(slave):
     mapping = json.loads(CONFIG)
     mapping["walls"][0]["motion"] = "fixed"
     slave.fmu.setupExperiment(startTime=0.0)
@@ -119,4 +118,5 @@ def test_a_configuration_without_a_piston_is_refused(slave, capfd):
     slave.fmu.enterInitializationMode()
     with pytest.raises(Exception, match="fmi2ExitInitializationMode failed with status 3"):
         slave.fmu.exitInitializationMode()
-    assert "config has 0 moving walls []: allowed is exactly one" in capfd.readouterr().out
+    assert any("config has 0 moving walls []: allowed is exactly one" in message
+               for message in slave.logged.errors())

@@ -3,11 +3,12 @@ at the same spacing), Noh's implosion, Sedov's blast, energy of a closed channel
 import numpy as np
 import pytest
 
-from fluid import FluidConfig, GasRegion, SPHSolver
+from fluid import SPHSolver
 from fluid.noh import NohSolution
 from fluid.planar import PlanarSolver
 from fluid.planar.measures import noh_errors, sedov_errors
-from fluid.planar.problems import NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel
+from fluid.planar.problems import (NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel,
+                                   sod_line)
 from fluid.riemann import solve_riemann
 from fluid.sedov import SedovSolution
 from fluid.verification import l1_error
@@ -27,9 +28,7 @@ def test_planar_sod_equals_the_exact_solution_as_well_as_the_1d_solver_at_the_sa
         sod_channel_run):
     f = sod_channel_run.fields()
     planar = l1_error(f["rho"], SOD.sample(f["x"], SOD_TIME).rho)
-    line = SPHSolver(FluidConfig(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0),
-                                          GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)),
-                                 n_particles=CELLS, spacing="equal_spacing"))
+    line = SPHSolver(sod_line(CELLS))
     line.advance(SOD_TIME)
     g = line.fields()
     assert planar <= 1.5 * l1_error(g["rho"], SOD.sample(g["x"], SOD_TIME).rho)
