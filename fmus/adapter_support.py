@@ -160,3 +160,25 @@ def checked_wall_inputs(slave, where: str) -> tuple:
         if not math.isfinite(value):
             reject(slave, f"{where}: input {name} = {value!r} is not allowed: allowed values are finite")
     return values
+
+
+def configured(slave, spec: FmuSpec, config_class, name: str):
+    """Check every parameter and build ``config_class.from_mapping`` (``name`` in messages) from
+    the JSON parameter ``config`` (fmi2ExitInitializationMode); a rejection names what is wrong."""
+    check_parameters(slave, spec, "fmi2ExitInitializationMode")
+    try:
+        mapping = json.loads(slave.config)
+    except json.JSONDecodeError as exc:
+        reject(slave, f"{spec.name}: fmi2ExitInitializationMode: parameter config = {slave.config!r} "
+                      f"is not allowed: allowed is a JSON object for {name}.from_mapping ({exc})")
+    return config_class.from_mapping(mapping)
+
+
+class SetupExperiment:
+    """fmi2SetupExperiment of a solver's adapter: the FMU's clock starts at the start time."""
+
+    _start_time = 0.0
+
+    @fmi_call()
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._start_time = float(start_time)

@@ -31,14 +31,14 @@ every variable's value.
 """
 from __future__ import annotations
 
-import json
 
 from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from fluid import FluidConfig, SimulationError, SPHSolver, WallPath
-from fmus.adapter_support import (ComponentCosts, check_parameters, check_step_call,
-                                  checked_wall_inputs, fmi_call, register_interface, reject)
+from fmus.adapter_support import (ComponentCosts, SetupExperiment, check_step_call,
+                                  checked_wall_inputs, configured, fmi_call, register_interface,
+                                  reject)
 from fmus.snapshots import Snapshot, SnapshotFile, parse_snapshot_times
 from fmus.specs import FLUID
 
@@ -50,7 +50,7 @@ WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 _STORED_VARIABLES = tuple(v.name for v in FLUID.variables if v.name != "component_costs")
 
 
-class FsiFluid(ComponentCosts, Fmi2Slave):
+class FsiFluid(ComponentCosts, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid` (interface: :data:`fmus.specs.FLUID`)."""
 
     def __init__(self, **kwargs):
@@ -71,19 +71,9 @@ class FsiFluid(ComponentCosts, Fmi2Slave):
         self._cost_offset = {"evaluations": {}, "seconds": {}}
 
     @fmi_call()
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self._start_time = float(start_time)
-
-    @fmi_call()
     def exit_initialization_mode(self):
-        check_parameters(self, FLUID, "fmi2ExitInitializationMode")
         where = f"{FLUID.name}: fmi2ExitInitializationMode"
-        try:
-            mapping = json.loads(self.config)
-        except json.JSONDecodeError as exc:
-            reject(self, f"{where}: parameter config = {self.config!r} is not allowed: allowed is a JSON "
-                         f"object for fluid.FluidConfig.from_mapping ({exc})")
-        config = FluidConfig.from_mapping(mapping)
+        config = configured(self, FLUID, FluidConfig, "fluid.FluidConfig")
         moving = [side for side in ("left", "right") if getattr(config, f"{side}_wall") == "moving"]
         if len(moving) > 1:
             reject(self, f"{where}: parameter config has left_wall = right_wall = 'moving': allowed is at "

@@ -23,14 +23,14 @@ every variable's value); the cost report ``component_costs`` counts rolled-back 
 """
 from __future__ import annotations
 
-import json
 
 from pythonfmu import Fmi2Slave
 
 from fluid import SimulationError
 from fluid.planar import PlanarConfig, PlanarSolver
-from fmus.adapter_support import (ComponentCosts, check_parameters, check_step_call,
-                                  checked_wall_inputs, fmi_call, register_interface, reject)
+from fmus.adapter_support import (ComponentCosts, SetupExperiment, check_step_call,
+                                  checked_wall_inputs, configured, fmi_call, register_interface,
+                                  reject)
 from fmus.fluid_fmu import TIME_TOLERANCE, WALL_PATHS
 from fmus.planar_spec import PLANAR_FLUID
 
@@ -38,7 +38,7 @@ SPEC = PLANAR_FLUID
 _STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
 
 
-class FsiPlanarFluid(ComponentCosts, Fmi2Slave):
+class FsiPlanarFluid(ComponentCosts, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
     :data:`fmus.planar_spec.PLANAR_FLUID`)."""
 
@@ -54,19 +54,9 @@ class FsiPlanarFluid(ComponentCosts, Fmi2Slave):
         self._cost_offset = {"evaluations": {}, "seconds": {}}
 
     @fmi_call()
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self._start_time = float(start_time)
-
-    @fmi_call()
     def exit_initialization_mode(self):
-        check_parameters(self, SPEC, "fmi2ExitInitializationMode")
         where = f"{SPEC.name}: fmi2ExitInitializationMode"
-        try:
-            mapping = json.loads(self.config)
-        except json.JSONDecodeError as exc:
-            reject(self, f"{where}: parameter config = {self.config!r} is not allowed: allowed is a JSON "
-                         f"object for fluid.planar.PlanarConfig.from_mapping ({exc})")
-        config = PlanarConfig.from_mapping(mapping)
+        config = configured(self, SPEC, PlanarConfig, "fluid.planar.PlanarConfig")
         moving = [w.name for w in config.walls if w.motion == "moving"]
         if len(moving) != 1:
             reject(self, f"{where}: parameter config has {len(moving)} moving walls {moving}: allowed is "
