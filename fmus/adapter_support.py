@@ -140,6 +140,19 @@ def subtracted(a: dict, b: dict) -> dict:
     return {k: a.get(k, 0) - b.get(k, 0) for k in set(a) | set(b)}
 
 
+def step_call(slave, name: str, current_time: float, step_size: float, tolerance: float):
+    """``(wall inputs at the step's end, solver time now, solver time at the step's end)`` of a
+    doStep of a wall-driven solver's adapter, or a rejection: before initialisation, a step size
+    that is not > 0 and finite, a communication point other than the FMU's own time (relative
+    ``tolerance``), wall inputs that are not finite."""
+    solver = slave._solver
+    if solver is None:
+        reject(slave, f"{name}: fmi2DoStep before fmi2ExitInitializationMode")
+    check_step_call(slave, name, slave._start_time + solver.t, current_time, step_size, tolerance)
+    wall_end = checked_wall_inputs(slave, f"{name}: fmi2DoStep")
+    return wall_end, solver.t, current_time + step_size - slave._start_time
+
+
 def check_step_call(slave, name: str, now: float, current_time: float, step_size: float,
                     tolerance: float) -> None:
     """Reject a doStep with a step size that is not > 0 and finite, or a communication point

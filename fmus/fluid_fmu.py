@@ -36,9 +36,8 @@ from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from fluid import FluidConfig, SimulationError, SPHSolver, WallPath
-from fmus.adapter_support import (ComponentCosts, SetupExperiment, check_step_call,
-                                  checked_wall_inputs, configured, fmi_call, register_interface,
-                                  reject)
+from fmus.adapter_support import (ComponentCosts, SetupExperiment, checked_wall_inputs,
+                                  configured, fmi_call, register_interface, reject, step_call)
 from fmus.snapshots import Snapshot, SnapshotFile, parse_snapshot_times
 from fmus.specs import FLUID
 
@@ -101,13 +100,9 @@ class FsiFluid(ComponentCosts, SetupExperiment, Fmi2Slave):
 
     @fmi_call(failed=False)
     def do_step(self, current_time, step_size):
+        wall_end, t_start, t_end = step_call(self, FLUID.name, current_time, step_size,
+                                             TIME_TOLERANCE)
         solver = self._solver
-        if solver is None:
-            reject(self, f"{FLUID.name}: fmi2DoStep before fmi2ExitInitializationMode")
-        check_step_call(self, FLUID.name, self._start_time + solver.t, current_time, step_size,
-                        TIME_TOLERANCE)
-        wall_end = checked_wall_inputs(self, f"{FLUID.name}: fmi2DoStep")
-        t_start, t_end = solver.t, current_time + step_size - self._start_time
         path = None
         if self._moving:
             x0 = self._wall_initial_x + self._wall_start[0]

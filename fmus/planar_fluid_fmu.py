@@ -28,9 +28,8 @@ from pythonfmu import Fmi2Slave
 
 from fluid import SimulationError
 from fluid.planar import PlanarConfig, PlanarSolver
-from fmus.adapter_support import (ComponentCosts, SetupExperiment, check_step_call,
-                                  checked_wall_inputs, configured, fmi_call, register_interface,
-                                  reject)
+from fmus.adapter_support import (ComponentCosts, SetupExperiment, checked_wall_inputs,
+                                  configured, fmi_call, register_interface, reject, step_call)
 from fmus.fluid_fmu import TIME_TOLERANCE, WALL_PATHS
 from fmus.planar_spec import PLANAR_FLUID
 
@@ -69,13 +68,9 @@ class FsiPlanarFluid(ComponentCosts, SetupExperiment, Fmi2Slave):
 
     @fmi_call(failed=False)
     def do_step(self, current_time, step_size):
+        wall_end, t_start, t_end = step_call(self, SPEC.name, current_time, step_size,
+                                             TIME_TOLERANCE)
         solver = self._solver
-        if solver is None:
-            reject(self, f"{SPEC.name}: fmi2DoStep before fmi2ExitInitializationMode")
-        check_step_call(self, SPEC.name, self._start_time + solver.t, current_time, step_size,
-                        TIME_TOLERANCE)
-        wall_end = checked_wall_inputs(self, f"{SPEC.name}: fmi2DoStep")
-        t_start, t_end = solver.t, current_time + step_size - self._start_time
         path = WALL_PATHS[self.wall_motion](t_start, t_end, self._wall_start[0], wall_end[0],
                                              self._wall_start[1], wall_end[1])
         try:
