@@ -124,3 +124,32 @@ def test_a_wall_driven_through_the_gas_stops_the_run_naming_the_particle_and_cau
     with pytest.raises(SimulationError, match=r"time step collapse: .* by the wall's approach .* "
                                               r"particle 0 \(x = .* pressed against wall 'left'"):
         solver.advance(0.01, walls={"left": path})
+
+
+def test_repulsion_alone_keeps_a_gas_thrown_at_a_wall_inside():
+    """No mirror ghosts: the wall's repulsive force (27) alone stops a gas moving at it."""
+    config = PlanarConfig(blocks=(GasBlock(0.0, 0.5, 0.0, 0.4, 1.0, 1.0, u=-0.5),), spacing=0.025,
+                          walls=end_walls(0.0, 0.5), periodic={"y": (0.0, 0.4)},
+                          effects={"artificial_viscosity": {}, "variable_smoothing_length": {},
+                                   "wall_repulsion": {}})
+    solver = PlanarSolver(config)
+    solver.advance(0.3)
+    d = solver.diagnostics()
+    assert d["particles_outside"] == 0 and d["max_penetration"] == 0.0
+    assert d["wall_impulse_x_left"] > 0.0  # the wall pushed the gas back (+x)
+    assert d["momentum_x"] > -0.5 * d["mass"] * 0.5  # the gas has been slowed down
+
+
+def test_both_integrators_solve_sod_alike():
+    from fluid.planar.problems import SOD_TIME
+    from fluid.riemann import solve_riemann
+    from fluid.verification import l1_error
+    exact = solve_riemann((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), gamma=1.4)
+    errors = []
+    for integrator in ("ssp_rk2", "ssp_rk3"):
+        solver = PlanarSolver(small_channel(integrator=integrator))
+        solver.advance(SOD_TIME)
+        f = solver.fields()
+        errors.append(l1_error(f["rho"], exact.sample(f["x"], SOD_TIME).rho))
+    assert errors[0] < 0.02  # 40 particles per unit length: measured 1.69e-2
+    assert errors[1] == pytest.approx(errors[0], rel=0.05)
