@@ -60,7 +60,7 @@ def sod_table() -> None:
     print(f"observed order (planar): {order(planar_errors, sizes)}")
 
 
-def blast_table(name, build, measure, exact, t_end, sides, keys, figures) -> None:
+def blast_table(name, slug, build, measure, exact, t_end, sides, keys, figures) -> None:
     print(f"\n## {name}, t = {t_end}: the problem's scheme (fluid.planar.problems)")
     print("| per side | particles | " + " | ".join(keys) + " | steps | s |")
     print("|---|---|" + "---|" * len(keys) + "---|---|")
@@ -83,10 +83,10 @@ def blast_table(name, build, measure, exact, t_end, sides, keys, figures) -> Non
         if k.endswith("error") or k == "l1_rho":
             print(f"observed order of {k}: {order([r[k] for r in rows], sides)}")
     if figures:
-        plot_profiles(name, profiles, exact, t_end, figures)
+        plot_profiles(name, slug, profiles, exact, t_end, figures)
 
 
-def plot_profiles(name, profiles, exact, t_end, folder) -> None:
+def plot_profiles(name, slug, profiles, exact, t_end, folder) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -100,7 +100,7 @@ def plot_profiles(name, profiles, exact, t_end, folder) -> None:
     ax.set_title(f"{name}, t = {t_end}")
     ax.grid(alpha=0.3)
     ax.legend()
-    path = Path(folder) / f"planar_{name.split()[0].lower()}_profiles.png"
+    path = Path(folder) / f"planar_{slug}_profiles.png"
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -128,11 +128,11 @@ def main() -> None:
     if args.part in ("sod", "all"):
         sod_table()
     if args.part in ("noh", "all"):
-        blast_table("Noh's implosion", noh, noh_errors, NohSolution(), NOH_TIME, (50, 100, 200),
+        blast_table("Noh's implosion", "noh", noh, noh_errors, NohSolution(), NOH_TIME, (50, 100, 200),
                     ("post_shock_error", "wall_heating_error", "shock_radius_error", "l1_rho"),
                     args.figures)
     if args.part in ("sedov", "all"):
-        blast_table("Sedov's blast", sedov, sedov_errors, SedovSolution(5.0 / 3.0), SEDOV_TIME,
+        blast_table("Sedov's blast", "sedov", sedov, sedov_errors, SedovSolution(5.0 / 3.0), SEDOV_TIME,
                     (52, 104, 208), ("peak_density_error", "shock_radius_error", "l1_rho"),
                     args.figures)
     if args.part in ("energy", "all"):
