@@ -1,23 +1,34 @@
 """``cosim``: the command line (a thin argparse layer over the library, as fmpy's CLI is).
 
-Subcommands: ``run``, ``plan`` (issue 8), ``plot``, ``build-fmus``, ``inspect``, ``schema``, ``study``
-(issue 7).
-Exit status: 0 on success, 1 on a failed run or bad input, 130 on Ctrl-C.
+Subcommands: ``run``, ``plan``, ``plot``, ``export``, ``export-ssp``, ``build-fmus``, ``inspect``,
+``schema``, ``study``; every one takes ``-q/--quiet`` (only its result and errors: no progress, no notes) and
+``-v/--verbose`` (also what the library logs: the plan's FMUs and notes, where results go; twice:
+debugging detail). ``cosim --version`` names the installed version.
+Exit status: 0 on success, 1 on a failed run or bad input, 130 on Ctrl-C (SIGINT), 143 on SIGTERM
+(:mod:`cosim.interrupts`: a run stops at the next step and closes its file and FMUs first).
 """
 from __future__ import annotations
 
 import argparse
+import logging
+import signal
 import sys
 from pathlib import Path
 
+from . import __version__
 from .errors import CosimError
+from .interrupts import SIGNALS, Deferral, Interrupted, stop_on_signals
 
 EPILOG = """examples:
   cosim run scenarios/seed_piston.yaml
   cosim run scenarios/seed_piston.yaml --set coupling.step=2e-5 --set fluid.n_particles=1000 -o results/fine.h5
   cosim run scenarios/shock_tube_rigid.yaml --overwrite
+  cosim run scenarios/seed_piston_c_structure.yaml --fmu-log        # FMU messages into <results>.fmu.log
   cosim plan scenarios/seed_piston.yaml --set coupling.mode=one_way
   cosim plot results/seed_piston.h5
+  cosim export results/seed_piston.h5 -o seed_piston.csv
+  cosim export-ssp scenarios/seed_piston.yaml --set coupling.strategy=parallel -o seed_piston.ssp
+  cosim run seed_piston.ssp                                   # an SSP package runs as its scene
   cosim inspect build/fmus/c_structure.fmu
   cosim build-fmus
   cosim schema
@@ -28,25 +39,30 @@ EPILOG = """examples:
 def _cmd_run(args):
     from .master import run, summary_json
     from .scenario import load_scenario
-    scenario = load_scenario(args.scenario, args.set)
-    summary = run(scenario, output=args.output, overwrite=args.overwrite, progress=not args.quiet)
+    overrides = list(args.set)
+    if args.fmu_log is not None:
+        overrides.append(f"output.fmu_log=[{args.fmu_log}]")
+    scenario = load_scenario(args.scenario, overrides)
+    summary = run(scenario, output=args.output, overwrite=args.overwrite, progress=args.verbosity >= 0)
     print(summary_json(summary) if args.json else summary.text())
     return 0 if summary.complete else 1
 
 
 def _cmd_plan(args):
-    from .plan import build_plan
+    from .plan import EstimateUnavailable, build_plan, estimate_run, plan_data, plan_text
     from .scenario import load_scenario
-    from .scene.estimate import estimate_run
-    from .scene.report import plan_data, plan_text
     plan = build_plan(load_scenario(args.scenario, args.set), build=False)
     try:
-        estimate = None if args.no_estimate else estimate_run(plan)
+        estimate = unavailable = None
+        try:
+            estimate = None if args.no_estimate else estimate_run(plan)
+        except EstimateUnavailable as exc:
+            unavailable = str(exc)
         if args.json:
             import json
-            print(json.dumps(plan_data(plan, estimate), indent=2))
+            print(json.dumps(plan_data(plan, estimate, unavailable), indent=2))
         else:
-            print(plan_text(plan, estimate))
+            print(plan_text(plan, estimate, unavailable))
     finally:
         plan.close()
     return 0
@@ -66,12 +82,60 @@ it). Builds nothing and runs no FMU.
 
 def _cmd_plot(args):
     from .plots import plot_results
-    for path in plot_results(args.results, args.out_dir):
+    try:
+        written = plot_results(args.results, args.out_dir)
+    except OSError as exc:  # the figures' folder or files (a missing results file is a ResultsFileError)
+        raise CosimError(f"cannot write the figures of {args.results}: [Errno {exc.errno}] {exc.strerror} "
+                         f"({exc.filename})") from None
+    for path in written:
         print(path)
     return 0
 
 
+def _cmd_export(args):
+    from .results import export_csv
+    out = Path(args.output) if args.output else Path(args.results).with_suffix(".csv")
+    try:
+        rows = export_csv(args.results, out)
+    except (OSError, ValueError) as exc:
+        raise CosimError(f"cannot export {args.results}: {exc}") from None
+    print(f"{out} ({rows} rows)")
+    return 0
+
+
+def _cmd_export_ssp(args):
+    from .plan import build_plan
+    from .scenario import load_scenario
+    from .ssp import export_plan
+    scenario = load_scenario(args.scenario, args.set)
+    out = Path(args.output) if args.output else Path(f"{scenario.name}.ssp")
+    if out.exists() and not args.overwrite:  # before the FMUs are built
+        raise CosimError(f"{out} exists; refusing to overwrite it (give --overwrite to replace it, or another -o)")
+    plan = build_plan(scenario)
+    try:
+        print(export_plan(plan, out, overwrite=args.overwrite))
+    finally:
+        plan.close()
+    return 0
+
+
+EXPORT_SSP_EPILOG = """examples:
+  cosim export-ssp scenarios/seed_piston.yaml -o seed_piston.ssp
+  cosim export-ssp scenarios/seed_piston.yaml --set coupling.strategy=parallel --set end_time=2e-3 -o short.ssp
+
+Writes an SSP 1.0 package (docs/howto_ssp.md): SystemStructure.ssd with the fluid and structure
+components, their connectors with units, the piston's connections as linear transformations, the
+default experiment and the coupling step; the FMUs and the parameter sets (.ssv) under resources/.
+libcosim runs it as it stands; cosim run reads it back as the same scene.
+"""
+
+
 def _cmd_build(args):
+    if args.sanitize:
+        import os
+
+        from fmus.native import SANITIZE_ENV
+        os.environ[SANITIZE_ENV] = args.sanitize
     from fmus.build import build_all
     for name, path in build_all(args.out_dir).items():
         print(f"{name}: {path}")
@@ -82,13 +146,14 @@ def _cmd_inspect(args):
     from .fmi import FMU, describe_fmu
     path = Path(args.fmu)
     if not path.is_file():
-        from .plan import builtin_fmu
         from fmus.build import FMU_NAMES
+
+        from .plan import builtin_fmu
         if args.fmu not in FMU_NAMES:
             raise CosimError(f"no such FMU file {args.fmu!r}; give a path or one of the project's FMUs: "
                              f"{', '.join(FMU_NAMES)}")
         path = builtin_fmu(args.fmu)
-    fmu = FMU(path)
+    fmu = FMU(path, runnable=False)  # describe what the master cannot run too, saying why
     print(describe_fmu(fmu))
     return 0
 
@@ -112,8 +177,9 @@ def _cmd_study(args):
     if args.list:
         print(describe_plan(study, args.output, args.cache))
         return 0
+    log = (lambda text: None) if args.verbosity < 0 else None  # None: the runner's progress lines on stderr
     report = run_study(study, jobs=args.jobs, scheduler=args.scheduler, out_dir=args.output, cache_dir=args.cache,
-                       retry_failed=args.retry_failed, rerun_stale=args.rerun_stale)
+                       retry_failed=args.retry_failed, rerun_stale=args.rerun_stale, log=log)
     print(report.text())
     return 0 if report.failed == 0 else 1
 
@@ -131,52 +197,113 @@ table and plots are still written).
 """
 
 
+def _common_options() -> argparse.ArgumentParser:
+    """``-q`` and ``-v``, taken by every subcommand (``verbosity``: -1 quiet, 0 default, 1 and 2 verbose)."""
+    common = argparse.ArgumentParser(add_help=False)
+    group = common.add_mutually_exclusive_group()
+    group.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=-1, default=0,
+                       help="only the result and errors: no progress bar, no notes")
+    group.add_argument("-v", "--verbose", dest="verbosity", action="count", default=0,
+                       help="also what the library logs (the plan's FMUs and notes, where results go); -vv: more")
+    return common
+
+
+class _Stderr(logging.StreamHandler):
+    """A handler writing to the ``sys.stderr`` of the moment it writes (a test or a notebook may
+    have replaced the one of the moment the handler was made)."""
+
+    @property
+    def stream(self):
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, value):
+        pass
+
+
+def _configure_logging(verbosity: int) -> None:
+    """The ``cosim`` loggers' messages on stderr: warnings by default, errors only when quiet."""
+    level = {-1: logging.ERROR, 0: logging.WARNING, 1: logging.INFO}.get(verbosity, logging.DEBUG)
+    logger = logging.getLogger("cosim")
+    logger.setLevel(level)
+    if not any(isinstance(h, _Stderr) for h in logger.handlers):
+        handler = _Stderr()
+        handler.setFormatter(logging.Formatter("cosim: %(message)s"))
+        logger.addHandler(handler)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cosim", description="Partitioned fluid-structure co-simulation on "
                                      "FMI 2.0: run scenarios, plot results, build and inspect FMUs.",
                                      epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"cosim (fsi-fmi) {__version__}")
+    common = _common_options()
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
-    p = sub.add_parser("run", help="run a scenario and write one HDF5 results file",
+    def command(name, **kwargs):
+        return sub.add_parser(name, parents=[common], **kwargs)
+
+    p = command("run", help="run a scenario and write one HDF5 results file",
                        epilog="example: cosim run scenarios/seed_piston.yaml --set coupling.predictor=none",
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", help="scenario YAML file")
+    p.add_argument("scenario", help="scenario YAML file, or an SSP package (.ssp, .ssd, or a folder holding one)")
     p.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override a scenario key (YAML scalar rules; repeatable), e.g. fluid.regions[1].rho=8")
     p.add_argument("-o", "--output", help="results file (default: output.file or results/<scenario>.h5)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing results file")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--fmu-log", nargs="?", const="all", metavar="CATEGORIES",
+                   help="turn FMU debug logging on, into <results>.fmu.log: all categories, or those given "
+                        "(comma-separated, e.g. logStatusError,logFmi2Call; cosim inspect lists an FMU's); "
+                        "the same as --set output.fmu_log=...")
     p.set_defaults(func=_cmd_run)
 
-    p = sub.add_parser("plan", help="what a run would do and cost, without running it", epilog=PLAN_EPILOG,
+    p = command("plan", help="what a run would do and cost, without running it", epilog=PLAN_EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", help="scenario YAML file")
+    p.add_argument("scenario", help="scenario YAML file, or an SSP package")
     p.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override a scenario key, as for run")
     p.add_argument("--no-estimate", action="store_true", help="skip the cost estimate (its probe takes ~1 s)")
     p.add_argument("--json", action="store_true", help="print the plan as JSON")
     p.set_defaults(func=_cmd_plan)
 
-    p = sub.add_parser("plot", help="PNG figures from a results file (paper Figs. 6 and 7)",
+    p = command("plot", help="PNG figures from a results file (paper Figs. 6 and 7)",
                        epilog="example: cosim plot results/seed_piston.h5 --out-dir figures")
     p.add_argument("results", help="results HDF5 file")
     p.add_argument("--out-dir", help="folder for the PNGs (default: next to the results file)")
     p.set_defaults(func=_cmd_plot)
 
-    p = sub.add_parser("build-fmus", help="build the project's FMUs (fmus.build.build_all)")
+    p = command("export", help="a results file's interface history as CSV (for other tools)",
+                       epilog="example: cosim export results/seed_piston.h5 -o seed_piston.csv")
+    p.add_argument("results", help="results HDF5 file")
+    p.add_argument("-o", "--output", help="CSV file (default: the results file with the suffix .csv)")
+    p.set_defaults(func=_cmd_export)
+
+    p = command("export-ssp", help="a scenario as an SSP 1.0 package other masters run (libcosim, FMPy)",
+                epilog=EXPORT_SSP_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", help="scenario YAML file (or an SSP package)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
+                   help="override a scenario key, as for run")
+    p.add_argument("-o", "--output", help="the package to write (default: <scenario name>.ssp)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing file")
+    p.set_defaults(func=_cmd_export_ssp)
+
+    p = command("build-fmus", help="build the project's FMUs (fmus.build.build_all)")
     p.add_argument("--out-dir", help="folder for the FMUs (default: the fmus package's build folder)")
+    p.add_argument("--sanitize", choices=["address"], help="compile the C code with AddressSanitizer (as "
+                   "FSI_FMI_SANITIZE=address does; default folder build/fmus-address); runs need the ASan "
+                   "runtime preloaded: LD_PRELOAD=$(gcc -print-file-name=libasan.so)")
     p.set_defaults(func=_cmd_build)
 
-    p = sub.add_parser("inspect", help="an FMU's variables, units, causality and declared capabilities",
+    p = command("inspect", help="an FMU's variables, units, causality and declared capabilities",
                        epilog="example: cosim inspect fsi_structure   (or a path to any .fmu)")
     p.add_argument("fmu", help="path of an .fmu, or the name of one of the project's FMUs")
     p.set_defaults(func=_cmd_inspect)
 
-    p = sub.add_parser("schema", help="print the scenario reference (every key, default, allowed values)")
+    p = command("schema", help="print the scenario reference (every key, default, allowed values)")
     p.set_defaults(func=_cmd_schema)
 
-    p = sub.add_parser("study", help="accuracy-cost study: axes of runs, errors against a reference, Pareto and "
+    p = command("study", help="accuracy-cost study: axes of runs, errors against a reference, Pareto and "
                                      "order plots", epilog=STUDY_EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("study", nargs="?", help="study YAML file")
@@ -194,19 +321,46 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    command = "(starting)"
     try:
-        return args.func(args)
+        with stop_on_signals():  # first: a signal from here on ends in the exit status below
+            args = build_parser().parse_args(argv)
+            command = args.command
+            _configure_logging(args.verbosity)
+            return args.func(args)
     except CosimError as exc:
-        print(f"cosim {args.command}: {exc}", file=sys.stderr)
+        print(f"cosim {command}: {exc}", file=sys.stderr)
         return 1
+    except Interrupted as exc:
+        print(f"cosim {command}: {exc}", file=sys.stderr)
+        return exc.exit_status
     except KeyboardInterrupt:
-        print(f"cosim {args.command}: interrupted", file=sys.stderr)
+        print(f"cosim {command}: interrupted (SIGINT)", file=sys.stderr)
         return 130
     except BrokenPipeError:  # `cosim schema | head`: the reader left; not an error of ours
         sys.stdout = None
         return 0
 
 
+def entry() -> None:
+    """The ``cosim`` program: :func:`main`, then exit with its status.
+
+    Outside :func:`main`'s own handlers SIGINT and SIGTERM are only recorded, then ignored while
+    the interpreter shuts down (it restores the default action of a signal it handled, but not of
+    an ignored one): a signal that arrives after the command has ended and reported does not turn
+    a finished command into a process killed by that signal.
+    """
+    held = Deferral()
+    handled = [signum for signum in SIGNALS if signal.getsignal(signum) is not signal.SIG_IGN]
+    for signum in handled:
+        signal.signal(signum, held.record)
+    try:
+        status = main()
+    finally:
+        for signum in handled:
+            signal.signal(signum, signal.SIG_IGN)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -7,7 +7,7 @@ Strategies see only these operations (all values in the *structure's* coordinate
 - :meth:`CoupledSystem.advance_structure` ``(t0, h, force_end) -> q_end`` — advance the structure;
 - :meth:`CoupledSystem.force` ``(p) -> F`` — the force connection, e.g. ``-A (p - p_ambient)``;
 - :meth:`save` / :meth:`restore` / :meth:`free` — both FMUs' states and the master's own
-  interface bookkeeping (for implicit coupling with rollback, issue 6).
+  interface bookkeeping (for implicit coupling with rollback).
 
 Attributes ``q, v, a, p, F`` hold the interface at the start of the current step ``t_n`` (``a_prev``
 at ``t_{n-1}``), ``q_end, v_end, a_end, p_end, F_end`` the latest values inside the step.
@@ -17,68 +17,82 @@ the wall, ``W_F += F((p_0 + p_1)/2) (q^F_1 - q^F_0)`` — the force computed fro
 pressure, times the wall displacement the *fluid* was given — and over every structure (sub-)step
 the work the structure receives, ``W_S += Fbar (q_1 - q_0)`` — the force it was given (its mean
 over the step for an FMU that interpolates its input linearly, the held value otherwise), times
-its own displacement increment. ``E_interface = W_S - W_F`` is the energy the coupling scheme
+its own displacement increment (an FMU given the force ramped over the step, by input derivatives
+or intermediate update, sees that mean too). ``E_interface = W_S - W_F`` is the energy the coupling scheme
 *created* (negative: destroyed); an exact coupling makes it zero. ``gross_work`` accumulates
 ``|F_gas (q^F_1 - q^F_0)|`` (the force connection without its offset, the ambient part): all the
-energy the gas exchanged with the wall, the divergence guard's scale (:mod:`cosim.guard`).
+energy the gas exchanged with the wall, the divergence guard's scale (:mod:`cosim.guard`). Both
+works use only the mapped force and displacement, so they hold for any structure FMU.
+
+``dissipated`` accumulates ``c (v_0^2 + v_1^2) / 2 h`` over every structure (sub-)step when the
+master integrates the damper's energy of an FMU that reports none (``dissipation = c``,
+:mod:`cosim.structure_energy`).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 
-from .errors import CosimError
+from .time_grid import TimeGrid
 
 
 class Side:
-    """One FMU instance in its role: fast input setter, output getter (interface + diagnostics)."""
+    """One FMU instance in its role: fast input setter, output getter (interface + diagnostics).
 
-    def __init__(self, instance, inputs: list[str], outputs: list[str], diagnostics: list[str]):
+    ``interpolate``: the FMU is given its inputs ramped linearly over each step, from ``starts``
+    (the values at the step's start) to ``inputs`` (those at its end), through the FMI mechanism
+    its version has (:mod:`cosim.fmi`); otherwise it gets ``inputs`` before the step.
+    """
+
+    def __init__(self, instance, inputs: list[str], outputs: list[str], diagnostics: list[str],
+                 interpolate: bool = False):
         self.instance = instance
         self.input_names, self.output_names, self.diagnostic_names = list(inputs), list(outputs), list(diagnostics)
         self.set_inputs = instance.real_setter(self.input_names)
         self.get_outputs = instance.real_getter(self.output_names + self.diagnostic_names)
         self.inputs = self.set_inputs.values
         self.outputs = self.get_outputs.values
-        #: set inputs, doStep, get outputs in one call, sharing the two arrays above
+        self.starts = type(self.inputs)() if interpolate else None
+        #: set inputs, doStep, get outputs in one call, sharing the arrays above
         self.exchange = instance.stepper(self.input_names, self.output_names + self.diagnostic_names,
-                                         self.inputs, self.outputs)
+                                         self.inputs, self.outputs, self.starts)
 
     def diagnostics(self):
         n = len(self.output_names)
         return [self.outputs[n + i] for i in range(len(self.diagnostic_names))]
 
 
+@dataclass(frozen=True)
 class Transform:
-    """SSP-style linear transformation ``target = factor * source + offset``."""
+    """SSP-style linear transformation ``target = factor * source + offset`` (a connection)."""
 
-    __slots__ = ("factor", "offset")
-
-    def __init__(self, factor=1.0, offset=0.0):
-        self.factor, self.offset = float(factor), float(offset)
+    factor: float = 1.0
+    offset: float = 0.0
 
     def __call__(self, x):
         return self.factor * x + self.offset
 
 
 _BOOKKEEPING = ("q", "v", "a", "a_prev", "v_prev", "p", "F", "q_end", "v_end", "a_end", "p_end", "F_end",
-                "q_fluid", "v_fluid", "work_fluid", "work_structure", "gross_work")
+                "q_fluid", "v_fluid", "work_fluid", "work_structure", "gross_work", "dissipated")
 
 
 class CoupledSystem:
     """Fluid side, optional structure side, the three connections and the tick grid."""
 
     def __init__(self, fluid: Side, structure: Side | None, connections: dict, t_start: float, H: float,
-                 linear_hold: bool = True, has_acceleration: bool = True):
+                 linear_hold: bool = True, has_acceleration: bool = True, t_end: float | None = None,
+                 dissipation: float = 0.0):
         self.fluid, self.structure = fluid, structure
+        #: c of a structure whose damper's energy the master integrates (``dissipated``); 0: it does not
+        self.dissipation = float(dissipation)
         self.t_start, self.H = float(t_start), float(H)
+        self.grid = TimeGrid(t_start, H, t_end)
         self.linear_hold = linear_hold
         self.has_acceleration = has_acceleration
         # a rigid tube has no force connection: zero force, zero work (the master records NaN force)
         self.to_force = connections.get("structure.force", Transform(0.0, 0.0))
         self.to_wall_q = connections.get("fluid.wall_displacement", Transform())
         self.to_wall_v = connections.get("fluid.wall_velocity", Transform())
-        if self.to_wall_q.factor == 0.0:
-            raise CosimError("connection to fluid.wall_displacement: factor 0 leaves the wall fixed; "
-                             "allowed: a non-zero factor")
         # the transforms as plain floats: the hot path reads them every step
         self._Ff, self._Fo = self.to_force.factor, self.to_force.offset
         self._qf, self._qo = self.to_wall_q.factor, self.to_wall_q.offset
@@ -87,10 +101,15 @@ class CoupledSystem:
             setattr(self, key, 0.0)
         self._fluid_exchange = fluid.exchange.step
         self._structure_exchange = structure.exchange.step if structure is not None else None
+        self._structure_starts = getattr(structure, "starts", None)
 
     def time(self, n: int) -> float:
-        """t_n = t_start + n H: the tick grid, never accumulated."""
-        return self.t_start + n * self.H
+        """t_n = t_start + n H, never accumulated, and t_N = t_end exactly (:mod:`cosim.time_grid`)."""
+        return self.grid.time(n)
+
+    def step(self, n: int) -> float:
+        """h_n with t_n + h_n == t_{n+1} exactly: the doStep size of coupling step n."""
+        return self.grid.step(n)
 
     def force(self, p: float) -> float:
         return self._Ff * p + self._Fo
@@ -113,38 +132,18 @@ class CoupledSystem:
     def advance_structure(self, t0: float, h: float, force_end: float) -> float:
         structure = self.structure
         structure.inputs[0] = force_end
+        if self._structure_starts is not None:
+            self._structure_starts[0] = self.F_end
         out = self._structure_exchange(t0, h)
         q = out[0]
         mean_force = 0.5 * (self.F_end + force_end) if self.linear_hold else force_end
         self.work_structure += mean_force * (q - self.q_end)
         v = out[1]
         a = out[2] if self.has_acceleration else (v - self.v_end) / h
+        if self.dissipation:
+            self.dissipated += self.dissipation * 0.5 * (v * v + self.v_end * self.v_end) * h
         self.q_end, self.v_end, self.a_end, self.F_end = q, v, a, force_end
         return q
-
-    def staggered_step(self, t0: float, h: float, q_end: float, v_end: float) -> None:
-        """:meth:`advance_fluid` to the wall state ``(q_end, v_end)``, then :meth:`advance_structure`
-        with the force from the fluid's new pressure: one serial staggered step, fused because it is
-        the master's hot path (the same operations, the same rounding, fewer Python calls)."""
-        inputs = self.fluid.inputs
-        inputs[0] = self._qf * q_end + self._qo
-        inputs[1] = self._vf * v_end + self._vo
-        p = self._fluid_exchange(t0, h)[0]
-        Ff, Fo = self._Ff, self._Fo
-        dq = q_end - self.q_fluid
-        gas_work = Ff * 0.5 * (self.p_end + p) * dq
-        self.work_fluid += gas_work + Fo * dq
-        self.gross_work += abs(gas_work)
-        self.p_end, self.q_fluid, self.v_fluid = p, q_end, v_end
-        force_end = Ff * p + Fo
-        self.structure.inputs[0] = force_end
-        out = self._structure_exchange(t0, h)
-        q = out[0]
-        mean_force = 0.5 * (self.F_end + force_end) if self.linear_hold else force_end
-        self.work_structure += mean_force * (q - self.q_end)
-        v = out[1]
-        a = out[2] if self.has_acceleration else (v - self.v_end) / h
-        self.q_end, self.v_end, self.a_end, self.F_end = q, v, a, force_end
 
     # -- life cycle used by the master ---------------------------------------------------------
 
@@ -165,7 +164,7 @@ class CoupledSystem:
     def interface_energy(self) -> float:
         return self.work_structure - self.work_fluid
 
-    # -- rollback (issue 6) ----------------------------------------------------------------------
+    # -- rollback ----------------------------------------------------------------------------
 
     def save(self):
         """Save both FMUs and the bookkeeping; the token must be :meth:`free`-d."""

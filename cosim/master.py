@@ -4,12 +4,14 @@ Run sequence (:func:`run`):
 
 1. refuse to overwrite an existing results file; build the plan (:mod:`cosim.plan`) — every
    scenario/FMU mismatch and every missing capability stops here, before anything runs;
-2. instantiate, ``fmi2SetupExperiment(t_start, t_end)``, enter initialisation, set parameters;
+2. instantiate (FMU debug logging as ``output.fmu_log`` says), set up the experiment (start time,
+   stop time ``t_end``, the structure's tolerance) as FMPy does, enter initialisation, set parameters;
    exit the fluid's initialisation and read its wall pressure ``p_0``; give the structure the force
    ``F(p_0)``, exit its initialisation and read ``q_0, v_0, a_0``; give the fluid the wall state
    ``(q_0, v_0)``: coupling inputs at the start come from the FMUs' initial outputs;
 3. for ``n = 0 .. N-1``: ``strategy.step(system, n)`` advances both sides to
-   ``t_{n+1} = t_start + (n+1) H`` (integer ticks), the step is committed, the divergence guard
+   ``t_{n+1} = t_start + (n+1) H`` (integer ticks, the last exactly ``t_end``: :mod:`cosim.time_grid`),
+   the step is committed, the divergence guard
    checks it, the interface and energy rows are buffered;
 4. always — complete, failed or interrupted — terminate and free the FMUs, merge the fluid's
    snapshots, write the attributes and close the file with ``complete`` and the reason.
@@ -17,25 +19,31 @@ Run sequence (:func:`run`):
 from __future__ import annotations
 
 import json
+import logging
 import math
 import platform
+import shutil
 import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import h5py
 import numpy as np
+from tqdm import tqdm
 
-from . import __version__, energy_balance
-from .coupled import CoupledSystem, Side, Transform
-from .errors import CosimError, DivergenceError
+from . import __version__, costs, energy_balance, interrupts
+from .coupled import CoupledSystem, Side
+from .errors import CosimError
 from .fmi import fmpy_version
-from .guard import DivergenceGuard
-from .plan import RunPlan, build_plan, initial_wall_problem
-from .results import ENERGY, ENERGY_DERIVED, INTERFACE, ResultsWriter, refuse_overwrite
-from .scene import costs as scene_costs
+from .fmi.logs import FMULogFile
+from .guard import BALANCE_EVERY, DivergenceGuard
+from .plan import RunPlan, build_plan, initial_wall_problem, results_size
+from .results import ENERGY, ENERGY_DERIVED, INTERFACE, STRUCTURE_ENERGY, ResultsIOError, ResultsTarget, ResultsWriter
 from .snapshots import merge_snapshots
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -53,7 +61,7 @@ class RunSummary:
     fluid_work_J: float
     structure_work_J: float
     interface_energy_J: float
-    max_abs_displacement_m: float
+    max_abs_displacement_m: float  #: from the rest position (structure.rest_position)
     effects: list
     snapshots: int
     extras: dict = field(default_factory=dict)
@@ -68,7 +76,7 @@ class RunSummary:
                  f"  steps          {self.steps_done} of {self.steps_planned}",
                  f"  wall time      {self.wall_time_s:.3f} s",
                  f"  FMU calls      {calls}",
-                 *(scene_costs.summary_lines(self.effect_costs)
+                 *(costs.summary_lines(self.effect_costs)
                    or [f"  effects        {', '.join(self.effects) or 'none'}"]),
                  f"  snapshots      {self.snapshots}"]
         if self.strategy != "fluid_only":
@@ -89,6 +97,9 @@ def _extras_text(extras) -> list:
         lines.append(f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
                      f"{report['iterations_max']} ({report['acceleration']['name']}); "
                      f"{report['flagged_steps']} step(s) accepted unconverged")
+    fmu_log = extras.get("fmu_log")
+    if fmu_log is not None:
+        lines.append(f"  FMU log        {fmu_log['file']} ({fmu_log['lines']} messages)")
     balance = extras.get("energy_balance")
     if balance is not None and "not_available" in balance:
         lines.append(f"  energy balance not available: {balance['not_available']}")
@@ -97,6 +108,11 @@ def _extras_text(extras) -> list:
         lines.append(f"  energy balance error {balance['error_J']:.3g} J at the end, at most "
                      f"{balance['max_abs_error_J']:.3g} J = {balance['relative_error']:.2e} of the gross work of "
                      f"the gas on the piston ({balance['scale_J']:.4g} J); terms [J]: {terms}")
+        computed = {term: source for term, source in balance.get("structure_energy", {}).items()
+                    if not source.startswith("FMU output")}
+        if computed:
+            lines.append("  structure energy computed by the master: "
+                         + "; ".join(f"{term}: {source}" for term, source in computed.items()))
     return lines
 
 
@@ -105,45 +121,66 @@ def _relative(a, b):
 
 
 def default_results_path(scenario) -> Path:
-    if "file" in scenario.data["output"]:
-        return Path(scenario.data["output"]["file"])
-    stem = Path(getattr(scenario, "path", scenario.data.get("name", "run"))).stem
+    """``output.file``, else ``results/<scenario file stem>.h5`` (the scenario's name without a file)."""
+    if scenario.output.file is not None:
+        return Path(scenario.output.file)
+    stem = scenario.path.stem if scenario.path is not None else Path(scenario.name).stem
     return Path("results") / f"{stem}.h5"
 
 
 def run(scenario, output=None, overwrite=False, progress=True, fluid_fmu=None, extra_parameters=None,
         on_step=None) -> RunSummary:
     """Run a resolved scenario; return its summary. Raises :class:`CosimError` on failure (the
-    results file is then left flagged incomplete) and re-raises ``KeyboardInterrupt``."""
+    results file is then left flagged incomplete) and re-raises ``KeyboardInterrupt``.
+
+    Nothing is written before every check has passed: the output path and its lock
+    (:class:`~cosim.results.ResultsTarget`), the plan against the FMUs and this machine's
+    memory, the free space for the results. The run writes a temporary file beside the target and
+    :meth:`ResultsWriter.finish` moves it onto the target when the run ends, however it ends.
+
+    SIGINT and SIGTERM (main thread) are deferred while the run lasts (:mod:`cosim.interrupts`):
+    the run stops at the next FMI call or step, terminates and frees its FMUs, merges the
+    snapshots, closes the file with reason ``interrupted (SIG...) at t = ...``, removes its
+    temporary files and raises :class:`cosim.interrupts.Interrupted`.
+    """
     path = Path(output) if output is not None else default_results_path(scenario)
-    refuse_overwrite(path, overwrite)
-    snapshot_dir = Path(tempfile.mkdtemp(prefix="cosim-snapshots-"))
-    snapshot_file = snapshot_dir / "snapshots.h5"
-    plan = build_plan(scenario, fluid_fmu, snapshot_file, extra_parameters)
-    writer = ResultsWriter(path, overwrite=overwrite, flush_seconds=scenario["output"]["flush_seconds"])
-    runner = _Runner(plan, writer, progress, on_step)
-    try:
-        runner.run()
-        return runner.summary
-    finally:
-        plan.close()
-        for leftover in snapshot_dir.glob("*"):
-            leftover.unlink()
-        snapshot_dir.rmdir()
+    with interrupts.deferred() as stop:
+        target = ResultsTarget(path, overwrite)
+        snapshot_dir = plan = None
+        try:
+            snapshot_dir = Path(tempfile.mkdtemp(prefix="cosim-snapshots-"))
+            plan = build_plan(scenario, fluid_fmu, snapshot_dir / "snapshots.h5", extra_parameters)
+            for side in plan.sides:
+                log.info("plan: %s", side.describe())
+            for note in plan.notes:
+                log.info("plan note: %s", note)
+            target.check_space(results_size(plan))
+            writer = ResultsWriter(target, flush_seconds=scenario.output.flush_seconds)
+            log.info("results: %s (written as %s until the run ends)", path, target.partial.name)
+            runner = _Runner(plan, writer, progress, on_step, stop)
+            runner.run()
+            return runner.summary
+        finally:
+            if plan is not None:
+                plan.close()
+            if snapshot_dir is not None:
+                shutil.rmtree(snapshot_dir, ignore_errors=True)
+            target.release()
 
 
 class _Runner:
-    def __init__(self, plan: RunPlan, writer: ResultsWriter, progress, on_step):
+    def __init__(self, plan: RunPlan, writer: ResultsWriter, progress, on_step, stop=None):
         self.plan, self.writer, self.progress, self.on_step = plan, writer, progress, on_step
+        self.stop = stop or interrupts.Deferral()  #: polled between FMI calls and steps
         self.instances = {}
         self.sides = {}
         self.steps_done = 0
         self.guard = None  # the run's DivergenceGuard, once the loop starts
         self.summary = None
+        self.fmu_log = None  # the run's FMU log file, when FMU logging is on
 
     def run(self):
         plan, writer = self.plan, self.writer
-        scenario = plan.scenario.data
         t_wall = time.perf_counter()
         complete, reason, system = False, "running", None
         try:
@@ -152,8 +189,11 @@ class _Runner:
             system = self._instantiate_and_initialise()
             self._loop(system)
             complete, reason = True, f"finished at t = {system.time(self.steps_done):.9g} s"
-        except KeyboardInterrupt:
-            reason = f"interrupted by the user (Ctrl-C) after {self.steps_done} steps"
+        except KeyboardInterrupt as exc:
+            t = system.time(self.steps_done) if system is not None else plan.scenario.timing.t0
+            reason = f"interrupted ({interrupts.signal_name_of(exc)}) at t = {t:.9g} s after {self.steps_done} steps"
+            if isinstance(exc, interrupts.Interrupted) and exc.landed_in:
+                writer.set_attrs(interrupt_landed_in=exc.landed_in)
             raise
         except CosimError as exc:
             reason = str(exc)
@@ -162,30 +202,40 @@ class _Runner:
             reason = f"{type(exc).__name__}: {exc}"
             raise
         finally:
-            self._finish(system, complete, reason, time.perf_counter() - t_wall, scenario)
+            self._finish(system, complete, reason, time.perf_counter() - t_wall)
 
     def _instantiate_and_initialise(self) -> CoupledSystem:
         plan = self.plan
-        data = plan.scenario.data
-        t0, t1 = data["start_time"], data["end_time"]
+        scenario = plan.scenario
+        timing, interface, st = scenario.timing, scenario.interface, scenario.structure
         sides = {}
+        check = self.stop.check
+        self.fmu_log = FMULogFile.for_run(self.writer.path, plan.sides)
         for side in plan.sides:
-            inst = side.fmu.instantiate(side.label)
+            check()
+            inst = side.fmu.instantiate(side.label, self.fmu_log.settings(side.log_categories),
+                                        side.interpolated_inputs)
             self.instances[side.label] = inst
-            inst.setup(t0, t1)
+            inst.setup(timing.t0, timing.t1, side.tolerance)
             inst.enter_initialization()
             if side.parameters:
                 inst.set_values(side.parameters)
-            sides[side.label] = Side(inst, side.inputs, side.outputs, side.diagnostics)
+            sides[side.label] = Side(inst, side.inputs, side.outputs, side.diagnostics,
+                                     interpolate=bool(side.interpolated_inputs))
+        check()
         self.sides = sides
-        connections = {c["to"]: Transform(c["factor"], c["offset"]) for c in data.get("connections", [])}
         structure = sides.get("structure")
-        hold = data["structure"]["input_hold"] if structure is not None else "linear"
-        has_acc = structure is not None and data["structure"]["variables"]["acceleration"] is not None
-        system = plan.system_class(sides["fluid"], structure, connections, t0, data["coupling"]["step"],
-                                   linear_hold=(hold == "linear"), has_acceleration=has_acc)
+        connections = interface.connections() if interface is not None else {}
+        linear_hold = plan.structure.input_hold == "linear" if structure is not None else True
+        has_acc = structure is not None and st.has_acceleration
+        energy = plan.structure_energy
+        dissipation = energy.dissipation_coefficient if energy is not None else 0.0
+        system = plan.system_class(sides["fluid"], structure, connections, timing.t0, timing.H,
+                                   linear_hold=linear_hold, has_acceleration=has_acc, t_end=timing.t1,
+                                   dissipation=dissipation)
         fluid = sides["fluid"]
         fluid.instance.exit_initialization()
+        check()
         p0 = fluid.get_outputs()[0]
         q0 = v0 = a0 = 0.0
         f0 = system.force(p0)
@@ -193,12 +243,13 @@ class _Runner:
             structure.inputs[0] = f0
             structure.set_inputs()
             structure.instance.exit_initialization()
+            check()
             out = structure.get_outputs()
             q0, v0 = out[0], out[1]
             a0 = out[2] if has_acc else 0.0
-            problem = initial_wall_problem(data, q0, f"structure output {data['structure']['variables']['displacement']}"
-                                                     " at the start (the FMU's initial displacement)")
-            if problem and plan.scene.mode.moves_wall:
+            problem = initial_wall_problem(scenario, q0, f"structure output {st.variables['displacement']} at the "
+                                                         "start (the FMU's initial displacement)")
+            if problem and scenario.coupling.mode.moves_wall:
                 raise CosimError(f"cannot start the run: {problem}")
             fluid.inputs[0] = system.to_wall_q(q0)
             fluid.inputs[1] = system.to_wall_v(v0)
@@ -208,15 +259,21 @@ class _Runner:
 
     def _loop(self, system: CoupledSystem):
         plan, writer = self.plan, self.writer
-        data = plan.scenario.data
         strategy = plan.strategy
-        every = data["output"]["record_every"]
+        every = plan.scenario.output.record_every
         coupled = system.structure is not None
-        guard = self.guard = DivergenceGuard(plan, self.sides, coupled)
+        structure_energy = self._structure_energy_meter(system)
+        guard = self.guard = DivergenceGuard(plan.scenario, self.sides, plan.structure_mass, structure_energy)
         interface = writer.add_series("interface", INTERFACE)
         energy = writer.add_series("energy", ENERGY, derived=ENERGY_DERIVED)
-        diag_series = [(side, writer.add_series(f"diagnostics/{label}", ["time"] + side.diagnostic_names))
+        declared = {side.label: side.fmu.variables for side in plan.sides}  # the FMUs' units
+        # the other recorded rows: (a function giving the row's values now, its series)
+        diag_series = [(side.diagnostics, writer.add_series(f"diagnostics/{label}", ["time"] + side.diagnostic_names,
+                                                            units={n: declared[label][n].unit
+                                                                   for n in side.diagnostic_names}))
                        for label, side in self.sides.items() if side.diagnostic_names]
+        if structure_energy is not None:
+            diag_series.append((structure_energy, writer.add_series("energy/structure", STRUCTURE_ENERGY)))
         self._record(system, interface, energy, diag_series, coupled)
         guard.start(system)
         strategy.start(system)
@@ -225,69 +282,93 @@ class _Runner:
         iteration_log = getattr(strategy, "iteration_log", None)
         history = writer.add_series("strategy/history", strategy.history_names) if iteration_log is not None else None
         bar = _progress_bar(plan.n_steps) if self.progress else None
-        n_steps, step, commit = plan.n_steps, strategy.step, system.commit
-        t_start, H, nan = system.t_start, system.H, math.nan
+        n_steps, step, commit, passes = plan.n_steps, strategy.step, system.commit, guard.step_test()
+        ticks, nan = system.grid.ticks, math.nan
         append_interface, append_energy = interface.append, energy.append
-        q_max, e_base, e_fraction = guard.q_max, guard.e_base, guard.e_fraction
-        p_max, f_max, check_pf = guard.p_max, guard.f_max, guard.check_pressure_and_force
         record_all = every == 1
         done = self.steps_done
+        stop = self.stop
         try:
             for n in range(n_steps):
+                if stop.signum:  # a deferred SIGINT/SIGTERM: stop between two steps
+                    stop.check()
                 extras = step(system, n)
                 commit()
                 done = n + 1  # a local: self.steps_done is set once, below
-                # the per-step guard; a NaN anywhere fails a comparison (the works carry p and F)
-                ws, wf = system.work_structure, system.work_fluid
-                if not (abs(system.q) <= q_max and abs(ws - wf) <= e_base + e_fraction * system.gross_work
-                        and (not check_pf or (abs(system.p) <= p_max and abs(system.F) <= f_max))):
-                    guard.diverged(system, n + 1)
+                if not passes(system):
+                    guard.diverged(system, done)
                 if iteration_log:
                     history.extend(iteration_log)
                     iteration_log.clear()
                 if extras:
                     if extras_series is None:
                         extras_series = writer.add_series("strategy", ["time"] + sorted(extras))
-                    extras_series.append((system.time(n + 1),) + tuple(extras[k] for k in extras_series.names[1:]))
-                if record_all or (n + 1) % every == 0 or n + 1 == n_steps:
-                    t = t_start + (n + 1) * H
+                    extras_series.append((system.time(done),) + tuple(extras[k] for k in extras_series.names[1:]))
+                if record_all or done % every == 0 or done == n_steps:
+                    t = ticks[done]
                     append_interface((t, system.q, system.v, system.a, system.p, system.F if coupled else nan,
                                       system.q_fluid, system.v_fluid))
-                    append_energy((t, wf, ws))
-                    for side, series in diag_series:
-                        series.append((t, *side.diagnostics()))
-                if n & 63 == 63:
+                    append_energy((t, system.work_fluid, system.work_structure))
+                    for row, series in diag_series:
+                        series.append((t, *row()))
+                if done % BALANCE_EVERY == 0:  # the guard's energy balance, and the run's other block work
                     self.steps_done = done
-                    guard.check_block(system, n + 1)
+                    guard.check_block(system, done)
                     writer.maybe_flush()
                     if bar is not None:
-                        bar.update(64)
+                        bar.update(BALANCE_EVERY)
                     if self.on_step is not None:
-                        self.on_step(n + 1, system)
+                        self.on_step(done, system)
         finally:
             self.steps_done = done
             if bar is not None:
                 bar.close()
+
+    def _rest_position(self) -> float:
+        structure = self.plan.scenario.structure
+        return structure.rest_position if structure is not None else 0.0
+
+    def _structure_energy_meter(self, system):
+        """``() -> (KE, PE, D)`` of the structure now, or None when its energy is not available."""
+        energy, structure = self.plan.structure_energy, system.structure
+        if energy is None or structure is None or not energy.available:
+            return None
+        return energy.meter(structure.output_names + structure.diagnostic_names, structure.outputs, system)
 
     def _record(self, system, interface, energy, diag_series, coupled, n=0):
         t = system.time(n)
         force = system.F if coupled else math.nan
         interface.append((t, system.q, system.v, system.a, system.p, force, system.q_fluid, system.v_fluid))
         energy.append((t, system.work_fluid, system.work_structure))
-        for side, series in diag_series:
-            series.append((t, *side.diagnostics()))
+        for row, series in diag_series:
+            series.append((t, *row()))
 
-    def _finish(self, system, complete, reason, wall_time, scenario):
+    def _finish(self, system, complete, reason, wall_time):
+        """Free the FMUs, record what the run leaves (snapshots, energy balance, effects, summary)
+        and end the file with :meth:`ResultsWriter.finish`, whatever fails on the way."""
+        try:
+            summary = self._records(system, complete, reason, wall_time)
+            complete, reason = summary.complete, summary.reason
+        except BaseException as exc:
+            complete, reason = False, f"{reason}; then, ending the run, {type(exc).__name__}: {exc}"
+            raise
+        finally:
+            self.writer.finish(complete, reason)
+        self.summary = summary
+
+    def _records(self, system, complete, reason, wall_time) -> RunSummary:
         writer = self.writer
-        fluid_costs = scene_costs.read_fluid_costs(self.instances.get("fluid"))  # before terminate and free
+        fluid_costs = costs.read_fluid_costs(self.instances.get("fluid"))  # before terminate and free
         for inst in self.instances.values():
-            try:
-                if complete:
+            try:  # an interrupted or stopped run terminates its FMUs too (the fluid closes its snapshots)
+                if inst.can_terminate:
                     inst.terminate()
             except CosimError as exc:
                 complete, reason = False, f"{reason}; then {exc}"
             finally:
                 inst.free()
+        if self.fmu_log is not None:
+            self.fmu_log.close()
         n_snapshots = 0
         try:
             n_snapshots = merge_snapshots(writer, self.plan.fluid.parameters.get("snapshot_file", ""))
@@ -296,29 +377,34 @@ class _Runner:
             complete = False
         calls = {label: dict(inst.counts) for label, inst in self.instances.items()}
         balance = None
-        if system is not None and system.structure is not None and not self.plan.scene.mode.moves_wall:
+        if system is not None and system.structure is not None and not self.plan.scenario.coupling.mode.moves_wall:
             balance = {"not_available": "coupling one_way: the gas does no work on a wall that does not move"}
         elif system is not None and system.structure is not None:
             try:
-                balance = self._energy_balance(writer, scenario)
+                balance = self._energy_balance(writer)
             except Exception as exc:  # noqa: BLE001 - a failed balance must not hide the run's outcome
                 balance = {"not_available": f"{type(exc).__name__}: {exc}"}
-        effect_costs = scene_costs.effects_report(self.plan, fluid_costs)
-        scene_costs.record_effects(writer, effect_costs)
-        effects = scene_costs.effect_names(effect_costs)
+        effect_costs = costs.effects_report(self.plan.scenario, fluid_costs)
+        if writer.fault is None:
+            try:
+                with writer.writing():
+                    costs.record_effects(writer, effect_costs)
+            except ResultsIOError as exc:
+                complete, reason = False, f"{reason}; then {exc}"
+        effects = costs.effect_names(effect_costs)
         summary = RunSummary(
             results=str(writer.path), complete=complete, reason=reason, strategy=self.plan.strategy.name,
             steps_done=self.steps_done, steps_planned=self.plan.n_steps, wall_time_s=wall_time, fmu_calls=calls,
             fluid_work_J=system.work_fluid if system else 0.0,
             structure_work_J=system.work_structure if system else 0.0,
             interface_energy_J=system.interface_energy if system else 0.0,
-            max_abs_displacement_m=_max_abs_displacement(writer), effects=effects, snapshots=n_snapshots,
+            max_abs_displacement_m=_max_abs_displacement(writer, self._rest_position()), effects=effects,
+            snapshots=n_snapshots,
             extras=self._extras(balance), effect_costs=effect_costs,
             warnings=self.guard.final_warnings(balance) if complete and self.guard is not None else [])
         writer.set_attrs(wall_time_s=wall_time, steps_done=self.steps_done, fmu_calls=calls, effects=effects,
                          summary=summary.__dict__, warnings=summary.warnings)
-        writer.close(complete, reason)
-        self.summary = summary
+        return summary
 
     def _extras(self, balance) -> dict:
         extras = {}
@@ -327,41 +413,52 @@ class _Runner:
             extras["strategy"] = report()
         if balance is not None:
             extras["energy_balance"] = balance
+        if self.fmu_log is not None and self.fmu_log.path is not None:
+            extras["fmu_log"] = {"file": str(self.fmu_log.path), "lines": self.fmu_log.lines}
         return extras
 
-    def _energy_balance(self, writer, scenario) -> dict:
+    def _energy_balance(self, writer) -> dict:
         """``/energy/balance/`` from the recorded series; its summary (or why it is not available)."""
         writer.flush()
+        energy = self.plan.structure_energy
+        off = ("; the divergence guard's energy-balance test was off (its interface-energy test ran)"
+               if self.guard is not None and self.guard.balance_fraction is not None else "")
+        if energy is not None and not energy.available:
+            return {"not_available": f"the structure's energy is not known: {energy.why_not()}{off}"}
         series = {path: writer.file[path][()] for path in energy_balance.NEEDED if path in writer.file}
         lacking = energy_balance.missing_outputs(series)
         if lacking:
-            return {"not_available": f"the FMUs do not report {', '.join(lacking)}"}
-        area = scenario["piston"]["area"]
-        ambient = next(c["offset"] for c in scenario["connections"] if c["to"] == "structure.force")
-        balance = energy_balance.energy_balance(series, area, ambient)
+            return {"not_available": f"the FMUs do not report {', '.join(lacking)}{off}"}
+        interface = self.plan.scenario.interface
+        ambient = interface.ambient_force
+        balance = energy_balance.energy_balance(series, interface.area, ambient)
         names = ("system_energy", "balance_error") + energy_balance.CONTRIBUTORS
         out = writer.add_series("energy/balance", ("time",) + names)
         columns = [writer.file["interface/time"][()], balance["total"], balance["error"]]
         columns += [balance[name] for name in energy_balance.CONTRIBUTORS]
         out.extend(zip(*columns))
-        return energy_balance.summarise(balance, energy_balance.gross_wall_work(series, ambient))
+        summary = energy_balance.summarise(balance, energy_balance.gross_wall_work(series, ambient))
+        summary["structure_energy"] = dict(energy.sources)
+        return summary
 
 
-def _max_abs_displacement(writer):
-    writer.flush()
+def _max_abs_displacement(writer, rest: float):
+    """The structure's largest displacement from its rest position (its own units and axis)."""
+    try:
+        writer.flush()
+    except CosimError:
+        pass  # the writer's fault is the run's reason already; what reached the file is read
     ds = writer.file["interface/displacement"] if "interface/displacement" in writer.file else None
-    return float(np.max(np.abs(ds[()]))) if ds is not None and ds.shape[0] else 0.0
+    return float(np.max(np.abs(ds[()] - rest))) if ds is not None and ds.shape[0] else 0.0
 
 
 def _versions():
-    import h5py
     return {"version_fsi_fmi": __version__, "version_fmpy": fmpy_version(), "version_numpy": np.__version__,
             "version_h5py": h5py.__version__, "version_python": sys.version.split()[0],
             "platform": platform.platform()}
 
 
 def _progress_bar(total):
-    from tqdm import tqdm
     # delay: runs shorter than a few seconds show no bar; disable=None: none when stderr is no terminal
     return tqdm(total=total, unit="step", delay=3.0, leave=False, dynamic_ncols=True, disable=None)
 

@@ -5,10 +5,15 @@ instance (a later crash).  Every FMI entry point of an adapter is wrapped by :fu
 
 - :func:`reject` (or a ``ValueError`` from the solvers, whose messages name the value and what is
   allowed) logs the reason at fmi2Error and ends the call;
-- any other exception is logged with its traceback at fmi2Fatal and ends the call;
+- any other exception (``KeyboardInterrupt`` included) is logged with its traceback at fmi2Fatal
+  and ends the call;
 
 and the FMU's C shim (``fmus/c_shim/pythonfmu_shim.c``) returns the worst status logged during the
 call: fmi2Error or fmi2Fatal, with the Python instance intact.
+
+Outputs are valid from fmi2EnterInitializationMode on (:class:`OutputsInInitialization`): a master
+may read them in initialization mode, after setting parameters and inputs there (libcosim does, to
+settle its connections before the first step).
 """
 from __future__ import annotations
 
@@ -79,7 +84,8 @@ def fmi_call(failed=None):
                 pass  # already logged at fmi2Error
             except ValueError as exc:
                 _log(self, f"{self.modelName}: {method.__name__}: {exc}", Fmi2Status.error)
-            except Exception:  # noqa: BLE001 - nothing may reach pythonfmu (see module docstring)
+            except BaseException:  # noqa: BLE001 - nothing may reach pythonfmu (see module docstring),
+                # KeyboardInterrupt included: a Python signal handler that raises runs inside FMU code
                 _log(self, f"{self.modelName}: {method.__name__} failed unexpectedly:\n{traceback.format_exc()}",
                      Fmi2Status.fatal)
             return failed
@@ -87,6 +93,48 @@ def fmi_call(failed=None):
         return wrapper
 
     return decorate
+
+
+class OutputsInInitialization:
+    """Mixin of an adapter whose outputs come from objects it builds from its parameters.
+
+    Without it the outputs keep their start values (0) until fmi2ExitInitializationMode builds the
+    solver, and a master reading them in initialization mode gets those: a fluid's wall pressure
+    of 0 instead of the gas's, hence a piston force off by the ambient pressure times the area.
+    In initialization mode every get first calls the adapter's ``initial_outputs()`` (wrapped by
+    :func:`fmi_call`), which brings the outputs up to date with the parameters and inputs set so
+    far, rebuilding only what they changed; a failure there is logged and makes the get return
+    fmi2Error (through the C shim).  The adapter's ``exit_initialization_mode`` ends the mode
+    (``self._initializing = False``).
+    """
+
+    _initializing = False
+
+    def enter_initialization_mode(self):
+        self._initializing = True
+
+    def initial_outputs(self) -> None:
+        raise NotImplementedError
+
+    def _refresh_in_initialization(self):
+        if self._initializing:
+            self.initial_outputs()
+
+    def get_real(self, vrs):
+        self._refresh_in_initialization()
+        return super().get_real(vrs)
+
+    def get_integer(self, vrs):
+        self._refresh_in_initialization()
+        return super().get_integer(vrs)
+
+    def get_boolean(self, vrs):
+        self._refresh_in_initialization()
+        return super().get_boolean(vrs)
+
+    def get_string(self, vrs):
+        self._refresh_in_initialization()
+        return super().get_string(vrs)
 
 
 def _log(slave, message: str, status: Fmi2Status) -> None:
@@ -146,7 +194,7 @@ def step_call(slave, name: str, current_time: float, step_size: float, tolerance
     that is not > 0 and finite, a communication point other than the FMU's own time (relative
     ``tolerance``), wall inputs that are not finite."""
     solver = slave._solver
-    if solver is None:
+    if solver is None or getattr(slave, "_initializing", False):
         reject(slave, f"{name}: fmi2DoStep before fmi2ExitInitializationMode")
     check_step_call(slave, name, slave._start_time + solver.t, current_time, step_size, tolerance)
     wall_end = checked_wall_inputs(slave, f"{name}: fmi2DoStep")
@@ -175,16 +223,40 @@ def checked_wall_inputs(slave, where: str) -> tuple:
     return values
 
 
-def configured(slave, spec: FmuSpec, config_class, name: str):
+def configured(slave, spec: FmuSpec, config_class, name: str, call: str):
     """Check every parameter and build ``config_class.from_mapping`` (``name`` in messages) from
-    the JSON parameter ``config`` (fmi2ExitInitializationMode); a rejection names what is wrong."""
-    check_parameters(slave, spec, "fmi2ExitInitializationMode")
+    the JSON parameter ``config`` (in FMI call ``call``); a rejection names what is wrong."""
+    check_parameters(slave, spec, call)
     try:
         mapping = json.loads(slave.config)
     except json.JSONDecodeError as exc:
-        reject(slave, f"{spec.name}: fmi2ExitInitializationMode: parameter config = {slave.config!r} "
-                      f"is not allowed: allowed is a JSON object for {name}.from_mapping ({exc})")
+        reject(slave, f"{spec.name}: {call}: parameter config = {slave.config!r} is not allowed: "
+                      f"allowed is a JSON object for {name}.from_mapping ({exc})")
     return config_class.from_mapping(mapping)
+
+
+class SolverFromConfig(OutputsInInitialization, ComponentCosts):
+    """The solver of an adapter, built from its ``config`` parameter in initialization mode when
+    an output is read (:class:`OutputsInInitialization`) or at fmi2ExitInitializationMode, and
+    built again only when ``config`` changed; its cost report counts from then on.  The adapter's
+    ``_build_solver(call)`` builds it (and whatever goes with it), ``_publish()`` sets the outputs
+    from it, and its ``exit_initialization_mode`` ends the mode (``self._initializing = False``)."""
+
+    _solver = None
+    _solver_config = None  # the config parameter the solver was built from
+
+    @fmi_call()
+    def initial_outputs(self):
+        """The outputs of the gas the current ``config`` describes (initialization mode)."""
+        self._solver_for_config("fmi2GetReal in initialization mode")
+        self._publish()
+
+    def _solver_for_config(self, call: str) -> None:
+        if self._solver is not None and self._solver_config == self.config:
+            return
+        self._build_solver(call)
+        self._solver_config = self.config
+        self._start_cost_report()
 
 
 class SetupExperiment:

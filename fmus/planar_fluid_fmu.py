@@ -16,20 +16,29 @@ both positions and velocities (``"hermite"``).  Outputs: the piston load (``wall
 pressure integrated over its face per unit depth, :meth:`fluid.planar.PlanarSolver.wall_load`),
 its mean pressure and face length, and the gas's sums per unit piston area (:mod:`fmus.planar_spec`).
 
-Time: the solver's clock starts at 0 at the FMI start time.  State saving is complete
+Initialization: as in :mod:`fmus.fluid_fmu`, the outputs are those of the gas ``config``
+describes from fmi2EnterInitializationMode on.  Time: the solver's clock starts at 0 at the FMI
+start time.  State saving is complete
 (:meth:`fluid.planar.PlanarSolver.save_state`, the wall inputs of the last communication point,
 every variable's value); the cost report ``component_costs`` counts rolled-back work, as in
 :mod:`fmus.fluid_fmu`.
 """
 from __future__ import annotations
 
-
 from pythonfmu import Fmi2Slave
 
 from fluid import SimulationError
 from fluid.planar import PlanarConfig, PlanarSolver
-from fmus.adapter_support import (ComponentCosts, SetupExperiment, checked_wall_inputs,
-                                  configured, fmi_call, register_interface, reject, step_call)
+from fmus.adapter_support import (
+    SetupExperiment,
+    SolverFromConfig,
+    checked_wall_inputs,
+    configured,
+    fmi_call,
+    register_interface,
+    reject,
+    step_call,
+)
 from fmus.fluid_fmu import TIME_TOLERANCE, WALL_PATHS
 from fmus.planar_spec import PLANAR_FLUID
 
@@ -37,7 +46,7 @@ SPEC = PLANAR_FLUID
 _STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
 
 
-class FsiPlanarFluid(ComponentCosts, SetupExperiment, Fmi2Slave):
+class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
     :data:`fmus.planar_spec.PLANAR_FLUID`)."""
 
@@ -54,17 +63,19 @@ class FsiPlanarFluid(ComponentCosts, SetupExperiment, Fmi2Slave):
 
     @fmi_call()
     def exit_initialization_mode(self):
-        where = f"{SPEC.name}: fmi2ExitInitializationMode"
-        config = configured(self, SPEC, PlanarConfig, "fluid.planar.PlanarConfig")
+        self._initializing = False
+        self._solver_for_config("fmi2ExitInitializationMode")
+        self._wall_start = checked_wall_inputs(self, f"{SPEC.name}: fmi2ExitInitializationMode")
+        self._publish()
+
+    def _build_solver(self, call):
+        config = configured(self, SPEC, PlanarConfig, "fluid.planar.PlanarConfig", call)
         moving = [w.name for w in config.walls if w.motion == "moving"]
         if len(moving) != 1:
-            reject(self, f"{where}: parameter config has {len(moving)} moving walls {moving}: allowed is "
-                         "exactly one (the piston the wall inputs drive)")
+            reject(self, f"{SPEC.name}: {call}: parameter config has {len(moving)} moving walls {moving}: "
+                         "allowed is exactly one (the piston the wall inputs drive)")
         self._piston = moving[0]
         self._solver = PlanarSolver(config)
-        self._start_cost_report()
-        self._wall_start = checked_wall_inputs(self, where)
-        self._publish()
 
     @fmi_call(failed=False)
     def do_step(self, current_time, step_size):

@@ -1,20 +1,28 @@
 """Reading scenario files: YAML with duplicate-key detection, ``--set`` overrides, resolution.
 
-I/O stays here, at the edge; :mod:`.schema` and :mod:`.spec` only see plain data.
+I/O stays here, at the edge: :mod:`.schema`, :mod:`.rules` and :mod:`.setup` only see plain data.
 """
 from __future__ import annotations
 
 import copy
-import hashlib
-import json
 import re
 from pathlib import Path
+from typing import Mapping
 
 import yaml
 
+from .. import key_path
 from ..errors import ScenarioError
-from . import schema
-from .spec import Problems, resolve
+from ..spec import resolve
+from . import package, rules, schema
+from .setup import Scenario, build_scenario
+
+#: the largest scenario document (file or --set value): scenarios are a few kilobytes
+MAX_DOCUMENT_BYTES = 1_000_000
+#: the deepest nesting of mappings and lists; a scenario's keys are at most 6 levels deep
+MAX_NESTING = 32
+#: the most values a document may hold once its aliases are expanded (the schema reads each)
+MAX_VALUES = 100_000
 
 
 class _Loader(yaml.SafeLoader):
@@ -28,15 +36,28 @@ _Loader.add_implicit_resolver(
     list("-+0123456789."),
 )
 
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
 
 def _construct_mapping(loader, node, deep=False):
+    # duplicates among the mapping's own keys only: a merge key (<<: *base) brings in defaults
+    # that the mapping's own keys override, as YAML defines it
+    own = [key_node for key_node, _ in node.value if key_node.tag != _MERGE_TAG]
     loader.flatten_mapping(node)
     mapping, lines = {}, {}
+    own_lines = {}
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=deep)
         line = key_node.start_mark.line + 1
-        if key in mapping:
-            loader.duplicates.append((key, lines[key], line))
+        try:
+            hash(key)
+        except TypeError:
+            loader.problems.append(f"line {line}: a key that is a {type(key).__name__}; allowed: a name")
+            continue
+        if key_node in own:
+            if key in own_lines:
+                loader.duplicates.append((key, own_lines[key], line))
+            own_lines[key] = line
         mapping[key] = loader.construct_object(value_node, deep=deep)
         lines[key] = line
     return mapping
@@ -53,114 +74,112 @@ def parse_yaml(text: str, source: str = "scenario"):
 
 
 def _parse_value(text: str, source: str):
-    """Parse YAML text as it stands: ``null`` (or nothing) is ``None``."""
-    loader = _Loader(text)
-    loader.duplicates = []
+    """Parse YAML text as it stands: ``null`` (or nothing) is ``None``.
+
+    A document over :data:`MAX_DOCUMENT_BYTES`, nested deeper than :data:`MAX_NESTING` or
+    holding more than :data:`MAX_VALUES` values with its aliases expanded is refused before
+    anything reads it."""
+    if len(text) > MAX_DOCUMENT_BYTES:
+        raise ScenarioError([f"a document of {len(text)} characters; allowed: at most {MAX_DOCUMENT_BYTES}"], source)
+    try:
+        _check_nesting(text, source)
+        loader = _Loader(text)
+    except yaml.YAMLError as exc:
+        raise ScenarioError([_yaml_problem(exc)], source) from None
+    loader.duplicates, loader.problems = [], []
     try:
         data = loader.get_single_data()
-    except yaml.YAMLError as exc:
-        raise ScenarioError([f"not valid YAML: {exc}".replace("\n", " ")], source) from None
+    except (yaml.YAMLError, ValueError, TypeError, OverflowError) as exc:
+        # a constructor's own failure (a timestamp 2001-02-30, an integer of 5000 digits) is the text's
+        raise ScenarioError([_yaml_problem(exc)], source) from None
     finally:
         loader.dispose()
+    if loader.problems:
+        raise ScenarioError(loader.problems, source)
     if loader.duplicates:
         raise ScenarioError([f"{key}: duplicate key (lines {a} and {b}); the later value would silently win"
                              for key, a, b in loader.duplicates], source)
+    check_size(data, source)
     return data
 
 
+def _yaml_problem(exc) -> str:
+    text = " ".join(str(exc).split())
+    return f"not valid YAML: {text[:300]}"
+
+
+def _check_nesting(text: str, source: str) -> None:
+    """Refuse a document nested deeper than :data:`MAX_NESTING` (PyYAML composes recursively)."""
+    depth = 0
+    for event in yaml.parse(text, Loader=_Loader):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_NESTING:
+                line = event.start_mark.line + 1
+                raise ScenarioError([f"line {line}: nested {depth} levels deep; allowed: at most {MAX_NESTING}"],
+                                    source)
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+
+
+def check_size(data, source: str = "scenario") -> None:
+    """Refuse data nested deeper than :data:`MAX_NESTING` or holding more than :data:`MAX_VALUES`
+    values, counting a value each time it is reached (a YAML alias, a shared or recursive object).
+
+    Reading stops at the limit, so an alias bomb or a recursive list costs at most that much."""
+    count, stack = 0, [(data, 1)]
+    while stack:
+        value, depth = stack.pop()
+        count += 1
+        if count > MAX_VALUES:
+            raise ScenarioError([f"<top level>: more than {MAX_VALUES} values once its aliases are expanded; "
+                                 "allowed: at most that many (an alias bomb?)"], source)
+        if isinstance(value, (Mapping, list, tuple)):
+            if depth > MAX_NESTING:
+                raise ScenarioError([f"<top level>: nested more than {MAX_NESTING} levels deep (or recursive: "
+                                     f"an alias inside itself); allowed: at most {MAX_NESTING}"], source)
+            items = value.values() if isinstance(value, Mapping) else value
+            stack.extend((item, depth + 1) for item in items)
+
+
 def parse_override(text: str):
-    """``'a.b[0].c=value'`` -> (``['a', 'b', 0, 'c']``, value read with YAML scalar rules)."""
-    if "=" not in text:
-        raise ScenarioError([f"--set {text!r}: expected KEY.PATH=VALUE, e.g. coupling.step=1e-5"], "--set")
-    key, raw = text.split("=", 1)
-    parts = []
-    for piece in key.strip().split("."):
-        match = re.fullmatch(r"([^\[\]]+)((?:\[\d+\])*)", piece)
-        if not match:
-            raise ScenarioError([f"--set {text!r}: {piece!r} is not a key name"], "--set")
-        parts.append(match.group(1))
-        parts.extend(int(i) for i in re.findall(r"\[(\d+)\]", match.group(2)))
-    parts = [int(p) if isinstance(p, str) and p.isdigit() else p for p in parts]
+    """``'a.b[0].c=value'`` -> (``['a', 'b', 0, 'c']``, value read with YAML scalar rules); a key
+    holding dots or brackets is written in double quotes (:mod:`cosim.key_path`)."""
+    try:
+        parts, raw = key_path.parse_assignment(text)
+    except key_path.KeyPathError as exc:
+        raise ScenarioError([f"--set {text!r}: {exc}"], "--set") from None
     # null means what it means in a file (an effect off, a guard test disabled), never an empty mapping
-    value = _parse_value(raw, f"--set {key}") if raw.strip() else None
+    value = _parse_value(raw, f"--set {_dotted(parts)}") if raw.strip() else None
     return parts, value
 
 
 def apply_override(data: dict, parts, value):
     """Set ``data[parts...] = value``, creating mappings on the way; list indices must exist."""
     node = data
-    for i, part in enumerate(parts[:-1]):
-        nxt = parts[i + 1]
-        if isinstance(part, int):
-            if not isinstance(node, list) or part >= len(node):
-                raise ScenarioError([f"--set {_dotted(parts)}: no item [{part}] at {_dotted(parts[:i])}"], "--set")
-            node = node[part]
-            continue
-        if not isinstance(node.get(part), (dict, list)):
-            node[part] = [] if isinstance(nxt, int) else {}
-        node = node[part]
-    last = parts[-1]
-    if isinstance(last, int):
-        if not isinstance(node, list) or last >= len(node):
-            raise ScenarioError([f"--set {_dotted(parts)}: no item [{last}]"], "--set")
-    node[last] = value
+    for i, part in enumerate(parts):
+        where = _dotted(parts[:i]) or "<top level>"
+        if isinstance(part, int) and not isinstance(node, list):
+            raise ScenarioError([f"--set {_dotted(parts)}: {where} is not a list; allowed: a key name after "
+                                 f"{where}"], "--set")
+        if isinstance(part, int) and part >= len(node):
+            raise ScenarioError([f"--set {_dotted(parts)}: no item [{part}] at {where} (a list of {len(node)}); "
+                                 f"allowed: [0] .. [{len(node) - 1}]" if node else
+                                 f"--set {_dotted(parts)}: no item [{part}] at {where} (an empty list)"], "--set")
+        if not isinstance(part, int) and not isinstance(node, dict):
+            raise ScenarioError([f"--set {_dotted(parts)}: {where} is a list; allowed: one of its items, e.g. "
+                                 f"{where}[0].{part}"], "--set")
+        if i == len(parts) - 1:
+            node[part] = value
+            return
+        child = node[part] if isinstance(part, int) else node.get(part)
+        if not isinstance(child, (dict, list)):
+            child = node[part] = [] if isinstance(parts[i + 1], int) else {}
+        node = child
 
 
 def _dotted(parts):
-    return "".join(f"[{p}]" if isinstance(p, int) else (f".{p}" if i else p) for i, p in enumerate(parts))
-
-
-class Scenario:
-    """A resolved scenario: ``data`` is a plain dict (defaults filled, overrides applied)."""
-
-    def __init__(self, data: dict, source: str = "scenario", base_dir: Path | None = None):
-        self.data = data
-        self.source = source
-        self.base_dir = Path(base_dir) if base_dir is not None else Path.cwd()
-
-    def to_yaml(self) -> str:
-        return dump_yaml(self.data)
-
-    @property
-    def digest(self) -> str:
-        return scenario_hash(self.data)
-
-    @property
-    def has_structure(self) -> bool:
-        return "structure" in self.data
-
-    def project_fmu_name(self) -> str | None:
-        """The name of the project FMU ``structure.fmu`` names (e.g. ``c_structure``), else None."""
-        structure = self.data.get("structure")
-        if structure is None or structure["fmu"] in (schema.BUILTIN_STRUCTURE,) or schema.is_fmu_path(structure["fmu"]):
-            return None
-        return structure["fmu"]
-
-    def fmu_path(self) -> Path | None:
-        """The foreign structure FMU's path (relative to the scenario file; a named project FMU's file
-        in the build folder, which the plan builds when needed), or None for builtin."""
-        structure = self.data.get("structure")
-        if structure is None or structure["fmu"] == schema.BUILTIN_STRUCTURE:
-            return None
-        name = self.project_fmu_name()
-        if name is not None:
-            from fmus.build import default_build_dir  # noqa: PLC0415
-            return default_build_dir() / f"{name}.fmu"
-        path = Path(structure["fmu"]).expanduser()
-        return path if path.is_absolute() else (self.base_dir / path)
-
-    def __getitem__(self, key):
-        return self.data[key]
-
-
-def dump_yaml(data) -> str:
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
-
-
-def scenario_hash(data) -> str:
-    """SHA-256 of the canonical JSON of a resolved scenario (issue 7 caches runs by it)."""
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
-    return hashlib.sha256(text.encode()).hexdigest()
+    return key_path.format_path(parts)
 
 
 def _derived_defaults(data):
@@ -174,9 +193,11 @@ def _derived_defaults(data):
         coupling["strategy"] = "fluid_only" if rigid else "serial_staggered"
 
 
-def resolve_data(data, overrides=(), source="scenario", base_dir=None) -> Scenario:
-    """Apply overrides, validate everything, return a :class:`Scenario` or raise with all problems."""
-    data = copy.deepcopy(data)
+def resolve_data(data, overrides=(), source="scenario", base_dir=None, path=None) -> Scenario:
+    """Apply overrides, check everything, return the typed :class:`Scenario` or raise with all problems."""
+    if isinstance(data, dict):
+        check_size(data, source)  # before anything walks it: an alias bomb, a recursive list
+    data = package.expand_system(copy.deepcopy(data), base_dir)
     if not isinstance(data, dict):
         raise ScenarioError([f"<top level>: expected a mapping of sections, got {type(data).__name__}"], source)
     for text in overrides:
@@ -184,30 +205,42 @@ def resolve_data(data, overrides=(), source="scenario", base_dir=None) -> Scenar
     _derived_defaults(data)
     resolved, problems = resolve(schema.SCENARIO, data, source)
     if not problems:
-        schema.check_scenario(resolved, problems)
-        _check_strategy(resolved, problems)
+        rules.check_scenario(resolved, problems)
     if problems:
         raise ScenarioError(problems, source)
-    return Scenario(resolved, source, base_dir)
+    return build_scenario(resolved, source, base_dir, path)
 
 
-def _check_strategy(scenario, problems: Problems):
-    from ..strategies import COUPLED
-    strategy = scenario["coupling"]["strategy"]
-    rigid = schema.piston_end(scenario) is None
-    if rigid and strategy in COUPLED:
-        problems.add("coupling.strategy", f"{strategy!r} couples a structure but no tube end is a piston; "
-                                          "allowed: 'fluid_only' (or make an end 'piston')")
-    if not rigid and strategy not in COUPLED:
-        problems.add("coupling.strategy", f"{strategy!r} ignores the piston; allowed: {', '.join(COUPLED)}")
+def read_scenario_file(path) -> dict:
+    """A scenario file's mapping as written (parsed, not yet resolved); an SSP package, or a file
+    naming one (``system``), as the mapping of its scene (:mod:`.package`)."""
+    path = Path(path)
+    if package.is_package_path(path):
+        return package.expand_system({"system": path.name}, path.parent)
+    return package.expand_system(parse_yaml(read_text(path), str(path)), path.parent)
+
+
+def read_text(path: Path) -> str:
+    """A YAML file's text: UTF-8, at most :data:`MAX_DOCUMENT_BYTES`; any failure is a ScenarioError."""
+    try:
+        if not path.is_file():
+            raise ScenarioError([f"no such file: {path}"], str(path))
+        with open(path, "rb") as handle:
+            raw = handle.read(MAX_DOCUMENT_BYTES + 1)
+    except OSError as exc:
+        raise ScenarioError([f"cannot read {path}: {exc.strerror or exc}"], str(path)) from None
+    if len(raw) > MAX_DOCUMENT_BYTES:
+        raise ScenarioError([f"a file of more than {MAX_DOCUMENT_BYTES} bytes; allowed: at most that (a scenario "
+                             "is a few kilobytes)"], str(path))
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise ScenarioError([f"line {line}: the byte {raw[exc.start:exc.start + 1]!r} is not UTF-8 (a Latin-1 file?); "
+                             "allowed: UTF-8 text (save the file as UTF-8)"], str(path)) from None
 
 
 def load_scenario(path, overrides=()) -> Scenario:
     """Read, override and resolve a scenario file."""
     path = Path(path)
-    if not path.is_file():
-        raise ScenarioError([f"no such file: {path}"], str(path))
-    data = parse_yaml(path.read_text(), str(path))
-    scenario = resolve_data(data, overrides, str(path), path.parent)
-    scenario.path = path
-    return scenario
+    return resolve_data(read_scenario_file(path), overrides, str(path), path.parent, path)

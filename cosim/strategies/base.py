@@ -3,7 +3,7 @@
 A strategy advances the coupled system over one coupling step ``[t_n, t_{n+1}]`` through the
 operations of a :class:`cosim.coupled.CoupledSystem` (advance the fluid with a wall motion,
 advance the structure with a force, save/restore both). It never touches FMI or files, so an
-implicit strategy that iterates with rollback (issue 6) is one more class in the registry and the
+implicit strategy that iterates with rollback is one more class in the registry and the
 master does not change.
 """
 from __future__ import annotations
@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..scenario.spec import Scalar
+from ..spec import Scalar
 
 
 @dataclass(frozen=True)
@@ -41,7 +41,7 @@ class Strategy:
     """Base class. Subclasses set ``name``, ``summary``, ``options`` and implement :meth:`step`.
 
     ``options`` maps each option key (read from the scenario's ``coupling`` section) to its
-    :class:`~cosim.scenario.spec.Scalar`, so the scenario schema and ``cosim plan`` list them.
+    :class:`~cosim.spec.Scalar`, so the scenario schema and ``cosim plan`` list them.
     """
 
     name: ClassVar[str] = ""

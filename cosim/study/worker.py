@@ -20,6 +20,7 @@ import json
 import os
 import platform
 import shutil
+import signal
 import socket
 import statistics
 import subprocess
@@ -30,15 +31,31 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import interrupts
 from ..errors import CosimError
 
 
 def job_payload(run, repeats: int, warmup: bool) -> dict:
     """What a worker needs (JSON-serialisable): the resolved scenario, where it came from, timing."""
     scenario = run.scenario
-    return {"key": run.key, "title": run.title, "scenario": scenario.data, "source": scenario.source,
+    return {"key": run.key, "title": run.title, "scenario": scenario.mapping(), "source": scenario.source,
             "base_dir": str(scenario.base_dir), "repeats": 1 if run.role == "reference" else repeats,
             "warmup": warmup and run.role != "reference"}
+
+
+#: a worker process's signals outside :func:`execute_job` (see :func:`hold_signals`)
+_HELD = interrupts.Deferral()
+
+
+def hold_signals():
+    """Start of a local worker process: SIGINT and SIGTERM are only recorded, outside a job.
+
+    The pool's result pipe is shared: a worker stopped while it sends its result (the results
+    file's bytes) leaves a message cut short, and the pool's reader waits for its end for ever. So
+    the worker is never stopped there; a signal held before a job starts stops the job at once.
+    """
+    for signum in interrupts.SIGNALS:
+        signal.signal(signum, _HELD.record)
 
 
 def execute_job(payload: dict) -> dict:
@@ -49,10 +66,17 @@ def execute_job(payload: dict) -> dict:
     message, and the incomplete results file the master left. Anything else propagates: the
     client records it as a crash and does not cache it.
     """
-    from ..master import run as master_run
-    from ..scenario.loader import Scenario
+    _HELD.check()
+    with interrupts.stop_on_signals():  # SIGTERM (the study stopping its runs) raises: temp files go
+        return _execute_job(payload)
 
-    scenario = Scenario(payload["scenario"], payload["source"], Path(payload["base_dir"]))
+
+def _execute_job(payload: dict) -> dict:
+    from ..master import run as master_run
+    from ..scenario import resolve_data
+
+    # the resolved mapping resolves to itself: the worker checks and types it again, as any scenario
+    scenario = resolve_data(payload["scenario"], (), payload["source"], Path(payload["base_dir"]))
     work = Path(tempfile.mkdtemp(prefix="cosim-study-run-"))
     outcome = {"key": payload["key"], "title": payload["title"], "status": "ok", "error": "",
                "error_type": "", "wall_times_s": [], "cpu_times_s": [], "host": socket.gethostname(),
@@ -92,12 +116,11 @@ def _warm_up(scenario, work: Path) -> str:
     """One coupling step of the same scenario, untimed, its file discarded; returns its error, if any
     (the timed run then reports its own; the warm-up's is kept to show the timing paid the start-up)."""
     from ..master import run as master_run
-    from ..scenario.loader import resolve_data
-    data = scenario.data
-    one_step = data["start_time"] + data["coupling"]["step"]
+    from ..scenario import resolve_data
+    one_step = scenario.timing.time(1)
     try:
-        short = resolve_data(data, [f"end_time={one_step!r}", "output.snapshot_times=[]"], scenario.source,
-                             scenario.base_dir)
+        short = resolve_data(scenario.mapping(), [f"end_time={one_step!r}", "output.snapshot_times=[]"],
+                             scenario.source, scenario.base_dir)
         master_run(short, output=work / "warmup.h5", overwrite=True, progress=False)
     except CosimError as exc:
         return f"{type(exc).__name__}: {exc}"

@@ -13,8 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..effect_kernels import variable_smoothing_length
-from ..effects import (ArtificialViscosity, BodyForce, Effect, HeatConduction,
-                       VariableSmoothingLength, WallRepulsion)
+from ..effects import ArtificialViscosity, BodyForce, Effect, HeatConduction, VariableSmoothingLength, WallRepulsion
 from ..params import ConfigError, Param
 from .effect_kernels import body_force, make_mirror_ghosts, wall_repulsion
 

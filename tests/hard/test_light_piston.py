@@ -16,6 +16,8 @@ from cosim.errors import DivergenceError
 from hard_support import (assert_bounded, assert_energy_balance, assert_finished_and_finite,
                           assert_impermeable, assert_ordered, assert_positive, run_case)
 
+pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
+
 RHO_C_A = 1.0 * math.sqrt(1.4 * 1e5 / 1.0) * 0.01  # kg/s: the gas's acoustic load per m/s of the piston
 ADDED_MASS = RHO_C_A * 1e-5  # rho c A H [kg]
 NET_FORCE, K = 0.01 * (1.05e5 - 1e5), 1.0e3  # N: ambient minus gas pressure on A; N/m
@@ -33,7 +35,7 @@ def implicit(tmp_path_factory):
 
 def test_implicit_coupling_is_sound_at_ratio_10(implicit):
     summary, res, scenario = implicit
-    assert scenario["structure"]["parameters"]["mass"] == pytest.approx(ADDED_MASS / 10, rel=1e-3)
+    assert scenario.structure.mass == pytest.approx(ADDED_MASS / 10, rel=1e-3)
     assert_finished_and_finite(summary, res)
     assert_positive(res)
     assert_impermeable(res, scenario)

@@ -17,7 +17,6 @@ import pytest
 import fluid
 from cosim.cli import main
 from cosim.scenario import load_scenario
-from cosim.scenario.fluid_options import fluid_config_mapping
 from cosim.study import load_study, run_study
 from fluid import riemann
 from fluid.verification import l1_error
@@ -41,7 +40,7 @@ def direct_l1_rho(n_particles):
     """L1(rho) at 0.743 ms of fluid.SPHSolver driven directly on the master's tick grid (H = 1e-5 s,
     the integration cut at the snapshot as the fluid FMU does), against fluid.riemann."""
     scenario = load_scenario(RIGID, ["end_time=0.75e-3", f"fluid.n_particles={n_particles}"])
-    solver = fluid.SPHSolver(fluid.FluidConfig.from_mapping(fluid_config_mapping(scenario.data["fluid"], None)))
+    solver = fluid.SPHSolver(fluid.FluidConfig.from_mapping(scenario.fluid.config()))
     for n in range(1, 75):
         solver.advance(n * 1e-5)
     solver.advance(0.743e-3)
@@ -54,6 +53,7 @@ def cached_entries(folder):
     return sorted(p.parent.name for p in folder.glob("*/metrics.json"))
 
 
+@pytest.mark.slow
 def test_exact_reference_metrics_match_the_fluid_package_and_a_rerun_executes_nothing(study_file, tmp_path):
     path = study_file(RIGID_STUDY)
     lines = []
@@ -92,6 +92,7 @@ def test_exact_reference_metrics_match_the_fluid_package_and_a_rerun_executes_no
     assert "study rigid: 2 distinct run(s), 2 cached, 0 to execute" in lines
 
 
+@pytest.mark.slow
 def test_an_interrupted_study_resumes_where_it_stopped(study_file, tmp_path):
     path = study_file(RIGID_STUDY.replace("[100, 200]", "[100, 120, 140]").replace("repeats: 2", "repeats: 1"))
 
@@ -105,6 +106,40 @@ def test_an_interrupted_study_resumes_where_it_stopped(study_file, tmp_path):
     assert [row["status"] for row in resumed.rows] == ["ok"] * 3
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("signum, status, group", [(signal.SIGTERM, 143, False), (signal.SIGINT, 130, True)])
+def test_a_signalled_study_stops_its_workers_and_resumes(study_file, tmp_path, signum, status, group):
+    """SIGTERM to the ``cosim study`` process alone (a scheduler), or SIGINT to its whole process
+    group (Ctrl-C in a terminal), after its first finished run, with two runs at a time: it stops
+    its workers (none is left behind), exits with 128 + the signal, and the next call executes only
+    what is not cached."""
+    import psutil
+    path = study_file(RIGID_STUDY.replace("[100, 200]", "[100, 110, 120, 130, 140]")
+                      .replace("repeats: 2", "repeats: 1"))
+    cache = tmp_path / "out" / "cache"
+    proc = subprocess.Popen([sys.executable, "-m", "cosim.cli", "study", str(path), "-o", str(tmp_path / "out"),
+                             "-j", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL), start_new_session=True)
+    deadline = time.monotonic() + 60
+    while not cached_entries(cache) and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    descendants = psutil.Process(proc.pid).children(recursive=True)
+    if group:
+        os.killpg(proc.pid, signum)
+    else:
+        proc.send_signal(signum)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == status, err
+    assert err.strip().splitlines()[-1] == f"cosim study: interrupted ({signal.Signals(signum).name})"
+    gone, alive = psutil.wait_procs(descendants, timeout=10)
+    assert not alive, [p.cmdline() for p in alive]
+    done = cached_entries(cache)
+    assert 1 <= len(done) < 5
+    resumed = run_study(load_study(path), out_dir=tmp_path / "out", log=lambda _: None)
+    assert resumed.executed == 5 - len(done) and resumed.cached == len(done) and resumed.failed == 0
+
+
+@pytest.mark.slow
 def test_a_killed_study_process_resumes_where_it_stopped(study_file, tmp_path):
     """SIGKILL the whole ``cosim study`` process group after its first finished run."""
     path = study_file(RIGID_STUDY.replace("[100, 200]", "[100, 110, 120, 130]").replace("repeats: 2", "repeats: 1"))
@@ -129,6 +164,7 @@ def test_a_killed_study_process_resumes_where_it_stopped(study_file, tmp_path):
     assert resumed.executed == 4 - len(done) and resumed.cached == len(done) and resumed.failed == 0
 
 
+@pytest.mark.slow
 def test_a_failed_run_is_recorded_and_the_study_goes_on(study_file, tmp_path):
     path = study_file(f"""
         name: guarded
@@ -154,6 +190,7 @@ def test_a_failed_run_is_recorded_and_the_study_goes_on(study_file, tmp_path):
     assert retried.executed == 1 and retried.rows[1]["status"] == "failed"
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_runs_the_study_like_local_processes(study_file, tmp_path):
     distributed = pytest.importorskip("distributed")
     path = study_file(RIGID_STUDY.replace("repeats: 2", "repeats: 1"))
@@ -170,6 +207,7 @@ def test_dask_local_cluster_runs_the_study_like_local_processes(study_file, tmp_
     assert len(cached_entries(tmp_path / "dask" / "cache")) == 2  # the client wrote the cache from the bytes
 
 
+@pytest.mark.slow
 def test_cli_coupled_study_with_a_reference_run_two_at_a_time(study_file, tmp_path, capsys):
     """The seed case past the shock's arrival at the piston (0.83 ms): errors against a finer implicit
     run; -j 2 warns that timings are distorted and records concurrency = 2."""
@@ -202,6 +240,7 @@ def test_cli_coupled_study_with_a_reference_run_two_at_a_time(study_file, tmp_pa
     assert any(r["pareto_piston_max"] == "true" for r in rows.values())
 
 
+@pytest.mark.slow
 def test_a_run_the_guard_warned_about_is_marked_in_the_tables(study_file, tmp_path):
     """CSS with the first-order predictor at rho c A H / m = 2 finishes with an energy balance off by
     1.15 of the gas's work on the piston (tests/cosim/test_guard.py): its row carries the warning."""

@@ -7,8 +7,7 @@ from fluid import SPHSolver
 from fluid.noh import NohSolution
 from fluid.planar import PlanarSolver
 from fluid.planar.measures import noh_errors, sedov_errors
-from fluid.planar.problems import (NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel,
-                                   sod_line)
+from fluid.planar.problems import NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel, sod_line
 from fluid.riemann import solve_riemann
 from fluid.sedov import SedovSolution
 from fluid.verification import l1_error
