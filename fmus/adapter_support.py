@@ -25,7 +25,14 @@ import traceback
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
+from fluid import WallPath
+
 from .interface import FmuSpec, check_value
+
+#: relative tolerance on currentCommunicationPoint against the FMU's own time
+TIME_TOLERANCE = 1e-9
+#: how a wall moves over a step between the inputs at its ends (parameter wall_motion)
+WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 
 _VARIABLE_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 

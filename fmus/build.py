@@ -58,7 +58,7 @@ from .native import (
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 BUILD_DIR_ENV = "FSI_FMI_BUILD_DIR"
-FMU_NAMES = ("fsi_structure", "fsi_fluid", "c_structure", "c_structure3")
+FMU_NAMES = ("fsi_structure", "fsi_fluid", "fsi_planar_fluid", "c_structure", "c_structure3")
 
 _BUILD_CODE = ("build.py", "archive.py", "native.py", "c_header.py", "model_description.py",
                "model_description3.py", "interface.py", "specs.py")
@@ -69,6 +69,7 @@ _C_STRUCTURE_CORE = "c_structure/model.h"
 _PYTHON_ADAPTERS = {
     "fsi_structure": ("structure_fmu.py", specs.STRUCTURE),
     "fsi_fluid": ("fluid_fmu.py", specs.FLUID),
+    "fsi_planar_fluid": ("planar_fluid_fmu.py", specs.PLANAR_FLUID),
 }
 _ADAPTER_SUPPORT = ("adapter_support.py", "snapshots.py")
 
@@ -207,6 +208,12 @@ def build_fluid_fmu(out_dir: Path) -> Path:
     return build_python_fmu(PACKAGE_DIR / "fluid_fmu.py", out_dir, specs.FLUID, content_hash("fsi_fluid"))
 
 
+def build_planar_fluid_fmu(out_dir: Path) -> Path:
+    """``fsi_planar_fluid.fmu``: :mod:`fmus.planar_fluid_fmu` (planar SPH, :mod:`fluid.planar`)."""
+    return build_python_fmu(PACKAGE_DIR / "planar_fluid_fmu.py", out_dir, specs.PLANAR_FLUID,
+                            content_hash("fsi_planar_fluid"))
+
+
 def build_c_structure_fmu(out_dir: Path) -> Path:
     """``c_structure.fmu``: ``c_structure/fmi2.c`` over ``c_structure/model.h``, compiled with the
     system C compiler."""
@@ -238,6 +245,7 @@ def _build_c_structure(spec, out_dir: Path, render_description, binaries: str) -
 _BUILDERS = {
     "fsi_structure": build_structure_fmu,
     "fsi_fluid": build_fluid_fmu,
+    "fsi_planar_fluid": build_planar_fluid_fmu,
     "c_structure": build_c_structure_fmu,
     "c_structure3": build_c_structure3_fmu,
 }

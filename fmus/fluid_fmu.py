@@ -39,8 +39,10 @@ from __future__ import annotations
 from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
-from fluid import FluidConfig, SimulationError, SPHSolver, WallPath
+from fluid import FluidConfig, SimulationError, SPHSolver
 from fmus.adapter_support import (
+    TIME_TOLERANCE,
+    WALL_PATHS,
     SetupExperiment,
     SolverFromConfig,
     checked_wall_inputs,
@@ -53,10 +55,6 @@ from fmus.adapter_support import (
 from fmus.snapshots import Snapshot, SnapshotFile, parse_snapshot_times
 from fmus.specs import FLUID
 
-#: Relative tolerance on currentCommunicationPoint against the FMU's own time.
-TIME_TOLERANCE = 1e-9
-#: how the wall moves over a step between the inputs at its ends (parameter wall_motion)
-WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 #: what a saved state holds: every variable but the cost report (computed from the counters)
 _STORED_VARIABLES = tuple(v.name for v in FLUID.variables if v.name != "component_costs")
 

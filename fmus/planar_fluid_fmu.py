@@ -14,7 +14,7 @@ communication point (for the first step: the values at ``fmi2ExitInitializationM
 current ones, each linearly in t (``wall_motion = "linear"``) or along the cubic Hermite through
 both positions and velocities (``"hermite"``).  Outputs: the piston load (``wall_force``, the
 pressure integrated over its face per unit depth, :meth:`fluid.planar.PlanarSolver.wall_load`),
-its mean pressure and face length, and the gas's sums per unit piston area (:mod:`fmus.planar_spec`).
+its mean pressure and face length, and the gas's sums per unit piston area (:data:`fmus.specs.PLANAR_FLUID`).
 
 Initialization: as in :mod:`fmus.fluid_fmu`, the outputs are those of the gas ``config``
 describes from fmi2EnterInitializationMode on.  Time: the solver's clock starts at 0 at the FMI
@@ -30,6 +30,8 @@ from pythonfmu import Fmi2Slave
 from fluid import SimulationError
 from fluid.planar import PlanarConfig, PlanarSolver
 from fmus.adapter_support import (
+    TIME_TOLERANCE,
+    WALL_PATHS,
     SetupExperiment,
     SolverFromConfig,
     checked_wall_inputs,
@@ -39,8 +41,7 @@ from fmus.adapter_support import (
     reject,
     step_call,
 )
-from fmus.fluid_fmu import TIME_TOLERANCE, WALL_PATHS
-from fmus.planar_spec import PLANAR_FLUID
+from fmus.specs import PLANAR_FLUID
 
 SPEC = PLANAR_FLUID
 _STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
@@ -48,7 +49,7 @@ _STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component
 
 class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
-    :data:`fmus.planar_spec.PLANAR_FLUID`)."""
+    :data:`fmus.specs.PLANAR_FLUID`)."""
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -1,7 +1,13 @@
-"""The three FMUs' interfaces and capability flags (one table each; see :mod:`fmus.interface`).
+"""The project FMUs' interfaces and capability flags (one table each; see :mod:`fmus.interface`).
 
 ``STRUCTURE``   — ``fsi_structure``: the HHT-α structure of :mod:`structure` (paper §4, eq. 28).
 ``FLUID``       — ``fsi_fluid``: the SPH gas of :mod:`fluid` (paper §2–3, eqs. 10–27).
+``PLANAR_FLUID`` — ``fsi_planar_fluid``: the planar SPH gas of :mod:`fluid.planar` with one moving
+                  wall, the piston, and the 1D fluid FMU's wall contract: the same inputs and the
+                  same outputs per unit piston area (the gas's sums per unit depth divided by the
+                  piston's face length), so a master that couples ``fsi_fluid`` through the piston
+                  area A couples it with A = face length x depth; it adds ``wall_force``, the
+                  pressure integrated over the piston's face per unit depth, and ``face_length``.
 ``C_STRUCTURE`` — ``c_structure``: a spring–mass–damper written in C against the FMI 2.0 headers,
                   standing in for an FMU exported by another tool (its own names, no state saving,
                   classical RK4, input interpolation, some variables without units).
@@ -209,4 +215,65 @@ C_STRUCTURE3 = dataclasses.replace(
                  "headers; classical RK4 on equal internal sub-steps no longer than h_max; the input F is "
                  "held over a communication step, or set by the importer at each intermediate update"))
 
-SPECS = {spec.name: spec for spec in (STRUCTURE, FLUID, C_STRUCTURE, C_STRUCTURE3)}
+#: The default ``config``: the seed paper's shock tube (§5) as a straight channel 1 m long and
+#: 0.1 m high, periodic across, membrane at 0.5 m, the piston at x = 0 (5 mm spacing).
+SEED_PLANAR_CONFIG = json.dumps({
+    "blocks": [
+        {"x_start": 0.0, "x_end": 0.5, "y_start": 0.0, "y_end": 0.1, "rho": 1.0, "p": 1.0e5},
+        {"x_start": 0.5, "x_end": 1.0, "y_start": 0.0, "y_end": 0.1, "rho": 10.0, "p": 1.0e6},
+    ],
+    "spacing": 0.005,
+    "walls": [{"name": "piston", "point": [0.0, 0.0], "normal": [1.0, 0.0], "motion": "moving"},
+              {"name": "end", "point": [1.0, 0.0], "normal": [-1.0, 0.0]}],
+    "periodic": {"y": [0.0, 0.1]},
+    "gamma": 1.4,
+}, sort_keys=True)
+
+_SHARED = {v.name: v for v in FLUID.variables}
+_PER_AREA = "per unit piston area (per unit depth over the face length)"
+
+PLANAR_FLUID = FmuSpec(
+    name="fsi_planar_fluid",
+    description=(
+        "2D SPH gas (paper eqs. 10-27 in the plane) with a moving wall, the piston; sub-cycles "
+        "with its own CFL steps inside doStep; the piston moves along its normal between the "
+        "inputs at the previous and the current communication point."
+    ),
+    variables=(
+        Variable("wall_displacement", "input", "continuous", start=0.0, unit="m",
+                 description=("Piston displacement q along its normal into the gas from its "
+                              "configured position, at the end of the coming step")),
+        Variable("wall_velocity", "input", "continuous", start=0.0, unit="m/s",
+                 description="Piston velocity dq/dt at the end of the coming step"),
+        Variable("wall_pressure", "output", "continuous", unit="Pa",
+                 description="Mean gas pressure on the piston: wall_force over face_length",
+                 initial_dependencies=("config",)),
+        Variable("wall_force", "output", "continuous", unit="N/m",
+                 description=("Gas pressure integrated over the piston's face, per unit depth "
+                              "(pushing the piston out of the gas)"),
+                 initial_dependencies=("config",)),
+        Variable("face_length", "output", "continuous", unit="m",
+                 description="Length of the piston's face in contact with the gas",
+                 initial_dependencies=("config",)),
+        Variable("total_energy", "output", "continuous", unit="J/m2",
+                 description=f"Kinetic plus internal energy of the gas {_PER_AREA}",
+                 initial_dependencies=("config",)),
+        Variable("mass", "output", "continuous", unit="kg/m2",
+                 description=f"Gas mass {_PER_AREA}", initial_dependencies=("config",)),
+        Variable("momentum", "output", "continuous", unit="kg/(m.s)",
+                 description=f"Gas momentum along the piston's normal {_PER_AREA}",
+                 initial_dependencies=("config",)),
+        _SHARED["min_density"], _SHARED["min_pressure"], _SHARED["min_energy"], _SHARED["steps"],
+        _SHARED["particles_outside"], _SHARED["max_penetration"],
+        Variable("wall_work", "output", "continuous", unit="J/m2",
+                 description=f"Work done by the piston on the gas since the start time {_PER_AREA}"),
+        _SHARED["component_costs"],
+        Variable("config", "parameter", "fixed", type="String", start=SEED_PLANAR_CONFIG,
+                 description=("JSON object for fluid.planar.PlanarConfig.from_mapping with exactly "
+                              "one wall 'moving' (the piston the wall inputs drive)")),
+        _SHARED["wall_motion"],
+    ),
+    capabilities=PYTHON_FMU_CAPABILITIES,
+)
+
+SPECS = {spec.name: spec for spec in (STRUCTURE, FLUID, PLANAR_FLUID, C_STRUCTURE, C_STRUCTURE3)}

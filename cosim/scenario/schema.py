@@ -224,7 +224,7 @@ SCENARIO = Section({
 
 def project_structure_fmus() -> tuple:
     """Names of the project's other structure FMUs a scenario may name in ``structure.fmu``."""
-    return tuple(name for name, spec in SPECS.items() if name not in ("fsi_fluid", "fsi_structure"))
+    return tuple(name for name, spec in SPECS.items() if name not in ("fsi_fluid", "fsi_planar_fluid", "fsi_structure"))
 
 
 def is_fmu_path(value: str) -> bool:

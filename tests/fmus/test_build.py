@@ -108,11 +108,11 @@ def test_content_hash_covers_the_sources():
                                                                                 "fmi3Functions.h")):
         c_labels = [label for label, _ in build._hash_inputs(name)]
         assert {f"fmus/c_structure/{layer}", "fmus/c_structure/model.h", f"fmpy/c-code/{header}"} <= set(c_labels)
-    assert len({build.content_hash(n) for n in build.FMU_NAMES}) == len(build.FMU_NAMES) == 4
+    assert len({build.content_hash(n) for n in build.FMU_NAMES}) == len(build.FMU_NAMES) == 5
 
 
 def test_unknown_fmu_name_is_rejected_with_the_allowed_names(tmp_path):
-    with pytest.raises(ValueError, match="'fsi_struct'.*fsi_structure, fsi_fluid, c_structure, c_structure3"):
+    with pytest.raises(ValueError, match="'fsi_struct'.*fsi_structure, fsi_fluid, fsi_planar_fluid, c_structure, c_structure3"):
         build.ensure_fmu("fsi_struct", tmp_path)
 
 

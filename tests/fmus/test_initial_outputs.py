@@ -12,7 +12,7 @@ import json
 import pytest
 
 from cosim.fmi import FMU
-from fmus.specs import SEED_FLUID_CONFIG, SPECS
+from fmus.specs import SEED_FLUID_CONFIG, SEED_PLANAR_CONFIG, SPECS
 
 
 def _fluid_config(p_left):
@@ -22,12 +22,22 @@ def _fluid_config(p_left):
     return json.dumps(config)
 
 
+def _planar_config(p_left):
+    config = json.loads(SEED_PLANAR_CONFIG)
+    config["spacing"] = 0.0125  # 80 x 8 particles
+    config["blocks"][0]["p"] = p_left
+    return json.dumps(config)
+
+
 #: FMU -> (parameters and inputs set first, outputs compared, a change made after a first read,
 #: the output that change must move)
 CASES = {
     "fsi_fluid": ({"config": _fluid_config(1.0e5), "wall_displacement": 0.0},
                   ("wall_pressure", "total_energy", "mass", "min_pressure"),
                   {"config": _fluid_config(2.0e5)}, "wall_pressure"),
+    "fsi_planar_fluid": ({"config": _planar_config(1.0e5), "wall_displacement": 0.0},
+                         ("wall_pressure", "wall_force", "face_length", "total_energy", "mass"),
+                         {"config": _planar_config(2.0e5)}, "wall_pressure"),
     "fsi_structure": ({"mass": 0.5, "stiffness": 1.0e5, "damping": 0.01, "x0": 1e-3, "v0": -0.2, "force": 70.0},
                       ("displacement", "velocity", "acceleration", "kinetic_energy", "strain_energy"),
                       {"force": -30.0}, "acceleration"),
@@ -82,8 +92,9 @@ def test_outputs_in_initialization_mode_are_the_initial_outputs(fmus, name):
         changed.free()
 
 
-def test_fluid_wall_pressure_in_initialization_is_the_gas_pressure(fmus):
-    instance = _initializing(fmus["fsi_fluid"], CASES["fsi_fluid"][0])
+@pytest.mark.parametrize("name", ["fsi_fluid", "fsi_planar_fluid"])
+def test_fluid_wall_pressure_in_initialization_is_the_gas_pressure(fmus, name):
+    instance = _initializing(fmus[name], CASES[name][0])
     try:
         [p] = instance.get_reals(["wall_pressure"])
     finally:

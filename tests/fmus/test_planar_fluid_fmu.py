@@ -14,7 +14,7 @@ from fmu_test_support import open_slave
 from fluid import WallPath
 from fluid.planar import PlanarConfig, PlanarSolver
 from fmus.build import build_python_fmu
-from fmus.planar_spec import PLANAR_FLUID, SEED_PLANAR_CONFIG
+from fmus.specs import PLANAR_FLUID, SEED_PLANAR_CONFIG
 
 H = 1.0e-5
 #: the seed channel at 20 mm spacing, 0.32 m high (800 particles): a fast FMU
