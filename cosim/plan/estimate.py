@@ -119,6 +119,9 @@ def estimate_run(plan) -> Estimate:
 def _estimate(plan) -> Estimate:
     tic = time.perf_counter()
     scenario = plan.scenario
+    if scenario.fluid.dimension != 1:
+        raise EstimateUnavailable("the cost probe runs the 1D fluid only (fluid.dimension 1); this scene's fluid "
+                                  f"is {scenario.fluid.dimension}D")
     H, n_steps = scenario.timing.H, scenario.timing.n_steps
     mapping = scenario.fluid.config()
     cost = _cost_probe(fluid.FluidConfig.from_mapping(mapping), H, max(2, round(PROBE_FRACTION * n_steps)))

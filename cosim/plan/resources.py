@@ -24,7 +24,7 @@ BASE_BYTES = 300 * 2 ** 20
 
 def memory_estimate(scenario) -> int:
     """Bytes a run of ``scenario`` holds at its peak (see the module docstring)."""
-    n = scenario.fluid.n_particles
+    n = scenario.fluid.particles
     return BASE_BYTES + n * (BYTES_PER_PARTICLE + BYTES_PER_SNAPSHOT_PARTICLE * len(scenario.output.snapshot_times))
 
 
@@ -54,7 +54,7 @@ def check_memory(scenario, available: int | None = None) -> None:
     snapshots = len(scenario.output.snapshot_times)
     per_particle = BYTES_PER_PARTICLE + BYTES_PER_SNAPSHOT_PARTICLE * snapshots
     most = max(0, (available - BASE_BYTES) // per_particle)
-    raise ScenarioError([f"fluid.n_particles: {scenario.fluid.n_particles} particles need about {_size(need)} of "
+    raise ScenarioError([f"fluid.n_particles: {scenario.fluid.particles} particles need about {_size(need)} of "
                          f"memory ({per_particle} B per particle with {snapshots} snapshot(s), plus "
                          f"{_size(BASE_BYTES)}), but this machine has {_size(available)} available; allowed: at most "
                          f"about {most} particles here"], f"{scenario.source} on this machine")

@@ -14,7 +14,7 @@ import yaml
 from .. import key_path
 from ..errors import ScenarioError
 from ..spec import resolve
-from . import package, rules, schema
+from . import package, planar_options, rules, schema
 from .setup import Scenario, build_scenario
 
 #: the largest scenario document (file or --set value): scenarios are a few kilobytes
@@ -187,6 +187,9 @@ def _derived_defaults(data):
     fluid = data.get("fluid") if isinstance(data, dict) else None
     if not isinstance(fluid, dict):
         return
+    if fluid.get("dimension") == 2:
+        # the planar gas is a square lattice: equal spacing is what it computes
+        fluid.setdefault("spacing", planar_options.FIXED_OPTIONS["spacing"])
     coupling = data.setdefault("coupling", {})
     if isinstance(coupling, dict) and "strategy" not in coupling:
         rigid = "piston" not in (fluid.get("left"), fluid.get("right"))

@@ -14,7 +14,7 @@ import math
 
 from ..scene import COUPLING_MODES, STRUCTURE_EFFECTS
 from ..strategies import COUPLED
-from . import fluid_options, gas_rules
+from . import fluid_options, gas_rules, planar_options
 from .schema import (
     AXIS_SIGN,
     BUILTIN_STRUCTURE,
@@ -72,7 +72,14 @@ def check_scenario(scenario: dict, problems) -> None:
     check_strategy(scenario, end, problems)
     if not problems:
         gas_rules.check_substeps(scenario, problems)
-    if not problems:
+    if not problems and fluid["dimension"] == 2:
+        if scenario["output"]["snapshot_times"]:
+            problems.add("output.snapshot_times", "fluid snapshots are not recorded with fluid.dimension 2; "
+                                                  "allowed: [] (the planar fluid FMU writes no snapshots)")
+        verdict = planar_options.check_planar_config(planar_options.planar_config_mapping(fluid))
+        if verdict:
+            problems.add("fluid", f"rejected by fluid.planar.PlanarConfig: {verdict}")
+    elif not problems:
         verdict = fluid_options.check_fluid_config(fluid_options.fluid_config_mapping(fluid))
         if verdict:
             problems.add("fluid", f"rejected by fluid.FluidConfig: {verdict}")

@@ -14,7 +14,7 @@ from ..guard import BALANCE_EVERY
 from ..spec import ABSENT, REQUIRED, ListOf, MapOf, ParameterValue, Scalar, Section
 from ..spec import reference_table as spec_reference_table
 from ..strategies import STRATEGIES
-from . import fluid_options, gas_rules, scene_nodes
+from . import fluid_options, gas_rules, planar_options, scene_nodes
 
 #: the project's structure FMU and its role -> variable map (docs/design.md, FMU interface)
 BUILTIN_STRUCTURE = "builtin"
@@ -67,6 +67,7 @@ def _fluid_fields():
             doc="fluid effects to compute (fluid.EFFECTS), each with its parameters; one not named is not computed"),
     }
     fields.update(fluid_options.OPTIONS)
+    fields.update(dimension=planar_options.DIMENSION, channel_rows=planar_options.CHANNEL_ROWS)
     return fields
 
 
@@ -92,6 +93,8 @@ def _check_fluid(fluid, path, problems):
                      f"{edge!r} does not reach the tube end; allowed: tube.x_right = {x_right!r}")
     if fluid["left"] == "piston" and fluid["right"] == "piston":
         problems.add(f"{path}.right", "'piston' at both ends; allowed: one piston (the other end 'fixed')")
+    if fluid["dimension"] == 2:
+        planar_options.check_planar(fluid, path, problems)
     gas_rules.check_gas(fluid, path, problems)
 
 

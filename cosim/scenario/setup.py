@@ -28,7 +28,7 @@ import yaml
 from ..coupled import Transform
 from ..scene import COUPLING_MODES, STRUCTURE_EFFECTS, CouplingMode
 from ..strategies import STRATEGIES, Strategy
-from . import fluid_options
+from . import fluid_options, planar_options
 from .schema import BUILTIN_STRUCTURE, is_fmu_path, piston_end
 
 
@@ -97,7 +97,21 @@ class FluidSetup:
     gamma: float
     n_particles: int
     effects: Mapping[str, Mapping[str, Any]]  #: the named effects with their parameters
-    config_json: str  #: the fluid FMU's configuration (``fluid.FluidConfig.from_mapping`` reads it)
+    #: the fluid FMU's configuration (``fluid.FluidConfig.from_mapping`` reads it; in 2D
+    #: ``fluid.planar.PlanarConfig.from_mapping``)
+    config_json: str
+    dimension: int = 1  #: 1: the tube as a line; 2: a straight channel in the plane
+    channel_rows: int = 1  #: particle rows across the channel (1 in 1D)
+
+    @property
+    def fmu_name(self) -> str:
+        """The project's fluid FMU that computes this gas."""
+        return planar_options.FLUID_FMUS[self.dimension]
+
+    @property
+    def particles(self) -> int:
+        """The number of particles: ``n_particles`` along the tube times the rows across it."""
+        return self.n_particles * self.channel_rows
 
     @property
     def length(self) -> float:
@@ -308,14 +322,19 @@ def _timing(data) -> Timing:
 
 
 def _fluid(fluid: dict, end: str | None, mode: type[CouplingMode]) -> FluidSetup:
-    config = fluid_options.fluid_config_mapping(fluid)
-    if end is not None and not mode.needs_structure:
+    planar = fluid["dimension"] == 2
+    if planar:  # its piston stays at rest when the coupling does not use it: the inputs stay 0
+        config = planar_options.planar_config_mapping(fluid)
+    else:
+        config = fluid_options.fluid_config_mapping(fluid)
+    if end is not None and not mode.needs_structure and not planar:
         config[f"{end}_wall"] = "fixed"  # a piston the coupling does not use is a fixed wall
     tube = fluid["tube"]
     return FluidSetup(x_left=tube["x_left"], x_right=tube["x_right"], left=fluid["left"], right=fluid["right"],
                       regions=tuple(Region(**r) for r in fluid["regions"]), gamma=fluid["gamma"],
                       n_particles=fluid["n_particles"], effects=frozen(fluid["effects"]),
-                      config_json=json.dumps(config, sort_keys=True))
+                      config_json=json.dumps(config, sort_keys=True), dimension=fluid["dimension"],
+                      channel_rows=fluid["channel_rows"] if planar else 1)
 
 
 def _connection(data: dict, target: str) -> Transform:
