@@ -1,5 +1,5 @@
 """PNG figures of a results file: the piston history (paper Fig. 6), the gas at each snapshot
-(paper Fig. 7) with the exact Riemann solution (``fluid.riemann``, a reference only) drawn while it
+(paper Fig. 7; a planar gas as images of its fields over the plane) with the exact Riemann solution (``fluid.riemann``, a reference only) drawn while it
 still holds — two gas regions, and no wave has reached a tube end yet.
 """
 from __future__ import annotations
@@ -56,7 +56,12 @@ def plot_results(path, out_dir=None) -> list[Path]:
         plt.close(fig)
         written.append(out)
 
-    if "fluid/time" in data:
+    if "fluid/y" in data:  # a planar gas: each field as an image over the plane
+        for k, ts in enumerate(np.atleast_1d(data["fluid/time"])):
+            out = out_dir / f"{path.stem}_fluid_t{ts * 1e3:.4g}ms.png"
+            _planar_snapshot(plt, data, k, f"{name}: gas at t = {ts * 1e3:.4g} ms{status}", out)
+            written.append(out)
+    elif "fluid/time" in data:
         reference = exact_reference(scenario)
         tube = scenario["fluid"]["tube"]
         for k, ts in enumerate(np.atleast_1d(data["fluid/time"])):
@@ -82,6 +87,25 @@ def plot_results(path, out_dir=None) -> list[Path]:
             plt.close(fig)
             written.append(out)
     return written
+
+
+def _planar_snapshot(plt, data, k, title, out) -> None:
+    """Snapshot ``k`` of a planar gas: density, velocity along x, pressure and internal energy,
+    each particle a dot of its value's colour at its position."""
+    x, y = data["fluid/x"][k], data["fluid/y"][k]
+    aspect = (np.ptp(y) + 1e-12) / (np.ptp(x) + 1e-12)
+    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(10, 1.2 + 4 * max(1.2, 9.0 * aspect)))
+    size = max(1.0, 2.0e4 / x.size)
+    for ax, (key, label) in zip(axes, FIELD_LABELS):
+        image = ax.scatter(x, y, c=data[f"fluid/{key}"][k], s=size, marker="s", linewidths=0, cmap="viridis")
+        ax.set_aspect("equal")
+        ax.set_ylabel("y [m]")
+        fig.colorbar(image, ax=ax, label=label, fraction=0.04, pad=0.01)
+    axes[-1].set_xlabel("x [m]")
+    fig.suptitle(f"{title}, {x.size} particles")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
 
 
 def l1_error(x, values, exact_values, x_left, x_right):

@@ -52,14 +52,14 @@ from fmus.adapter_support import (
     reject,
     step_call,
 )
-from fmus.snapshots import Snapshot, SnapshotFile, parse_snapshot_times
+from fmus.snapshots import SnapshotTaking
 from fmus.specs import FLUID
 
 #: what a saved state holds: every variable but the cost report (computed from the counters)
 _STORED_VARIABLES = tuple(v.name for v in FLUID.variables if v.name != "component_costs")
 
 
-class FsiFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
+class FsiFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid` (interface: :data:`fmus.specs.FLUID`)."""
 
     def __init__(self, **kwargs):
@@ -85,20 +85,12 @@ class FsiFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
         self._initializing = False
         where = f"{FLUID.name}: fmi2ExitInitializationMode"
         self._solver_for_config("fmi2ExitInitializationMode")
-        self._snapshot_times = parse_snapshot_times(self.snapshot_times, self._start_time)
-        if self._snapshot_times and not self.snapshot_file:
-            reject(self, f"{where}: parameter snapshot_file = '' is not allowed when snapshot_times is "
-                         "set: allowed is the path of the HDF5 file to write")
         self._wall_start = checked_wall_inputs(self, where)
         if self._moving and self._wall_start[0] != 0.0:
             self.log(f"{where}: wall_displacement = {self._wall_start[0]!r} at the start time: the wall "
                      "starts at its configured position and reaches it over the first step",
                      Fmi2Status.warning, "logStatusWarning")
-        if self.snapshot_file:
-            n = self._solver.fields()["x"].size
-            self._file = SnapshotFile(self.snapshot_file, self._snapshot_times, n)
-        self._snapshots = {}
-        self._take_due_snapshots()
+        self._open_snapshots(where)
         self._publish()
 
     def _build_solver(self, call):
@@ -134,27 +126,6 @@ class FsiFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
         self._publish()
         return True
 
-    @fmi_call()
-    def terminate(self):
-        if self._file is not None:
-            self._file.synchronise(self._snapshots)
-            self._file.close()
-            self._file = None
-
-    # ------------------------------------------------------------------ helpers
-    def _stops_within(self, t_start, t_end):
-        """Solver times to integrate to within (t_start, t_end]: the snapshot times, then t_end."""
-        inner = [t - self._start_time for t in self._snapshot_times]
-        return [t for t in inner if t_start < t < t_end] + [t_end]
-
-    def _take_due_snapshots(self):
-        solver_time = self._solver.t
-        for index, t in enumerate(self._snapshot_times):
-            if index not in self._snapshots and t - self._start_time == solver_time:
-                self._snapshots[index] = Snapshot.of(t, self._solver.fields())
-        if self._file is not None:
-            self._file.synchronise(self._snapshots)
-
     def _publish(self):
         solver = self._solver
         d = solver.diagnostics()
@@ -188,6 +159,4 @@ class FsiFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
             self._keep_abandoned_costs(state["solver"])
             self._solver.restore_state(state["solver"])
         self._wall_start = state["wall_start"]
-        self._snapshots = dict(state["snapshots"])
-        if self._file is not None:
-            self._file.synchronise(self._snapshots)
+        self._restore_snapshots(state["snapshots"])

@@ -18,9 +18,10 @@ its mean pressure and face length, and the gas's sums per unit piston area (:dat
 
 Initialization: as in :mod:`fmus.fluid_fmu`, the outputs are those of the gas ``config``
 describes from fmi2EnterInitializationMode on.  Time: the solver's clock starts at 0 at the FMI
-start time.  State saving is complete
+start time.  Snapshots as in :mod:`fmus.fluid_fmu` (:mod:`fmus.snapshots`), with the fields
+:data:`fmus.snapshots.PLANAR_FIELDS`.  State saving is complete
 (:meth:`fluid.planar.PlanarSolver.save_state`, the wall inputs of the last communication point,
-every variable's value); the cost report ``component_costs`` counts rolled-back work, as in
+the snapshots taken so far, every variable's value); the cost report ``component_costs`` counts rolled-back work, as in
 :mod:`fmus.fluid_fmu`.
 """
 from __future__ import annotations
@@ -41,15 +42,18 @@ from fmus.adapter_support import (
     reject,
     step_call,
 )
+from fmus.snapshots import PLANAR_FIELDS, SnapshotTaking
 from fmus.specs import PLANAR_FLUID
 
 SPEC = PLANAR_FLUID
 _STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
 
 
-class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
+class FsiPlanarFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
     :data:`fmus.specs.PLANAR_FLUID`)."""
+
+    SNAPSHOT_FIELDS = PLANAR_FIELDS
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -66,7 +70,9 @@ class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
     def exit_initialization_mode(self):
         self._initializing = False
         self._solver_for_config("fmi2ExitInitializationMode")
-        self._wall_start = checked_wall_inputs(self, f"{SPEC.name}: fmi2ExitInitializationMode")
+        where = f"{SPEC.name}: fmi2ExitInitializationMode"
+        self._wall_start = checked_wall_inputs(self, where)
+        self._open_snapshots(where)
         self._publish()
 
     def _build_solver(self, call):
@@ -86,7 +92,9 @@ class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
         path = WALL_PATHS[self.wall_motion](t_start, t_end, self._wall_start[0], wall_end[0],
                                              self._wall_start[1], wall_end[1])
         try:
-            solver.advance(t_end, walls={self._piston: path})
+            for stop in self._stops_within(t_start, t_end):
+                solver.advance(stop, walls={self._piston: path})
+                self._take_due_snapshots()
         except SimulationError as exc:
             reject(self, f"{SPEC.name}: fmi2DoStep from t = {current_time!r}: {exc}")
         self._wall_start = wall_end
@@ -117,7 +125,8 @@ class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
     def _get_fmu_state(self):
         return {"variables": {name: getattr(self, name) for name in _STORED_VARIABLES},
                 "solver": None if self._solver is None else self._solver.save_state(),
-                "wall_start": self._wall_start}
+                "wall_start": self._wall_start,
+                "snapshots": dict(self._snapshots)}  # Snapshot objects are immutable: share them
 
     @fmi_call()
     def _set_fmu_state(self, state):
@@ -127,3 +136,4 @@ class FsiPlanarFluid(SolverFromConfig, SetupExperiment, Fmi2Slave):
             self._keep_abandoned_costs(state["solver"])
             self._solver.restore_state(state["solver"])
         self._wall_start = state["wall_start"]
+        self._restore_snapshots(state["snapshots"])

@@ -271,7 +271,7 @@ PLANAR_FLUID = FmuSpec(
         Variable("config", "parameter", "fixed", type="String", start=SEED_PLANAR_CONFIG,
                  description=("JSON object for fluid.planar.PlanarConfig.from_mapping with exactly "
                               "one wall 'moving' (the piston the wall inputs drive)")),
-        _SHARED["wall_motion"],
+        _SHARED["wall_motion"], _SHARED["snapshot_times"], _SHARED["snapshot_file"],
     ),
     capabilities=PYTHON_FMU_CAPABILITIES,
 )

@@ -147,10 +147,11 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     else:
         fluid, fluid_origin = project_fmu(scenario.fluid.fmu_name, build)
     times = scenario.output.snapshot_times
-    fluid_params = {"config": scenario.fluid.config_json}
-    if "snapshot_times" in fluid.variables:  # the planar fluid FMU records none (the rules say so)
-        fluid_params.update(snapshot_times=", ".join(repr(float(t)) for t in times),
-                            snapshot_file=str(snapshot_file) if snapshot_file and times else "")
+    fluid_params = {
+        "config": scenario.fluid.config_json,
+        "snapshot_times": ", ".join(repr(float(t)) for t in times),
+        "snapshot_file": str(snapshot_file) if snapshot_file and times else "",
+    }
     _wall_motion(fluid, coupling.wall_motion, fluid_params, notes)
     fluid_params.update(extra.get("fluid", {}))
     fluid_plan = _side(fluid, "fluid", list(FLUID_INPUTS), list(FLUID_OUTPUTS), fluid_params, problems,

@@ -23,11 +23,12 @@ ENERGY = ("time", "fluid_work", "structure_work")
 ENERGY_DERIVED = {"interface_energy": lambda c: c["structure_work"] - c["fluid_work"]}
 #: the structure's energies as the master accounts them (cosim.structure_energy)
 STRUCTURE_ENERGY = ("time", "kinetic", "potential", "dissipated")
-SNAPSHOT_FIELDS = ("x", "rho", "u", "p", "e")
+#: the recorded fields of a fluid snapshot (y and v: a planar gas only)
+SNAPSHOT_FIELDS = ("x", "y", "rho", "u", "v", "p", "e")
 UNITS = {"time": "s", "displacement": "m", "velocity": "m/s", "acceleration": "m/s2", "pressure": "Pa",
          "force": "N", "fluid_displacement": "m", "fluid_velocity": "m/s", "fluid_work": "J",
          "structure_work": "J", "interface_energy": "J", "kinetic": "J", "potential": "J", "dissipated": "J",
-         "x": "m", "rho": "kg/m3", "u": "m/s", "p": "Pa",
+         "x": "m", "y": "m", "rho": "kg/m3", "u": "m/s", "v": "m/s", "p": "Pa",
          "e": "J/kg", "system_energy": "J", "balance_error": "J", "fluid_time_integration": "J",
          "wall_pressure_mismatch": "J", "structure_time_integration": "J", "ambient_mismatch": "J",
          "particle": "1", "iterations": "1", "converged": "1", "step": "1", "iteration": "1", "relaxation": "1",

@@ -73,9 +73,6 @@ def check_scenario(scenario: dict, problems) -> None:
     if not problems:
         gas_rules.check_substeps(scenario, problems)
     if not problems and fluid["dimension"] == 2:
-        if scenario["output"]["snapshot_times"]:
-            problems.add("output.snapshot_times", "fluid snapshots are not recorded with fluid.dimension 2; "
-                                                  "allowed: [] (the planar fluid FMU writes no snapshots)")
         verdict = planar_options.check_planar_config(planar_options.planar_config_mapping(fluid))
         if verdict:
             problems.add("fluid", f"rejected by fluid.planar.PlanarConfig: {verdict}")

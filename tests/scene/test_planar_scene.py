@@ -9,6 +9,7 @@ from scene_testing import ROOT, SEED
 from cosim.api import simulate
 from cosim.errors import ScenarioError
 from cosim.plan import build_plan
+from cosim.plots import plot_results
 from cosim.scenario import load_scenario, reference_table
 from fluid.planar import PlanarConfig
 
@@ -30,7 +31,7 @@ def test_the_plan_runs_the_planar_fluid_fmu_with_the_channel_of_the_scene():
     plan = build_plan(load_scenario(PLANAR_SEED, ["fluid.n_particles=100", "fluid.channel_rows=20"]), build=False)
     plan.close()
     assert plan.fluid.fmu.name == "fsi_planar_fluid"
-    assert set(plan.fluid.parameters) == {"config", "wall_motion"}  # it records no snapshots
+    assert set(plan.fluid.parameters) == {"config", "wall_motion", "snapshot_times", "snapshot_file"}
     config = PlanarConfig.from_mapping(json.loads(plan.fluid.parameters["config"]))
     assert config.spacing == pytest.approx(0.01)
     assert config.periodic == {"y": (0.0, pytest.approx(0.2))}
@@ -44,7 +45,6 @@ def test_the_plan_runs_the_planar_fluid_fmu_with_the_channel_of_the_scene():
     (("fluid.left=fixed", "fluid.right=piston"), "fluid.left"),
     (("fluid.effects.physical_viscosity={mu: 1.0e-5}",), "fluid.effects.physical_viscosity"),
     (("fluid.spacing=equal_mass",), "fluid.spacing"),
-    (("output.snapshot_times=[1.0e-3]",), "output.snapshot_times"),
     (("fluid.n_particles=151",), "fluid"),  # the regions' edges fall between lattice spacings
 ])
 def test_what_a_2d_scene_cannot_state_is_refused_naming_the_key(overrides, key):
@@ -52,12 +52,13 @@ def test_what_a_2d_scene_cannot_state_is_refused_naming_the_key(overrides, key):
     assert any(p.startswith(key) for p in problems), problems
 
 
-def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_error():
+def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_error(tmp_path):
     """30 particles along the tube (33 mm), to 1.5 ms: the shock has reflected at the piston and
     pushed it 2.6 mm. The 2D history is closer to the 1D seed run (500 particles) than the 1D
     solver at the same spacing is (measured: 3.1 % against 10.8 % of the largest excursion)."""
     end = {"end_time": 1.5e-3}
-    planar = simulate(PLANAR_SEED, {**end, "fluid.n_particles": 30})
+    planar = simulate(PLANAR_SEED, {**end, "fluid.n_particles": 30, "output.snapshot_times": [1.0e-3]},
+                      output=tmp_path / "planar.h5")
     line = simulate(SEED, {**end, "fluid.n_particles": 30, "fluid.spacing": "equal_spacing",
                            "output.snapshot_times": []})
     reference = simulate(SEED, {**end, "output.snapshot_times": []})
@@ -73,3 +74,9 @@ def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_erro
     force = planar.arrays["interface/force"]
     pressure = planar.arrays["diagnostics/fluid/wall_force"] / face
     assert np.allclose(force, -0.01 * (pressure - 1.0e5), rtol=1e-9, atol=1e-9)
+
+    # the snapshot holds the plane's fields, and cosim plot draws them as images
+    assert planar.arrays["fluid/y"].shape == planar.arrays["fluid/rho"].shape == (1, 30 * 24)
+    assert planar.arrays["fluid/time"][0] == 1.0e-3
+    written = plot_results(tmp_path / "planar.h5", tmp_path)
+    assert sorted(p.name for p in written) == ["planar_fluid_t1ms.png", "planar_piston.png"]
