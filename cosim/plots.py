@@ -1,6 +1,7 @@
 """PNG figures of a results file: the piston history (paper Fig. 6), the gas at each snapshot
-(paper Fig. 7; a planar gas as images of its fields over the plane) with the exact Riemann solution (``fluid.riemann``, a reference only) drawn while it
-still holds — two gas regions, and no wave has reached a tube end yet.
+(paper Fig. 7) with the exact Riemann solution (``fluid.riemann``, a reference only) drawn while it
+still holds — two gas regions, and no wave has reached a tube end yet; a planar gas's snapshot as
+an image of each field over the plane.
 """
 from __future__ import annotations
 
