@@ -50,6 +50,10 @@ def system_of_plan(plan) -> SystemStructure:
         raise CosimError(f"cannot export {scenario.source}: coupling.mode {mode.name!r} is not expressed by FMUs and "
                          "connections (the master holds the wall or leaves the structure out); allowed: two_way, or "
                          "a tube with fixed ends (the fluid alone)")
+    if scenario.fluid.dimension != 1:
+        raise CosimError(f"cannot export {scenario.source}: fluid.dimension {scenario.fluid.dimension} is not read "
+                         "back from a package (its fluid component must be the project's fsi_fluid, whose config "
+                         "is the scene's fluid section); allowed: fluid.dimension 1")
     sides = [(FLUID, plan.fluid)] + ([(STRUCTURE, plan.structure)] if plan.structure is not None else [])
     sources = _sources(sides)
     components, units = [], {}

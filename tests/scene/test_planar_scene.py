@@ -80,3 +80,13 @@ def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_erro
     assert planar.arrays["fluid/time"][0] == 1.0e-3
     written = plot_results(tmp_path / "planar.h5", tmp_path)
     assert sorted(p.name for p in written) == ["planar_fluid_t1ms.png", "planar_piston.png"]
+
+
+def test_a_2d_scene_is_not_exported_as_an_ssp_package():
+    from cosim.errors import CosimError
+    from cosim.ssp.export import system_of_plan
+
+    plan = build_plan(load_scenario(PLANAR_SEED), build=False)
+    plan.close()
+    with pytest.raises(CosimError, match="fluid.dimension 2 is not read back"):
+        system_of_plan(plan)
