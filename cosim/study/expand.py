@@ -211,7 +211,7 @@ def fmu_identity(scenario) -> dict:
     """What identifies the FMUs of a run: the project's FMUs by the content hash of their sources
     (``fmus.build.content_hash``, the hash their GUID is derived from), a foreign FMU by the SHA-256
     of its file."""
-    identity = {"fluid": _cached_content_hash("fsi_fluid", content_hash)}
+    identity = {"fluid": _cached_content_hash(scenario.fluid.fmu_name, content_hash)}
     structure = scenario.structure
     if structure is not None:
         identity["structure"] = (_file_hash(structure.path) if structure.path is not None

@@ -90,3 +90,11 @@ def test_a_2d_scene_is_not_exported_as_an_ssp_package():
     plan.close()
     with pytest.raises(CosimError, match="fluid.dimension 2 is not read back"):
         system_of_plan(plan)
+
+
+def test_a_study_caches_a_2d_run_by_the_planar_fluid_fmu_sources():
+    from cosim.study.expand import fmu_identity
+    from fmus.build import content_hash
+
+    assert fmu_identity(load_scenario(PLANAR_SEED))["fluid"] == content_hash("fsi_planar_fluid")
+    assert fmu_identity(load_scenario(SEED))["fluid"] == content_hash("fsi_fluid")
