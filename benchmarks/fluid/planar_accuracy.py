@@ -22,7 +22,7 @@ import numpy as np
 
 from fluid import FluidConfig, GasRegion, SPHSolver, WallPath
 from fluid.noh import NohSolution
-from fluid.planar import GasBlock, PlanarConfig, PlanarSolver
+from fluid.planar import PLANAR_WALL_PRESSURES, GasBlock, PlanarConfig, PlanarSolver
 from fluid.planar.measures import noh_errors, radial_profile, sedov_errors
 from fluid.planar.problems import NOH_TIME, SEDOV_TIME, SOD_TIME, end_walls, noh, sedov, sod_channel, sod_line
 from fluid.riemann import GasState, reflected_shock, solve_riemann
@@ -123,8 +123,10 @@ def energy_table() -> None:
 def reflection_table() -> None:
     print("\n## The seed case's reflection at a held piston (channel 16 spacings high, periodic across): "
           "piston pressure, mean over 1.1-1.3 ms, against the exact reflected shock")
-    print("| 1/dx | planar | 1D, same spacing |")
-    print("|---|---|---|")
+    loads = tuple(PLANAR_WALL_PRESSURES)
+    columns = [f"planar, {name}" for name in loads] + ["planar gas within 5 cm", "1D, same spacing"]
+    print("| 1/dx | " + " | ".join(columns) + " |")
+    print("|---|" + "---|" * (len(loads) + 2))
     star = solve_riemann((1.0, 0.0, 1e5), (10.0, 0.0, 1e6), gamma=1.4)
     exact = reflected_shock(GasState(1.0, 0.0, 1e5), GasState(star.rho_star_left, star.u_star, star.p_star),
                             gamma=1.4).behind.p
@@ -132,19 +134,23 @@ def reflection_table() -> None:
         dx, regions = 1.0 / cells, ((0.0, 0.5, 1.0, 1e5), (0.5, 1.0, 10.0, 1e6))
         height = 16 * dx
         blocks = tuple(GasBlock(a, b, 0.0, height, rho, p) for a, b, rho, p in regions)
-        planar = PlanarSolver(PlanarConfig(blocks=blocks, spacing=dx, periodic={"y": (0.0, height)},
-                                           walls=end_walls(0.0, 1.0, moving_left=True)))
+        planar = {name: PlanarSolver(PlanarConfig(blocks=blocks, spacing=dx, periodic={"y": (0.0, height)},
+                                                  walls=end_walls(0.0, 1.0, moving_left=True), wall_pressure=name))
+                  for name in loads}
         line = SPHSolver(FluidConfig(regions=tuple(GasRegion(a, b, rho, 0.0, p) for a, b, rho, p in regions),
                                      n_particles=cells, spacing="equal_spacing", left_wall="moving"))
         late = []
         for k in range(1, 131):
             t = k * 1e-5
-            planar.advance(t, walls={"left": WallPath.at_rest(planar.t, t, 0.0)})
+            for solver in planar.values():
+                solver.advance(t, walls={"left": WallPath.at_rest(solver.t, t, 0.0)})
             line.advance(t, left=WallPath.at_rest(line.t, t, 0.0))
             if k > 110:
-                late.append((planar.wall_pressure("left"), line.wall_pressure("left")))
+                f = planar[loads[0]].fields()
+                gas = f["p"][f["x"] < 0.05].mean()
+                late.append([s.wall_pressure("left") for s in planar.values()] + [gas, line.wall_pressure("left")])
         mean = np.mean(late, axis=0) / exact - 1.0
-        print(f"| {cells} | {mean[0]:+.2%} | {mean[1]:+.2%} |", flush=True)
+        print(f"| {cells} | " + " | ".join(f"{v:+.2%}" for v in mean) + " |", flush=True)
 
 
 def main() -> None:

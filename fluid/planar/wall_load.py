@@ -10,6 +10,11 @@ A load is the normal force per unit depth [N/m] with which the gas pushes a wall
   in the continuum B = L (the push of a uniform gas is p L), on a lattice B carries the kernel's
   bias, so a uniform gas gets its pressure exactly.  The planar form of
   :mod:`fluid.wall_pressure`'s default (why this estimate: see there).
+- ``"ghost_mean_pressure"``: the same push divided by the unit push of the current particles,
+  times L: the mean pressure of the gas the ghosts mirror, weighted as the push weights it.  Exact
+  for a uniform gas on any lattice, also one a 1D compression has squeezed along the wall's normal
+  only, where the initial B no longer holds (the seed case's reflected shock at a held piston);
+  not the momentum the particles exchange with the wall.
 - ``"wall_force"``: the normal component of the whole force the wall exerts on the gas (ghost
   pairs with the artificial viscosity, and the repulsion (27)): its work is the wall's work.
 
@@ -77,4 +82,16 @@ class GhostPressureLoad(PlanarWallPressure):
         return float(push / self.unit_push[wall] * self.face_lengths[wall])
 
 
-PLANAR_WALL_PRESSURES = {"ghost_pressure": GhostPressureLoad, "wall_force": WholeForceLoad}
+class GhostMeanPressureLoad(GhostPressureLoad):
+    """The pressure term's push across the wall over its push at unit pressure now: the mean
+    pressure of the mirrored gas (times the face length)."""
+
+    def load(self, ws, wall: int) -> float:
+        if not self.has_ghosts[wall]:
+            return self._whole.load(ws, wall)
+        push, unit = self._push(ws, wall)
+        return float(push / unit * self.face_lengths[wall]) if unit > 0.0 else 0.0
+
+
+PLANAR_WALL_PRESSURES = {"ghost_pressure": GhostPressureLoad, "ghost_mean_pressure": GhostMeanPressureLoad,
+                         "wall_force": WholeForceLoad}

@@ -52,8 +52,9 @@ def test_gas_at_rest_in_a_closed_box_stays_at_rest(angle):
     assert end["particles_outside"] == 0
 
 
-def test_box_wall_loads_add_up_to_pressure_times_perimeter():
-    solver = PlanarSolver(closed_box(20, p=2.0))
+@pytest.mark.parametrize("estimate", ["ghost_pressure", "ghost_mean_pressure"])
+def test_box_wall_loads_add_up_to_pressure_times_perimeter(estimate):
+    solver = PlanarSolver(closed_box(20, p=2.0, wall_pressure=estimate))
     f = solver.fields()
     pressure = float(np.mean(f["p"]))
     loads = [solver.wall_load(name) for name in ("left", "right", "bottom", "top")]
