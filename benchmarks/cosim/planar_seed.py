@@ -2,6 +2,7 @@
 
 Run:  .venv/bin/python benchmarks/cosim/planar_seed.py [--folder results/planar_seed]
           [--planar 50 100 200] [--line 50 100 200 400 1000] [--end-time 0.03]
+          [--planar-wall-pressure ghost_mean_pressure]
 
 Runs (or reuses, when its file is in ``--folder``) ``scenarios/seed_piston_2d.yaml`` at each
 ``--planar`` number of particles along the tube, the 1D seed run ``scenarios/seed_piston.yaml``
@@ -15,25 +16,36 @@ error), relative to the seed run's largest excursion.
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from pathlib import Path
 
 import numpy as np
 
-from cosim.api import load_results, simulate
+from cosim.api import load_results
+from cosim.master import run
+from cosim.scenario import load_scenario
 
 PLANAR = "scenarios/seed_piston_2d.yaml"
 LINE = "scenarios/seed_piston.yaml"
 
 
-def history(folder: Path, name: str, scenario: str, overrides: dict) -> tuple[np.ndarray, np.ndarray, str]:
-    """(time, piston displacement, where it came from) of one run, run unless its file exists."""
+def history(folder: Path, name: str, scenario: str, overrides: dict,
+            wall_pressure: str | None = None) -> tuple[np.ndarray, np.ndarray, str]:
+    """(time, piston displacement, where it came from) of one run, run unless its file exists;
+    ``wall_pressure`` replaces the planar fluid's wall-load estimate (``PlanarConfig.wall_pressure``)."""
     path = folder / f"{name}.h5"
     if path.is_file():
         results, origin = load_results(path), f"reused {path}"
     else:
         tic = time.perf_counter()
-        results = simulate(scenario, overrides, output=path)
+        resolved = load_scenario(scenario, [f"{key}={json.dumps(value)}" for key, value in overrides.items()])
+        extra = None
+        if wall_pressure is not None:
+            config = dict(resolved.fluid.config(), wall_pressure=wall_pressure)
+            extra = {"fluid": {"config": json.dumps(config, sort_keys=True)}}
+        run(resolved, output=path, progress=False, extra_parameters=extra)
+        results = load_results(path)
         origin = f"ran in {time.perf_counter() - tic:.0f} s"
     return results.arrays["interface/time"], results.arrays["interface/displacement"], origin
 
@@ -44,6 +56,9 @@ def main() -> None:
     parser.add_argument("--planar", type=int, nargs="*", default=[50, 100, 200])
     parser.add_argument("--line", type=int, nargs="*", default=[50, 100, 200, 400, 1000])
     parser.add_argument("--end-time", type=float, default=0.03)
+    parser.add_argument("--planar-wall-pressure", default=None,
+                        help="the planar fluid's wall-load estimate (fluid.planar.PLANAR_WALL_PRESSURES); "
+                             "its runs are named planar_<estimate>_<n>")
     args = parser.parse_args()
     folder = Path(args.folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -53,8 +68,12 @@ def main() -> None:
             ("line_seed2000", LINE, {**line, "fluid.n_particles": 2000}, "1D, 2000 equal mass (finest)")]
     runs += [(f"line_{n}", LINE, {**line, "fluid.n_particles": n, "fluid.spacing": "equal_spacing"},
               f"1D, {n} equal spacing") for n in args.line]
-    runs += [(f"planar_{n}", PLANAR, {**common, "fluid.n_particles": n}, f"2D, {n} along x") for n in args.planar]
-    histories = {name: history(folder, name, scenario, overrides) for name, scenario, overrides, _ in runs}
+    estimate = args.planar_wall_pressure
+    prefix = f"planar_{estimate}" if estimate else "planar"
+    runs += [(f"{prefix}_{n}", PLANAR, {**common, "fluid.n_particles": n},
+              f"2D, {n} along x{f', {estimate}' if estimate else ''}") for n in args.planar]
+    histories = {name: history(folder, name, scenario, overrides, estimate if name.startswith("planar") else None)
+                 for name, scenario, overrides, _ in runs}
     t_ref, seed, _ = histories["line_seed"]
     finest = histories["line_seed2000"][1]
     scale = np.abs(seed).max()
