@@ -33,7 +33,7 @@ import h5py
 import numpy as np
 from tqdm import tqdm
 
-from . import __version__, costs, energy_balance, interrupts
+from . import __version__, costs, coupling_error, energy_balance, interrupts, step_control
 from .coupled import CoupledSystem, Side
 from .errors import CosimError
 from .fmi import fmpy_version
@@ -42,6 +42,7 @@ from .guard import BALANCE_EVERY, DivergenceGuard
 from .plan import RunPlan, build_plan, initial_wall_problem, results_size
 from .results import ENERGY, ENERGY_DERIVED, INTERFACE, STRUCTURE_ENERGY, ResultsIOError, ResultsTarget, ResultsWriter
 from .snapshots import merge_snapshots
+from .strategies import Requirements
 
 log = logging.getLogger(__name__)
 
@@ -97,6 +98,13 @@ def _extras_text(extras) -> list:
         lines.append(f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
                      f"{report['iterations_max']} ({report['acceleration']['name']}); "
                      f"{report['flagged_steps']} step(s) accepted unconverged")
+    choice = extras.get("strategy_choice")
+    if choice is not None:
+        lines.append(f"  chosen (auto)  {choice['reason']}")
+    if "coupling_error" in extras:
+        lines.append(coupling_error.summary_line(extras["coupling_error"]))
+    if "step_control" in extras:
+        lines.append(step_control.summary_line(extras["step_control"]))
     fmu_log = extras.get("fmu_log")
     if fmu_log is not None:
         lines.append(f"  FMU log        {fmu_log['file']} ({fmu_log['lines']} messages)")
@@ -178,14 +186,17 @@ class _Runner:
         self.guard = None  # the run's DivergenceGuard, once the loop starts
         self.summary = None
         self.fmu_log = None  # the run's FMU log file, when FMU logging is on
+        self.coupling_error = None  # the run's coupling_error.RunEstimate, once the loop starts
+        self.adaptive = None  # the run's step_control.AdaptiveRun with coupling.step_control
 
     def run(self):
         plan, writer = self.plan, self.writer
         t_wall = time.perf_counter()
         complete, reason, system = False, "running", None
         try:
+            choice = {"strategy_choice": plan.strategy_choice.data()} if plan.strategy_choice is not None else {}
             writer.set_attrs(scenario_yaml=plan.scenario.to_yaml(), scenario_hash=plan.scenario.digest,
-                             strategy=plan.strategy.name, steps_planned=plan.n_steps, **_versions())
+                             strategy=plan.strategy.name, steps_planned=plan.n_steps, **choice, **_versions())
             system = self._instantiate_and_initialise()
             self._loop(system)
             complete, reason = True, f"finished at t = {system.time(self.steps_done):.9g} s"
@@ -277,12 +288,20 @@ class _Runner:
         self._record(system, interface, energy, diag_series, coupled)
         guard.start(system)
         strategy.start(system)
+        if coupled:
+            self.coupling_error = coupling_error.RunEstimate(plan.scenario, plan.structure_mass, system, strategy,
+                                                             writer)
+        estimate = self.coupling_error if coupled and self.coupling_error.active else None
+        error_row = None
+        adaptive = self._adaptive(system, estimate)
         extras_series = None
         # a strategy that iterates logs one row per evaluation (implicit: residual histories)
         iteration_log = getattr(strategy, "iteration_log", None)
         history = writer.add_series("strategy/history", strategy.history_names) if iteration_log is not None else None
         bar = _progress_bar(plan.n_steps) if self.progress else None
         n_steps, step, commit, passes = plan.n_steps, strategy.step, system.commit, guard.step_test()
+        if adaptive is not None:
+            n_steps = sys.maxsize  # until the grid reaches the stop time
         ticks, nan = system.grid.ticks, math.nan
         append_interface, append_energy = interface.append, energy.append
         record_all = every == 1
@@ -292,7 +311,18 @@ class _Runner:
             for n in range(n_steps):
                 if stop.signum:  # a deferred SIGINT/SIGTERM: stop between two steps
                     stop.check()
+                if adaptive is not None:
+                    if adaptive.finished:
+                        break
+                    adaptive.begin_step(n)
                 extras = step(system, n)
+                if estimate is not None:
+                    error_row = estimate.after_step(system, n)
+                if adaptive is not None:
+                    while adaptive.retry(n):  # rejected and rolled back: redo it, smaller
+                        extras = step(system, n)
+                        error_row = estimate.after_step(system, n)
+                    adaptive.end_step(n)
                 commit()
                 done = n + 1  # a local: self.steps_done is set once, below
                 if not passes(system):
@@ -304,13 +334,15 @@ class _Runner:
                     if extras_series is None:
                         extras_series = writer.add_series("strategy", ["time"] + sorted(extras))
                     extras_series.append((system.time(done),) + tuple(extras[k] for k in extras_series.names[1:]))
-                if record_all or done % every == 0 or done == n_steps:
+                if record_all or done % every == 0 or done == n_steps or (adaptive and adaptive.finished):
                     t = ticks[done]
                     append_interface((t, system.q, system.v, system.a, system.p, system.F if coupled else nan,
                                       system.q_fluid, system.v_fluid))
                     append_energy((t, system.work_fluid, system.work_structure))
                     for row, series in diag_series:
                         series.append((t, *row()))
+                    if estimate is not None:
+                        estimate.series.append(error_row)
                 if done % BALANCE_EVERY == 0:  # the guard's energy balance, and the run's other block work
                     self.steps_done = done
                     guard.check_block(system, done)
@@ -323,6 +355,22 @@ class _Runner:
             self.steps_done = done
             if bar is not None:
                 bar.close()
+
+    def _adaptive(self, system, estimate):
+        """The run's :class:`~cosim.step_control.AdaptiveRun` (``coupling.step_control``), else None."""
+        settings = self.plan.scenario.coupling.step_control
+        if settings is None:
+            return None
+        if estimate is None:
+            raise CosimError("coupling.step_control needs the coupling error estimate, which this run cannot "
+                             f"make: {self.coupling_error.why_not}; allowed: no coupling.step_control (a fixed step)")
+        state = Requirements(state_saving=True)
+        cannot = [f"the {side.label} FMU '{side.fmu.name}' declares {side.fmu.flag_name(flag)}=\"false\""
+                  for side in self.plan.sides for flag in state.missing(side.fmu.capabilities)]
+        why = f"no rollback: {', '.join(cannot)}" if cannot else ""
+        self.adaptive = step_control.AdaptiveRun(settings, system, self.plan.strategy, estimate, self.writer,
+                                                 self._rest_position(), why)
+        return self.adaptive
 
     def _rest_position(self) -> float:
         structure = self.plan.scenario.structure
@@ -392,25 +440,35 @@ class _Runner:
             except ResultsIOError as exc:
                 complete, reason = False, f"{reason}; then {exc}"
         effects = costs.effect_names(effect_costs)
+        max_displacement = _max_abs_displacement(writer, self._rest_position())
         summary = RunSummary(
             results=str(writer.path), complete=complete, reason=reason, strategy=self.plan.strategy.name,
-            steps_done=self.steps_done, steps_planned=self.plan.n_steps, wall_time_s=wall_time, fmu_calls=calls,
+            steps_done=self.steps_done, wall_time_s=wall_time, fmu_calls=calls,
+            # an adaptive run that finished planned the steps it took
+            steps_planned=self.steps_done if self.adaptive is not None and complete else self.plan.n_steps,
             fluid_work_J=system.work_fluid if system else 0.0,
             structure_work_J=system.work_structure if system else 0.0,
             interface_energy_J=system.interface_energy if system else 0.0,
-            max_abs_displacement_m=_max_abs_displacement(writer, self._rest_position()), effects=effects,
-            snapshots=n_snapshots,
-            extras=self._extras(balance), effect_costs=effect_costs,
+            max_abs_displacement_m=max_displacement, effects=effects, snapshots=n_snapshots,
+            extras=self._extras(balance, max_displacement), effect_costs=effect_costs,
             warnings=self.guard.final_warnings(balance) if complete and self.guard is not None else [])
         writer.set_attrs(wall_time_s=wall_time, steps_done=self.steps_done, fmu_calls=calls, effects=effects,
                          summary=summary.__dict__, warnings=summary.warnings)
+        if self.coupling_error is not None:
+            self.coupling_error.write_totals(writer, summary.extras["coupling_error"])
         return summary
 
-    def _extras(self, balance) -> dict:
+    def _extras(self, balance, max_displacement) -> dict:
         extras = {}
+        if self.coupling_error is not None:
+            extras["coupling_error"] = self.coupling_error.totals(max_displacement)
+        if self.adaptive is not None:
+            extras["step_control"] = self.adaptive.report()
         report = getattr(self.plan.strategy, "report", None)
         if report is not None and self.steps_done:
             extras["strategy"] = report()
+        if self.plan.strategy_choice is not None:
+            extras["strategy_choice"] = self.plan.strategy_choice.data()
         if balance is not None:
             extras["energy_balance"] = balance
         if self.fmu_log is not None and self.fmu_log.path is not None:

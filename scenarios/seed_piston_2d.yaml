@@ -1,7 +1,7 @@
 # The seed case (seed_piston.yaml) computed in the plane: the same tube as a straight channel
 # periodic across, so the 2D gas follows the 1D scene's flow; the planar fluid FMU gives the
 # piston the pressure integrated over its face. Its piston history matches the 1D run's within the
-# resolution error (docs/readme_planar.md, "The 2D seed scene"). The piston area is the same
+# resolution error (docs/measurements/planar.md, "The 2D seed scene"). The piston area is the same
 # 0.01 m^2: the face (channel_rows spacings high) times a depth. 4800 particles.
 name: seed_piston_2d
 description: the seed case in a straight 2D channel (planar SPH, periodic across)
@@ -18,7 +18,7 @@ fluid:
   channel_rows: 24       # across the channel (periodic): 12 cm; h grows to 2.1 h0 in the expanded gas
   gamma: 1.4
   # kernel and density: the fluid package's measured defaults (Gaussian kernel, summation
-  # density); see docs/readme_fluid.md. Only the effects named here are computed.
+  # density); see docs/measurements/fluid.md. Only the effects named here are computed.
   effects:
     artificial_viscosity: {a: 1.0, b: 1.0}   # Monaghan's, eqs. (17)-(19): the shocks need it
     mirror_particles: {}                      # type-2 wall particles: the walls

@@ -1,4 +1,4 @@
-"""Convergence tables of the planar solver (docs/readme_planar.md) and its radial profiles.
+"""Convergence tables of the planar solver (docs/measurements/planar.md) and its radial profiles.
 
 Run:  .venv/bin/python benchmarks/fluid/planar_accuracy.py [--part sod|noh|sedov|energy|reflection|all]
           [--figures docs/figures]

@@ -5,7 +5,8 @@ gets the configuration of the scene's fluid (only the effects it names); a struc
 built, loaded and checked only when the coupling mode needs one (``none`` never touches it); the
 structure effects become that FMU's parameters (an effect not named sets its parameters to 0);
 the coupling mode chooses the coupled system (``one_way`` holds the fluid's wall) and ``none``
-runs ``fluid_only``.
+runs ``fluid_only``; ``coupling.strategy: auto`` is resolved here, once the structure's mass is
+known (:mod:`.strategy_choice`).
 
 Everything here happens before any FMU is instantiated: a plan that cannot run (a variable the
 FMU lacks, a parameter it does not have, a strategy needing a capability it does not declare)
@@ -25,13 +26,16 @@ from fmus.specs import SPECS
 
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import CAPABILITIES, FMU
+from ..scenario.auto_strategy import AUTO
 from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
-from ..strategies import STRATEGIES
+from ..strategies import STRATEGIES, Requirements
+from ..coupling_error import why_not_estimated
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
 from .energy import mass_of, structure_energy
 from .parameter_values import check_parameter_values
 from .resources import check_memory
+from .strategy_choice import StrategyChoice, choose_strategy
 
 FLUID_FMU = "fsi_fluid"
 STRUCTURE_FMU = "fsi_structure"
@@ -68,6 +72,7 @@ class RunPlan:
     notes: list = field(default_factory=list)  #: what the scene asked for that an FMU cannot do, unused keys
     structure_mass: float | None = None  #: the structure's mass when the scenario or the FMU states it
     structure_energy: StructureEnergy | None = None  #: where the structure's energies come from
+    strategy_choice: StrategyChoice | None = None  #: how ``coupling.strategy: auto`` chose (None: named)
 
     @property
     def sides(self):
@@ -170,12 +175,29 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     if coupling.strategy != coupling.requested_strategy:
         notes.append(f"coupling.strategy {coupling.requested_strategy!r} is not used: coupling.mode 'none' runs "
                      "the fluid alone (fluid_only)")
-    strategy = coupling.make_strategy()
-    _check_capabilities(strategy, [p for p in (fluid_plan, structure_plan) if p is not None])
-    fmu_settings.log_categories(scenario.output.fmu_log, [p for p in (fluid_plan, structure_plan) if p is not None],
-                                notes)
+    sides = [p for p in (fluid_plan, structure_plan) if p is not None]
     mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0] if structure_plan else None
-    return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy)
+    choice = None
+    if coupling.strategy == AUTO:
+        choice = choose_strategy(scenario, mass, sides)
+        scenario = choice.applied_to(scenario)
+        coupling = scenario.coupling
+    strategy = coupling.make_strategy()
+    if coupling.step_control is not None:
+        control = coupling.step_control
+        notes.append(f"coupling.step_control: the step adapts from {scenario.timing.H:g} s within "
+                     f"[{control['min_step']:g}, {control['max_step']:g}] s to a displacement error of "
+                     f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m (a step over its share "
+                     "is redone from the FMUs' saved state when both can save it, else kept); the step counts and "
+                     "costs planned are those of the first step")
+    _check_capabilities(strategy, sides, coupling.step_control is not None)
+    fmu_settings.log_categories(scenario.output.fmu_log, sides, notes)
+    unestimated = why_not_estimated(scenario, mass) if coupling.step_control is not None else ""
+    if unestimated:
+        raise ScenarioError([f"coupling.step_control: needs the coupling error estimate, which this run cannot make: "
+                             f"{unestimated}; allowed: no coupling.step_control (a fixed step)"],
+                            f"{scenario.source} against its FMUs")
+    return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy, choice)
 
 
 def _wall_motion(fluid, motion, fluid_params, notes):
@@ -314,13 +336,21 @@ def _side(fmu, label, inputs, outputs, parameters, problems, where, set_by=None)
     return SidePlan(label, fmu, inputs, outputs, parameters, diagnostics)
 
 
-def _check_capabilities(strategy, sides):
+def _check_capabilities(strategy, sides, step_control=False):
     lines = []
     for side in sides:
         missing = strategy.requirements(side.label).missing(side.fmu.capabilities)
         for flag in missing:
             lines.append(f"strategy '{strategy.name}' needs {side.fmu.flag_name(flag)}=\"true\" but the {side.label} "
                          f"FMU '{side.fmu.name}' ({side.fmu.path.name}) declares it false")
+    variable = Requirements(variable_steps=True)
+    refusing = [side for side in sides if step_control and variable.missing(side.fmu.capabilities)]
+    if refusing:
+        flag = refusing[0].fmu.flag_name(variable.missing(refusing[0].fmu.capabilities)[0])
+        names = ", ".join(f"the {side.label} FMU '{side.fmu.name}' ({side.fmu.path.name})" for side in refusing)
+        verb = "declares" if len(refusing) == 1 else "declare"
+        raise CapabilityError(f"cannot start the run: coupling.step_control needs {flag}=\"true\" but {names} "
+                              f"{verb} it false; allowed: no coupling.step_control (a fixed step)")
     if lines:
         ok = [name for name, cls in STRATEGIES.items()
               if all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides)

@@ -1,6 +1,6 @@
 """The scenario schema: every key a scenario file may hold, its default, its range and its meaning.
 
-``docs/readme_cosim.md`` documents the same keys; :func:`reference_table` prints them from this
+``docs/reference/scenario.md`` documents the same keys; :func:`reference_table` prints them from this
 file (a test keeps the two equal). The strategies' options are the ``options`` their classes
 declare, the accelerators' likewise, the fluid's are derived from ``fluid.Param`` declarations
 (:mod:`.fluid_options`). Rules across sections (one structure per piston, connections that agree
@@ -11,12 +11,14 @@ from __future__ import annotations
 from fmus.specs import SPECS
 
 from ..guard import BALANCE_EVERY
+from ..step_control import OPTIONS as STEP_CONTROL
 from ..spec import ABSENT, REQUIRED, ListOf, MapOf, ParameterValue, Scalar, Section
 from ..spec import reference_table as spec_reference_table
 from ..strategies import STRATEGIES
 from . import fluid_options, gas_rules, planar_options, scene_nodes
+from .auto_strategy import AUTO, AUTO_OPTIONS
 
-#: the project's structure FMU and its role -> variable map (docs/design.md, FMU interface)
+#: the project's structure FMU and its role -> variable map (docs/explanation/design.md, FMU interface)
 BUILTIN_STRUCTURE = "builtin"
 BUILTIN_STRUCTURE_VARIABLES = {"force": "force", "displacement": "displacement",
                                "velocity": "velocity", "acceleration": "acceleration"}
@@ -112,7 +114,7 @@ STRUCTURE = Section({
                                          "folder, used like a foreign FMU) or the path of an FMU file (*.fmu; "
                                          "relative paths are relative to the scenario file)"),
     "variables": Section({role: Scalar(str, ABSENT, f"the FMU's variable for the role '{role}'",
-                                       nullable=(role == "acceleration"))
+                                       nullable=(role == "acceleration"), nonempty=True)
                           for role in STRUCTURE_ROLES},
                          default={}, doc="role -> the FMU's variable name (defaults: the builtin FMU's names)"),
     "effects": scene_nodes.structure_effects_section(),
@@ -125,7 +127,7 @@ STRUCTURE = Section({
                                       "it where the FMU declares input interpolation: FMI 2.0 canInterpolateInputs, "
                                       "FMI 3.0 intermediate update; default there), 'constant' (held, the FMI "
                                       "default; default for other FMUs)", choices=("linear", "constant")),
-    "energies": Section({term: Scalar(str, ABSENT, f"the FMU's output of the structure's {what} [J]")
+    "energies": Section({term: Scalar(str, ABSENT, f"the FMU's output of the structure's {what} [J]", nonempty=True)
                          for term, what in STRUCTURE_ENERGY_TERMS.items()},
                         default={}, doc="the FMU's outputs of the structure's energies, for the energy balance "
                                         "(defaults: the builtin FMU's kinetic_energy, strain_energy, damping_work); "
@@ -167,9 +169,12 @@ WALL_MOTION = Scalar(str, "hermite", "how the fluid moves its wall between the w
 COUPLING = Section({
     "mode": scene_nodes.COUPLING_MODE,
     "strategy": Scalar(str, "serial_staggered", "coupling strategy (registry cosim.strategies.STRATEGIES; "
-                                                "not used with mode none)", choices=tuple(STRATEGIES)),
+                                                f"not used with mode none); {AUTO!r}: chosen by the plan for the "
+                                                "scene's added-mass ratio rho c A H / m",
+                       choices=tuple(STRATEGIES) + (AUTO,)),
     "step": Scalar(float, REQUIRED, "coupling step H; t_n = start_time + n H", low=0.0, low_open=True, unit="s"),
     "wall_motion": WALL_MOTION,
+    "step_control": STEP_CONTROL,
     "guard": Section({
         "max_displacement": Scalar(float, None, "stop when the piston's displacement from its rest position "
                                                 "(structure.rest_position), along the tube, exceeds this (default: "
@@ -195,7 +200,8 @@ COUPLING = Section({
                                     low=0.0, low_open=True, nullable=True),
     }, default={}, doc="divergence guard: non-finite values always stop the run"),
 }, doc="how the two FMUs are coupled; the other keys are the options of the strategy it names",
-    chooser="strategy", variants={name: dict(cls.options) for name, cls in STRATEGIES.items()})
+    chooser="strategy", variants={**{name: dict(cls.options) for name, cls in STRATEGIES.items()},
+                                  AUTO: dict(AUTO_OPTIONS)})
 
 OUTPUT = Section({
     "file": Scalar(str, ABSENT, "results file (HDF5); default results/<scenario file stem>.h5; -o overrides"),

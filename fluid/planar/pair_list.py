@@ -43,7 +43,7 @@ from .search import CELL_FACTOR, PERIOD_TOO_SHORT, _wrap, candidate_pairs
 #: dtype of the pair and candidate indices (half the memory of int64; ample for 2^31 particles)
 INDEX = np.int32
 #: candidates within this many support radii.  Measured on Noh's implosion at 100 x 100
-#: (docs/readme_planar.md, "Performance"): the search then runs every few steps.
+#: (docs/measurements/planar.md, "Performance"): the search then runs every few steps.
 DEFAULT_SKIN = 1.2
 
 

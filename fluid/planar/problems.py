@@ -16,7 +16,7 @@ NOH_TIME = 0.6
 SEDOV_TIME = 0.1
 #: e of the cold gas of Noh's and Sedov's problems (PySPH's examples: 2.5e-11 and 1e-9)
 COLD = 1e-9
-#: the scheme for Noh's implosion (measured at 100 x 100, docs/readme_planar.md): artificial
+#: the scheme for Noh's implosion (measured at 100 x 100, docs/measurements/planar.md): artificial
 #: heat conduction against the wall heating at the origin, which with the defaults leaves the
 #: centre at 8.9 instead of 16 and puts the shock 9 % ahead (alpha = 3: 11.6 and 3.5 %)
 NOH_SCHEME = {"effects": {"artificial_viscosity": {}, "variable_smoothing_length": {},

@@ -1,4 +1,4 @@
-"""The documented Python API: its example in docs/python_api.md runs as written."""
+"""The documented Python API: its example in docs/reference/python_api.md runs as written."""
 import os
 import re
 
@@ -11,9 +11,9 @@ from cosim_testing import ROOT, SEED
 
 
 def test_the_documented_example_runs(project_fmus, monkeypatch):
-    (example,) = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "python_api.md").read_text(), re.S)
+    (example,) = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "reference" / "python_api.md").read_text(), re.S)
     monkeypatch.chdir(ROOT)  # the example names the scenario file relative to the checkout
-    exec(compile(example, "docs/python_api.md", "exec"), {})
+    exec(compile(example, "docs/reference/python_api.md", "exec"), {})
 
 
 def test_simulate_keeps_a_file_when_asked_and_reads_it_back(project_fmus, tmp_path):
@@ -28,4 +28,10 @@ def test_simulate_keeps_a_file_when_asked_and_reads_it_back(project_fmus, tmp_pa
 def test_simulate_refuses_a_bad_override_before_running(tmp_path):
     with pytest.raises(ScenarioError, match="coupling.stepp: unknown key"):
         simulate(SEED, {"coupling.stepp": 1e-5}, output=tmp_path / "never.h5")
+    assert not os.path.exists(tmp_path / "never.h5")
+
+
+def test_simulate_refuses_overrides_given_as_one_string(tmp_path):
+    with pytest.raises(ScenarioError, match=r"overrides = 'end_time=1e-4': must be a mapping .* \['end_time=1e-4'\]"):
+        simulate(SEED, "end_time=1e-4", output=tmp_path / "never.h5")  # type: ignore[arg-type]
     assert not os.path.exists(tmp_path / "never.h5")
