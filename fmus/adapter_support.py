@@ -18,12 +18,21 @@ settle its connections before the first step).
 from __future__ import annotations
 
 import functools
+import json
+import math
 import traceback
 
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
+from fluid import WallPath
+
 from .interface import FmuSpec, check_value
+
+#: relative tolerance on currentCommunicationPoint against the FMU's own time
+TIME_TOLERANCE = 1e-9
+#: how a wall moves over a step between the inputs at its ends (parameter wall_motion)
+WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 
 _VARIABLE_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 
@@ -139,3 +148,129 @@ def _log(slave, message: str, status: Fmi2Status) -> None:
     # the master's logger treats the message as a printf format
     category = "logStatusError" if status == Fmi2Status.error else "logStatusFatal"
     slave.log(message.replace("%", "%%"), status, category)
+
+
+class ComponentCosts:
+    """The ``component_costs`` output of a solver's adapter: the JSON of the solver's
+    per-component ``evaluations`` and ``seconds`` spent in the communication steps, computed
+    when read.  The initial particle set is left out (it is also where the process loads the
+    compiled kernels), and the work of every rolled-back branch is kept: a restored state takes
+    the solver's counters back with it, so the adapter adds what the abandoned branch did."""
+
+    _solver = None
+    _cost_offset = {"evaluations": {}, "seconds": {}}
+
+    @property
+    def component_costs(self) -> str:
+        """JSON of the components' evaluations and seconds in the steps, rolled-back work included."""
+        solver = getattr(self, "_solver", None)  # read by register_interface before __init__ ends
+        if solver is None:
+            return "{}"
+        d = solver.diagnostics()
+        return json.dumps({key: {k: v for k, v in added(d[key], self._cost_offset[key]).items() if v}
+                           for key in ("evaluations", "seconds")}, sort_keys=True)
+
+    @component_costs.setter
+    def component_costs(self, value):
+        """Computed when read, never stored (register_interface sets every variable's start)."""
+
+    def _start_cost_report(self) -> None:
+        """Count from now on: called once the solver has made its initial particle set."""
+        initial = self._solver.diagnostics()
+        self._cost_offset = {key: subtracted({}, initial[key]) for key in ("evaluations", "seconds")}
+
+    def _keep_abandoned_costs(self, saved_solver_state: dict) -> None:
+        """Before restoring ``saved_solver_state``: keep the work done since it was saved."""
+        now = self._solver.diagnostics()
+        for key in ("evaluations", "seconds"):
+            self._cost_offset[key] = added(self._cost_offset[key],
+                                           subtracted(now[key], saved_solver_state[key]))
+
+
+def added(a: dict, b: dict) -> dict:
+    return {k: a.get(k, 0) + b.get(k, 0) for k in set(a) | set(b)}
+
+
+def subtracted(a: dict, b: dict) -> dict:
+    return {k: a.get(k, 0) - b.get(k, 0) for k in set(a) | set(b)}
+
+
+def step_call(slave, name: str, current_time: float, step_size: float, tolerance: float):
+    """``(wall inputs at the step's end, solver time now, solver time at the step's end)`` of a
+    doStep of a wall-driven solver's adapter, or a rejection: before initialisation, a step size
+    that is not > 0 and finite, a communication point other than the FMU's own time (relative
+    ``tolerance``), wall inputs that are not finite."""
+    solver = slave._solver
+    if solver is None or getattr(slave, "_initializing", False):
+        reject(slave, f"{name}: fmi2DoStep before fmi2ExitInitializationMode")
+    check_step_call(slave, name, slave._start_time + solver.t, current_time, step_size, tolerance)
+    wall_end = checked_wall_inputs(slave, f"{name}: fmi2DoStep")
+    return wall_end, solver.t, current_time + step_size - slave._start_time
+
+
+def check_step_call(slave, name: str, now: float, current_time: float, step_size: float,
+                    tolerance: float) -> None:
+    """Reject a doStep with a step size that is not > 0 and finite, or a communication point
+    other than the FMU's time ``now`` (relative ``tolerance``)."""
+    if not (step_size > 0.0 and math.isfinite(step_size)):
+        reject(slave, f"{name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
+                      "allowed values are > 0 and finite")
+    if abs(current_time - now) > tolerance * max(abs(now), step_size):
+        reject(slave, f"{name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
+                      f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
+                      "step from another time")
+
+
+def checked_wall_inputs(slave, where: str) -> tuple:
+    """The wall inputs ``(wall_displacement, wall_velocity)``, or a rejection if not finite."""
+    values = (float(slave.wall_displacement), float(slave.wall_velocity))
+    for name, value in zip(("wall_displacement", "wall_velocity"), values):
+        if not math.isfinite(value):
+            reject(slave, f"{where}: input {name} = {value!r} is not allowed: allowed values are finite")
+    return values
+
+
+def configured(slave, spec: FmuSpec, config_class, name: str, call: str):
+    """Check every parameter and build ``config_class.from_mapping`` (``name`` in messages) from
+    the JSON parameter ``config`` (in FMI call ``call``); a rejection names what is wrong."""
+    check_parameters(slave, spec, call)
+    try:
+        mapping = json.loads(slave.config)
+    except json.JSONDecodeError as exc:
+        reject(slave, f"{spec.name}: {call}: parameter config = {slave.config!r} is not allowed: "
+                      f"allowed is a JSON object for {name}.from_mapping ({exc})")
+    return config_class.from_mapping(mapping)
+
+
+class SolverFromConfig(OutputsInInitialization, ComponentCosts):
+    """The solver of an adapter, built from its ``config`` parameter in initialization mode when
+    an output is read (:class:`OutputsInInitialization`) or at fmi2ExitInitializationMode, and
+    built again only when ``config`` changed; its cost report counts from then on.  The adapter's
+    ``_build_solver(call)`` builds it (and whatever goes with it), ``_publish()`` sets the outputs
+    from it, and its ``exit_initialization_mode`` ends the mode (``self._initializing = False``)."""
+
+    _solver = None
+    _solver_config = None  # the config parameter the solver was built from
+
+    @fmi_call()
+    def initial_outputs(self):
+        """The outputs of the gas the current ``config`` describes (initialization mode)."""
+        self._solver_for_config("fmi2GetReal in initialization mode")
+        self._publish()
+
+    def _solver_for_config(self, call: str) -> None:
+        if self._solver is not None and self._solver_config == self.config:
+            return
+        self._build_solver(call)
+        self._solver_config = self.config
+        self._start_cost_report()
+
+
+class SetupExperiment:
+    """fmi2SetupExperiment of a solver's adapter: the FMU's clock starts at the start time."""
+
+    _start_time = 0.0
+
+    @fmi_call()
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._start_time = float(start_time)

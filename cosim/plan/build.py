@@ -150,7 +150,7 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     if fluid_fmu is not None:
         fluid, fluid_origin = FMU(fluid_fmu), "given to the master"
     else:
-        fluid, fluid_origin = project_fmu(FLUID_FMU, build)
+        fluid, fluid_origin = project_fmu(scenario.fluid.fmu_name, build)
     times = scenario.output.snapshot_times
     fluid_params = {
         "config": scenario.fluid.config_json,

@@ -15,7 +15,7 @@ from ..step_control import OPTIONS as STEP_CONTROL
 from ..spec import ABSENT, REQUIRED, ListOf, MapOf, ParameterValue, Scalar, Section
 from ..spec import reference_table as spec_reference_table
 from ..strategies import STRATEGIES
-from . import fluid_options, gas_rules, scene_nodes
+from . import fluid_options, gas_rules, planar_options, scene_nodes
 from .auto_strategy import AUTO, AUTO_OPTIONS
 
 #: the project's structure FMU and its role -> variable map (docs/explanation/design.md, FMU interface)
@@ -69,6 +69,7 @@ def _fluid_fields():
             doc="fluid effects to compute (fluid.EFFECTS), each with its parameters; one not named is not computed"),
     }
     fields.update(fluid_options.OPTIONS)
+    fields.update(dimension=planar_options.DIMENSION, channel_rows=planar_options.CHANNEL_ROWS)
     return fields
 
 
@@ -94,6 +95,8 @@ def _check_fluid(fluid, path, problems):
                      f"{edge!r} does not reach the tube end; allowed: tube.x_right = {x_right!r}")
     if fluid["left"] == "piston" and fluid["right"] == "piston":
         problems.add(f"{path}.right", "'piston' at both ends; allowed: one piston (the other end 'fixed')")
+    if fluid["dimension"] == 2:
+        planar_options.check_planar(fluid, path, problems)
     gas_rules.check_gas(fluid, path, problems)
 
 
@@ -230,7 +233,7 @@ SCENARIO = Section({
 
 def project_structure_fmus() -> tuple:
     """Names of the project's other structure FMUs a scenario may name in ``structure.fmu``."""
-    return tuple(name for name, spec in SPECS.items() if name not in ("fsi_fluid", "fsi_structure"))
+    return tuple(name for name, spec in SPECS.items() if name not in ("fsi_fluid", "fsi_planar_fluid", "fsi_structure"))
 
 
 def is_fmu_path(value: str) -> bool:
