@@ -17,7 +17,8 @@ from typing import Mapping
 import numpy as np
 
 from ..config import PAIR_SMOOTHING
-from ..core_kernels import equation_of_state, time_step
+from ..core_kernels import equation_of_state
+from ..step_kernels import ENERGY_LIMIT, time_step
 from ..energy import ENERGY_EQUATIONS
 from ..failure import SimulationError
 from ..integrators import INTEGRATORS
@@ -239,9 +240,10 @@ class PlanarSolver:
     def _step(self, t0: float, t_end: float, closing: dict):
         """The step from the first stage's rates, its limits and the landing on ``t_end``."""
         ws, config = self._ws, self.config
-        dt, limiting, by_energy = time_step(ws.h, ws.signal, ws.e, ws.dedt, ws.n_real,
-                                            config.courant, config.energy_step_factor)
-        limit = "energy-step criterion" if by_energy else "CFL condition (26)"
+        # the planar solver limits its step by (26) and the energy criterion, not by the force one
+        dt, limiting, which = time_step(ws.h, ws.signal, ws.signal, False, ws.e, ws.dedt, ws.n_real,
+                                        config.courant, 1.0, config.energy_step_factor)
+        limit = "energy-step criterion" if which == ENERGY_LIMIT else "CFL condition (26)"
         for w, speed in closing.items():
             i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls,
                                                    w)
