@@ -6,11 +6,14 @@ import math
 
 from numba import njit
 
+from ..arrays import BoolArray, FloatArray, IntArray
 from ..effect_kernels import APPROACH
 
 
 @njit(cache=True)
-def _mirror(k, src, x, y, vx, vy, m, e, h, rho, walls, w):
+def _mirror(k: int, src: int, x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray,
+            m: FloatArray, e: FloatArray, h: FloatArray, rho: FloatArray, walls: FloatArray,
+            w: int) -> None:
     """Write the mirror image across wall ``w`` of particle ``src`` into slot ``k``: position
     reflected, normal velocity reflected in the wall's frame (free slip)."""
     px, py, nx, ny, vn = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3], walls[w, 4]
@@ -27,8 +30,10 @@ def _mirror(k, src, x, y, vx, vy, m, e, h, rho, walls, w):
 
 
 @njit(cache=True)
-def make_mirror_ghosts(x, y, vx, vy, m, e, h, rho, n_real, walls, corners, reach, ghost_src,
-                       ghost_wall, ghost_wall2):
+def make_mirror_ghosts(x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray,
+                       m: FloatArray, e: FloatArray, h: FloatArray, rho: FloatArray, n_real: int,
+                       walls: FloatArray, corners: IntArray, reach: float, ghost_src: IntArray,
+                       ghost_wall: IntArray, ghost_wall2: IntArray) -> int:
     """Type-2 virtual particles: every real particle within ``reach`` of a wall is mirrored
     across it; near a corner of two perpendicular walls (``corners``: their index pairs) the
     mirror is mirrored again across the other wall, so a particle in the corner sees a complete
@@ -68,8 +73,11 @@ def make_mirror_ghosts(x, y, vx, vy, m, e, h, rho, n_real, walls, corners, reach
 
 
 @njit(cache=True)
-def wall_repulsion(ax, ay, signal, m, x, y, vx, vy, h, n_real, walls, active, r0, strength,
-                   n1, n2, wall_force, wall_power):
+def wall_repulsion(ax: FloatArray, ay: FloatArray, signal: FloatArray, m: FloatArray,
+                   x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray, h: FloatArray,
+                   n_real: int, walls: FloatArray, active: BoolArray, r0: FloatArray,
+                   strength: float, n1: float, n2: float, wall_force: FloatArray,
+                   wall_power: FloatArray) -> None:
     """Repulsive force of the type-1 wall particle, eq. (27), per unit mass, for straight walls:
     a_i = D [(r0/r)^n1 - (r0/r)^n2] n / r for the distance r < r0 along the wall's normal n
     (x_iw / r^2 = n / r).  Time-step limits as in :func:`fluid.effect_kernels.wall_repulsion`:
@@ -104,7 +112,8 @@ def wall_repulsion(ax, ay, signal, m, x, y, vx, vy, h, n_real, walls, active, r0
 
 
 @njit(cache=True)
-def body_force(ax, ay, signal, h, n_real, gx, gy):
+def body_force(ax: FloatArray, ay: FloatArray, signal: FloatArray, h: FloatArray, n_real: int,
+               gx: float, gy: float) -> None:
     """Constant acceleration (gx, gy) on every real particle, with the free-fall limit
     sqrt(h |g|) on the signal speed (Monaghan 1992)."""
     g = math.hypot(gx, gy)

@@ -32,10 +32,12 @@ holds them (:meth:`PlanarPairList.state`): a restored run repeats bit for bit.
 from __future__ import annotations
 
 import math
+from typing import Any, Mapping
 
 import numpy as np
 from numba import njit
 
+from ..arrays import FloatArray, Int32Array, IntArray
 from ..kernels import kernel_w_dw
 from ..neighbours import pair_smoothing_length
 from .search import CELL_FACTOR, PERIOD_TOO_SHORT, _wrap, candidate_pairs
@@ -48,7 +50,9 @@ DEFAULT_SKIN = 1.2
 
 
 @njit(cache=True)
-def candidates_hold(x, y, h, n, x0, y0, h0, skin, support, period):
+def candidates_hold(x: FloatArray, y: FloatArray, h: FloatArray, n: int, x0: FloatArray,
+                    y0: FloatArray, h0: FloatArray, skin: float, support: float,
+                    period: FloatArray) -> bool:
     """Whether no pair outside the candidates can be within support (module docstring)."""
     growth = 0.0
     for k in range(n):
@@ -66,7 +70,8 @@ def candidates_hold(x, y, h, n, x0, y0, h0, skin, support, period):
 
 
 @njit(cache=True)
-def ghost_candidates(n_real, n_ghosts, ghost_src, n_cand, cand_i, cand_j):
+def ghost_candidates(n_real: int, n_ghosts: int, ghost_src: IntArray, n_cand: int,
+                     cand_i: Int32Array, cand_j: Int32Array) -> tuple[Int32Array, Int32Array]:
     """``(i, j)`` arrays of the pairs of real particles with ghosts that may interact: each
     ghost with its source, and each candidate's particles with the other one's ghosts."""
     if n_ghosts == 0:
@@ -105,8 +110,11 @@ def ghost_candidates(n_real, n_ghosts, ghost_src, n_cand, cand_i, cand_j):
 
 
 @njit(cache=True)
-def filter_pairs(x, y, h, kernel_id, support, pair_h_id, period, n_cand, cand_i, cand_j, n_more,
-                 more_i, more_j, pair_i, pair_j, pair_dx, pair_dy, pair_w, pair_f):
+def filter_pairs(x: FloatArray, y: FloatArray, h: FloatArray, kernel_id: int, support: float,
+                 pair_h_id: int, period: FloatArray, n_cand: int, cand_i: Int32Array,
+                 cand_j: Int32Array, n_more: int, more_i: Int32Array, more_j: Int32Array,
+                 pair_i: Int32Array, pair_j: Int32Array, pair_dx: FloatArray,
+                 pair_dy: FloatArray, pair_w: FloatArray, pair_f: FloatArray) -> int:
     """The interacting pairs among the candidates (``cand_i/j``, then ``more_i/j``): those
     within support, with their kernel values.  Returns their number, or ``-(needed)`` when the
     pair arrays are too short."""
@@ -142,9 +150,16 @@ class PlanarPairList:
     """Pair arrays of the current state and the candidates they are filtered from."""
 
     ARRAYS = ("i", "j", "dx", "dy", "w", "f")
+    # per pair: the particles, x_i - x_j, W_ij and (dW/dr)/r (module docstring)
+    i: Int32Array
+    j: Int32Array
+    dx: FloatArray
+    dy: FloatArray
+    w: FloatArray
+    f: FloatArray
 
     def __init__(self, n_real: int, capacity: int, skin: float = DEFAULT_SKIN,
-                 cell_factor: float = CELL_FACTOR):
+                 cell_factor: float = CELL_FACTOR) -> None:
         self.skin, self.cell_factor = skin, cell_factor
         self._allocate(max(int(capacity), 16))
         self.cand_i = np.empty(max(int(skin * skin * capacity), 16), dtype=INDEX)
@@ -160,7 +175,8 @@ class PlanarPairList:
         for name in self.ARRAYS:
             setattr(self, name, np.empty(capacity, dtype=INDEX if name in "ij" else float))
 
-    def _search(self, x, y, h, n_real, support, low, period) -> int:
+    def _search(self, x: FloatArray, y: FloatArray, h: FloatArray, n_real: int, support: float,
+                low: FloatArray, period: FloatArray) -> int:
         # the skin shrinks where the search radius would reach half a period (not below 1)
         skin = self.skin
         periods = period[period > 0.0]
@@ -184,8 +200,9 @@ class PlanarPairList:
         self.searches += 1
         return n
 
-    def build(self, x, y, h, n_total, n_real, ghost_src, kernel_id, support, pair_h_id, low,
-              period) -> int:
+    def build(self, x: FloatArray, y: FloatArray, h: FloatArray, n_total: int, n_real: int,
+              ghost_src: IntArray, kernel_id: int, support: float, pair_h_id: int,
+              low: FloatArray, period: FloatArray) -> int:
         """The pairs of the current state (searching again when the candidates may not hold);
         returns their number or :data:`PERIOD_TOO_SHORT`."""
         if not (self.valid and candidates_hold(x, y, h, n_real, self.x0, self.y0, self.h0,
@@ -203,14 +220,14 @@ class PlanarPairList:
         self.count = n
         return n
 
-    def state(self) -> dict:
+    def state(self) -> dict[str, Any]:
         """Copies of the candidates and their reference (a saved state holds them)."""
         return {"valid": self.valid, "n_cand": self.n_cand, "search_skin": self.search_skin,
                 "cand_i": self.cand_i[:self.n_cand].copy(),
                 "cand_j": self.cand_j[:self.n_cand].copy(),
                 "x0": self.x0.copy(), "y0": self.y0.copy(), "h0": self.h0.copy()}
 
-    def set_state(self, state: dict) -> None:
+    def set_state(self, state: Mapping[str, Any]) -> None:
         n = state["n_cand"]
         if n > self.cand_i.size:
             self.cand_i = np.empty(n, dtype=INDEX)

@@ -22,9 +22,10 @@ import math
 import numpy as np
 from numba import njit
 
+from ..arrays import BoolArray, FloatArray, Int32Array
 from ..neighbours import pair_smoothing_length
 
-#: returned by :func:`build_pairs` when a particle's support reaches half a period or more
+#: returned by :func:`candidate_pairs` when a particle's support reaches half a period or more
 PERIOD_TOO_SHORT = -1
 #: cell size over the smallest support radius: cells of half the radius make a particle scan
 #: 6.25 r^2 of area for the pi r^2 of its support (9 r^2 with cells of one radius)
@@ -32,21 +33,22 @@ CELL_FACTOR = 0.5
 
 
 @njit(cache=True)
-def _wrap(d, period):
+def _wrap(d: float, period: float) -> float:
     if period > 0.0:
         return d - period * math.floor(d / period + 0.5)
     return d
 
 
 @njit(cache=True)
-def _into_period(c, low, period):
+def _into_period(c: float, low: float, period: float) -> float:
     if period > 0.0:
         return low + (c - low) % period
     return c
 
 
 @njit(cache=True)
-def _axis_cells(coord, n_total, low, period, cell):
+def _axis_cells(coord: FloatArray, n_total: int, low: float, period: float, cell: float
+                ) -> tuple[float, int, float]:
     """``(origin, n_cells, size)`` of the cells along one axis."""
     if period > 0.0:
         n = max(int(period / cell), 1)
@@ -61,7 +63,7 @@ def _axis_cells(coord, n_total, low, period, cell):
 
 
 @njit(cache=True)
-def _cell_index(c, origin, n, size, period):
+def _cell_index(c: float, origin: float, n: int, size: float, period: float) -> int:
     if period > 0.0:
         return min(int((_into_period(c, origin, period) - origin) / size), n - 1)
     k = int((c - origin) / size)
@@ -69,8 +71,9 @@ def _cell_index(c, origin, n, size, period):
 
 
 @njit(cache=True)
-def candidate_pairs(x, y, h, n, radius_factor, low, period, cell_factor, max_cells, cand_i,
-                    cand_j):
+def candidate_pairs(x: FloatArray, y: FloatArray, h: FloatArray, n: int, radius_factor: float,
+                    low: FloatArray, period: FloatArray, cell_factor: float, max_cells: int,
+                    cand_i: Int32Array, cand_j: Int32Array) -> int:
     """Fill ``cand_i``/``cand_j`` with the pairs of the first ``n`` particles within
     ``radius_factor`` times the larger h; return their number, ``-(needed)`` when the arrays are
     too short, or :data:`PERIOD_TOO_SHORT` when a search radius reaches half a period.
@@ -187,7 +190,8 @@ def candidate_pairs(x, y, h, n, radius_factor, low, period, cell_factor, max_cel
 
 
 @njit(cache=True)
-def brute_force_pairs(x, y, h, n_total, n_real, support, pair_h_id, period):
+def brute_force_pairs(x: FloatArray, y: FloatArray, h: FloatArray, n_total: int, n_real: int,
+                      support: float, pair_h_id: int, period: FloatArray) -> BoolArray:
     """O(N^2) reference: the interacting pairs as a boolean matrix (tests only)."""
     out = np.zeros((n_total, n_total), dtype=np.bool_)
     for i in range(n_total):

@@ -1,8 +1,11 @@
 """The arrays the planar solver's compiled kernels share (:class:`PlanarWorkspace`)."""
 from __future__ import annotations
 
+from typing import Callable, Sequence
+
 import numpy as np
 
+from ..arrays import BoolArray, FloatArray, IntArray
 from ..core_kernels import largest
 from .pair_list import PlanarPairList
 
@@ -14,9 +17,49 @@ _STATE = ("x", "y", "vx", "vy", "e", "rho", "h", "m")
 
 
 class PlanarWorkspace:
-    """Arrays shared by the compiled kernels (conventions in :mod:`fluid.planar.kernels`)."""
+    """Arrays shared by the compiled kernels (conventions in :mod:`fluid.planar.kernels`).
 
-    def __init__(self, n_real: int, ghost_capacity: int, walls, corners, low, period):
+    The solver sets the kernel's facts (``kernel_id``, ``support``, ``pair_h_id``) and the
+    reference state of the smoothing length (``h0``, ``rho0``) after construction.
+    """
+
+    # per particle, real then ghosts: position, velocity, internal energy, density, smoothing
+    # length, mass, pressure, sound speed, signal speed, rates and p/rho^2
+    x: FloatArray
+    y: FloatArray
+    vx: FloatArray
+    vy: FloatArray
+    e: FloatArray
+    rho: FloatArray
+    h: FloatArray
+    m: FloatArray
+    p: FloatArray
+    c: FloatArray
+    signal: FloatArray
+    ax: FloatArray
+    ay: FloatArray
+    dedt: FloatArray
+    p_over_rho2: FloatArray
+    ghost_src: IntArray  # per ghost: its real source particle
+    ghost_wall: IntArray  # per ghost: the wall it is mirrored across
+    ghost_wall2: IntArray  # per corner ghost: the second wall, else -1
+    walls: FloatArray  # per wall: (px, py, nx, ny, vn)
+    corners: IntArray  # per corner of perpendicular walls: their two indices
+    wall_active: BoolArray
+    wall_force: FloatArray  # per wall: (fx, fy) and the power it gives the gas
+    wall_power: FloatArray
+    low: FloatArray  # per axis: a periodic direction's lower bound and period (0: not periodic)
+    period: FloatArray
+    pairs: PlanarPairList
+    h0: FloatArray  # the real particles' initial smoothing length and density
+    rho0: FloatArray
+    kernel_id: int
+    support: float
+    pair_h_id: int
+
+    def __init__(self, n_real: int, ghost_capacity: int, walls: Sequence[Sequence[float]],
+                 corners: Sequence[tuple[int, int]], low: Sequence[float],
+                 period: Sequence[float]) -> None:
         self.n_real = n_real
         self.n_total = n_real
         self._allocate(ghost_capacity)
@@ -40,9 +83,9 @@ class PlanarWorkspace:
         for name in ("ghost_src", "ghost_wall", "ghost_wall2"):
             setattr(self, name, np.zeros(ghost_capacity, dtype=np.int64))
 
-    def make_ghosts(self, kernel) -> None:
+    def make_ghosts(self, kernel: Callable[..., int]) -> None:
         """Run a ghost-making kernel, growing the ghost capacity when it asks for more."""
-        def run():
+        def run() -> int:
             return kernel(self.x, self.y, self.vx, self.vy, self.m, self.e, self.h, self.rho,
                           self.n_real, self.walls, self.corners, self.ghost_reach,
                           self.ghost_src, self.ghost_wall, self.ghost_wall2)
