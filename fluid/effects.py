@@ -9,40 +9,61 @@ right-hand-side evaluation it runs:
 
 An effect that is not configured is not instantiated, so it is never evaluated.  ``apply(ws)``
 receives the solver workspace (arrays and the pair list; see :mod:`fluid.core_kernels`).
+:class:`BaseEffect` is the contract over the solver's workspace and initial facts; the 1D
+solver's effects derive from :class:`Effect`, the planar solver's from
+:class:`fluid.planar.effects.PlanarEffect`.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Generic, Mapping, TypeVar
 
 import numpy as np
 
 from .arrays import FloatArray
-from .compiled import (artificial_conduction, artificial_viscosity, body_force, make_mirror_ghosts,
-                       strain_rate, viscous_stress, wall_repulsion)
+from .compiled import (
+    artificial_conduction,
+    artificial_viscosity,
+    body_force,
+    make_mirror_ghosts,
+    strain_rate,
+    viscous_stress,
+    wall_repulsion,
+)
 from .params import ConfigError, Param
 
 if TYPE_CHECKING:
     from .workspace import InitialSetup, Workspace
 
+WorkspaceT = TypeVar("WorkspaceT")  #: the arrays a solver's effects act on
+SetupT = TypeVar("SetupT")  #: the facts of the initial particle set they derive parameters from
 
-class Effect:
-    """Base of the effect registry entries."""
+
+class BaseEffect(Generic[WorkspaceT, SetupT]):
+    """An effect of a solver whose workspace is ``WorkspaceT``: its parameters as data
+    (``PARAMS``), its ``PHASE``, what it adds to a right-hand side and to the energy balance."""
 
     PARAMS: tuple[Param, ...] = ()
     PHASE = "rates"
-    #: whether ``apply`` raises ``ws.force_signal`` (the force criterion's signal speed)
-    FORCE_LIMITED = False
 
-    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
-        """``setup`` is the solver's :class:`fluid.workspace.InitialSetup` (spacing at walls, c0)."""
+    def __init__(self, params: Mapping[str, Any], setup: SetupT) -> None:
+        """``params`` checked and completed with defaults; ``setup``: the solver's facts of the
+        initial particle set (spacing, largest sound speed)."""
         self.params = params
 
-    def apply(self, ws: Workspace) -> None:  # pragma: no cover - interface
+    def apply(self, ws: WorkspaceT) -> None:  # pragma: no cover - interface
         raise NotImplementedError
 
-    def energy(self, ws: Workspace) -> dict[str, float]:
+    def energy(self, ws: WorkspaceT) -> dict[str, float]:
         """Energies this effect adds to the balance (e.g. a potential), ``{name: J/m^2}``."""
         return {}
+
+
+class Effect(BaseEffect["Workspace", "InitialSetup"]):
+    """Base of the 1D effect registry entries: ``setup`` is the solver's
+    :class:`fluid.workspace.InitialSetup` (spacing at walls, c0)."""
+
+    #: whether ``apply`` raises ``ws.force_signal`` (the force criterion's signal speed)
+    FORCE_LIMITED = False
 
     def signal_floor(self, h: FloatArray) -> float | FloatArray:
         """The smallest signal speed of the CFL condition (26) this effect imposes on each
@@ -117,18 +138,24 @@ class WallRepulsion(Effect):
 
     def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
-        if params["n1"] <= params["n2"]:
-            raise ConfigError(f"effects.wall_repulsion.n1 = {params['n1']!r}: allowed is an "
-                              f"integer > n2 = {params['n2']!r}")
+        self.n1, self.n2 = repulsion_exponents(params)
         self.r0 = np.array([params["r0_factor"] * setup.wall_spacing[0],
                             params["r0_factor"] * setup.wall_spacing[1]])
         self.strength = params["strength_factor"] * setup.sound_speed_max ** 2
-        self.n1, self.n2 = float(params["n1"]), float(params["n2"])
 
     def apply(self, ws: Workspace) -> None:
         wall_repulsion(ws.acc, ws.force_signal, ws.m, ws.x, ws.v, ws.h, ws.n_real, ws.wall_x,
                        ws.wall_v, ws.wall_active, self.r0, self.strength, self.n1, self.n2,
                        ws.wall_force, ws.wall_power)
+
+
+def repulsion_exponents(params: Mapping[str, Any]) -> tuple[float, float]:
+    """``(n1, n2)`` of (27) from the wall repulsion's parameters, or a ConfigError unless
+    n1 > n2 (the force repels at short range)."""
+    if params["n1"] <= params["n2"]:
+        raise ConfigError(f"effects.wall_repulsion.n1 = {params['n1']!r}: allowed is an "
+                          f"integer > n2 = {params['n2']!r}")
+    return float(params["n1"]), float(params["n2"])
 
 
 class MirrorParticles(Effect):

@@ -9,13 +9,15 @@ one's evaluations).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Mapping
 
 import numpy as np
 
 from ..effect_kernels import variable_smoothing_length
-from ..effects import ArtificialViscosity, BodyForce, Effect, HeatConduction, VariableSmoothingLength, WallRepulsion
-from ..params import ConfigError, Param
+from ..effects import ArtificialViscosity, BaseEffect, HeatConduction, WallRepulsion, repulsion_exponents
+from ..params import Param
 from .effect_kernels import body_force, make_mirror_ghosts, wall_repulsion
+from .workspace import PlanarWorkspace
 
 
 @dataclass(frozen=True)
@@ -27,66 +29,87 @@ class PlanarSetup:
     n_walls: int
 
 
-class PlanarArtificialViscosity(ArtificialViscosity):
+class PlanarEffect(BaseEffect[PlanarWorkspace, PlanarSetup]):
+    """Base of the planar effect registry entries.  A ``FUSED`` effect is evaluated in the
+    pressure term's pass over the pairs (:func:`pressure_pass_terms`), never by ``apply``."""
+
+    FUSED = False
+
+
+class PlanarArtificialViscosity(PlanarEffect):
     """Monaghan's artificial viscosity Theta_ij, eqs. (17)–(19), in (21) and the energy
     equation (evaluated in the pressure term's pass over the pairs)."""
 
+    PARAMS = ArtificialViscosity.PARAMS
     FUSED = True
 
-    def apply(self, ws) -> None:  # pragma: no cover - evaluated by the pressure kernel
+    def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
+        super().__init__(params, setup)
+        self.a: float = params["a"]
+        self.b: float = params["b"]
+        self.phi_factor: float = params["phi_factor"]
+
+    def apply(self, ws: PlanarWorkspace) -> None:  # pragma: no cover - evaluated by the pressure kernel
         raise RuntimeError("the artificial viscosity is evaluated with the pressure term")
 
 
-class PlanarMirrorParticles(Effect):
+class PlanarMirrorParticles(PlanarEffect):
     """Type-2 virtual particles mirrored across each wall (free slip in the wall's frame), and
     across both walls of a corner of perpendicular walls."""
 
     PHASE = "ghosts"
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: PlanarWorkspace) -> None:
         ws.make_ghosts(make_mirror_ghosts)
 
 
-class PlanarVariableSmoothingLength(VariableSmoothingLength):
+class PlanarVariableSmoothingLength(PlanarEffect):
     """Smoothing length varying with density, eq. (24) in 2D: h = h0 (rho0/rho)^(1/2)."""
 
-    def apply(self, ws) -> None:
+    PHASE = "smoothing"
+
+    def apply(self, ws: PlanarWorkspace) -> None:
         variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 2)
 
 
-class PlanarWallRepulsion(WallRepulsion):
+class PlanarWallRepulsion(PlanarEffect):
     """Repulsive force of the type-1 wall particles, eq. (27), for every wall (n1 = 12, n2 = 4).
 
     r0 = ``r0_factor`` times the lattice spacing (0.5: the lattice's own gap to a wall, so a
     gas at rest feels nothing); D = ``strength_factor`` times the largest initial c^2.
     """
 
-    def __init__(self, params, setup):
-        Effect.__init__(self, params, setup)
-        if params["n1"] <= params["n2"]:
-            raise ConfigError(f"effects.wall_repulsion.n1 = {params['n1']!r}: allowed is an "
-                              f"integer > n2 = {params['n2']!r}")
-        self.r0 = np.full(setup.n_walls, params["r0_factor"] * setup.spacing)
-        self.strength = params["strength_factor"] * setup.sound_speed_max ** 2
-        self.n1, self.n2 = float(params["n1"]), float(params["n2"])
+    PARAMS = WallRepulsion.PARAMS
 
-    def apply(self, ws) -> None:
+    def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
+        super().__init__(params, setup)
+        self.n1, self.n2 = repulsion_exponents(params)
+        self.r0 = np.full(setup.n_walls, params["r0_factor"] * setup.spacing)
+        self.strength: float = params["strength_factor"] * setup.sound_speed_max ** 2
+
+    def apply(self, ws: PlanarWorkspace) -> None:
         wall_repulsion(ws.ax, ws.ay, ws.signal, ws.m, ws.x, ws.y, ws.vx, ws.vy, ws.h, ws.n_real,
                        ws.walls, ws.wall_active, self.r0, self.strength, self.n1, self.n2,
                        ws.wall_force, ws.wall_power)
 
 
-class PlanarHeatConduction(HeatConduction):
+class PlanarHeatConduction(PlanarEffect):
     """Artificial heat conduction (Monaghan 1997; Price 2008) against wall heating (evaluated
     in the pressure term's pass over the pairs)."""
 
+    PARAMS = HeatConduction.PARAMS
     FUSED = True
 
-    def apply(self, ws) -> None:  # pragma: no cover - evaluated by the pressure kernel
+    def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
+        super().__init__(params, setup)
+        self.alpha: float = params["alpha"]
+        self.alpha_pressure: float = params["alpha_pressure"]
+
+    def apply(self, ws: PlanarWorkspace) -> None:  # pragma: no cover - evaluated by the pressure kernel
         raise RuntimeError("the heat conduction is evaluated with the pressure term")
 
 
-class PlanarBodyForce(BodyForce):
+class PlanarBodyForce(PlanarEffect):
     """Constant body force per unit mass (gx, gy); the default is gravity along -y.  The gas
     gains the potential energy -sum_i m_i (gx x_i + gy y_i), reported as
     ``potential_energy``."""
@@ -94,21 +117,37 @@ class PlanarBodyForce(BodyForce):
     PARAMS = (Param("gx", float, 0.0, "acceleration along +x [m/s^2]"),
               Param("gy", float, -9.80665, "acceleration along +y [m/s^2]"))
 
-    def __init__(self, params, setup):
-        Effect.__init__(self, params, setup)
-        self.gx, self.gy = params["gx"], params["gy"]
-        self.g = float(np.hypot(self.gx, self.gy))
+    def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
+        super().__init__(params, setup)
+        self.gx: float = params["gx"]
+        self.gy: float = params["gy"]
 
-    def apply(self, ws) -> None:
+    def apply(self, ws: PlanarWorkspace) -> None:
         body_force(ws.ax, ws.ay, ws.signal, ws.h, ws.n_real, self.gx, self.gy)
 
-    def energy(self, ws) -> dict:
+    def energy(self, ws: PlanarWorkspace) -> dict[str, float]:
         n = ws.n_real
         return {"potential_energy": float(-np.dot(ws.m[:n], self.gx * ws.x[:n]
                                                   + self.gy * ws.y[:n]))}
 
 
-PLANAR_EFFECTS = {
+#: the arguments of :func:`fluid.planar.kernels.pair_rates` that switch the fused effects
+PressurePassTerms = tuple[bool, float, float, float, bool, float, float]
+
+
+def pressure_pass_terms(effects: Mapping[str, PlanarEffect]) -> PressurePassTerms:
+    """``(viscous, a, b, phi_factor, conduct, alpha, alpha_pressure)`` of the pressure term's
+    pass over the pairs for the configured ``effects``: an effect left out is switched off."""
+    av = effects.get("artificial_viscosity")
+    heat = effects.get("heat_conduction")
+    viscosity = ((True, av.a, av.b, av.phi_factor) if isinstance(av, PlanarArtificialViscosity)
+                 else (False, 0.0, 0.0, 1.0))
+    conduction = ((True, heat.alpha, heat.alpha_pressure)
+                  if isinstance(heat, PlanarHeatConduction) else (False, 0.0, 0.0))
+    return viscosity + conduction
+
+
+PLANAR_EFFECTS: dict[str, type[PlanarEffect]] = {
     "artificial_viscosity": PlanarArtificialViscosity,
     "mirror_particles": PlanarMirrorParticles,
     "variable_smoothing_length": PlanarVariableSmoothingLength,

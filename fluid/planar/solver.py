@@ -18,13 +18,13 @@ import numpy as np
 
 from ..config import PAIR_SMOOTHING
 from ..core_kernels import equation_of_state
-from ..step_kernels import ENERGY_LIMIT, time_step
 from ..energy import ENERGY_EQUATIONS
 from ..failure import SimulationError
 from ..integrators import INTEGRATORS
 from ..kernels import KERNELS
 from ..params import ConfigError
 from ..solver import SPHSolver
+from ..step_kernels import ENERGY_LIMIT, time_step
 from ..step_limits import check_step
 from ..walls import WallPath
 from .config import AXES, PlanarConfig
