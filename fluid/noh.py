@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from .sedov import RadialProfile
 
@@ -24,7 +25,7 @@ class NohSolution:
     """Noh's implosion in ``geometry`` j = 1, 2 or 3 with inflow speed ``u0`` and density ``rho0``."""
 
     def __init__(self, gamma: float = 5.0 / 3.0, geometry: int = 2, u0: float = 1.0,
-                 rho0: float = 1.0):
+                 rho0: float = 1.0) -> None:
         if geometry not in (1, 2, 3):
             raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), "
                              "3 (spherical)")
@@ -49,12 +50,12 @@ class NohSolution:
     def shock_radius(self, t: float) -> float:
         return self.shock_speed * t
 
-    def sample(self, r, t: float) -> RadialProfile:
+    def sample(self, r: npt.ArrayLike, t: float) -> RadialProfile:
         """Density, radial velocity (negative: inwards), pressure and e at radii ``r``, time t."""
-        r = np.abs(np.asarray(r, dtype=float))
-        inside = r < self.shock_radius(t)
+        radii = np.abs(np.asarray(r, dtype=float))
+        inside = radii < self.shock_radius(t)
         with np.errstate(divide="ignore"):
-            stream = self.rho0 * (1.0 + self.u0 * t / r) ** (self.j - 1)
+            stream = self.rho0 * (1.0 + self.u0 * t / radii) ** (self.j - 1)
         rho = np.where(inside, self.post_shock_density, stream)
         u = np.where(inside, 0.0, -self.u0)
         p = np.where(inside, self.post_shock_pressure, 0.0)

@@ -32,10 +32,13 @@ from __future__ import annotations
 
 import math
 from functools import cached_property
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 from scipy.integrate import quad
+
+from .arrays import FloatArray, FloatT
 
 #: A_j of the energy integral: the measure of the unit sphere in j dimensions (2 for a plane:
 #: both sides)
@@ -46,13 +49,13 @@ _BISECTIONS = 200  # V is found to round-off (interval halving, vectorised)
 class RadialProfile(NamedTuple):
     """Sampled fields: density, radial velocity, pressure, specific internal energy."""
 
-    rho: np.ndarray
-    u: np.ndarray
-    p: np.ndarray
-    e: np.ndarray
+    rho: FloatArray
+    u: FloatArray
+    p: FloatArray
+    e: FloatArray
 
 
-def _positive(name: str, value) -> float:
+def _positive(name: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
             or value <= 0:
         raise ValueError(f"{name} = {value!r}: allowed is a finite number > 0")
@@ -63,7 +66,8 @@ class SedovSolution:
     """The blast wave of energy ``energy`` (per unit area / length / total, for j = 1 / 2 / 3)
     in gas of density ``rho0`` with ratio of specific heats ``gamma`` in (1, 2)."""
 
-    def __init__(self, gamma: float, geometry: int = 2, energy: float = 1.0, rho0: float = 1.0):
+    def __init__(self, gamma: float, geometry: int = 2, energy: float = 1.0, rho0: float = 1.0
+                 ) -> None:
         if geometry not in _SURFACE:
             raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), "
                              "3 (spherical)")
@@ -90,21 +94,20 @@ class SedovSolution:
         self.v_shock = 4.0 / ((j + 2.0) * (g + 1.0))
 
     # ------------------------------------------------------------------ self-similar profiles
-    def _x(self, v):
+    def _x(self, v: FloatT) -> tuple[FloatT, FloatT, FloatT, FloatT]:
         return (self._a * v, self._b * (self._c * v - 1.0), self._d * (1.0 - self._e * v),
                 self._b * (1.0 - self._c * v / self.gamma))
 
-    def profiles(self, v):
+    def profiles(self, v: npt.ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """``(lambda, f, g, h)`` at parameter values ``v`` in [v_centre, v_shock]."""
-        v = np.asarray(v, dtype=float)
-        x1, x2, x3, x4 = self._x(v)
+        x1, x2, x3, x4 = self._x(np.asarray(v, dtype=float))
         with np.errstate(divide="ignore"):  # x2 = 0 at the centre: lambda = 0, g = 0
             lam = x1 ** -self._a0 * x2 ** -self._a2 * x3 ** -self._a1
             g = x2 ** self._a3 * x3 ** self._a4 * x4 ** self._a5
         h = x1 ** (self._a0 * self.j) * x3 ** (self._a4 - 2.0 * self._a1) * x4 ** (1.0 + self._a5)
         return lam, x1 * lam, g, h
 
-    def _v_at(self, lam):
+    def _v_at(self, lam: FloatArray) -> FloatArray:
         """V where lambda(V) = ``lam`` (lambda grows monotonically from 0 to 1 over the range)."""
         low = np.full(lam.shape, self.v_centre)
         high = np.full(lam.shape, self.v_shock)
@@ -127,7 +130,7 @@ class SedovSolution:
         k = -1.0 / self._a2
         scale = k / (self._b * self._c)  # dV/ds = scale s^(k-1)
 
-        def integrand(s):
+        def integrand(s: float) -> float:
             sk = s ** k
             x1, _, x3, x4 = self._x((1.0 + sk / self._b) / self._c)
             lam_over_s = x1 ** -self._a0 * x3 ** -self._a1
@@ -165,18 +168,18 @@ class SedovSolution:
         return RadialProfile(np.array(rho), np.array(2.0 * speed / (g + 1.0)), np.array(p),
                             np.array(p / ((g - 1.0) * rho)))
 
-    def sample(self, r, t: float) -> RadialProfile:
+    def sample(self, r: npt.ArrayLike, t: float) -> RadialProfile:
         """Density, radial velocity, pressure and specific internal energy at radii ``r`` (>= 0).
 
         Ahead of the shock the gas is at rest at rho0 with p = 0 and e = 0; at the centre the
         density and velocity are 0 and the pressure is finite.
         """
-        r = np.abs(np.asarray(r, dtype=float))
+        radii = np.abs(np.asarray(r, dtype=float))
         shock, post = self.shock_radius(t), self.post_shock(t)
-        lam = r / shock
+        lam = radii / shock
         inside = lam < 1.0
-        rho = np.full(r.shape, self.rho0)
-        u, p, e = np.zeros(r.shape), np.zeros(r.shape), np.zeros(r.shape)
+        rho = np.full(radii.shape, self.rho0)
+        u, p, e = np.zeros(radii.shape), np.zeros(radii.shape), np.zeros(radii.shape)
         if inside.any():
             _, f, g, h = self.profiles(self._v_at(lam[inside]))
             rho[inside] = post.rho * g

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
+from ..arrays import FloatT
 from ..config import PAIR_SMOOTHING, _number
 from ..energy import ENERGY_EQUATIONS
 from ..integrators import INTEGRATORS
@@ -20,7 +21,7 @@ AXES = ("x", "y")
 #: how far (in lattice spacings) a block may stick out of a wall's half-plane (round-off)
 _INSIDE_SLACK = 1e-9
 
-DEFAULT_EFFECTS = {"artificial_viscosity": {}, "mirror_particles": {},
+DEFAULT_EFFECTS: dict[str, dict[str, Any]] = {"artificial_viscosity": {}, "mirror_particles": {},
                    "variable_smoothing_length": {}}
 #: the numeric parameters besides the spacing: what is allowed (those of fluid.FluidConfig)
 _NUMBERS = {
@@ -37,7 +38,8 @@ def _finite(name: str, value: Any) -> float:
     return _number(name, value, "a finite number", lambda v: True)
 
 
-def _keys(what: str, data: Any, required: tuple, optional: tuple) -> Mapping:
+def _keys(what: str, data: Any, required: tuple[str, ...], optional: tuple[str, ...]
+          ) -> Mapping[str, Any]:
     if not isinstance(data, Mapping):
         raise ConfigError(f"{what} = {data!r}: allowed is a mapping with keys "
                           f"{list(required + optional)}")
@@ -66,7 +68,7 @@ class GasBlock:
 
     FIELDS = ("x_start", "x_end", "y_start", "y_end", "rho", "p", "u", "v")
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("x_start", "x_end", "y_start", "y_end", "u", "v"):
             object.__setattr__(self, name, _finite(f"GasBlock.{name}", getattr(self, name)))
         for name in ("rho", "p"):
@@ -82,10 +84,10 @@ class GasBlock:
         data = _keys("blocks entry", data, cls.FIELDS[:6], ("u", "v"))
         return cls(**dict(data))
 
-    def to_mapping(self) -> dict:
+    def to_mapping(self) -> dict[str, float]:
         return {name: getattr(self, name) for name in self.FIELDS}
 
-    def corners(self):
+    def corners(self) -> tuple[tuple[float, float], ...]:
         return ((self.x_start, self.y_start), (self.x_end, self.y_start),
                 (self.x_start, self.y_end), (self.x_end, self.y_end))
 
@@ -97,11 +99,11 @@ class PlanarWall:
     gas) a :class:`fluid.WallPath` gives to ``PlanarSolver.advance``."""
 
     name: str
-    point: tuple
-    normal: tuple
+    point: tuple[float, float]
+    normal: tuple[float, float]
     motion: str = "fixed"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise ConfigError(f"walls entry name = {self.name!r}: allowed is a non-empty string")
         where = f"walls[{self.name!r}]"
@@ -122,11 +124,11 @@ class PlanarWall:
         data = _keys("walls entry", data, ("name", "point", "normal"), ("motion",))
         return cls(**dict(data))
 
-    def to_mapping(self) -> dict:
+    def to_mapping(self) -> dict[str, Any]:
         return {"name": self.name, "point": list(self.point), "normal": list(self.normal),
                 "motion": self.motion}
 
-    def distance(self, x: float, y: float) -> float:
+    def distance(self, x: FloatT, y: FloatT) -> FloatT:
         """Signed distance of (x, y) from the wall, positive on the gas side."""
         return (x - self.point[0]) * self.normal[0] + (y - self.point[1]) * self.normal[1]
 
@@ -163,13 +165,13 @@ class PlanarConfig:
         speed: a cold gas (Noh's implosion) has no sound speed to take a step from.
     """
 
-    blocks: tuple
+    blocks: Sequence[GasBlock]
     spacing: float
-    walls: tuple = ()
-    periodic: Any = field(default_factory=dict)
+    walls: Sequence[PlanarWall] = ()
+    periodic: Mapping[str, Sequence[float]] = field(default_factory=dict)
     gamma: float = 1.4
     kernel: str = "gaussian"
-    effects: Any = field(default_factory=lambda: dict(DEFAULT_EFFECTS))
+    effects: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: dict(DEFAULT_EFFECTS))
     courant: float = 0.3
     integrator: str = "ssp_rk2"
     h_factor: float = 1.3
@@ -180,7 +182,7 @@ class PlanarConfig:
     min_step_fraction: float = 1e-4
     max_substeps: int = 10_000_000
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         blocks = tuple(self.blocks)
         if not all(isinstance(b, GasBlock) for b in blocks):
             raise ConfigError(f"blocks = {self.blocks!r}: allowed is a sequence of GasBlock "
@@ -210,7 +212,7 @@ class PlanarConfig:
         object.__setattr__(self, "periodic", self._resolved_periodic())
         self._check_geometry()
 
-    def _resolved_effects(self) -> dict:
+    def _resolved_effects(self) -> dict[str, dict[str, Any]]:
         if not isinstance(self.effects, Mapping):
             raise ConfigError(f"effects = {self.effects!r}: allowed is a mapping of effect names "
                               f"({sorted(PLANAR_EFFECTS)}) to parameter mappings")
@@ -218,7 +220,7 @@ class PlanarConfig:
                                                                name).PARAMS, params)
                 for name, params in self.effects.items()}
 
-    def _resolved_periodic(self) -> dict:
+    def _resolved_periodic(self) -> dict[str, tuple[float, float]]:
         if not isinstance(self.periodic, Mapping):
             raise ConfigError(f"periodic = {self.periodic!r}: allowed is a mapping of 'x' and/or "
                               "'y' to [low, high]")
@@ -292,7 +294,7 @@ class PlanarConfig:
             kwargs[key] = tuple(cls_.from_mapping(e) for e in entries)
         return cls(**kwargs)
 
-    def to_mapping(self) -> dict:
+    def to_mapping(self) -> dict[str, Any]:
         """Plain-data form; ``PlanarConfig.from_mapping(cfg.to_mapping()) == cfg``."""
         out = {name: getattr(self, name) for name in self.__dataclass_fields__}
         out["blocks"] = [b.to_mapping() for b in self.blocks]

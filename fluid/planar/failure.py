@@ -3,19 +3,22 @@ its state and the likely cause (the causes of :mod:`fluid.failure`, in the plane
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
 from ..failure import CLOSE
+from .workspace import PlanarWorkspace
 
 
-def particle_state(ws, i: int) -> str:
+def particle_state(ws: PlanarWorkspace, i: int) -> str:
     return (f"particle {i} (x = {ws.x[i]:.6g} m, y = {ws.y[i]:.6g} m, rho = {ws.rho[i]:.4g} "
             f"kg/m3, u = {ws.vx[i]:.4g} m/s, v = {ws.vy[i]:.4g} m/s, p = {ws.p[i]:.4g} Pa, "
             f"e = {ws.e[i]:.4g} J/kg, h = {ws.h[i]:.4g} m)")
 
 
-def likely_causes(ws, i: int, wall_names, by_energy: bool) -> list:
+def likely_causes(ws: PlanarWorkspace, i: int, wall_names: Sequence[str], by_energy: bool
+                  ) -> list[str]:
     values = (ws.x[i], ws.y[i], ws.vx[i], ws.vy[i], ws.e[i], ws.rho[i], ws.h[i])
     if not all(math.isfinite(float(v)) for v in values):
         return ["its state is not finite (an earlier step overflowed: look for a wall driven "
@@ -47,7 +50,8 @@ def likely_causes(ws, i: int, wall_names, by_energy: bool) -> list:
     return causes
 
 
-def failure_message(ws, t: float, i: int, what: str, wall_names, by_energy: bool = False) -> str:
+def failure_message(ws: PlanarWorkspace, t: float, i: int, what: str, wall_names: Sequence[str],
+                    by_energy: bool = False) -> str:
     if i < 0 or i >= ws.n_real:
         return f"{what} at t = {t!r} s"
     causes = "; ".join(likely_causes(ws, i, wall_names, by_energy))

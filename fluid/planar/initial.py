@@ -1,18 +1,22 @@
 """Initial particles of the planar solver: the blocks' square lattices, or given arrays."""
 from __future__ import annotations
 
+from typing import Any, Iterable
+
 import numpy as np
 
+from ..arrays import FloatArray
 from ..params import ConfigError
+from .config import GasBlock
 
 #: arrays of an initial particle set (``h`` optional: h_factor times the spacing by default)
 FIELDS = ("x", "y", "u", "v", "rho", "e", "m")
 
 
-def lattice(blocks, spacing: float, gamma: float) -> dict:
+def lattice(blocks: Iterable[GasBlock], spacing: float, gamma: float) -> dict[str, FloatArray]:
     """Square lattices of spacing ``spacing`` at the cell centres of every block, mass
     rho spacing^2, e = p / ((gamma - 1) rho)."""
-    parts = {k: [] for k in FIELDS}
+    parts: dict[str, list[FloatArray]] = {k: [] for k in FIELDS}
     for block in blocks:
         nx = int(round((block.x_end - block.x_start) / spacing))
         ny = int(round((block.y_end - block.y_start) / spacing))
@@ -29,7 +33,7 @@ def lattice(blocks, spacing: float, gamma: float) -> dict:
     return {k: np.concatenate(v) for k, v in parts.items()}
 
 
-def checked_particles(particles, h_default: float) -> dict:
+def checked_particles(particles: Any, h_default: float) -> dict[str, FloatArray]:
     """Float copies of a given particle set (``FIELDS``, optional ``h``), or a ConfigError
     naming the array and what is allowed."""
     if not isinstance(particles, dict):

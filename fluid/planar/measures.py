@@ -4,26 +4,33 @@ alike (by particle positions and densities only)."""
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
+from ..arrays import FloatArray
+from ..noh import NohSolution
+from ..sedov import SedovSolution
 from ..verification import front_position, l1_error
 
 
-def radial_profile(r, values, width: float, r_max: float):
+def radial_profile(r: npt.ArrayLike, values: npt.ArrayLike, width: float, r_max: float
+                   ) -> tuple[FloatArray, FloatArray]:
     """``(centres, medians)`` of ``values`` in radial bins of ``width`` on [0, r_max] (bins
     without particles are left out): a profile robust to the scatter of single particles."""
-    r, values = np.asarray(r, dtype=float), np.asarray(values, dtype=float)
+    radii, samples = np.asarray(r, dtype=float), np.asarray(values, dtype=float)
     edges = np.arange(0.0, r_max + width, width)
-    index = np.digitize(r, edges) - 1
-    centres, medians = [], []
+    index = np.digitize(radii, edges) - 1
+    centres: list[float] = []
+    medians: list[float] = []
     for k in range(edges.size - 1):
         inside = index == k
         if inside.any():
             centres.append(0.5 * (edges[k] + edges[k + 1]))
-            medians.append(float(np.median(values[inside])))
+            medians.append(float(np.median(samples[inside])))
     return np.array(centres), np.array(medians)
 
 
-def noh_errors(x, y, rho, t: float, solution, spacing: float) -> dict:
+def noh_errors(x: FloatArray, y: FloatArray, rho: FloatArray, t: float, solution: NohSolution,
+               spacing: float) -> dict[str, float]:
     """Noh's implosion at time ``t``: the post-shock density (median over the particles with
     r in [R_s/4, 3 R_s/4], clear of the wall-heated centre and of the smeared shock) against
     the exact ``solution.post_shock_density``; the wall-heating dip (median over r < R_s/8);
@@ -47,7 +54,8 @@ def noh_errors(x, y, rho, t: float, solution, spacing: float) -> dict:
             "l1_rho": l1_error(rho[near], solution.sample(r[near], t).rho)}
 
 
-def sedov_errors(x, y, rho, t: float, solution, spacing: float) -> dict:
+def sedov_errors(x: FloatArray, y: FloatArray, rho: FloatArray, t: float,
+                 solution: SedovSolution, spacing: float) -> dict[str, float]:
     """Sedov's blast at time ``t``: the peak of the binned radial density profile (bins of one
     spacing) against the exact post-shock density; the shock radius (where that profile
     crosses the mid-level between its peak and the ambient density, scanning inwards); L1(rho)

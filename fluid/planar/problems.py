@@ -3,8 +3,11 @@ describes the initial state): Sod's tube in a periodic channel, a closed box, No
 and Sedov's blast, the last two on the lattices of PySPH's own examples."""
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
+from ..arrays import FloatArray
 from ..config import FluidConfig, GasRegion
 from .config import GasBlock, PlanarConfig, PlanarWall
 from .initial import lattice
@@ -29,13 +32,14 @@ SEDOV_SCHEME = {"pair_h": "harmonic", "energy_equation": "eq22",
                 "effects": {"artificial_viscosity": {"b": 2.0}, "variable_smoothing_length": {}}}
 
 
-def end_walls(x_left: float, x_right: float, moving_left: bool = False) -> tuple:
+def end_walls(x_left: float, x_right: float, moving_left: bool = False
+              ) -> tuple[PlanarWall, ...]:
     """Walls x = x_left (normal +x) and x = x_right (normal -x), named 'left' and 'right'."""
     return (PlanarWall("left", (x_left, 0.0), (1.0, 0.0), "moving" if moving_left else "fixed"),
             PlanarWall("right", (x_right, 0.0), (-1.0, 0.0)))
 
 
-def sod_channel(cells: int, height_cells: int = 20, **overrides) -> PlanarConfig:
+def sod_channel(cells: int, height_cells: int = 20, **overrides: Any) -> PlanarConfig:
     """Sod's tube (Toro's test 1) on [-0.5, 0.5] x [0, H], membrane at x = 0, walls at the ends,
     periodic across (in y); spacing 1/cells, H = height_cells spacings."""
     dx = 1.0 / cells
@@ -53,7 +57,7 @@ def sod_line(cells: int) -> FluidConfig:
                        n_particles=cells, spacing="equal_spacing")
 
 
-def closed_box(cells: int, rho: float = 1.0, p: float = 1.0, **overrides) -> PlanarConfig:
+def closed_box(cells: int, rho: float = 1.0, p: float = 1.0, **overrides: Any) -> PlanarConfig:
     """A unit square of gas at rest closed by four walls."""
     walls = end_walls(0.0, 1.0) + (PlanarWall("bottom", (0.0, 0.0), (0.0, 1.0)),
                                    PlanarWall("top", (0.0, 1.0), (0.0, -1.0)))
@@ -61,7 +65,7 @@ def closed_box(cells: int, rho: float = 1.0, p: float = 1.0, **overrides) -> Pla
                         walls=walls, **overrides)
 
 
-def noh(cells: int = 100, **overrides):
+def noh(cells: int = 100, **overrides: Any) -> tuple[PlanarConfig, dict[str, FloatArray]]:
     """Noh's implosion as in ``pysph.examples.gas_dynamics.noh``: a cells x cells lattice at
     the cell centres of [-1, 1]^2, rho = 1, speed 1 towards the origin, gamma = 5/3, free
     outer boundary, with :data:`NOH_SCHEME` unless ``overrides`` say otherwise.  Returns
@@ -76,7 +80,8 @@ def noh(cells: int = 100, **overrides):
     return config, particles
 
 
-def sedov(cells: int = 104, energy: float = 1.0, **overrides):
+def sedov(cells: int = 104, energy: float = 1.0, **overrides: Any
+          ) -> tuple[PlanarConfig, dict[str, FloatArray]]:
     """Sedov's blast as in ``pysph.examples.gas_dynamics.sedov``: a cells x cells lattice of
     spacing 1.04/cells with a particle at the origin (x, y in (k - cells/2 + 1) dx), rho = 1,
     gamma = 5/3, free outer boundary; ``energy`` deposited in the particles within 4.8 dx of

@@ -23,25 +23,31 @@ A wall without mirror ghosts (``mirror_particles`` off) has no push to read: its
 """
 from __future__ import annotations
 
+from typing import Any, Sequence
+
 import numpy as np
 
+from ..arrays import FloatArray
+from ..params import Param
 from .kernels import ghost_pressure_push
+from .workspace import PlanarWorkspace
 
 
 class PlanarWallPressure:
     """Base of the registry entries (``NEEDS_RATES``: the estimate reads the rates' wall force)."""
 
-    PARAMS = ()
+    PARAMS: tuple[Param, ...] = ()
     NEEDS_RATES = False
 
-    def __init__(self, params: dict, face_lengths):
+    def __init__(self, params: dict[str, Any], face_lengths: Sequence[float] | FloatArray
+                 ) -> None:
         self.params = params
         self.face_lengths = np.asarray(face_lengths, dtype=float)
 
-    def calibrate(self, ws) -> None:
+    def calibrate(self, ws: PlanarWorkspace) -> None:
         """Called once on the initial particle set (pairs, density and pressure current)."""
 
-    def load(self, ws, wall: int) -> float:  # pragma: no cover - interface
+    def load(self, ws: PlanarWorkspace, wall: int) -> float:  # pragma: no cover - interface
         raise NotImplementedError
 
 
@@ -50,7 +56,7 @@ class WholeForceLoad(PlanarWallPressure):
 
     NEEDS_RATES = True
 
-    def load(self, ws, wall: int) -> float:
+    def load(self, ws: PlanarWorkspace, wall: int) -> float:
         return float(ws.wall_force[wall, 0] * ws.walls[wall, 2]
                      + ws.wall_force[wall, 1] * ws.walls[wall, 3])
 
@@ -58,7 +64,7 @@ class WholeForceLoad(PlanarWallPressure):
 class GhostPressureLoad(PlanarWallPressure):
     """The normal push of the pressure term of (21) across the wall (mirror-ghost pairs)."""
 
-    def calibrate(self, ws) -> None:
+    def calibrate(self, ws: PlanarWorkspace) -> None:
         n_walls = ws.walls.shape[0]
         self.unit_push = np.ones(n_walls)
         self.has_ghosts = np.zeros(n_walls, dtype=bool)
@@ -70,12 +76,12 @@ class GhostPressureLoad(PlanarWallPressure):
         self.NEEDS_RATES = not self.has_ghosts.all()
         self._whole = WholeForceLoad({}, self.face_lengths)
 
-    def _push(self, ws, wall: int):
+    def _push(self, ws: PlanarWorkspace, wall: int) -> tuple[float, float]:
         p = ws.pairs
         return ghost_pressure_push(ws.m, ws.rho, ws.p_over_rho2, ws.n_real, p.i, p.j, p.dx, p.dy,
                                    p.f, p.count, ws.ghost_wall, ws.ghost_wall2, ws.walls, wall)
 
-    def load(self, ws, wall: int) -> float:
+    def load(self, ws: PlanarWorkspace, wall: int) -> float:
         if not self.has_ghosts[wall]:
             return self._whole.load(ws, wall)
         push, _ = self._push(ws, wall)
@@ -86,12 +92,13 @@ class GhostMeanPressureLoad(GhostPressureLoad):
     """The pressure term's push across the wall over its push at unit pressure now: the mean
     pressure of the mirrored gas (times the face length)."""
 
-    def load(self, ws, wall: int) -> float:
+    def load(self, ws: PlanarWorkspace, wall: int) -> float:
         if not self.has_ghosts[wall]:
             return self._whole.load(ws, wall)
         push, unit = self._push(ws, wall)
         return float(push / unit * self.face_lengths[wall]) if unit > 0.0 else 0.0
 
 
-PLANAR_WALL_PRESSURES = {"ghost_pressure": GhostPressureLoad, "ghost_mean_pressure": GhostMeanPressureLoad,
-                         "wall_force": WholeForceLoad}
+PLANAR_WALL_PRESSURES: dict[str, type[PlanarWallPressure]] = {
+    "ghost_pressure": GhostPressureLoad, "ghost_mean_pressure": GhostMeanPressureLoad,
+    "wall_force": WholeForceLoad}
