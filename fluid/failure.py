@@ -8,11 +8,14 @@ is driven into the gas, and a state that is no longer finite.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from .arrays import FloatArray
+
 if TYPE_CHECKING:
+    from .step_limits import FailureMessage
     from .workspace import Workspace
 
 SIDES = ("left", "right")
@@ -89,3 +92,23 @@ def failure_message(ws: Workspace, t: float, i: int, what: str, energy_equation:
         return f"{what} at t = {t!r} s"
     causes = "; ".join(likely_causes(ws, i, energy_equation, by_energy))
     return f"{what} at t = {t!r} s: {particle_state(ws, i)}. Likely cause: {causes}"
+
+
+#: what a compiled kernel raises on a state that is no longer physical
+ARITHMETIC_FAULTS = (ZeroDivisionError, FloatingPointError, OverflowError)
+
+
+class ParticleDensities(Protocol):
+    """The part of a solver's workspace :func:`arithmetic_fault` reads."""
+
+    rho: FloatArray
+    n_real: int
+
+
+def arithmetic_fault(exc: ArithmeticError, ws: ParticleDensities, t: float,
+                     failure: FailureMessage) -> SimulationError:
+    """The error to raise for an arithmetic fault in a right-hand-side evaluation at time
+    ``t``, about the real particle of lowest density."""
+    thinnest = int(np.argmin(ws.rho[:ws.n_real]))
+    return SimulationError(failure(f"{type(exc).__name__} ({exc}) in a right-hand-side evaluation: "
+                                   "the state is no longer physical", t, thinnest))

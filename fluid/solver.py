@@ -19,13 +19,13 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .compiled import cfl_step, pressure_force
 from .config import PAIR_SMOOTHING, SELF_PAIR_H, FluidConfig
 from .conservative_step import StageRecord
-from .compiled import cfl_step, pressure_force
 from .density import DENSITY_MODELS
 from .effects import EFFECTS, ArtificialViscosity
 from .energy import ENERGY_EQUATIONS
-from .failure import SimulationError, failure_message
+from .failure import ARITHMETIC_FAULTS, SimulationError, arithmetic_fault, failure_message
 from .initial import place_particles
 from .integrators import INTEGRATORS
 from .kernels import KERNELS
@@ -324,11 +324,8 @@ class SPHSolver:
         try:
             self._particle_set()
             self._rates()
-        except (ZeroDivisionError, FloatingPointError, OverflowError) as exc:
-            thinnest = int(np.argmin(self._ws.rho[:self._ws.n_real]))
-            raise SimulationError(self._failure(
-                f"{type(exc).__name__} ({exc}) in a right-hand-side evaluation: the state is no "
-                "longer physical", t, thinnest)) from exc
+        except ARITHMETIC_FAULTS as exc:
+            raise arithmetic_fault(exc, self._ws, t, self._failure) from exc
 
     def _failure(self, what: str, t: float, particle: int, by_energy: bool = False) -> str:
         return failure_message(self._ws, t, particle, what, self.config.energy_equation,

@@ -12,23 +12,24 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Mapping
+from typing import Any, Callable, Mapping, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
+from ..arrays import FloatArray
 from ..config import PAIR_SMOOTHING
 from ..core_kernels import equation_of_state
 from ..energy import ENERGY_EQUATIONS
-from ..failure import SimulationError
+from ..failure import ARITHMETIC_FAULTS, SimulationError, arithmetic_fault
 from ..integrators import INTEGRATORS
 from ..kernels import KERNELS
 from ..params import ConfigError
-from ..solver import SPHSolver
 from ..step_kernels import ENERGY_LIMIT, time_step
 from ..step_limits import check_step
 from ..walls import WallPath
 from .config import AXES, PlanarConfig
-from .effects import PLANAR_EFFECTS, PlanarSetup
+from .effects import PLANAR_EFFECTS, PlanarSetup, pressure_pass_terms
 from .failure import failure_message
 from .geometry import face_lengths, perpendicular_pairs
 from .initial import checked_particles, lattice
@@ -38,6 +39,7 @@ from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
 _STATE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "p", "c")
+Result = TypeVar("Result")
 
 
 class PlanarSolver:
@@ -52,7 +54,8 @@ class PlanarSolver:
         defaults to ``h_factor`` times the configured spacing.
     """
 
-    def __init__(self, config: PlanarConfig, particles: dict | None = None):
+    def __init__(self, config: PlanarConfig, particles: dict[str, npt.ArrayLike] | None = None
+                 ) -> None:
         if not isinstance(config, PlanarConfig):
             raise ConfigError(f"config = {config!r}: allowed is a PlanarConfig "
                               "(use PlanarConfig.from_mapping for plain data)")
@@ -69,7 +72,7 @@ class PlanarSolver:
         self._moving = tuple(w.motion == "moving" for w in walls)
         self._base = np.array([w.point for w in walls], dtype=float).reshape(len(walls), 2)
         low = [config.periodic.get(a, (0.0, 0.0))[0] for a in AXES]
-        period = [np.subtract(*config.periodic[a][::-1]) if a in config.periodic else 0.0
+        period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0
                   for a in AXES]
         ws = PlanarWorkspace(n, 64, [(*w.point, *w.normal, 0.0) for w in walls],
                              perpendicular_pairs(walls), low, period)
@@ -91,13 +94,14 @@ class PlanarSolver:
                    for name, params in config.effects.items()]
         self._phase = {phase: [(name, eff) for name, eff in effects if eff.PHASE == phase]
                        for phase in ("smoothing", "ghosts", "rates")}
-        fused = [(name, eff) for name, eff in self._phase["rates"] if getattr(eff, "FUSED", 0)]
-        self._fused = dict(fused)
+        fused = [(name, eff) for name, eff in self._phase["rates"] if eff.FUSED]
+        self._pressure_pass = pressure_pass_terms(dict(fused))
         self._fused_names = ("pressure",) + tuple(name for name, _ in fused)
         self._separate_rates = [item for item in self._phase["rates"] if item not in fused]
         self.t = 0.0
         self.steps = 0
-        self._evaluations, self._seconds = {}, {}
+        self._evaluations: dict[str, int] = {}
+        self._seconds: dict[str, float] = {}
         n_walls = len(walls)
         self._wall_work = np.zeros(n_walls)
         self._wall_impulse = np.zeros((n_walls, 2))
@@ -111,7 +115,7 @@ class PlanarSolver:
         self._load.calibrate(ws)
 
     # ------------------------------------------------------------------ evaluation
-    def _timed(self, names, fn, *args):
+    def _timed(self, names: tuple[str, ...], fn: Callable[..., Result], *args: Any) -> Result:
         start = time.perf_counter()
         result = fn(*args)
         key = "+".join(names)
@@ -145,24 +149,26 @@ class PlanarSolver:
 
     def _rates(self) -> None:
         ws, p = self._ws, self._ws.pairs
-        av = self._fused.get("artificial_viscosity")
-        heat = self._fused.get("heat_conduction")
         self._timed(self._fused_names, pair_rates, ws.ax, ws.ay, ws.dedt, ws.signal, ws.m, ws.vx,
                     ws.vy, ws.rho, ws.c, ws.h, ws.e, ws.p, ws.p_over_rho2, self._own_share,
-                    ws.n_real, p.i, p.j, p.dx, p.dy, p.f, p.count, ws.pair_h_id, av is not None,
-                    *((av.a, av.b, av.phi_factor) if av else (0.0, 0.0, 1.0)), heat is not None,
-                    *((heat.alpha, heat.alpha_pressure) if heat else (0.0, 0.0)), ws.ghost_wall,
-                    ws.ghost_wall2, ws.walls, ws.wall_force, ws.wall_power)
+                    ws.n_real, p.i, p.j, p.dx, p.dy, p.f, p.count, ws.pair_h_id,
+                    *self._pressure_pass, ws.ghost_wall, ws.ghost_wall2, ws.walls, ws.wall_force,
+                    ws.wall_power)
         for name, eff in self._separate_rates:
             self._timed((name,), eff.apply, ws)
 
-    #: particle set and rates; an arithmetic fault in a kernel becomes a SimulationError
-    _evaluate_stage = SPHSolver._evaluate_stage
+    def _evaluate_stage(self, t: float) -> None:
+        """Particle set and rates; an arithmetic fault in a kernel becomes a SimulationError."""
+        try:
+            self._particle_set()
+            self._rates()
+        except ARITHMETIC_FAULTS as exc:
+            raise arithmetic_fault(exc, self._ws, t, self._failure) from exc
 
     def _failure(self, what: str, t: float, particle: int, by_energy: bool = False) -> str:
         return failure_message(self._ws, t, particle, what, self._wall_names, by_energy)
 
-    def _set_walls(self, t: float, paths) -> None:
+    def _set_walls(self, t: float, paths: Mapping[int, WallPath]) -> None:
         ws = self._ws
         for w, path in paths.items():
             q, v = path.at(t)
@@ -170,7 +176,8 @@ class PlanarSolver:
             ws.walls[w, 4] = v
 
     # ------------------------------------------------------------------ time stepping
-    def _checked_paths(self, t_end: float, walls) -> dict:
+    def _checked_paths(self, t_end: float, walls: Mapping[str, WallPath] | None
+                       ) -> dict[int, WallPath]:
         walls = {} if walls is None else walls
         if not isinstance(walls, Mapping):
             raise ConfigError(f"walls = {walls!r}: allowed is a mapping of moving wall names to "
@@ -237,7 +244,7 @@ class PlanarSolver:
         self._particle_set_current = True
         return taken
 
-    def _step(self, t0: float, t_end: float, closing: dict):
+    def _step(self, t0: float, t_end: float, closing: Mapping[int, float]) -> tuple[float, bool]:
         """The step from the first stage's rates, its limits and the landing on ``t_end``."""
         ws, config = self._ws, self.config
         # the planar solver limits its step by (26) and the energy criterion, not by the force one
@@ -264,7 +271,7 @@ class PlanarSolver:
             return remaining, True
         return (0.5 * remaining if 2.0 * dt > remaining else dt), False
 
-    def _accumulate_load_work(self, weight_dt: float, paths: dict) -> None:
+    def _accumulate_load_work(self, weight_dt: float, paths: Mapping[int, WallPath]) -> None:
         """Add a stage's load times the wall's velocity into the gas (the interface's view of
         the wall's work on the gas)."""
         for w in paths:
@@ -305,14 +312,14 @@ class PlanarSolver:
         q = float(np.dot(ws.walls[w, 0:2] - self._base[w], ws.walls[w, 2:4]))
         return q, float(ws.walls[w, 4])
 
-    def fields(self) -> dict:
+    def fields(self) -> dict[str, FloatArray]:
         """Copies of the real particles' x, y, u, v, rho, p, e, h, m."""
         ws, n = self._ws, self._ws.n_real
         return {key: getattr(ws, name)[:n].copy() for key, name in
                 (("x", "x"), ("y", "y"), ("u", "vx"), ("v", "vy"), ("rho", "rho"), ("p", "p"),
                  ("e", "e"), ("h", "h"), ("m", "m"))}
 
-    def diagnostics(self) -> dict:
+    def diagnostics(self) -> dict[str, Any]:
         """Conserved sums, extrema, steps, wall exchanges and per-component evaluations.
 
         Per wall ``<name>``: ``wall_work_<name>`` and ``wall_impulse_x/y_<name>`` [J/m, N s/m]
@@ -349,7 +356,7 @@ class PlanarSolver:
         return out
 
     # ------------------------------------------------------------------ state
-    def save_state(self) -> dict:
+    def save_state(self) -> dict[str, Any]:
         """Deep copy of everything that affects later results (and of the counters)."""
         ws, n = self._ws, self._ws.n_real
         return {"arrays": {k: getattr(ws, k)[:n].copy() for k in _STATE_ARRAYS},
@@ -360,7 +367,7 @@ class PlanarSolver:
                 "wall_load_work": self._wall_load_work.copy(),
                 "evaluations": dict(self._evaluations), "seconds": dict(self._seconds)}
 
-    def restore_state(self, state: dict) -> None:
+    def restore_state(self, state: Mapping[str, Any]) -> None:
         """Return to a state from :meth:`save_state`; the next advance repeats bit for bit."""
         ws, n = self._ws, self._ws.n_real
         for k, values in state["arrays"].items():
