@@ -49,7 +49,7 @@ class PlanarArtificialViscosity(PlanarEffect):
         self.b: float = params["b"]
         self.phi_factor: float = params["phi_factor"]
 
-    def apply(self, ws: PlanarWorkspace) -> None:  # pragma: no cover - evaluated by the pressure kernel
+    def apply(self, ws: PlanarWorkspace) -> None:  # pragma: no cover - run by pair_rates
         raise RuntimeError("the artificial viscosity is evaluated with the pressure term")
 
 
@@ -105,7 +105,7 @@ class PlanarHeatConduction(PlanarEffect):
         self.alpha: float = params["alpha"]
         self.alpha_pressure: float = params["alpha_pressure"]
 
-    def apply(self, ws: PlanarWorkspace) -> None:  # pragma: no cover - evaluated by the pressure kernel
+    def apply(self, ws: PlanarWorkspace) -> None:  # pragma: no cover - run by pair_rates
         raise RuntimeError("the heat conduction is evaluated with the pressure term")
 
 
