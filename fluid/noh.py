@@ -11,6 +11,7 @@ u = -u0, p = 0.  For gamma = 5/3 in 2D: post-shock density 16, pressure 16/3, sh
 Numerical solutions dip below the post-shock density at the origin ("wall heating": the entropy
 made by the start-up of the shock stays with the first particles).
 """
+
 from __future__ import annotations
 
 import math
@@ -24,14 +25,16 @@ from .sedov import RadialProfile
 class NohSolution:
     """Noh's implosion in ``geometry`` j = 1, 2 or 3 with inflow speed ``u0`` and density ``rho0``."""
 
-    def __init__(self, gamma: float = 5.0 / 3.0, geometry: int = 2, u0: float = 1.0,
-                 rho0: float = 1.0) -> None:
+    def __init__(self, gamma: float = 5.0 / 3.0, geometry: int = 2, u0: float = 1.0, rho0: float = 1.0) -> None:
         if geometry not in (1, 2, 3):
-            raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), "
-                             "3 (spherical)")
+            raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), 3 (spherical)")
         for name, value, low in (("gamma", gamma, 1.0), ("u0", u0, 0.0), ("rho0", rho0, 0.0)):
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not math.isfinite(value) or value <= low:
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not math.isfinite(value)
+                or value <= low
+            ):
                 raise ValueError(f"{name} = {value!r}: allowed is a finite number > {low:g}")
         self.gamma, self.j, self.u0, self.rho0 = float(gamma), geometry, float(u0), float(rho0)
 
@@ -45,7 +48,7 @@ class NohSolution:
 
     @property
     def post_shock_pressure(self) -> float:
-        return (self.gamma - 1.0) * self.post_shock_density * 0.5 * self.u0 ** 2
+        return (self.gamma - 1.0) * self.post_shock_density * 0.5 * self.u0**2
 
     def shock_radius(self, t: float) -> float:
         return self.shock_speed * t
@@ -59,5 +62,5 @@ class NohSolution:
         rho = np.where(inside, self.post_shock_density, stream)
         u = np.where(inside, 0.0, -self.u0)
         p = np.where(inside, self.post_shock_pressure, 0.0)
-        e = np.where(inside, 0.5 * self.u0 ** 2, 0.0)
+        e = np.where(inside, 0.5 * self.u0**2, 0.0)
         return RadialProfile(rho, u, p, e)

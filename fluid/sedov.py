@@ -28,6 +28,7 @@ shock).  The energy constant is the energy integral over the self-similar profil
 with A_j = 2, 2 pi, 4 pi (the energy of a planar blast counts both sides of the plane), so
 E = alpha rho0 r_s^(j+2) / t^2.  It is evaluated by adaptive quadrature.
 """
+
 from __future__ import annotations
 
 import math
@@ -56,8 +57,7 @@ class RadialProfile(NamedTuple):
 
 
 def _positive(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or value <= 0:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
         raise ValueError(f"{name} = {value!r}: allowed is a finite number > 0")
     return float(value)
 
@@ -66,22 +66,19 @@ class SedovSolution:
     """The blast wave of energy ``energy`` (per unit area / length / total, for j = 1 / 2 / 3)
     in gas of density ``rho0`` with ratio of specific heats ``gamma`` in (1, 2)."""
 
-    def __init__(self, gamma: float, geometry: int = 2, energy: float = 1.0, rho0: float = 1.0
-                 ) -> None:
+    def __init__(self, gamma: float, geometry: int = 2, energy: float = 1.0, rho0: float = 1.0) -> None:
         if geometry not in _SURFACE:
-            raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), "
-                             "3 (spherical)")
-        if isinstance(gamma, bool) or not isinstance(gamma, (int, float)) \
-                or not 1.0 < gamma < 2.0:
-            raise ValueError(f"gamma = {gamma!r}: allowed is a number in (1, 2) (the standard "
-                             "case of the closed-form solution)")
+            raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), 3 (spherical)")
+        if isinstance(gamma, bool) or not isinstance(gamma, (int, float)) or not 1.0 < gamma < 2.0:
+            raise ValueError(
+                f"gamma = {gamma!r}: allowed is a number in (1, 2) (the standard case of the closed-form solution)"
+            )
         self.gamma, self.j = float(gamma), geometry
         self.energy, self.rho0 = _positive("energy", energy), _positive("rho0", rho0)
         g, j = self.gamma, float(geometry)
         self._a0 = 2.0 / (j + 2.0)
         self._a2 = (1.0 - g) / (2.0 * (g - 1.0) + j)
-        self._a1 = (j + 2.0) * g / (2.0 + j * (g - 1.0)) * (
-            2.0 * j * (2.0 - g) / (g * (j + 2.0) ** 2) - self._a2)
+        self._a1 = (j + 2.0) * g / (2.0 + j * (g - 1.0)) * (2.0 * j * (2.0 - g) / (g * (j + 2.0) ** 2) - self._a2)
         self._a3 = j / (2.0 * (g - 1.0) + j)
         self._a4 = self._a1 * (j + 2.0) / (2.0 - g)
         self._a5 = 2.0 / (g - 2.0)
@@ -95,15 +92,19 @@ class SedovSolution:
 
     # ------------------------------------------------------------------ self-similar profiles
     def _x(self, v: FloatT) -> tuple[FloatT, FloatT, FloatT, FloatT]:
-        return (self._a * v, self._b * (self._c * v - 1.0), self._d * (1.0 - self._e * v),
-                self._b * (1.0 - self._c * v / self.gamma))
+        return (
+            self._a * v,
+            self._b * (self._c * v - 1.0),
+            self._d * (1.0 - self._e * v),
+            self._b * (1.0 - self._c * v / self.gamma),
+        )
 
     def profiles(self, v: npt.ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """``(lambda, f, g, h)`` at parameter values ``v`` in [v_centre, v_shock]."""
         x1, x2, x3, x4 = self._x(np.asarray(v, dtype=float))
         with np.errstate(divide="ignore"):  # x2 = 0 at the centre: lambda = 0, g = 0
-            lam = x1 ** -self._a0 * x2 ** -self._a2 * x3 ** -self._a1
-            g = x2 ** self._a3 * x3 ** self._a4 * x4 ** self._a5
+            lam = x1**-self._a0 * x2**-self._a2 * x3**-self._a1
+            g = x2**self._a3 * x3**self._a4 * x4**self._a5
         h = x1 ** (self._a0 * self.j) * x3 ** (self._a4 - 2.0 * self._a1) * x4 ** (1.0 + self._a5)
         return lam, x1 * lam, g, h
 
@@ -131,16 +132,15 @@ class SedovSolution:
         scale = k / (self._b * self._c)  # dV/ds = scale s^(k-1)
 
         def integrand(s: float) -> float:
-            sk = s ** k
+            sk = s**k
             x1, _, x3, x4 = self._x((1.0 + sk / self._b) / self._c)
-            lam_over_s = x1 ** -self._a0 * x3 ** -self._a1
+            lam_over_s = x1**-self._a0 * x3**-self._a1
             lam = lam_over_s * s
-            g = sk ** self._a3 * x3 ** self._a4 * x4 ** self._a5
-            h = x1 ** (self._a0 * self.j) * x3 ** (self._a4 - 2.0 * self._a1) \
-                * x4 ** (1.0 + self._a5)
-            dlam_ds = lam_over_s * (1.0 + sk * scale * (-self._a0 * self._a / x1
-                                                       + self._a1 * self._d * self._e / x3))
+            g = sk**self._a3 * x3**self._a4 * x4**self._a5
+            h = x1 ** (self._a0 * self.j) * x3 ** (self._a4 - 2.0 * self._a1) * x4 ** (1.0 + self._a5)
+            dlam_ds = lam_over_s * (1.0 + sk * scale * (-self._a0 * self._a / x1 + self._a1 * self._d * self._e / x3))
             return (g * (x1 * lam) ** 2 + h) * lam ** (self.j - 1) * dlam_ds
+
         value, _ = quad(integrand, 0.0, 1.0, limit=400, epsabs=0.0, epsrel=1e-13)
         return value
 
@@ -154,8 +154,7 @@ class SedovSolution:
     def shock_radius(self, t: float) -> float:
         """r_s(t) = (E / (alpha rho0))^(1/(j+2)) t^(2/(j+2))."""
         t = _positive("t", t)
-        return (self.energy / (self.alpha * self.rho0)) ** (1.0 / (self.j + 2)) \
-            * t ** (2.0 / (self.j + 2))
+        return (self.energy / (self.alpha * self.rho0)) ** (1.0 / (self.j + 2)) * t ** (2.0 / (self.j + 2))
 
     def shock_speed(self, t: float) -> float:
         return 2.0 * self.shock_radius(t) / ((self.j + 2) * t)
@@ -165,8 +164,9 @@ class SedovSolution:
         g, speed = self.gamma, self.shock_speed(t)
         rho = self.rho0 * (g + 1.0) / (g - 1.0)
         p = 2.0 * self.rho0 * speed * speed / (g + 1.0)
-        return RadialProfile(np.array(rho), np.array(2.0 * speed / (g + 1.0)), np.array(p),
-                            np.array(p / ((g - 1.0) * rho)))
+        return RadialProfile(
+            np.array(rho), np.array(2.0 * speed / (g + 1.0)), np.array(p), np.array(p / ((g - 1.0) * rho))
+        )
 
     def sample(self, r: npt.ArrayLike, t: float) -> RadialProfile:
         """Density, radial velocity, pressure and specific internal energy at radii ``r`` (>= 0).
@@ -186,6 +186,5 @@ class SedovSolution:
             u[inside] = post.u * f
             p[inside] = post.p * h
             with np.errstate(divide="ignore", invalid="ignore"):
-                e[inside] = np.where(g > 0.0, p[inside] / ((self.gamma - 1.0) * rho[inside]),
-                                     np.inf)
+                e[inside] = np.where(g > 0.0, p[inside] / ((self.gamma - 1.0) * rho[inside]), np.inf)
         return RadialProfile(rho, u, p, e)

@@ -4,10 +4,10 @@ A gas in the plane between straight walls (fixed or moving along their normal, m
 the repulsive force (27)) and/or periodic, with free boundaries elsewhere; the kernels, density,
 energy equations, integrators and parameters of :mod:`fluid`.
 """
+
 from .config import GasBlock, PlanarConfig, PlanarWall
 from .effects import PLANAR_EFFECTS
 from .solver import PlanarSolver
 from .wall_load import PLANAR_WALL_PRESSURES
 
-__all__ = ["GasBlock", "PlanarConfig", "PlanarWall", "PlanarSolver", "PLANAR_EFFECTS",
-           "PLANAR_WALL_PRESSURES"]
+__all__ = ["GasBlock", "PlanarConfig", "PlanarWall", "PlanarSolver", "PLANAR_EFFECTS", "PLANAR_WALL_PRESSURES"]

@@ -1,6 +1,7 @@
 """Configuration of the planar solver as data: :class:`GasBlock`, :class:`PlanarWall`,
 :class:`PlanarConfig` and their mappings (validated: errors name the key, the value and what is
 allowed)."""
+
 from __future__ import annotations
 
 import math
@@ -21,16 +22,18 @@ AXES = ("x", "y")
 #: how far (in lattice spacings) a block may stick out of a wall's half-plane (round-off)
 _INSIDE_SLACK = 1e-9
 
-DEFAULT_EFFECTS: dict[str, dict[str, Any]] = {"artificial_viscosity": {}, "mirror_particles": {},
-                   "variable_smoothing_length": {}}
+DEFAULT_EFFECTS: dict[str, dict[str, Any]] = {
+    "artificial_viscosity": {},
+    "mirror_particles": {},
+    "variable_smoothing_length": {},
+}
 #: the numeric parameters besides the spacing: what is allowed (those of fluid.FluidConfig)
 _NUMBERS = {
     "gamma": ("a number > 1", lambda v: v > 1),
     "courant": ("a number in (0, 1]", lambda v: 0 < v <= 1),
     "h_factor": ("a number in (0.5, 10]", lambda v: 0.5 < v <= 10),
     "energy_step_factor": ("a number in (0, 1]", lambda v: 0 < v <= 1),
-    "min_step_fraction": ("a number in [0, 1) (0: never stop on a small step)",
-                          lambda v: 0 <= v < 1),
+    "min_step_fraction": ("a number in [0, 1) (0: never stop on a small step)", lambda v: 0 <= v < 1),
 }
 
 
@@ -38,11 +41,9 @@ def _finite(name: str, value: Any) -> float:
     return _number(name, value, "a finite number", lambda v: True)
 
 
-def _keys(what: str, data: Any, required: tuple[str, ...], optional: tuple[str, ...]
-          ) -> Mapping[str, Any]:
+def _keys(what: str, data: Any, required: tuple[str, ...], optional: tuple[str, ...]) -> Mapping[str, Any]:
     if not isinstance(data, Mapping):
-        raise ConfigError(f"{what} = {data!r}: allowed is a mapping with keys "
-                          f"{list(required + optional)}")
+        raise ConfigError(f"{what} = {data!r}: allowed is a mapping with keys {list(required + optional)}")
     unknown = sorted(set(data) - set(required) - set(optional))
     if unknown:
         raise ConfigError(f"{what} key {unknown[0]!r}: allowed are {list(required + optional)}")
@@ -72,12 +73,14 @@ class GasBlock:
         for name in ("x_start", "x_end", "y_start", "y_end", "u", "v"):
             object.__setattr__(self, name, _finite(f"GasBlock.{name}", getattr(self, name)))
         for name in ("rho", "p"):
-            object.__setattr__(self, name, _number(f"GasBlock.{name}", getattr(self, name),
-                                                   "a number > 0", lambda v: v > 0))
+            object.__setattr__(
+                self, name, _number(f"GasBlock.{name}", getattr(self, name), "a number > 0", lambda v: v > 0)
+            )
         for low, high in (("x_start", "x_end"), ("y_start", "y_end")):
             if getattr(self, high) <= getattr(self, low):
-                raise ConfigError(f"GasBlock.{high} = {getattr(self, high)!r}: allowed is a "
-                                  f"number > {low} = {getattr(self, low)!r}")
+                raise ConfigError(
+                    f"GasBlock.{high} = {getattr(self, high)!r}: allowed is a number > {low} = {getattr(self, low)!r}"
+                )
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> "GasBlock":
@@ -88,8 +91,12 @@ class GasBlock:
         return {name: getattr(self, name) for name in self.FIELDS}
 
     def corners(self) -> tuple[tuple[float, float], ...]:
-        return ((self.x_start, self.y_start), (self.x_end, self.y_start),
-                (self.x_start, self.y_end), (self.x_end, self.y_end))
+        return (
+            (self.x_start, self.y_start),
+            (self.x_end, self.y_start),
+            (self.x_start, self.y_end),
+            (self.x_end, self.y_end),
+        )
 
 
 @dataclass(frozen=True)
@@ -125,8 +132,7 @@ class PlanarWall:
         return cls(**dict(data))
 
     def to_mapping(self) -> dict[str, Any]:
-        return {"name": self.name, "point": list(self.point), "normal": list(self.normal),
-                "motion": self.motion}
+        return {"name": self.name, "point": list(self.point), "normal": list(self.normal), "motion": self.motion}
 
     def distance(self, x: FloatT, y: FloatT) -> FloatT:
         """Signed distance of (x, y) from the wall, positive on the gas side."""
@@ -185,8 +191,10 @@ class PlanarConfig:
     def __post_init__(self) -> None:
         blocks = tuple(self.blocks)
         if not all(isinstance(b, GasBlock) for b in blocks):
-            raise ConfigError(f"blocks = {self.blocks!r}: allowed is a sequence of GasBlock "
-                              "(empty when the solver is given its particles)")
+            raise ConfigError(
+                f"blocks = {self.blocks!r}: allowed is a sequence of GasBlock "
+                "(empty when the solver is given its particles)"
+            )
         object.__setattr__(self, "blocks", blocks)
         dx = _number("spacing", self.spacing, "a number > 0", lambda v: v > 0)
         object.__setattr__(self, "spacing", dx)
@@ -199,8 +207,7 @@ class PlanarConfig:
         object.__setattr__(self, "walls", walls)
         for name, (allowed, ok) in _NUMBERS.items():
             object.__setattr__(self, name, _number(name, getattr(self, name), allowed, ok))
-        if isinstance(self.max_substeps, bool) or not isinstance(self.max_substeps, int) \
-                or self.max_substeps < 1:
+        if isinstance(self.max_substeps, bool) or not isinstance(self.max_substeps, int) or self.max_substeps < 1:
             raise ConfigError(f"max_substeps = {self.max_substeps!r}: allowed is an integer >= 1")
         if self.pair_h not in PAIR_SMOOTHING:
             raise ConfigError(f"pair_h = {self.pair_h!r}: allowed are {sorted(PAIR_SMOOTHING)}")
@@ -214,22 +221,23 @@ class PlanarConfig:
 
     def _resolved_effects(self) -> dict[str, dict[str, Any]]:
         if not isinstance(self.effects, Mapping):
-            raise ConfigError(f"effects = {self.effects!r}: allowed is a mapping of effect names "
-                              f"({sorted(PLANAR_EFFECTS)}) to parameter mappings")
-        return {name: resolve_params(f"effects.{name}", lookup(PLANAR_EFFECTS, "effects key",
-                                                               name).PARAMS, params)
-                for name, params in self.effects.items()}
+            raise ConfigError(
+                f"effects = {self.effects!r}: allowed is a mapping of effect names "
+                f"({sorted(PLANAR_EFFECTS)}) to parameter mappings"
+            )
+        return {
+            name: resolve_params(f"effects.{name}", lookup(PLANAR_EFFECTS, "effects key", name).PARAMS, params)
+            for name, params in self.effects.items()
+        }
 
     def _resolved_periodic(self) -> dict[str, tuple[float, float]]:
         if not isinstance(self.periodic, Mapping):
-            raise ConfigError(f"periodic = {self.periodic!r}: allowed is a mapping of 'x' and/or "
-                              "'y' to [low, high]")
+            raise ConfigError(f"periodic = {self.periodic!r}: allowed is a mapping of 'x' and/or 'y' to [low, high]")
         resolved = {}
         for axis, bounds in self.periodic.items():
             if axis not in AXES:
                 raise ConfigError(f"periodic key {axis!r}: allowed are {list(AXES)}")
-            if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") \
-                    or len(bounds) != 2:
+            if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") or len(bounds) != 2:
                 raise ConfigError(f"periodic.{axis} = {bounds!r}: allowed is [low, high]")
             low, high = (_finite(f"periodic.{axis}", b) for b in bounds)
             if high <= low:
@@ -240,38 +248,45 @@ class PlanarConfig:
     def _check_geometry(self) -> None:
         dx = self.spacing
         for k, block in enumerate(self.blocks):
-            for axis, low, high in (("x", block.x_start, block.x_end),
-                                    ("y", block.y_start, block.y_end)):
+            for axis, low, high in (("x", block.x_start, block.x_end), ("y", block.y_start, block.y_end)):
                 cells = (high - low) / dx
                 if abs(cells - round(cells)) > 1e-6 or round(cells) < 1:
-                    raise ConfigError(f"blocks[{k}] extent in {axis} = {high - low!r}: allowed "
-                                      f"is a whole number of spacings ({dx!r})")
+                    raise ConfigError(
+                        f"blocks[{k}] extent in {axis} = {high - low!r}: allowed is a whole number of spacings ({dx!r})"
+                    )
                 if axis in self.periodic:
                     p_low, p_high = self.periodic[axis]
                     if low < p_low - _INSIDE_SLACK * dx or high > p_high + _INSIDE_SLACK * dx:
-                        raise ConfigError(f"blocks[{k}] {axis} range [{low!r}, {high!r}]: "
-                                          f"allowed is within periodic.{axis} = "
-                                          f"[{p_low!r}, {p_high!r}]")
+                        raise ConfigError(
+                            f"blocks[{k}] {axis} range [{low!r}, {high!r}]: "
+                            f"allowed is within periodic.{axis} = "
+                            f"[{p_low!r}, {p_high!r}]"
+                        )
             for wall in self.walls:
                 if any(wall.distance(*c) < -_INSIDE_SLACK * dx for c in block.corners()):
-                    raise ConfigError(f"blocks[{k}] = {block.to_mapping()!r}: allowed is a block "
-                                      f"on the gas side of wall {wall.name!r}")
+                    raise ConfigError(
+                        f"blocks[{k}] = {block.to_mapping()!r}: allowed is a block "
+                        f"on the gas side of wall {wall.name!r}"
+                    )
             for m in range(k):
                 other = self.blocks[m]
-                if min(block.x_end, other.x_end) - max(block.x_start, other.x_start) > 1e-9 * dx \
-                        and min(block.y_end, other.y_end) - max(block.y_start, other.y_start) \
-                        > 1e-9 * dx:
-                    raise ConfigError(f"blocks[{k}] overlaps blocks[{m}]: allowed are "
-                                      "non-overlapping blocks")
+                if (
+                    min(block.x_end, other.x_end) - max(block.x_start, other.x_start) > 1e-9 * dx
+                    and min(block.y_end, other.y_end) - max(block.y_start, other.y_start) > 1e-9 * dx
+                ):
+                    raise ConfigError(f"blocks[{k}] overlaps blocks[{m}]: allowed are non-overlapping blocks")
         for axis, (low, high) in self.periodic.items():
             cells = (high - low) / dx
             if abs(cells - round(cells)) > 1e-6:
-                raise ConfigError(f"periodic.{axis} period {high - low!r}: allowed is a whole "
-                                  f"number of spacings ({dx!r})")
+                raise ConfigError(
+                    f"periodic.{axis} period {high - low!r}: allowed is a whole number of spacings ({dx!r})"
+                )
             support = KERNELS[self.kernel].SUPPORT * self.h_factor * dx
             if high - low <= 2.0 * support:
-                raise ConfigError(f"periodic.{axis} period {high - low!r}: allowed is more than "
-                                  f"twice the kernel support {support:.4g} m")
+                raise ConfigError(
+                    f"periodic.{axis} period {high - low!r}: allowed is more than "
+                    f"twice the kernel support {support:.4g} m"
+                )
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> "PlanarConfig":
@@ -281,8 +296,7 @@ class PlanarConfig:
         known = set(cls.__dataclass_fields__)
         unknown = sorted(set(data) - known)
         if unknown:
-            raise ConfigError(f"planar fluid configuration key {unknown[0]!r}: allowed are "
-                              f"{sorted(known)}")
+            raise ConfigError(f"planar fluid configuration key {unknown[0]!r}: allowed are {sorted(known)}")
         for key in ("blocks", "spacing"):
             if key not in data:
                 raise ConfigError(f"planar fluid configuration: missing {key!r}")

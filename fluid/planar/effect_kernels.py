@@ -1,5 +1,6 @@
 """Compiled kernels of the planar solver's optional effects (conventions in
 :mod:`fluid.planar.kernels`)."""
+
 from __future__ import annotations
 
 import math
@@ -11,9 +12,20 @@ from ..effect_kernels import APPROACH
 
 
 @njit(cache=True)
-def _mirror(k: int, src: int, x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray,
-            m: FloatArray, e: FloatArray, h: FloatArray, rho: FloatArray, walls: FloatArray,
-            w: int) -> None:
+def _mirror(
+    k: int,
+    src: int,
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    m: FloatArray,
+    e: FloatArray,
+    h: FloatArray,
+    rho: FloatArray,
+    walls: FloatArray,
+    w: int,
+) -> None:
     """Write the mirror image across wall ``w`` of particle ``src`` into slot ``k``: position
     reflected, normal velocity reflected in the wall's frame (free slip)."""
     px, py, nx, ny, vn = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3], walls[w, 4]
@@ -30,10 +42,23 @@ def _mirror(k: int, src: int, x: FloatArray, y: FloatArray, vx: FloatArray, vy: 
 
 
 @njit(cache=True)
-def make_mirror_ghosts(x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray,
-                       m: FloatArray, e: FloatArray, h: FloatArray, rho: FloatArray, n_real: int,
-                       walls: FloatArray, corners: IntArray, reach: float, ghost_src: IntArray,
-                       ghost_wall: IntArray, ghost_wall2: IntArray) -> int:
+def make_mirror_ghosts(
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    m: FloatArray,
+    e: FloatArray,
+    h: FloatArray,
+    rho: FloatArray,
+    n_real: int,
+    walls: FloatArray,
+    corners: IntArray,
+    reach: float,
+    ghost_src: IntArray,
+    ghost_wall: IntArray,
+    ghost_wall2: IntArray,
+) -> int:
     """Type-2 virtual particles: every real particle within ``reach`` of a wall is mirrored
     across it; near a corner of two perpendicular walls (``corners``: their index pairs) the
     mirror is mirrored again across the other wall, so a particle in the corner sees a complete
@@ -73,11 +98,26 @@ def make_mirror_ghosts(x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatAr
 
 
 @njit(cache=True)
-def wall_repulsion(ax: FloatArray, ay: FloatArray, signal: FloatArray, m: FloatArray,
-                   x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray, h: FloatArray,
-                   n_real: int, walls: FloatArray, active: BoolArray, r0: FloatArray,
-                   strength: float, n1: float, n2: float, wall_force: FloatArray,
-                   wall_power: FloatArray) -> None:
+def wall_repulsion(
+    ax: FloatArray,
+    ay: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    h: FloatArray,
+    n_real: int,
+    walls: FloatArray,
+    active: BoolArray,
+    r0: FloatArray,
+    strength: float,
+    n1: float,
+    n2: float,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+) -> None:
     """Repulsive force of the type-1 wall particle, eq. (27), per unit mass, for straight walls:
     a_i = D [(r0/r)^n1 - (r0/r)^n2] n / r for the distance r < r0 along the wall's normal n
     (x_iw / r^2 = n / r).  Time-step limits as in :func:`fluid.effect_kernels.wall_repulsion`:
@@ -100,7 +140,7 @@ def wall_repulsion(ax: FloatArray, ay: FloatArray, signal: FloatArray, m: FloatA
             if r >= r0w:
                 continue
             q = r0w / r
-            acc = strength * (q ** n1 - q ** n2) / r
+            acc = strength * (q**n1 - q**n2) / r
             ax[i] += acc * nx
             ay[i] += acc * ny
             wall_force[w, 0] += m[i] * acc * nx
@@ -112,8 +152,9 @@ def wall_repulsion(ax: FloatArray, ay: FloatArray, signal: FloatArray, m: FloatA
 
 
 @njit(cache=True)
-def body_force(ax: FloatArray, ay: FloatArray, signal: FloatArray, h: FloatArray, n_real: int,
-               gx: float, gy: float) -> None:
+def body_force(
+    ax: FloatArray, ay: FloatArray, signal: FloatArray, h: FloatArray, n_real: int, gx: float, gy: float
+) -> None:
     """Constant acceleration (gx, gy) on every real particle, with the free-fall limit
     sqrt(h |g|) on the signal speed (Monaghan 1992)."""
     g = math.hypot(gx, gy)

@@ -6,6 +6,7 @@ viscosity and the heat conduction are evaluated in the pressure term's pass over
 (``FUSED``): configured, that pass computes them; left out, it does not (the solver counts each
 one's evaluations).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -85,12 +86,29 @@ class PlanarWallRepulsion(PlanarEffect):
         super().__init__(params, setup)
         self.n1, self.n2 = repulsion_exponents(params)
         self.r0 = np.full(setup.n_walls, params["r0_factor"] * setup.spacing)
-        self.strength: float = params["strength_factor"] * setup.sound_speed_max ** 2
+        self.strength: float = params["strength_factor"] * setup.sound_speed_max**2
 
     def apply(self, ws: PlanarWorkspace) -> None:
-        wall_repulsion(ws.ax, ws.ay, ws.signal, ws.m, ws.x, ws.y, ws.vx, ws.vy, ws.h, ws.n_real,
-                       ws.walls, ws.wall_active, self.r0, self.strength, self.n1, self.n2,
-                       ws.wall_force, ws.wall_power)
+        wall_repulsion(
+            ws.ax,
+            ws.ay,
+            ws.signal,
+            ws.m,
+            ws.x,
+            ws.y,
+            ws.vx,
+            ws.vy,
+            ws.h,
+            ws.n_real,
+            ws.walls,
+            ws.wall_active,
+            self.r0,
+            self.strength,
+            self.n1,
+            self.n2,
+            ws.wall_force,
+            ws.wall_power,
+        )
 
 
 class PlanarHeatConduction(PlanarEffect):
@@ -114,8 +132,10 @@ class PlanarBodyForce(PlanarEffect):
     gains the potential energy -sum_i m_i (gx x_i + gy y_i), reported as
     ``potential_energy``."""
 
-    PARAMS = (Param("gx", float, 0.0, "acceleration along +x [m/s^2]"),
-              Param("gy", float, -9.80665, "acceleration along +y [m/s^2]"))
+    PARAMS = (
+        Param("gx", float, 0.0, "acceleration along +x [m/s^2]"),
+        Param("gy", float, -9.80665, "acceleration along +y [m/s^2]"),
+    )
 
     def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
         super().__init__(params, setup)
@@ -127,8 +147,7 @@ class PlanarBodyForce(PlanarEffect):
 
     def energy(self, ws: PlanarWorkspace) -> dict[str, float]:
         n = ws.n_real
-        return {"potential_energy": float(-np.dot(ws.m[:n], self.gx * ws.x[:n]
-                                                  + self.gy * ws.y[:n]))}
+        return {"potential_energy": float(-np.dot(ws.m[:n], self.gx * ws.x[:n] + self.gy * ws.y[:n]))}
 
 
 #: the arguments of :func:`fluid.planar.kernels.pair_rates` that switch the fused effects
@@ -140,10 +159,12 @@ def pressure_pass_terms(effects: Mapping[str, PlanarEffect]) -> PressurePassTerm
     pass over the pairs for the configured ``effects``: an effect left out is switched off."""
     av = effects.get("artificial_viscosity")
     heat = effects.get("heat_conduction")
-    viscosity = ((True, av.a, av.b, av.phi_factor) if isinstance(av, PlanarArtificialViscosity)
-                 else (False, 0.0, 0.0, 1.0))
-    conduction = ((True, heat.alpha, heat.alpha_pressure)
-                  if isinstance(heat, PlanarHeatConduction) else (False, 0.0, 0.0))
+    viscosity = (
+        (True, av.a, av.b, av.phi_factor) if isinstance(av, PlanarArtificialViscosity) else (False, 0.0, 0.0, 1.0)
+    )
+    conduction = (
+        (True, heat.alpha, heat.alpha_pressure) if isinstance(heat, PlanarHeatConduction) else (False, 0.0, 0.0)
+    )
     return viscosity + conduction
 
 

@@ -1,4 +1,5 @@
 """Geometry of the planar solver's walls: their faces in contact with the gas and their corners."""
+
 from __future__ import annotations
 
 from typing import Mapping, Sequence
@@ -31,6 +32,9 @@ def face_lengths(config: PlanarConfig, init: Mapping[str, FloatArray]) -> FloatA
 
 def perpendicular_pairs(walls: Sequence[PlanarWall]) -> list[tuple[int, int]]:
     """Index pairs of perpendicular walls (they get corner ghosts)."""
-    return [(a, b) for a in range(len(walls)) for b in range(a + 1, len(walls))
-            if abs(walls[a].normal[0] * walls[b].normal[0]
-                   + walls[a].normal[1] * walls[b].normal[1]) < 1e-12]
+    return [
+        (a, b)
+        for a in range(len(walls))
+        for b in range(a + 1, len(walls))
+        if abs(walls[a].normal[0] * walls[b].normal[0] + walls[a].normal[1] * walls[b].normal[1]) < 1e-12
+    ]

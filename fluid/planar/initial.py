@@ -1,4 +1,5 @@
 """Initial particles of the planar solver: the blocks' square lattices, or given arrays."""
+
 from __future__ import annotations
 
 from typing import Any, Iterable
@@ -20,8 +21,11 @@ def lattice(blocks: Iterable[GasBlock], spacing: float, gamma: float) -> dict[st
     for block in blocks:
         nx = int(round((block.x_end - block.x_start) / spacing))
         ny = int(round((block.y_end - block.y_start) / spacing))
-        gx, gy = np.meshgrid(block.x_start + (np.arange(nx) + 0.5) * spacing,
-                             block.y_start + (np.arange(ny) + 0.5) * spacing, indexing="ij")
+        gx, gy = np.meshgrid(
+            block.x_start + (np.arange(nx) + 0.5) * spacing,
+            block.y_start + (np.arange(ny) + 0.5) * spacing,
+            indexing="ij",
+        )
         n = nx * ny
         parts["x"].append(gx.ravel())
         parts["y"].append(gy.ravel())
@@ -37,8 +41,9 @@ def checked_particles(particles: Any, h_default: float) -> dict[str, FloatArray]
     """Float copies of a given particle set (``FIELDS``, optional ``h``), or a ConfigError
     naming the array and what is allowed."""
     if not isinstance(particles, dict):
-        raise ConfigError(f"particles = {type(particles).__name__}: allowed is a dict of arrays "
-                          f"{list(FIELDS)} (and optionally 'h')")
+        raise ConfigError(
+            f"particles = {type(particles).__name__}: allowed is a dict of arrays {list(FIELDS)} (and optionally 'h')"
+        )
     unknown = sorted(set(particles) - set(FIELDS) - {"h"})
     if unknown:
         raise ConfigError(f"particles key {unknown[0]!r}: allowed are {list(FIELDS) + ['h']}")
@@ -49,14 +54,14 @@ def checked_particles(particles: Any, h_default: float) -> dict[str, FloatArray]
     n = out["x"].size
     for k, values in out.items():
         if values.size != n:
-            raise ConfigError(f"particles[{k!r}] has {values.size} values: allowed is one per "
-                              f"particle ({n})")
+            raise ConfigError(f"particles[{k!r}] has {values.size} values: allowed is one per particle ({n})")
         if not np.all(np.isfinite(values)):
             raise ConfigError(f"particles[{k!r}] has a value that is not finite")
     for k in ("rho", "e", "m") + (("h",) if "h" in out else ()):
         if np.any(out[k] <= 0.0):
-            raise ConfigError(f"particles[{k!r}] has a value <= 0 (particle "
-                              f"{int(np.argmin(out[k]))}): allowed are values > 0")
+            raise ConfigError(
+                f"particles[{k!r}] has a value <= 0 (particle {int(np.argmin(out[k]))}): allowed are values > 0"
+            )
     if n < 2:
         raise ConfigError(f"particles: {n} particle(s): allowed are at least 2")
     out.setdefault("h", np.full(n, h_default))

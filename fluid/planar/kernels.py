@@ -12,6 +12,7 @@ per unit time and depth), which is what the wall exchanges with the gas.  A corn
 goes to its two walls in proportion to the squares of the pair force's normal components
 (exact for perpendicular walls, the only ones that get corner ghosts).
 """
+
 from __future__ import annotations
 
 import math
@@ -24,9 +25,17 @@ from ..neighbours import pair_smoothing_length
 
 
 @njit(cache=True)
-def add_wall_load(g: int, fx: float, fy: float, power: float, ghost_wall: IntArray,
-                  ghost_wall2: IntArray, walls: FloatArray, wall_force: FloatArray,
-                  wall_power: FloatArray) -> None:
+def add_wall_load(
+    g: int,
+    fx: float,
+    fy: float,
+    power: float,
+    ghost_wall: IntArray,
+    ghost_wall2: IntArray,
+    walls: FloatArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+) -> None:
     """Give the force (fx, fy) and power a ghost pair exerts on its real particle to the ghost's
     wall(s)."""
     a = ghost_wall[g]
@@ -49,10 +58,20 @@ def add_wall_load(g: int, fx: float, fy: float, power: float, ghost_wall: IntArr
 
 
 @njit(cache=True, error_model="numpy")
-def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: IntArray,
-                      n_real: int, n_total: int, kernel_id: int, pair_h_id: int,
-                      pair_i: Int32Array, pair_j: Int32Array, pair_w: FloatArray, n_pairs: int
-                      ) -> None:
+def summation_density(
+    rho: FloatArray,
+    m: FloatArray,
+    h: FloatArray,
+    ghost_src: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    pair_h_id: int,
+    pair_i: Int32Array,
+    pair_j: Int32Array,
+    pair_w: FloatArray,
+    n_pairs: int,
+) -> None:
     """Density by summation, eq. (10), with the self term W(0, h_ii) = W(0, 1)/h_ii^2; ghosts
     get their sources' density."""
     w0, _ = kernel_w_dw(kernel_id, 0.0, 1.0, 2)
@@ -71,15 +90,42 @@ def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: 
 
 
 @njit(cache=True, error_model="numpy")
-def pair_rates(ax: FloatArray, ay: FloatArray, dedt: FloatArray, signal: FloatArray,
-               m: FloatArray, vx: FloatArray, vy: FloatArray, rho: FloatArray, c: FloatArray,
-               h: FloatArray, e: FloatArray, p: FloatArray, p_over_rho2: FloatArray,
-               own_share: float, n_real: int, pair_i: Int32Array, pair_j: Int32Array,
-               pair_dx: FloatArray, pair_dy: FloatArray, pair_f: FloatArray, n_pairs: int,
-               pair_h_id: int, viscous: bool, a: float, b: float, phi_factor: float,
-               conduct: bool, alpha: float, alpha_pressure: float, ghost_wall: IntArray,
-               ghost_wall2: IntArray, walls: FloatArray, wall_force: FloatArray,
-               wall_power: FloatArray) -> None:
+def pair_rates(
+    ax: FloatArray,
+    ay: FloatArray,
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    rho: FloatArray,
+    c: FloatArray,
+    h: FloatArray,
+    e: FloatArray,
+    p: FloatArray,
+    p_over_rho2: FloatArray,
+    own_share: float,
+    n_real: int,
+    pair_i: Int32Array,
+    pair_j: Int32Array,
+    pair_dx: FloatArray,
+    pair_dy: FloatArray,
+    pair_f: FloatArray,
+    n_pairs: int,
+    pair_h_id: int,
+    viscous: bool,
+    a: float,
+    b: float,
+    phi_factor: float,
+    conduct: bool,
+    alpha: float,
+    alpha_pressure: float,
+    ghost_wall: IntArray,
+    ghost_wall2: IntArray,
+    walls: FloatArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+) -> None:
     """Momentum (21) with sigma = -p and the energy equation, with Monaghan's artificial
     viscosity (17)–(19) when ``viscous`` and artificial heat conduction when ``conduct``, in one
     pass over the pairs.
@@ -158,16 +204,26 @@ def pair_rates(ax: FloatArray, ay: FloatArray, dedt: FloatArray, signal: FloatAr
             fx = -m[i] * m[j] * push * dx
             fy = -m[i] * m[j] * push * dy
             power = fx * vx[i] + fy * vy[i] + m[i] * coefficient_i * vr
-            add_wall_load(j - n_real, fx, fy, power, ghost_wall, ghost_wall2, walls,
-                          wall_force, wall_power)
+            add_wall_load(j - n_real, fx, fy, power, ghost_wall, ghost_wall2, walls, wall_force, wall_power)
 
 
 @njit(cache=True)
-def ghost_pressure_push(m: FloatArray, rho: FloatArray, p_over_rho2: FloatArray, n_real: int,
-                        pair_i: Int32Array, pair_j: Int32Array, pair_dx: FloatArray,
-                        pair_dy: FloatArray, pair_f: FloatArray, n_pairs: int,
-                        ghost_wall: IntArray, ghost_wall2: IntArray, walls: FloatArray,
-                        wall: int) -> tuple[float, float]:
+def ghost_pressure_push(
+    m: FloatArray,
+    rho: FloatArray,
+    p_over_rho2: FloatArray,
+    n_real: int,
+    pair_i: Int32Array,
+    pair_j: Int32Array,
+    pair_dx: FloatArray,
+    pair_dy: FloatArray,
+    pair_f: FloatArray,
+    n_pairs: int,
+    ghost_wall: IntArray,
+    ghost_wall2: IntArray,
+    walls: FloatArray,
+    wall: int,
+) -> tuple[float, float]:
     """``(push, unit_push)``: the normal push of the pressure term of (21) of wall ``wall``'s
     ghosts on the gas, sum m_i m_g (p_i/rho_i^2 + p_g/rho_g^2) |f| (x_ig . n), and the same with
     p = 1 (per unit depth)."""
@@ -188,11 +244,27 @@ def ghost_pressure_push(m: FloatArray, rho: FloatArray, p_over_rho2: FloatArray,
 
 
 @njit(cache=True)
-def rk_stage(alpha: float, beta_dt: float, n: int, start: FloatArray, x: FloatArray,
-             y: FloatArray, vx: FloatArray, vy: FloatArray, e: FloatArray, ax: FloatArray,
-             ay: FloatArray, dedt: FloatArray, save_start: bool, weight_dt: float,
-             wall_force: FloatArray, wall_power: FloatArray, wall_impulse: FloatArray,
-             wall_work: FloatArray, check: bool) -> int:
+def rk_stage(
+    alpha: float,
+    beta_dt: float,
+    n: int,
+    start: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    e: FloatArray,
+    ax: FloatArray,
+    ay: FloatArray,
+    dedt: FloatArray,
+    save_start: bool,
+    weight_dt: float,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    wall_impulse: FloatArray,
+    wall_work: FloatArray,
+    check: bool,
+) -> int:
     """One Shu–Osher stage in place on (x, y, vx, vy, e); ``start[0..4]`` holds U(n), copied
     there by the first stage (``save_start``).  The stage's wall force and power are added to
     the step's impulse and work with ``weight_dt`` = b_k dt.  With ``check`` (the last stage)
@@ -216,16 +288,24 @@ def rk_stage(alpha: float, beta_dt: float, n: int, start: FloatArray, x: FloatAr
         vx[i] = alpha * start[2, i] + keep * vx[i] + beta_dt * ax[i]
         vy[i] = alpha * start[3, i] + keep * vy[i] + beta_dt * ay[i]
         e[i] = alpha * start[4, i] + keep * e[i] + beta_dt * dedt[i]
-        if check and bad < 0 and not (math.isfinite(x[i]) and math.isfinite(y[i])
-                                      and math.isfinite(vx[i]) and math.isfinite(vy[i])
-                                      and e[i] > 0.0 and e[i] < math.inf):
+        if (
+            check
+            and bad < 0
+            and not (
+                math.isfinite(x[i])
+                and math.isfinite(y[i])
+                and math.isfinite(vx[i])
+                and math.isfinite(vy[i])
+                and e[i] > 0.0
+                and e[i] < math.inf
+            )
+        ):
             bad = i
     return bad
 
 
 @njit(cache=True)
-def wrap_positions(x: FloatArray, y: FloatArray, n: int, low: FloatArray, period: FloatArray
-                   ) -> None:
+def wrap_positions(x: FloatArray, y: FloatArray, n: int, low: FloatArray, period: FloatArray) -> None:
     """Bring every real particle back into the periodic directions' [low, low + period)."""
     for i in range(n):
         if period[0] > 0.0:
@@ -235,8 +315,9 @@ def wrap_positions(x: FloatArray, y: FloatArray, n: int, low: FloatArray, period
 
 
 @njit(cache=True)
-def nearest_to_wall(x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray, n_real: int,
-                    walls: FloatArray, w: int) -> tuple[int, float, float]:
+def nearest_to_wall(
+    x: FloatArray, y: FloatArray, vx: FloatArray, vy: FloatArray, n_real: int, walls: FloatArray, w: int
+) -> tuple[int, float, float]:
     """``(i, gap, speed)``: the real particle nearest to wall ``w``, its distance into the gas
     (negative when beyond the wall) and its velocity along the wall's normal."""
     px, py, nx, ny = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3]

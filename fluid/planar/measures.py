@@ -1,6 +1,7 @@
 """Error measures of radially symmetric planar solutions against their exact profiles, shared by
 the tests and the benchmarks, so that this solver and a peer's particle output are measured
 alike (by particle positions and densities only)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,8 +13,9 @@ from ..sedov import SedovSolution
 from ..verification import front_position, l1_error
 
 
-def radial_profile(r: npt.ArrayLike, values: npt.ArrayLike, width: float, r_max: float
-                   ) -> tuple[FloatArray, FloatArray]:
+def radial_profile(
+    r: npt.ArrayLike, values: npt.ArrayLike, width: float, r_max: float
+) -> tuple[FloatArray, FloatArray]:
     """``(centres, medians)`` of ``values`` in radial bins of ``width`` on [0, r_max] (bins
     without particles are left out): a profile robust to the scatter of single particles."""
     radii, samples = np.asarray(r, dtype=float), np.asarray(values, dtype=float)
@@ -29,8 +31,9 @@ def radial_profile(r: npt.ArrayLike, values: npt.ArrayLike, width: float, r_max:
     return np.array(centres), np.array(medians)
 
 
-def noh_errors(x: FloatArray, y: FloatArray, rho: FloatArray, t: float, solution: NohSolution,
-               spacing: float) -> dict[str, float]:
+def noh_errors(
+    x: FloatArray, y: FloatArray, rho: FloatArray, t: float, solution: NohSolution, spacing: float
+) -> dict[str, float]:
     """Noh's implosion at time ``t``: the post-shock density (median over the particles with
     r in [R_s/4, 3 R_s/4], clear of the wall-heated centre and of the smeared shock) against
     the exact ``solution.post_shock_density``; the wall-heating dip (median over r < R_s/8);
@@ -45,17 +48,22 @@ def noh_errors(x: FloatArray, y: FloatArray, rho: FloatArray, t: float, solution
     centres, profile = radial_profile(r, rho, spacing, 2.0 * shock)
     ahead = float(solution.sample(np.array([shock]), t).rho[0])
     outer = centres > 0.25 * shock
-    radius = front_position(centres[outer], profile[outer], 0.5 * (post + ahead),
-                            "right_to_left")
+    radius = front_position(centres[outer], profile[outer], 0.5 * (post + ahead), "right_to_left")
     near = r < 2.0 * shock
-    return {"post_shock_density": plateau, "post_shock_error": plateau / post - 1.0,
-            "centre_density": centre, "wall_heating_error": centre / post - 1.0,
-            "shock_radius": radius, "shock_radius_error": radius / shock - 1.0,
-            "l1_rho": l1_error(rho[near], solution.sample(r[near], t).rho)}
+    return {
+        "post_shock_density": plateau,
+        "post_shock_error": plateau / post - 1.0,
+        "centre_density": centre,
+        "wall_heating_error": centre / post - 1.0,
+        "shock_radius": radius,
+        "shock_radius_error": radius / shock - 1.0,
+        "l1_rho": l1_error(rho[near], solution.sample(r[near], t).rho),
+    }
 
 
-def sedov_errors(x: FloatArray, y: FloatArray, rho: FloatArray, t: float,
-                 solution: SedovSolution, spacing: float) -> dict[str, float]:
+def sedov_errors(
+    x: FloatArray, y: FloatArray, rho: FloatArray, t: float, solution: SedovSolution, spacing: float
+) -> dict[str, float]:
     """Sedov's blast at time ``t``: the peak of the binned radial density profile (bins of one
     spacing) against the exact post-shock density; the shock radius (where that profile
     crosses the mid-level between its peak and the ambient density, scanning inwards); L1(rho)
@@ -67,6 +75,10 @@ def sedov_errors(x: FloatArray, y: FloatArray, rho: FloatArray, t: float,
     exact_peak = float(solution.post_shock(t).rho)
     radius = front_position(centres, profile, 0.5 * (peak + solution.rho0), "right_to_left")
     near = r < 1.25 * shock
-    return {"peak_density": peak, "peak_density_error": peak / exact_peak - 1.0,
-            "shock_radius": radius, "shock_radius_error": radius / shock - 1.0,
-            "l1_rho": l1_error(rho[near], solution.sample(r[near], t).rho)}
+    return {
+        "peak_density": peak,
+        "peak_density_error": peak / exact_peak - 1.0,
+        "shock_radius": radius,
+        "shock_radius_error": radius / shock - 1.0,
+        "l1_rho": l1_error(rho[near], solution.sample(r[near], t).rho),
+    }

@@ -29,6 +29,7 @@ x_i - x_j (minimum image), ``w`` = W_ij and ``f`` = (dW/dr)/r, so that grad_i W_
 with the pair smoothing length h_ij.  The order follows the candidates, so the saved state
 holds them (:meth:`PlanarPairList.state`): a restored run repeats bit for bit.
 """
+
 from __future__ import annotations
 
 import math
@@ -50,9 +51,18 @@ DEFAULT_SKIN = 1.2
 
 
 @njit(cache=True)
-def candidates_hold(x: FloatArray, y: FloatArray, h: FloatArray, n: int, x0: FloatArray,
-                    y0: FloatArray, h0: FloatArray, skin: float, support: float,
-                    period: FloatArray) -> bool:
+def candidates_hold(
+    x: FloatArray,
+    y: FloatArray,
+    h: FloatArray,
+    n: int,
+    x0: FloatArray,
+    y0: FloatArray,
+    h0: FloatArray,
+    skin: float,
+    support: float,
+    period: FloatArray,
+) -> bool:
     """Whether no pair outside the candidates can be within support (module docstring)."""
     growth = 0.0
     for k in range(n):
@@ -70,8 +80,9 @@ def candidates_hold(x: FloatArray, y: FloatArray, h: FloatArray, n: int, x0: Flo
 
 
 @njit(cache=True)
-def ghost_candidates(n_real: int, n_ghosts: int, ghost_src: IntArray, n_cand: int,
-                     cand_i: Int32Array, cand_j: Int32Array) -> tuple[Int32Array, Int32Array]:
+def ghost_candidates(
+    n_real: int, n_ghosts: int, ghost_src: IntArray, n_cand: int, cand_i: Int32Array, cand_j: Int32Array
+) -> tuple[Int32Array, Int32Array]:
     """``(i, j)`` arrays of the pairs of real particles with ghosts that may interact: each
     ghost with its source, and each candidate's particles with the other one's ghosts."""
     if n_ghosts == 0:
@@ -110,11 +121,27 @@ def ghost_candidates(n_real: int, n_ghosts: int, ghost_src: IntArray, n_cand: in
 
 
 @njit(cache=True)
-def filter_pairs(x: FloatArray, y: FloatArray, h: FloatArray, kernel_id: int, support: float,
-                 pair_h_id: int, period: FloatArray, n_cand: int, cand_i: Int32Array,
-                 cand_j: Int32Array, n_more: int, more_i: Int32Array, more_j: Int32Array,
-                 pair_i: Int32Array, pair_j: Int32Array, pair_dx: FloatArray,
-                 pair_dy: FloatArray, pair_w: FloatArray, pair_f: FloatArray) -> int:
+def filter_pairs(
+    x: FloatArray,
+    y: FloatArray,
+    h: FloatArray,
+    kernel_id: int,
+    support: float,
+    pair_h_id: int,
+    period: FloatArray,
+    n_cand: int,
+    cand_i: Int32Array,
+    cand_j: Int32Array,
+    n_more: int,
+    more_i: Int32Array,
+    more_j: Int32Array,
+    pair_i: Int32Array,
+    pair_j: Int32Array,
+    pair_dx: FloatArray,
+    pair_dy: FloatArray,
+    pair_w: FloatArray,
+    pair_f: FloatArray,
+) -> int:
     """The interacting pairs among the candidates (``cand_i/j``, then ``more_i/j``): those
     within support, with their kernel values.  Returns their number, or ``-(needed)`` when the
     pair arrays are too short."""
@@ -158,8 +185,9 @@ class PlanarPairList:
     w: FloatArray
     f: FloatArray
 
-    def __init__(self, n_real: int, capacity: int, skin: float = DEFAULT_SKIN,
-                 cell_factor: float = CELL_FACTOR) -> None:
+    def __init__(
+        self, n_real: int, capacity: int, skin: float = DEFAULT_SKIN, cell_factor: float = CELL_FACTOR
+    ) -> None:
         self.skin, self.cell_factor = skin, cell_factor
         self._allocate(max(int(capacity), 16))
         self.cand_i = np.empty(max(int(skin * skin * capacity), 16), dtype=INDEX)
@@ -175,8 +203,16 @@ class PlanarPairList:
         for name in self.ARRAYS:
             setattr(self, name, np.empty(capacity, dtype=INDEX if name in "ij" else float))
 
-    def _search(self, x: FloatArray, y: FloatArray, h: FloatArray, n_real: int, support: float,
-                low: FloatArray, period: FloatArray) -> int:
+    def _search(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        h: FloatArray,
+        n_real: int,
+        support: float,
+        low: FloatArray,
+        period: FloatArray,
+    ) -> int:
         # the skin shrinks where the search radius would reach half a period (not below 1)
         skin = self.skin
         periods = period[period > 0.0]
@@ -184,13 +220,25 @@ class PlanarPairList:
             skin = min(skin, 0.999 * periods.min() / (2.0 * support * h[:n_real].max()))
             if skin < 1.0:
                 return PERIOD_TOO_SHORT
-        n = candidate_pairs(x, y, h, n_real, skin * support, low, period, self.cell_factor,
-                            4 * n_real + 16, self.cand_i, self.cand_j)
+        n = candidate_pairs(
+            x, y, h, n_real, skin * support, low, period, self.cell_factor, 4 * n_real + 16, self.cand_i, self.cand_j
+        )
         if n < PERIOD_TOO_SHORT:
             self.cand_i = np.empty(int(math.ceil(1.25 * -n)), dtype=INDEX)
             self.cand_j = np.empty_like(self.cand_i)
-            n = candidate_pairs(x, y, h, n_real, skin * support, low, period, self.cell_factor,
-                                4 * n_real + 16, self.cand_i, self.cand_j)
+            n = candidate_pairs(
+                x,
+                y,
+                h,
+                n_real,
+                skin * support,
+                low,
+                period,
+                self.cell_factor,
+                4 * n_real + 16,
+                self.cand_i,
+                self.cand_j,
+            )
         if n == PERIOD_TOO_SHORT:
             return n
         self.search_skin = skin
@@ -200,19 +248,44 @@ class PlanarPairList:
         self.searches += 1
         return n
 
-    def build(self, x: FloatArray, y: FloatArray, h: FloatArray, n_total: int, n_real: int,
-              ghost_src: IntArray, kernel_id: int, support: float, pair_h_id: int,
-              low: FloatArray, period: FloatArray) -> int:
+    def build(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        h: FloatArray,
+        n_total: int,
+        n_real: int,
+        ghost_src: IntArray,
+        kernel_id: int,
+        support: float,
+        pair_h_id: int,
+        low: FloatArray,
+        period: FloatArray,
+    ) -> int:
         """The pairs of the current state (searching again when the candidates may not hold);
         returns their number or :data:`PERIOD_TOO_SHORT`."""
-        if not (self.valid and candidates_hold(x, y, h, n_real, self.x0, self.y0, self.h0,
-                                               self.search_skin, support, period)):
+        if not (
+            self.valid
+            and candidates_hold(x, y, h, n_real, self.x0, self.y0, self.h0, self.search_skin, support, period)
+        ):
             if self._search(x, y, h, n_real, support, low, period) == PERIOD_TOO_SHORT:
                 return PERIOD_TOO_SHORT
-        more_i, more_j = ghost_candidates(n_real, n_total - n_real, ghost_src, self.n_cand,
-                                          self.cand_i, self.cand_j)
-        args = (x, y, h, kernel_id, support, pair_h_id, period, self.n_cand, self.cand_i,
-                self.cand_j, more_i.size, more_i, more_j)
+        more_i, more_j = ghost_candidates(n_real, n_total - n_real, ghost_src, self.n_cand, self.cand_i, self.cand_j)
+        args = (
+            x,
+            y,
+            h,
+            kernel_id,
+            support,
+            pair_h_id,
+            period,
+            self.n_cand,
+            self.cand_i,
+            self.cand_j,
+            more_i.size,
+            more_i,
+            more_j,
+        )
         n = filter_pairs(*args, self.i, self.j, self.dx, self.dy, self.w, self.f)
         if n < 0:
             self._allocate(int(math.ceil(1.25 * -n)))
@@ -222,10 +295,16 @@ class PlanarPairList:
 
     def state(self) -> dict[str, Any]:
         """Copies of the candidates and their reference (a saved state holds them)."""
-        return {"valid": self.valid, "n_cand": self.n_cand, "search_skin": self.search_skin,
-                "cand_i": self.cand_i[:self.n_cand].copy(),
-                "cand_j": self.cand_j[:self.n_cand].copy(),
-                "x0": self.x0.copy(), "y0": self.y0.copy(), "h0": self.h0.copy()}
+        return {
+            "valid": self.valid,
+            "n_cand": self.n_cand,
+            "search_skin": self.search_skin,
+            "cand_i": self.cand_i[: self.n_cand].copy(),
+            "cand_j": self.cand_j[: self.n_cand].copy(),
+            "x0": self.x0.copy(),
+            "y0": self.y0.copy(),
+            "h0": self.h0.copy(),
+        }
 
     def set_state(self, state: Mapping[str, Any]) -> None:
         n = state["n_cand"]

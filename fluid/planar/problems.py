@@ -1,6 +1,7 @@
 """The planar verification problems as configurations (and particle sets where no gas block
 describes the initial state): Sod's tube in a periodic channel, a closed box, Noh's implosion
 and Sedov's blast, the last two on the lattices of PySPH's own examples."""
+
 from __future__ import annotations
 
 from typing import Any
@@ -22,21 +23,26 @@ COLD = 1e-9
 #: the scheme for Noh's implosion (measured at 100 x 100, docs/measurements/planar.md): artificial
 #: heat conduction against the wall heating at the origin, which with the defaults leaves the
 #: centre at 8.9 instead of 16 and puts the shock 9 % ahead (alpha = 3: 11.6 and 3.5 %)
-NOH_SCHEME = {"effects": {"artificial_viscosity": {}, "variable_smoothing_length": {},
-                          "heat_conduction": {"alpha": 3.0}}}
+NOH_SCHEME = {
+    "effects": {"artificial_viscosity": {}, "variable_smoothing_length": {}, "heat_conduction": {"alpha": 3.0}}
+}
 #: the scheme for Sedov's blast (measured at 104 x 104): into a cold square lattice the defaults
 #: shoot rows of particles ahead of the shock along the lattice axes and diagonals (112
 #: particles beyond 1.07 r_s at t = 0.1, L1(rho) 0.315, growing with resolution); the harmonic
 #: pair h, the paper's energy equation (22) and b = 2 keep 64 there and give L1(rho) 0.232
-SEDOV_SCHEME = {"pair_h": "harmonic", "energy_equation": "eq22",
-                "effects": {"artificial_viscosity": {"b": 2.0}, "variable_smoothing_length": {}}}
+SEDOV_SCHEME = {
+    "pair_h": "harmonic",
+    "energy_equation": "eq22",
+    "effects": {"artificial_viscosity": {"b": 2.0}, "variable_smoothing_length": {}},
+}
 
 
-def end_walls(x_left: float, x_right: float, moving_left: bool = False
-              ) -> tuple[PlanarWall, ...]:
+def end_walls(x_left: float, x_right: float, moving_left: bool = False) -> tuple[PlanarWall, ...]:
     """Walls x = x_left (normal +x) and x = x_right (normal -x), named 'left' and 'right'."""
-    return (PlanarWall("left", (x_left, 0.0), (1.0, 0.0), "moving" if moving_left else "fixed"),
-            PlanarWall("right", (x_right, 0.0), (-1.0, 0.0)))
+    return (
+        PlanarWall("left", (x_left, 0.0), (1.0, 0.0), "moving" if moving_left else "fixed"),
+        PlanarWall("right", (x_right, 0.0), (-1.0, 0.0)),
+    )
 
 
 def sod_channel(cells: int, height_cells: int = 20, **overrides: Any) -> PlanarConfig:
@@ -44,25 +50,31 @@ def sod_channel(cells: int, height_cells: int = 20, **overrides: Any) -> PlanarC
     periodic across (in y); spacing 1/cells, H = height_cells spacings."""
     dx = 1.0 / cells
     height = height_cells * dx
-    blocks = (GasBlock(-0.5, 0.0, 0.0, height, **SOD_LEFT),
-              GasBlock(0.0, 0.5, 0.0, height, **SOD_RIGHT))
-    return PlanarConfig(blocks=blocks, spacing=dx, walls=end_walls(-0.5, 0.5),
-                        periodic={"y": (0.0, height)}, **overrides)
+    blocks = (GasBlock(-0.5, 0.0, 0.0, height, **SOD_LEFT), GasBlock(0.0, 0.5, 0.0, height, **SOD_RIGHT))
+    return PlanarConfig(
+        blocks=blocks, spacing=dx, walls=end_walls(-0.5, 0.5), periodic={"y": (0.0, height)}, **overrides
+    )
 
 
 def sod_line(cells: int) -> FluidConfig:
     """The same tube for the 1D solver at the same spacing (equal spacing)."""
-    return FluidConfig(regions=(GasRegion(-0.5, 0.0, SOD_LEFT["rho"], 0.0, SOD_LEFT["p"]),
-                                GasRegion(0.0, 0.5, SOD_RIGHT["rho"], 0.0, SOD_RIGHT["p"])),
-                       n_particles=cells, spacing="equal_spacing")
+    return FluidConfig(
+        regions=(
+            GasRegion(-0.5, 0.0, SOD_LEFT["rho"], 0.0, SOD_LEFT["p"]),
+            GasRegion(0.0, 0.5, SOD_RIGHT["rho"], 0.0, SOD_RIGHT["p"]),
+        ),
+        n_particles=cells,
+        spacing="equal_spacing",
+    )
 
 
 def closed_box(cells: int, rho: float = 1.0, p: float = 1.0, **overrides: Any) -> PlanarConfig:
     """A unit square of gas at rest closed by four walls."""
-    walls = end_walls(0.0, 1.0) + (PlanarWall("bottom", (0.0, 0.0), (0.0, 1.0)),
-                                   PlanarWall("top", (0.0, 1.0), (0.0, -1.0)))
-    return PlanarConfig(blocks=(GasBlock(0.0, 1.0, 0.0, 1.0, rho, p),), spacing=1.0 / cells,
-                        walls=walls, **overrides)
+    walls = end_walls(0.0, 1.0) + (
+        PlanarWall("bottom", (0.0, 0.0), (0.0, 1.0)),
+        PlanarWall("top", (0.0, 1.0), (0.0, -1.0)),
+    )
+    return PlanarConfig(blocks=(GasBlock(0.0, 1.0, 0.0, 1.0, rho, p),), spacing=1.0 / cells, walls=walls, **overrides)
 
 
 def noh(cells: int = 100, **overrides: Any) -> tuple[PlanarConfig, dict[str, FloatArray]]:
@@ -71,8 +83,7 @@ def noh(cells: int = 100, **overrides: Any) -> tuple[PlanarConfig, dict[str, Flo
     outer boundary, with :data:`NOH_SCHEME` unless ``overrides`` say otherwise.  Returns
     ``(config, particles)``."""
     overrides = {**NOH_SCHEME, "gamma": 5.0 / 3.0, "min_step_fraction": 0.0, **overrides}
-    config = PlanarConfig(blocks=(GasBlock(-1.0, 1.0, -1.0, 1.0, 1.0, 1.0),),
-                          spacing=2.0 / cells, **overrides)
+    config = PlanarConfig(blocks=(GasBlock(-1.0, 1.0, -1.0, 1.0, 1.0, 1.0),), spacing=2.0 / cells, **overrides)
     particles = lattice(config.blocks, config.spacing, config.gamma)
     r = np.hypot(particles["x"], particles["y"])
     particles["u"], particles["v"] = -particles["x"] / r, -particles["y"] / r
@@ -80,8 +91,7 @@ def noh(cells: int = 100, **overrides: Any) -> tuple[PlanarConfig, dict[str, Flo
     return config, particles
 
 
-def sedov(cells: int = 104, energy: float = 1.0, **overrides: Any
-          ) -> tuple[PlanarConfig, dict[str, FloatArray]]:
+def sedov(cells: int = 104, energy: float = 1.0, **overrides: Any) -> tuple[PlanarConfig, dict[str, FloatArray]]:
     """Sedov's blast as in ``pysph.examples.gas_dynamics.sedov``: a cells x cells lattice of
     spacing 1.04/cells with a particle at the origin (x, y in (k - cells/2 + 1) dx), rho = 1,
     gamma = 5/3, free outer boundary; ``energy`` deposited in the particles within 4.8 dx of
@@ -91,11 +101,11 @@ def sedov(cells: int = 104, energy: float = 1.0, **overrides: Any
     overrides = {**SEDOV_SCHEME, "gamma": 5.0 / 3.0, "min_step_fraction": 0.0, **overrides}
     dx = 1.04 / cells
     low = -(cells // 2 - 1) * dx - 0.5 * dx
-    config = PlanarConfig(blocks=(GasBlock(low, low + cells * dx, low, low + cells * dx,
-                                           1.0, 1.0),), spacing=dx, **overrides)
+    config = PlanarConfig(
+        blocks=(GasBlock(low, low + cells * dx, low, low + cells * dx, 1.0, 1.0),), spacing=dx, **overrides
+    )
     particles = lattice(config.blocks, dx, config.gamma)
     q = np.hypot(particles["x"], particles["y"]) / (2.4 * dx)
-    spline = np.where(q < 1.0, 1.0 - 1.5 * q * q + 0.75 * q ** 3,
-                      np.where(q < 2.0, 0.25 * (2.0 - q) ** 3, 0.0))
+    spline = np.where(q < 1.0, 1.0 - 1.5 * q * q + 0.75 * q**3, np.where(q < 2.0, 0.25 * (2.0 - q) ** 3, 0.0))
     particles["e"] = COLD + energy * spline / np.sum(particles["m"] * spline)
     return config, particles

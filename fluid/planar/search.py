@@ -15,6 +15,7 @@ cell index is taken modulo the period, and a run of cells across the period's en
 its coordinates shifted by the period (where the scan covers the whole period, each separation
 is wrapped into (-L/2, L/2] instead).  Positions need not be wrapped.
 """
+
 from __future__ import annotations
 
 import math
@@ -47,8 +48,7 @@ def _into_period(c: float, low: float, period: float) -> float:
 
 
 @njit(cache=True)
-def _axis_cells(coord: FloatArray, n_total: int, low: float, period: float, cell: float
-                ) -> tuple[float, int, float]:
+def _axis_cells(coord: FloatArray, n_total: int, low: float, period: float, cell: float) -> tuple[float, int, float]:
     """``(origin, n_cells, size)`` of the cells along one axis."""
     if period > 0.0:
         n = max(int(period / cell), 1)
@@ -71,9 +71,19 @@ def _cell_index(c: float, origin: float, n: int, size: float, period: float) -> 
 
 
 @njit(cache=True)
-def candidate_pairs(x: FloatArray, y: FloatArray, h: FloatArray, n: int, radius_factor: float,
-                    low: FloatArray, period: FloatArray, cell_factor: float, max_cells: int,
-                    cand_i: Int32Array, cand_j: Int32Array) -> int:
+def candidate_pairs(
+    x: FloatArray,
+    y: FloatArray,
+    h: FloatArray,
+    n: int,
+    radius_factor: float,
+    low: FloatArray,
+    period: FloatArray,
+    cell_factor: float,
+    max_cells: int,
+    cand_i: Int32Array,
+    cand_j: Int32Array,
+) -> int:
     """Fill ``cand_i``/``cand_j`` with the pairs of the first ``n`` particles within
     ``radius_factor`` times the larger h; return their number, ``-(needed)`` when the arrays are
     too short, or :data:`PERIOD_TOO_SHORT` when a search radius reaches half a period.
@@ -100,14 +110,13 @@ def candidate_pairs(x: FloatArray, y: FloatArray, h: FloatArray, n: int, radius_
     start = np.zeros(nx * ny + 1, dtype=np.int64)
     cell_of = np.empty(n_total, dtype=np.int64)
     for k in range(n_total):
-        c = (_cell_index(y[k], oy, ny, sy, period[1]) * nx
-             + _cell_index(x[k], ox, nx, sx, period[0]))
+        c = _cell_index(y[k], oy, ny, sy, period[1]) * nx + _cell_index(x[k], ox, nx, sx, period[0])
         cell_of[k] = c
         start[c + 1] += 1
     for c in range(nx * ny):
         start[c + 1] += start[c]
     members = np.empty(n_total, dtype=np.int64)
-    fill = start[:nx * ny].copy()
+    fill = start[: nx * ny].copy()
     for k in range(n_total):
         members[fill[cell_of[k]]] = k
         fill[cell_of[k]] += 1
@@ -190,8 +199,16 @@ def candidate_pairs(x: FloatArray, y: FloatArray, h: FloatArray, n: int, radius_
 
 
 @njit(cache=True)
-def brute_force_pairs(x: FloatArray, y: FloatArray, h: FloatArray, n_total: int, n_real: int,
-                      support: float, pair_h_id: int, period: FloatArray) -> BoolArray:
+def brute_force_pairs(
+    x: FloatArray,
+    y: FloatArray,
+    h: FloatArray,
+    n_total: int,
+    n_real: int,
+    support: float,
+    pair_h_id: int,
+    period: FloatArray,
+) -> BoolArray:
     """O(N^2) reference: the interacting pairs as a boolean matrix (tests only)."""
     out = np.zeros((n_total, n_total), dtype=np.bool_)
     for i in range(n_total):

@@ -8,6 +8,7 @@ other rate effects.  Time: the SSP Runge–Kutta integrators of :mod:`fluid.inte
 the step of the CFL condition (26), the energy-step criterion and the approach of a moving wall
 (as in :class:`fluid.SPHSolver`).  Periodic directions wrap the particles after every step.
 """
+
 from __future__ import annotations
 
 import math
@@ -54,33 +55,41 @@ class PlanarSolver:
         defaults to ``h_factor`` times the configured spacing.
     """
 
-    def __init__(self, config: PlanarConfig, particles: dict[str, npt.ArrayLike] | None = None
-                 ) -> None:
+    def __init__(self, config: PlanarConfig, particles: dict[str, npt.ArrayLike] | None = None) -> None:
         if not isinstance(config, PlanarConfig):
-            raise ConfigError(f"config = {config!r}: allowed is a PlanarConfig "
-                              "(use PlanarConfig.from_mapping for plain data)")
+            raise ConfigError(
+                f"config = {config!r}: allowed is a PlanarConfig (use PlanarConfig.from_mapping for plain data)"
+            )
         self.config = config
         spacing = config.spacing
         if particles is None and not config.blocks:
-            raise ConfigError("particles = None: allowed is a particle set when the "
-                              "configuration has no blocks")
-        init = checked_particles(lattice(config.blocks, spacing, config.gamma)
-                                 if particles is None else particles, config.h_factor * spacing)
+            raise ConfigError("particles = None: allowed is a particle set when the configuration has no blocks")
+        init = checked_particles(
+            lattice(config.blocks, spacing, config.gamma) if particles is None else particles, config.h_factor * spacing
+        )
         n = init["x"].size
         walls = config.walls
         self._wall_names = tuple(w.name for w in walls)
         self._moving = tuple(w.motion == "moving" for w in walls)
         self._base = np.array([w.point for w in walls], dtype=float).reshape(len(walls), 2)
         low = [config.periodic.get(a, (0.0, 0.0))[0] for a in AXES]
-        period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0
-                  for a in AXES]
-        ws = PlanarWorkspace(n, 64, [(*w.point, *w.normal, 0.0) for w in walls],
-                             perpendicular_pairs(walls), low, period)
+        period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0 for a in AXES]
+        ws = PlanarWorkspace(
+            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period
+        )
         kernel = KERNELS[config.kernel]
         ws.kernel_id, ws.support = kernel.KERNEL_ID, kernel.SUPPORT
         ws.pair_h_id = PAIR_SMOOTHING[config.pair_h]
-        for target, source in (("x", "x"), ("y", "y"), ("vx", "u"), ("vy", "v"), ("e", "e"),
-                               ("m", "m"), ("rho", "rho"), ("h", "h")):
+        for target, source in (
+            ("x", "x"),
+            ("y", "y"),
+            ("vx", "u"),
+            ("vy", "v"),
+            ("e", "e"),
+            ("m", "m"),
+            ("rho", "rho"),
+            ("h", "h"),
+        ):
             getattr(ws, target)[:n] = init[source]
         ws.h0, ws.rho0 = ws.h[:n].copy(), ws.rho[:n].copy()
         self._ws = ws
@@ -90,10 +99,11 @@ class PlanarSolver:
         self._load = PLANAR_WALL_PRESSURES[config.wall_pressure]({}, self.face_lengths)
         sound = np.sqrt(config.gamma * (config.gamma - 1.0) * init["e"])
         setup = PlanarSetup(spacing, float(sound.max()), len(walls))
-        effects = [(name, PLANAR_EFFECTS[name](params, setup))
-                   for name, params in config.effects.items()]
-        self._phase = {phase: [(name, eff) for name, eff in effects if eff.PHASE == phase]
-                       for phase in ("smoothing", "ghosts", "rates")}
+        effects = [(name, PLANAR_EFFECTS[name](params, setup)) for name, params in config.effects.items()]
+        self._phase = {
+            phase: [(name, eff) for name, eff in effects if eff.PHASE == phase]
+            for phase in ("smoothing", "ghosts", "rates")
+        }
         fused = [(name, eff) for name, eff in self._phase["rates"] if eff.FUSED]
         self._pressure_pass = pressure_pass_terms(dict(fused))
         self._fused_names = ("pressure",) + tuple(name for name, _ in fused)
@@ -133,27 +143,83 @@ class PlanarSolver:
         ws.n_total = ws.n_real
         for name, eff in self._phase["ghosts"]:
             self._timed((name,), eff.apply, ws)
-        count = self._timed(("neighbour_search",), ws.pairs.build, ws.x, ws.y, ws.h, ws.n_total,
-                            ws.n_real, ws.ghost_src, ws.kernel_id, ws.support, ws.pair_h_id,
-                            ws.low, ws.period)
+        count = self._timed(
+            ("neighbour_search",),
+            ws.pairs.build,
+            ws.x,
+            ws.y,
+            ws.h,
+            ws.n_total,
+            ws.n_real,
+            ws.ghost_src,
+            ws.kernel_id,
+            ws.support,
+            ws.pair_h_id,
+            ws.low,
+            ws.period,
+        )
         if count == PERIOD_TOO_SHORT:
-            raise SimulationError(f"at t = {self.t!r} s a smoothing length of up to "
-                                  f"{ws.h[:ws.n_real].max():.4g} m reaches across a periodic "
-                                  f"period ({self.config.periodic}): the gas has expanded too "
-                                  "far for the period; use a longer period")
+            raise SimulationError(
+                f"at t = {self.t!r} s a smoothing length of up to "
+                f"{ws.h[: ws.n_real].max():.4g} m reaches across a periodic "
+                f"period ({self.config.periodic}): the gas has expanded too "
+                "far for the period; use a longer period"
+            )
         p = ws.pairs
-        self._timed(("density",), summation_density, ws.rho, ws.m, ws.h, ws.ghost_src, ws.n_real,
-                    ws.n_total, ws.kernel_id, ws.pair_h_id, p.i, p.j, p.w, p.count)
-        equation_of_state(ws.rho, ws.e, self.config.gamma, ws.ghost_src, ws.n_real, ws.n_total,
-                          ws.p, ws.c, ws.signal, ws.p_over_rho2)
+        self._timed(
+            ("density",),
+            summation_density,
+            ws.rho,
+            ws.m,
+            ws.h,
+            ws.ghost_src,
+            ws.n_real,
+            ws.n_total,
+            ws.kernel_id,
+            ws.pair_h_id,
+            p.i,
+            p.j,
+            p.w,
+            p.count,
+        )
+        equation_of_state(
+            ws.rho, ws.e, self.config.gamma, ws.ghost_src, ws.n_real, ws.n_total, ws.p, ws.c, ws.signal, ws.p_over_rho2
+        )
 
     def _rates(self) -> None:
         ws, p = self._ws, self._ws.pairs
-        self._timed(self._fused_names, pair_rates, ws.ax, ws.ay, ws.dedt, ws.signal, ws.m, ws.vx,
-                    ws.vy, ws.rho, ws.c, ws.h, ws.e, ws.p, ws.p_over_rho2, self._own_share,
-                    ws.n_real, p.i, p.j, p.dx, p.dy, p.f, p.count, ws.pair_h_id,
-                    *self._pressure_pass, ws.ghost_wall, ws.ghost_wall2, ws.walls, ws.wall_force,
-                    ws.wall_power)
+        self._timed(
+            self._fused_names,
+            pair_rates,
+            ws.ax,
+            ws.ay,
+            ws.dedt,
+            ws.signal,
+            ws.m,
+            ws.vx,
+            ws.vy,
+            ws.rho,
+            ws.c,
+            ws.h,
+            ws.e,
+            ws.p,
+            ws.p_over_rho2,
+            self._own_share,
+            ws.n_real,
+            p.i,
+            p.j,
+            p.dx,
+            p.dy,
+            p.f,
+            p.count,
+            ws.pair_h_id,
+            *self._pressure_pass,
+            ws.ghost_wall,
+            ws.ghost_wall2,
+            ws.walls,
+            ws.wall_force,
+            ws.wall_power,
+        )
         for name, eff in self._separate_rates:
             self._timed((name,), eff.apply, ws)
 
@@ -176,25 +242,23 @@ class PlanarSolver:
             ws.walls[w, 4] = v
 
     # ------------------------------------------------------------------ time stepping
-    def _checked_paths(self, t_end: float, walls: Mapping[str, WallPath] | None
-                       ) -> dict[int, WallPath]:
+    def _checked_paths(self, t_end: float, walls: Mapping[str, WallPath] | None) -> dict[int, WallPath]:
         walls = {} if walls is None else walls
         if not isinstance(walls, Mapping):
-            raise ConfigError(f"walls = {walls!r}: allowed is a mapping of moving wall names to "
-                              "WallPath")
+            raise ConfigError(f"walls = {walls!r}: allowed is a mapping of moving wall names to WallPath")
         moving = {name for name, flag in zip(self._wall_names, self._moving) if flag}
         for name in walls:
             if name not in moving:
-                raise ConfigError(f"walls key {name!r}: allowed are the moving walls "
-                                  f"{sorted(moving)}")
+                raise ConfigError(f"walls key {name!r}: allowed are the moving walls {sorted(moving)}")
         slack = 1e-12 * max(1.0, abs(t_end))
         paths = {}
         for name in sorted(moving):
             path = walls.get(name)
-            if not isinstance(path, WallPath) or path.t0 > self.t + slack \
-                    or path.t1 < t_end - slack:
-                raise ConfigError(f"walls[{name!r}] = {path!r}: the wall is 'moving'; allowed is "
-                                  f"a WallPath covering [{self.t!r}, {t_end!r}]")
+            if not isinstance(path, WallPath) or path.t0 > self.t + slack or path.t1 < t_end - slack:
+                raise ConfigError(
+                    f"walls[{name!r}] = {path!r}: the wall is 'moving'; allowed is "
+                    f"a WallPath covering [{self.t!r}, {t_end!r}]"
+                )
             paths[self._wall_names.index(name)] = path
         return paths
 
@@ -205,20 +269,18 @@ class PlanarSolver:
         [t, t_end]: the displacement along the wall's normal (positive into the gas) from its
         configured position, and its velocity.  Returns the number of sub-steps taken.
         """
-        if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \
-                or not math.isfinite(t_end) or t_end < self.t:
-            raise ConfigError(f"t_end = {t_end!r}: allowed is a finite number >= the current "
-                              f"time {self.t!r}")
+        if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) or not math.isfinite(t_end) or t_end < self.t:
+            raise ConfigError(f"t_end = {t_end!r}: allowed is a finite number >= the current time {self.t!r}")
         paths = self._checked_paths(t_end, walls)
-        closing = {w: paths[w].velocity_range()[1] if w in paths else 0.0
-                   for w in range(len(self._wall_names))}
+        closing = {w: paths[w].velocity_range()[1] if w in paths else 0.0 for w in range(len(self._wall_names))}
         ws, config, n = self._ws, self.config, self._ws.n_real
         stages = self._integrator.stages
         taken = 0
         while self.t < t_end:
             if taken >= config.max_substeps:
-                raise SimulationError(f"max_substeps = {config.max_substeps} reached at "
-                                      f"t = {self.t!r} before t_end = {t_end!r}")
+                raise SimulationError(
+                    f"max_substeps = {config.max_substeps} reached at t = {self.t!r} before t_end = {t_end!r}"
+                )
             t0, dt, last = self.t, 0.0, False
             for k, (alpha, beta, c, b) in enumerate(stages):
                 self._set_walls(t0 + c * dt, paths)
@@ -226,14 +288,33 @@ class PlanarSolver:
                 if k == 0:
                     dt, last = self._step(t0, t_end, closing)
                 self._accumulate_load_work(b * dt, paths)
-                bad = rk_stage(alpha, beta * dt, n, self._start, ws.x, ws.y, ws.vx, ws.vy, ws.e,
-                               ws.ax, ws.ay, ws.dedt, k == 0, b * dt, ws.wall_force,
-                               ws.wall_power, self._wall_impulse, self._wall_work,
-                               k == len(stages) - 1)
+                bad = rk_stage(
+                    alpha,
+                    beta * dt,
+                    n,
+                    self._start,
+                    ws.x,
+                    ws.y,
+                    ws.vx,
+                    ws.vy,
+                    ws.e,
+                    ws.ax,
+                    ws.ay,
+                    ws.dedt,
+                    k == 0,
+                    b * dt,
+                    ws.wall_force,
+                    ws.wall_power,
+                    self._wall_impulse,
+                    self._wall_work,
+                    k == len(stages) - 1,
+                )
             if bad >= 0:
-                raise SimulationError(self._failure(
-                    f"step {self.steps + 1} (dt = {dt:.4g} s) left a state that is not "
-                    "physical", t0 + dt, bad))
+                raise SimulationError(
+                    self._failure(
+                        f"step {self.steps + 1} (dt = {dt:.4g} s) left a state that is not physical", t0 + dt, bad
+                    )
+                )
             wrap_positions(ws.x, ws.y, n, ws.low, ws.period)
             self.t = t_end if last else t0 + dt
             self.steps += 1
@@ -248,23 +329,33 @@ class PlanarSolver:
         """The step from the first stage's rates, its limits and the landing on ``t_end``."""
         ws, config = self._ws, self.config
         # the planar solver limits its step by (26) and the energy criterion, not by the force one
-        dt, limiting, which = time_step(ws.h, ws.signal, ws.signal, False, ws.e, ws.dedt, ws.n_real,
-                                        config.courant, 1.0, config.energy_step_factor)
+        dt, limiting, which = time_step(
+            ws.h, ws.signal, ws.signal, False, ws.e, ws.dedt, ws.n_real, config.courant, 1.0, config.energy_step_factor
+        )
         limit = "energy-step criterion" if which == ENERGY_LIMIT else "CFL condition (26)"
         for w, speed in closing.items():
-            i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls,
-                                                   w)
+            i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls, w)
             if gap <= 0.0:
-                raise SimulationError(self._failure(
-                    f"impermeability lost: a particle is at or beyond wall "
-                    f"{self._wall_names[w]!r}", t0, i))
+                raise SimulationError(
+                    self._failure(
+                        f"impermeability lost: a particle is at or beyond wall {self._wall_names[w]!r}", t0, i
+                    )
+                )
             approach = speed - normal_speed
             if approach > 0.0 and config.courant * gap < dt * approach:
                 dt, limiting, limit = config.courant * gap / approach, i, "wall's approach"
         if math.isnan(self._first_step):
             self._first_step = dt
-        check_step(dt, config.min_step_fraction * self._first_step, self._first_step,
-                   config.min_step_fraction, t0, limiting, limit, self._failure)
+        check_step(
+            dt,
+            config.min_step_fraction * self._first_step,
+            self._first_step,
+            config.min_step_fraction,
+            t0,
+            limiting,
+            limit,
+            self._failure,
+        )
         self._smallest_step = min(self._smallest_step, dt)
         remaining = t_end - t0
         if dt >= remaining:
@@ -276,8 +367,7 @@ class PlanarSolver:
         the wall's work on the gas)."""
         for w in paths:
             if self._ws.walls[w, 4] != 0.0:
-                self._wall_load_work[w] += weight_dt * self._ws.walls[w, 4] \
-                    * self._load.load(self._ws, w)
+                self._wall_load_work[w] += weight_dt * self._ws.walls[w, 4] * self._load.load(self._ws, w)
 
     # ------------------------------------------------------------------ outputs
     def _wall_index(self, name: str) -> int:
@@ -315,9 +405,20 @@ class PlanarSolver:
     def fields(self) -> dict[str, FloatArray]:
         """Copies of the real particles' x, y, u, v, rho, p, e, h, m."""
         ws, n = self._ws, self._ws.n_real
-        return {key: getattr(ws, name)[:n].copy() for key, name in
-                (("x", "x"), ("y", "y"), ("u", "vx"), ("v", "vy"), ("rho", "rho"), ("p", "p"),
-                 ("e", "e"), ("h", "h"), ("m", "m"))}
+        return {
+            key: getattr(ws, name)[:n].copy()
+            for key, name in (
+                ("x", "x"),
+                ("y", "y"),
+                ("u", "vx"),
+                ("v", "vy"),
+                ("rho", "rho"),
+                ("p", "p"),
+                ("e", "e"),
+                ("h", "h"),
+                ("m", "m"),
+            )
+        }
 
     def diagnostics(self) -> dict[str, Any]:
         """Conserved sums, extrema, steps, wall exchanges and per-component evaluations.
@@ -336,15 +437,29 @@ class PlanarSolver:
         depth = [(ws.x[:n] - px) * nx + (ws.y[:n] - py) * ny for px, py, nx, ny, _ in ws.walls]
         outside = int(sum(np.sum(d <= 0.0) for d in depth))
         penetration = max([0.0] + [float(-d.min()) for d in depth])
-        out = {"t": self.t, "mass": float(m.sum()), "momentum_x": float(np.dot(m, vx)),
-               "momentum_y": float(np.dot(m, vy)), "kinetic": kinetic, "internal": internal,
-               "total_energy": kinetic + internal, "min_rho": float(ws.rho[:n].min()),
-               "min_p": float(ws.p[:n].min()), "min_e": float(e.min()), "steps": self.steps,
-               "first_step": self._first_step, "smallest_step": self._smallest_step,
-               "particles_outside": outside, "max_penetration": penetration, "n_particles": n,
-               "n_ghosts": ws.n_total - n, "n_pairs": ws.pairs.count,
-               "searches": ws.pairs.searches,
-               "evaluations": dict(self._evaluations), "seconds": dict(self._seconds)}
+        out = {
+            "t": self.t,
+            "mass": float(m.sum()),
+            "momentum_x": float(np.dot(m, vx)),
+            "momentum_y": float(np.dot(m, vy)),
+            "kinetic": kinetic,
+            "internal": internal,
+            "total_energy": kinetic + internal,
+            "min_rho": float(ws.rho[:n].min()),
+            "min_p": float(ws.p[:n].min()),
+            "min_e": float(e.min()),
+            "steps": self.steps,
+            "first_step": self._first_step,
+            "smallest_step": self._smallest_step,
+            "particles_outside": outside,
+            "max_penetration": penetration,
+            "n_particles": n,
+            "n_ghosts": ws.n_total - n,
+            "n_pairs": ws.pairs.count,
+            "searches": ws.pairs.searches,
+            "evaluations": dict(self._evaluations),
+            "seconds": dict(self._seconds),
+        }
         for phase in self._phase.values():
             for _, effect in phase:
                 out.update(effect.energy(ws))
@@ -359,21 +474,29 @@ class PlanarSolver:
     def save_state(self) -> dict[str, Any]:
         """Deep copy of everything that affects later results (and of the counters)."""
         ws, n = self._ws, self._ws.n_real
-        return {"arrays": {k: getattr(ws, k)[:n].copy() for k in _STATE_ARRAYS},
-                "pairs": ws.pairs.state(),
-                "t": self.t, "steps": self.steps, "first_step": self._first_step,
-                "smallest_step": self._smallest_step, "walls": ws.walls.copy(),
-                "wall_work": self._wall_work.copy(), "wall_impulse": self._wall_impulse.copy(),
-                "wall_load_work": self._wall_load_work.copy(),
-                "evaluations": dict(self._evaluations), "seconds": dict(self._seconds)}
+        return {
+            "arrays": {k: getattr(ws, k)[:n].copy() for k in _STATE_ARRAYS},
+            "pairs": ws.pairs.state(),
+            "t": self.t,
+            "steps": self.steps,
+            "first_step": self._first_step,
+            "smallest_step": self._smallest_step,
+            "walls": ws.walls.copy(),
+            "wall_work": self._wall_work.copy(),
+            "wall_impulse": self._wall_impulse.copy(),
+            "wall_load_work": self._wall_load_work.copy(),
+            "evaluations": dict(self._evaluations),
+            "seconds": dict(self._seconds),
+        }
 
     def restore_state(self, state: Mapping[str, Any]) -> None:
         """Return to a state from :meth:`save_state`; the next advance repeats bit for bit."""
         ws, n = self._ws, self._ws.n_real
         for k, values in state["arrays"].items():
             if values.shape != (n,):
-                raise ConfigError(f"state['arrays'][{k!r}] has shape {values.shape}: allowed is "
-                                  f"({n},), a state of this solver")
+                raise ConfigError(
+                    f"state['arrays'][{k!r}] has shape {values.shape}: allowed is ({n},), a state of this solver"
+                )
             getattr(ws, k)[:n] = values
         ws.pairs.set_state(state["pairs"])
         self.t, self.steps = state["t"], state["steps"]

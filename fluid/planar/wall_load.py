@@ -21,6 +21,7 @@ A load is the normal force per unit depth [N/m] with which the gas pushes a wall
 A wall without mirror ghosts (``mirror_particles`` off) has no push to read: its
 ``"ghost_pressure"`` is the whole force.
 """
+
 from __future__ import annotations
 
 from typing import Any, Sequence
@@ -39,8 +40,7 @@ class PlanarWallPressure:
     PARAMS: tuple[Param, ...] = ()
     NEEDS_RATES = False
 
-    def __init__(self, params: dict[str, Any], face_lengths: Sequence[float] | FloatArray
-                 ) -> None:
+    def __init__(self, params: dict[str, Any], face_lengths: Sequence[float] | FloatArray) -> None:
         self.params = params
         self.face_lengths = np.asarray(face_lengths, dtype=float)
 
@@ -57,8 +57,7 @@ class WholeForceLoad(PlanarWallPressure):
     NEEDS_RATES = True
 
     def load(self, ws: PlanarWorkspace, wall: int) -> float:
-        return float(ws.wall_force[wall, 0] * ws.walls[wall, 2]
-                     + ws.wall_force[wall, 1] * ws.walls[wall, 3])
+        return float(ws.wall_force[wall, 0] * ws.walls[wall, 2] + ws.wall_force[wall, 1] * ws.walls[wall, 3])
 
 
 class GhostPressureLoad(PlanarWallPressure):
@@ -78,8 +77,22 @@ class GhostPressureLoad(PlanarWallPressure):
 
     def _push(self, ws: PlanarWorkspace, wall: int) -> tuple[float, float]:
         p = ws.pairs
-        return ghost_pressure_push(ws.m, ws.rho, ws.p_over_rho2, ws.n_real, p.i, p.j, p.dx, p.dy,
-                                   p.f, p.count, ws.ghost_wall, ws.ghost_wall2, ws.walls, wall)
+        return ghost_pressure_push(
+            ws.m,
+            ws.rho,
+            ws.p_over_rho2,
+            ws.n_real,
+            p.i,
+            p.j,
+            p.dx,
+            p.dy,
+            p.f,
+            p.count,
+            ws.ghost_wall,
+            ws.ghost_wall2,
+            ws.walls,
+            wall,
+        )
 
     def load(self, ws: PlanarWorkspace, wall: int) -> float:
         if not self.has_ghosts[wall]:
@@ -100,5 +113,7 @@ class GhostMeanPressureLoad(GhostPressureLoad):
 
 
 PLANAR_WALL_PRESSURES: dict[str, type[PlanarWallPressure]] = {
-    "ghost_pressure": GhostPressureLoad, "ghost_mean_pressure": GhostMeanPressureLoad,
-    "wall_force": WholeForceLoad}
+    "ghost_pressure": GhostPressureLoad,
+    "ghost_mean_pressure": GhostMeanPressureLoad,
+    "wall_force": WholeForceLoad,
+}

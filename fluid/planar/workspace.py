@@ -1,4 +1,5 @@
 """The arrays the planar solver's compiled kernels share (:class:`PlanarWorkspace`)."""
+
 from __future__ import annotations
 
 from typing import Callable, Sequence
@@ -10,8 +11,7 @@ from ..core_kernels import largest
 from .pair_list import PlanarPairList
 
 #: per-particle arrays (real particles first, then ghosts)
-PARTICLE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "m", "p", "c", "signal", "ax", "ay",
-                   "dedt", "p_over_rho2")
+PARTICLE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "m", "p", "c", "signal", "ax", "ay", "dedt", "p_over_rho2")
 #: the arrays that make up a particle's state (copied when the ghost capacity grows)
 _STATE = ("x", "y", "vx", "vy", "e", "rho", "h", "m")
 
@@ -57,9 +57,15 @@ class PlanarWorkspace:
     support: float
     pair_h_id: int
 
-    def __init__(self, n_real: int, ghost_capacity: int, walls: Sequence[Sequence[float]],
-                 corners: Sequence[tuple[int, int]], low: Sequence[float],
-                 period: Sequence[float]) -> None:
+    def __init__(
+        self,
+        n_real: int,
+        ghost_capacity: int,
+        walls: Sequence[Sequence[float]],
+        corners: Sequence[tuple[int, int]],
+        low: Sequence[float],
+        period: Sequence[float],
+    ) -> None:
         self.n_real = n_real
         self.n_total = n_real
         self._allocate(ghost_capacity)
@@ -85,10 +91,26 @@ class PlanarWorkspace:
 
     def make_ghosts(self, kernel: Callable[..., int]) -> None:
         """Run a ghost-making kernel, growing the ghost capacity when it asks for more."""
+
         def run() -> int:
-            return kernel(self.x, self.y, self.vx, self.vy, self.m, self.e, self.h, self.rho,
-                          self.n_real, self.walls, self.corners, self.ghost_reach,
-                          self.ghost_src, self.ghost_wall, self.ghost_wall2)
+            return kernel(
+                self.x,
+                self.y,
+                self.vx,
+                self.vy,
+                self.m,
+                self.e,
+                self.h,
+                self.rho,
+                self.n_real,
+                self.walls,
+                self.corners,
+                self.ghost_reach,
+                self.ghost_src,
+                self.ghost_wall,
+                self.ghost_wall2,
+            )
+
         n = run()
         if n < 0:
             self._allocate(int(1.5 * -n) + 16)
@@ -103,6 +125,5 @@ class PlanarWorkspace:
         """Bytes held by the workspace's arrays (particles, ghosts, pairs)."""
         arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
         arrays += [getattr(self.pairs, name) for name in self.pairs.ARRAYS]
-        arrays += [self.pairs.cand_i, self.pairs.cand_j, self.pairs.x0, self.pairs.y0,
-                   self.pairs.h0]
+        arrays += [self.pairs.cand_i, self.pairs.cand_j, self.pairs.x0, self.pairs.y0, self.pairs.h0]
         return sum(a.nbytes for a in arrays)

@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
+from structure_test_support import history, oscillator, record
 
 from structure import HHTStepper, LinearModel, mechanical_energy, numerical_dissipation, piston_model
-from structure_test_support import history, oscillator, record
 
 
 def chain_model(damping_scale=0.0):

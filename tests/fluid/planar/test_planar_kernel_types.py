@@ -1,6 +1,7 @@
 """The planar kernels' annotations (what mypy checks their calls against; numba ignores them) are
 the types the solver compiles them for.  The kernels only other kernels call are compiled inside
 their callers, whose typed bodies mypy checks those calls against."""
+
 import numba
 import numpy as np
 
@@ -10,11 +11,15 @@ from fluid.planar.problems import closed_box, end_walls
 
 #: the annotation of each numba type the planar kernels take or return
 SCALARS = {numba.float64: "float", numba.int64: "int", numba.boolean: "bool"}
-ARRAYS = {numba.float64: "FloatArray", numba.int64: "IntArray", numba.int32: "Int32Array",
-          numba.boolean: "BoolArray"}
-EVERY_EFFECT = {"artificial_viscosity": {}, "mirror_particles": {}, "variable_smoothing_length": {},
-                "wall_repulsion": {}, "heat_conduction": {"alpha_pressure": 0.5},
-                "body_force": {"gx": 0.5, "gy": -1.0}}
+ARRAYS = {numba.float64: "FloatArray", numba.int64: "IntArray", numba.int32: "Int32Array", numba.boolean: "BoolArray"}
+EVERY_EFFECT = {
+    "artificial_viscosity": {},
+    "mirror_particles": {},
+    "variable_smoothing_length": {},
+    "wall_repulsion": {},
+    "heat_conduction": {"alpha_pressure": 0.5},
+    "body_force": {"gx": 0.5, "gy": -1.0},
+}
 #: the kernels called only from other kernels
 INNER = {"add_wall_load", "_mirror", "_wrap", "_into_period", "_axis_cells", "_cell_index"}
 
@@ -45,8 +50,10 @@ def test_every_planar_kernel_is_annotated_with_the_types_it_is_compiled_for():
     problems = []
     for module in (kernels, effect_kernels, search, pair_list):
         for name, kernel in vars(module).items():
-            if not isinstance(kernel, numba.core.registry.CPUDispatcher) \
-                    or kernel.py_func.__module__ != module.__name__:
+            if (
+                not isinstance(kernel, numba.core.registry.CPUDispatcher)
+                or kernel.py_func.__module__ != module.__name__
+            ):
                 continue
             declared = dict(kernel.py_func.__annotations__)
             returned = declared.pop("return")
@@ -56,6 +63,8 @@ def test_every_planar_kernel_is_annotated_with_the_types_it_is_compiled_for():
                 seen = [annotation(t) for t in signature]
                 result = annotation(kernel.overloads[signature].signature.return_type)
                 if seen != list(declared.values()) or result != returned:
-                    problems.append(f"{module.__name__}.{name}: compiled for {seen} -> {result}, "
-                                    f"annotated {list(declared.values())} -> {returned}")
+                    problems.append(
+                        f"{module.__name__}.{name}: compiled for {seen} -> {result}, "
+                        f"annotated {list(declared.values())} -> {returned}"
+                    )
     assert problems == []

@@ -1,4 +1,5 @@
 """The planar pair list finds exactly the pairs of the O(N^2) reference, reused or searched."""
+
 import numpy as np
 import pytest
 
@@ -59,17 +60,30 @@ def gas_with_walls(rng, n_real, periodic_y):
 def make_ghosts(arrays, walls, corners, n_real, capacity):
     src, wall, wall2 = (np.zeros(capacity, dtype=np.int64) for _ in range(3))
     reach = SUPPORT * arrays["h"][:n_real].max()
-    n_ghosts = make_mirror_ghosts(arrays["x"], arrays["y"], arrays["vx"], arrays["vy"],
-                                  arrays["m"], arrays["e"], arrays["h"], arrays["rho"], n_real,
-                                  walls, corners, reach, src, wall, wall2)
+    n_ghosts = make_mirror_ghosts(
+        arrays["x"],
+        arrays["y"],
+        arrays["vx"],
+        arrays["vy"],
+        arrays["m"],
+        arrays["e"],
+        arrays["h"],
+        arrays["rho"],
+        n_real,
+        walls,
+        corners,
+        reach,
+        src,
+        wall,
+        wall2,
+    )
     assert 0 < n_ghosts <= capacity
     return n_ghosts, src
 
 
 @pytest.mark.parametrize("rule", sorted(PAIR_RULES))
 @pytest.mark.parametrize("periodic_y", [False, True])
-def test_pair_list_matches_brute_force_with_ghosts_when_reused_and_searched_again(rule,
-                                                                                 periodic_y):
+def test_pair_list_matches_brute_force_with_ghosts_when_reused_and_searched_again(rule, periodic_y):
     rng = np.random.default_rng(5)
     n_real = 400
     arrays, walls, corners, capacity = gas_with_walls(rng, n_real, periodic_y)
@@ -84,10 +98,8 @@ def test_pair_list_matches_brute_force_with_ghosts_when_reused_and_searched_agai
         n_ghosts, src = make_ghosts(arrays, walls, corners, n_real, capacity)
         n_total = n_real + n_ghosts
         x, y, h = arrays["x"], arrays["y"], arrays["h"]
-        n = pairs.build(x, y, h, n_total, n_real, src, 1, SUPPORT, PAIR_RULES[rule],
-                        np.zeros(2), period)
-        reference = brute_force_pairs(x, y, h, n_total, n_real, SUPPORT, PAIR_RULES[rule],
-                                      period)
+        n = pairs.build(x, y, h, n_total, n_real, src, 1, SUPPORT, PAIR_RULES[rule], np.zeros(2), period)
+        reference = brute_force_pairs(x, y, h, n_total, n_real, SUPPORT, PAIR_RULES[rule], period)
         assert n == np.triu(reference).sum()
         assert np.array_equal(as_matrix(pairs.i[:n], pairs.j[:n], n_total), reference)
         assert np.all(pairs.i[:n] < n_real)  # a ghost is always j; no ghost-ghost pairs
@@ -99,8 +111,11 @@ def test_pair_list_matches_brute_force_with_ghosts_when_reused_and_searched_agai
     if periodic_y:
         dy -= 0.35 * np.round(dy / 0.35)
     assert np.allclose(pairs.dx[:n], dx, atol=1e-14) and np.allclose(pairs.dy[:n], dy, atol=1e-14)
-    hij = {"arithmetic": 0.5 * (h[i] + h[j]), "eq25": h[i] * h[j] / (h[i] + h[j]),
-           "harmonic": 2 * h[i] * h[j] / (h[i] + h[j])}[rule]
+    hij = {
+        "arithmetic": 0.5 * (h[i] + h[j]),
+        "eq25": h[i] * h[j] / (h[i] + h[j]),
+        "harmonic": 2 * h[i] * h[j] / (h[i] + h[j]),
+    }[rule]
     r = np.hypot(dx, dy)
     w, dw = KERNELS["gaussian"].evaluate(r, hij, dim=2)
     scale, _ = KERNELS["gaussian"].evaluate(np.zeros_like(r), hij, dim=2)
@@ -111,6 +126,5 @@ def test_pair_list_matches_brute_force_with_ghosts_when_reused_and_searched_agai
 def test_a_search_radius_reaching_half_a_period_is_refused():
     x, y, h = np.array([0.0, 0.1]), np.array([0.0, 0.0]), np.array([0.1, 0.1])
     cand = np.empty(16, dtype=np.int64)
-    n = candidate_pairs(x, y, h, 2, 3.0, np.zeros(2), np.array([0.0, 0.5]), 0.5, 16, cand,
-                        cand.copy())
+    n = candidate_pairs(x, y, h, 2, 3.0, np.zeros(2), np.array([0.0, 0.5]), 0.5, 16, cand, cand.copy())
     assert n == PERIOD_TOO_SHORT

@@ -1,5 +1,6 @@
 """The planar solver as a component: configuration errors, effects as components, state,
 failure messages."""
+
 import json
 
 import numpy as np
@@ -14,43 +15,54 @@ def small_channel(**overrides):
     return sod_channel(40, height_cells=16, **overrides)
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"spacing": 0.0}, "spacing = 0.0: allowed is a number > 0"),
-    ({"gamma": 1.0}, "gamma = 1.0: allowed is a number > 1"),
-    ({"kernel": "cubic"}, "kernel = 'cubic': allowed are"),
-    ({"periodic": {"z": (0.0, 1.0)}}, "periodic key 'z': allowed are"),
-    ({"blocks": (GasBlock(0.0, 1.0, 0.0, 0.1, 1.0, 1.0),), "periodic": {"y": (0.0, 0.1)}},
-     "periodic.y period 0.1: allowed is more than twice the kernel support"),
-    ({"effects": {"gravity": {}}}, "effects key = 'gravity': allowed are"),
-    ({"effects": {"artificial_viscosity": {"a": -1.0}}}, "effects.artificial_viscosity.a = -1.0"),
-    ({"walls": (PlanarWall("left", (0.1, 0.0), (1.0, 0.0)),)},
-     "on the gas side of wall 'left'"),
-    ({"blocks": (GasBlock(0.0, 0.37, 0.0, 0.4, 1.0, 1.0),)}, "whole number of spacings"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"spacing": 0.0}, "spacing = 0.0: allowed is a number > 0"),
+        ({"gamma": 1.0}, "gamma = 1.0: allowed is a number > 1"),
+        ({"kernel": "cubic"}, "kernel = 'cubic': allowed are"),
+        ({"periodic": {"z": (0.0, 1.0)}}, "periodic key 'z': allowed are"),
+        (
+            {"blocks": (GasBlock(0.0, 1.0, 0.0, 0.1, 1.0, 1.0),), "periodic": {"y": (0.0, 0.1)}},
+            "periodic.y period 0.1: allowed is more than twice the kernel support",
+        ),
+        ({"effects": {"gravity": {}}}, "effects key = 'gravity': allowed are"),
+        ({"effects": {"artificial_viscosity": {"a": -1.0}}}, "effects.artificial_viscosity.a = -1.0"),
+        ({"walls": (PlanarWall("left", (0.1, 0.0), (1.0, 0.0)),)}, "on the gas side of wall 'left'"),
+        ({"blocks": (GasBlock(0.0, 0.37, 0.0, 0.4, 1.0, 1.0),)}, "whole number of spacings"),
+    ],
+)
 def test_bad_configurations_are_refused_naming_key_value_and_what_is_allowed(change, message):
-    base = {"blocks": (GasBlock(0.0, 1.0, 0.0, 0.4, 1.0, 1.0),), "spacing": 0.025,
-            "walls": end_walls(0.0, 1.0), "periodic": {"y": (0.0, 0.4)}}
+    base = {
+        "blocks": (GasBlock(0.0, 1.0, 0.0, 0.4, 1.0, 1.0),),
+        "spacing": 0.025,
+        "walls": end_walls(0.0, 1.0),
+        "periodic": {"y": (0.0, 0.4)},
+    }
     with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(".", r"\.")):
         PlanarConfig(**{**base, **change})
 
 
 def test_configuration_round_trips_through_plain_data():
-    config = small_channel(effects={"artificial_viscosity": {"b": 2.0},
-                                    "heat_conduction": {"alpha": 2.0}})
+    config = small_channel(effects={"artificial_viscosity": {"b": 2.0}, "heat_conduction": {"alpha": 2.0}})
     data = json.loads(json.dumps(config.to_mapping()))
     assert PlanarConfig.from_mapping(data) == config
     with pytest.raises(ConfigError, match="planar fluid configuration key 'regions'"):
         PlanarConfig.from_mapping({**data, "regions": []})
     with pytest.raises(ConfigError, match="walls entry key 'speed'"):
-        PlanarConfig.from_mapping({**data, "walls": [{"name": "w", "point": [0, 0],
-                                                      "normal": [1, 0], "speed": 1}]})
+        PlanarConfig.from_mapping({**data, "walls": [{"name": "w", "point": [0, 0], "normal": [1, 0], "speed": 1}]})
 
 
 @pytest.mark.parametrize("name", sorted(PLANAR_EFFECTS))
 def test_an_effect_left_out_is_never_evaluated(name):
     walls = {"mirror_particles": {}, "wall_repulsion": {}}
-    effects = {"artificial_viscosity": {}, **walls, "variable_smoothing_length": {},
-               "heat_conduction": {}, "body_force": {"gx": 0.0, "gy": -1.0}}
+    effects = {
+        "artificial_viscosity": {},
+        **walls,
+        "variable_smoothing_length": {},
+        "heat_conduction": {},
+        "body_force": {"gx": 0.0, "gy": -1.0},
+    }
     solver = PlanarSolver(closed_box(12, effects={k: v for k, v in effects.items() if k != name}))
     solver.advance(0.02)
     d = solver.diagnostics()
@@ -64,8 +76,7 @@ def test_an_effect_left_out_is_never_evaluated(name):
 def test_heat_conduction_changes_a_shock_and_conserves_the_energy():
     runs = {}
     for conduct in (False, True):
-        effects = {"artificial_viscosity": {}, "mirror_particles": {},
-                   "variable_smoothing_length": {}}
+        effects = {"artificial_viscosity": {}, "mirror_particles": {}, "variable_smoothing_length": {}}
         if conduct:
             effects["heat_conduction"] = {"alpha": 1.0, "alpha_pressure": 1.0}
         solver = PlanarSolver(small_channel(effects=effects))
@@ -77,9 +88,17 @@ def test_heat_conduction_changes_a_shock_and_conserves_the_energy():
 
 
 def test_gas_under_gravity_in_a_box_conserves_its_total_energy_with_the_potential():
-    solver = PlanarSolver(closed_box(16, effects={
-        "artificial_viscosity": {}, "mirror_particles": {}, "variable_smoothing_length": {},
-        "body_force": {"gx": 0.0, "gy": -2.0}}))
+    solver = PlanarSolver(
+        closed_box(
+            16,
+            effects={
+                "artificial_viscosity": {},
+                "mirror_particles": {},
+                "variable_smoothing_length": {},
+                "body_force": {"gx": 0.0, "gy": -2.0},
+            },
+        )
+    )
     start = solver.diagnostics()
     solver.advance(0.3)
     end = solver.diagnostics()
@@ -91,9 +110,12 @@ def test_gas_under_gravity_in_a_box_conserves_its_total_energy_with_the_potentia
 
 
 def test_restored_state_repeats_bit_for_bit_and_a_moving_wall_needs_its_path():
-    config = PlanarConfig(blocks=(GasBlock(0.0, 1.0, 0.0, 0.4, 1.0, 1.0),), spacing=0.025,
-                          walls=end_walls(0.0, 1.0, moving_left=True),
-                          periodic={"y": (0.0, 0.4)})
+    config = PlanarConfig(
+        blocks=(GasBlock(0.0, 1.0, 0.0, 0.4, 1.0, 1.0),),
+        spacing=0.025,
+        walls=end_walls(0.0, 1.0, moving_left=True),
+        periodic={"y": (0.0, 0.4)},
+    )
     solver = PlanarSolver(config)
     path = WallPath.linear(0.0, 0.2, 0.0, 0.05, 0.25, 0.25)
     solver.advance(0.1, walls={"left": path})
@@ -111,27 +133,36 @@ def test_restored_state_repeats_bit_for_bit_and_a_moving_wall_needs_its_path():
     with pytest.raises(ConfigError, match=r"walls\['left'\] = None: the wall is 'moving'"):
         solver.advance(0.3)
     with pytest.raises(ConfigError, match="walls key 'right': allowed are the moving walls"):
-        solver.advance(0.3, walls={"left": WallPath.at_rest(0.2, 0.3, 0.05),
-                                   "right": WallPath.at_rest(0.2, 0.3, 0.0)})
+        solver.advance(0.3, walls={"left": WallPath.at_rest(0.2, 0.3, 0.05), "right": WallPath.at_rest(0.2, 0.3, 0.0)})
 
 
 def test_a_wall_driven_through_the_gas_stops_the_run_naming_the_particle_and_cause():
-    config = PlanarConfig(blocks=(GasBlock(0.0, 0.5, 0.0, 0.4, 1.0, 1.0),), spacing=0.025,
-                          walls=end_walls(0.0, 0.5, moving_left=True),
-                          periodic={"y": (0.0, 0.4)}, effects={"variable_smoothing_length": {}})
+    config = PlanarConfig(
+        blocks=(GasBlock(0.0, 0.5, 0.0, 0.4, 1.0, 1.0),),
+        spacing=0.025,
+        walls=end_walls(0.0, 0.5, moving_left=True),
+        periodic={"y": (0.0, 0.4)},
+        effects={"variable_smoothing_length": {}},
+    )
     solver = PlanarSolver(config)  # no mirror ghosts, no repulsion: nothing holds the gas back
     path = WallPath.linear(0.0, 0.01, 0.0, 0.2, 20.0, 20.0)
-    with pytest.raises(SimulationError, match=r"time step collapse: .* by the wall's approach .* "
-                                              r"particle 0 \(x = .* pressed against wall 'left'"):
+    with pytest.raises(
+        SimulationError,
+        match=r"time step collapse: .* by the wall's approach .* "
+        r"particle 0 \(x = .* pressed against wall 'left'",
+    ):
         solver.advance(0.01, walls={"left": path})
 
 
 def test_repulsion_alone_keeps_a_gas_thrown_at_a_wall_inside():
     """No mirror ghosts: the wall's repulsive force (27) alone stops a gas moving at it."""
-    config = PlanarConfig(blocks=(GasBlock(0.0, 0.5, 0.0, 0.4, 1.0, 1.0, u=-0.5),), spacing=0.025,
-                          walls=end_walls(0.0, 0.5), periodic={"y": (0.0, 0.4)},
-                          effects={"artificial_viscosity": {}, "variable_smoothing_length": {},
-                                   "wall_repulsion": {}})
+    config = PlanarConfig(
+        blocks=(GasBlock(0.0, 0.5, 0.0, 0.4, 1.0, 1.0, u=-0.5),),
+        spacing=0.025,
+        walls=end_walls(0.0, 0.5),
+        periodic={"y": (0.0, 0.4)},
+        effects={"artificial_viscosity": {}, "variable_smoothing_length": {}, "wall_repulsion": {}},
+    )
     solver = PlanarSolver(config)
     solver.advance(0.3)
     d = solver.diagnostics()
@@ -144,6 +175,7 @@ def test_both_integrators_solve_sod_alike():
     from fluid.planar.problems import SOD_TIME
     from fluid.riemann import solve_riemann
     from fluid.verification import l1_error
+
     exact = solve_riemann((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), gamma=1.4)
     errors = []
     for integrator in ("ssp_rk2", "ssp_rk3"):

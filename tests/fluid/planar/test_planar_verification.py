@@ -1,5 +1,6 @@
 """The planar solver against exact solutions: Sod's tube in a periodic channel (and the 1D solver
 at the same spacing), Noh's implosion, Sedov's blast, energy of a closed channel."""
+
 import numpy as np
 import pytest
 
@@ -23,8 +24,7 @@ def sod_channel_run():
     return solver
 
 
-def test_planar_sod_equals_the_exact_solution_as_well_as_the_1d_solver_at_the_same_spacing(
-        sod_channel_run):
+def test_planar_sod_equals_the_exact_solution_as_well_as_the_1d_solver_at_the_same_spacing(sod_channel_run):
     f = sod_channel_run.fields()
     planar = l1_error(f["rho"], SOD.sample(f["x"], SOD_TIME).rho)
     line = SPHSolver(sod_line(CELLS))
@@ -62,8 +62,7 @@ def test_noh_implosion_against_the_exact_solution():
     errors = noh_errors(f["x"], f["y"], f["rho"], NOH_TIME, NohSolution(), config.spacing)
     assert abs(errors["post_shock_error"]) < 0.12  # measured -10.4 % at 50 x 50
     # measured 0.35 spacings ahead (the wall-heated centre holds too little mass)
-    assert abs(errors["shock_radius"] - NohSolution().shock_radius(NOH_TIME)) \
-        < 0.5 * config.spacing
+    assert abs(errors["shock_radius"] - NohSolution().shock_radius(NOH_TIME)) < 0.5 * config.spacing
     assert errors["centre_density"] < errors["post_shock_density"]  # wall heating, reported
     assert abs(d["momentum_x"]) < 1e-12 and abs(d["momentum_y"]) < 1e-12  # symmetric lattice
     assert abs(d["total_energy"] / 2.0 - 1.0) < 1e-4  # the stream's kinetic energy, m/2

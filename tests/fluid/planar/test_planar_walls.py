@@ -1,5 +1,6 @@
 """Walls of the planar solver: a gas at rest in closed boxes (axis-aligned and inclined), a
 piston driving the exact shock, and the force on a moving wall integrated over its length."""
+
 import math
 
 import numpy as np
@@ -24,11 +25,16 @@ def rotated(vectors, angle):
 def rotated_channel(length, width, spacing, angle, moving_piston=False):
     """A channel [0, length] x [0, width] closed by four walls, turned by ``angle`` about the
     origin, and its lattice turned alike (the configuration has no blocks)."""
-    corners = {"piston": ((0.0, 0.0), (1.0, 0.0)), "end": ((length, 0.0), (-1.0, 0.0)),
-               "bottom": ((0.0, 0.0), (0.0, 1.0)), "top": ((0.0, width), (0.0, -1.0))}
-    walls = tuple(PlanarWall(name, *rotated([point, normal], angle),
-                             "moving" if name == "piston" and moving_piston else "fixed")
-                  for name, (point, normal) in corners.items())
+    corners = {
+        "piston": ((0.0, 0.0), (1.0, 0.0)),
+        "end": ((length, 0.0), (-1.0, 0.0)),
+        "bottom": ((0.0, 0.0), (0.0, 1.0)),
+        "top": ((0.0, width), (0.0, -1.0)),
+    }
+    walls = tuple(
+        PlanarWall(name, *rotated([point, normal], angle), "moving" if name == "piston" and moving_piston else "fixed")
+        for name, (point, normal) in corners.items()
+    )
     particles = lattice((GasBlock(0.0, length, 0.0, width, GAS.rho, GAS.p),), spacing, 1.4)
     turned = np.array(rotated(zip(particles["x"], particles["y"]), angle))
     particles["x"], particles["y"] = turned[:, 0].copy(), turned[:, 1].copy()
@@ -65,9 +71,12 @@ def test_box_wall_loads_add_up_to_pressure_times_perimeter(estimate):
 def piston_channel(cells=200, height_cells=10, t_end=0.3):
     dx = 1.0 / cells
     height = height_cells * dx
-    config = PlanarConfig(blocks=(GasBlock(0.0, 1.0, 0.0, height, GAS.rho, GAS.p),), spacing=dx,
-                          walls=end_walls(0.0, 1.0, moving_left=True),
-                          periodic={"y": (0.0, height)})
+    config = PlanarConfig(
+        blocks=(GasBlock(0.0, 1.0, 0.0, height, GAS.rho, GAS.p),),
+        spacing=dx,
+        walls=end_walls(0.0, 1.0, moving_left=True),
+        periodic={"y": (0.0, height)},
+    )
     solver = PlanarSolver(config)
     path = WallPath.linear(0.0, t_end, 0.0, PISTON_SPEED * t_end, PISTON_SPEED, PISTON_SPEED)
     solver.advance(t_end, walls={"left": path})
@@ -97,8 +106,7 @@ def test_moving_wall_work_and_impulse_are_the_exact_ones_and_close_the_energy_ba
     d = solver.diagnostics()
     gained = d["total_energy"] - GAS.p / 0.4 * 1.0 * height  # from the gas at rest, per depth
     exact = piston_shock(GAS, PISTON_SPEED, gamma=1.4, gas_side="right")
-    assert d["wall_work_left"] == pytest.approx(exact.behind.p * height * PISTON_SPEED * t_end,
-                                                rel=2e-3)
+    assert d["wall_work_left"] == pytest.approx(exact.behind.p * height * PISTON_SPEED * t_end, rel=2e-3)
     assert d["wall_impulse_x_left"] == pytest.approx(exact.behind.p * height * t_end, rel=2e-3)
     assert abs(d["wall_impulse_y_left"]) < 1e-9 * d["wall_impulse_x_left"]
     assert d["wall_load_work_left"] == pytest.approx(d["wall_work_left"], rel=0.01)
@@ -130,11 +138,19 @@ def test_seed_channel_piston_load_follows_the_1d_solver_and_the_exact_reflection
     the same spacing and against the exact reflected pressure."""
     dx, height = 0.01, 0.16
     blocks = (GasBlock(0.0, 0.5, 0.0, height, 1.0, 1e5), GasBlock(0.5, 1.0, 0.0, height, 10.0, 1e6))
-    planar = PlanarSolver(PlanarConfig(blocks=blocks, spacing=dx, periodic={"y": (0.0, height)},
-                                       walls=end_walls(0.0, 1.0, moving_left=True)))
-    line = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 0.5, 1.0, 0.0, 1e5),
-                                          GasRegion(0.5, 1.0, 10.0, 0.0, 1e6)),
-                                 n_particles=100, spacing="equal_spacing", left_wall="moving"))
+    planar = PlanarSolver(
+        PlanarConfig(
+            blocks=blocks, spacing=dx, periodic={"y": (0.0, height)}, walls=end_walls(0.0, 1.0, moving_left=True)
+        )
+    )
+    line = SPHSolver(
+        FluidConfig(
+            regions=(GasRegion(0.0, 0.5, 1.0, 0.0, 1e5), GasRegion(0.5, 1.0, 10.0, 0.0, 1e6)),
+            n_particles=100,
+            spacing="equal_spacing",
+            left_wall="moving",
+        )
+    )
     history = []
     for k in range(1, 121):
         t = k * 1e-5
@@ -143,8 +159,7 @@ def test_seed_channel_piston_load_follows_the_1d_solver_and_the_exact_reflection
         history.append((planar.wall_pressure("left"), line.wall_pressure("left")))
     history = np.array(history)
     star = solve_riemann((1.0, 0.0, 1e5), (10.0, 0.0, 1e6), gamma=1.4)
-    exact = reflected_shock(GasState(1.0, 0.0, 1e5),
-                            GasState(star.rho_star_left, star.u_star, star.p_star), gamma=1.4)
+    exact = reflected_shock(GasState(1.0, 0.0, 1e5), GasState(star.rho_star_left, star.u_star, star.p_star), gamma=1.4)
     assert history[-1, 0] == pytest.approx(exact.behind.p, rel=0.02)  # measured -1.5 %
     assert history[-1, 0] == pytest.approx(history[-1, 1], rel=0.015)  # measured -0.9 %
     impulse = history.sum(axis=0)  # equal steps: the sums stand for the impulses
