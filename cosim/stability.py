@@ -81,8 +81,10 @@ class StabilityLimit:
     limit_is_measured_edge: bool = True  #: False: ``high`` is the end of the sweep, not an instability
 
 
-#: the measured limits (see the module docstring), cheapest first; the implicit strategy's cost is
-#: the most evaluations per step it needed on average at a ratio within its limit
+#: the measured limits (see the module docstring), cheapest first; an implicit entry's cost is the
+#: most evaluations per step it needed on average at a ratio within its limit. IQN-ILS reusing two
+#: steps is the cheaper up to its limit (it did not converge at ratio 30); IQN-ILS without reuse
+#: converged at every ratio and is the fallback beyond every measured limit
 STABILITY_LIMITS = (
     StabilityLimit("serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.86,
                    uses_acceleration=True),
@@ -91,6 +93,8 @@ STABILITY_LIMITS = (
     StabilityLimit("serial_staggered", (("predictor", "none"),), "CSS, no predictor", 0.685),
     StabilityLimit("parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.65,
                    uses_acceleration=True),
+    StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"), ("reuse", 2)))),
+                   "implicit, iqn-ils reuse 2", 10.0, low=1e-3, iterations_per_step=5.6),
     StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"),))),
                    "implicit, iqn-ils", 10.0, low=1e-3, iterations_per_step=5.9,
                    limit_is_measured_edge=False),

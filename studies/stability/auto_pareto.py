@@ -102,10 +102,18 @@ def run_all(workers: int) -> list[dict]:
         return list(pool.map(run_one, [label for label, _ in jobs], [ratio for _, ratio in jobs]))
 
 
+#: errors below this are the implicit runs' own convergence tolerance (``coupling.rtol`` 1e-8), not
+#: a difference in accuracy: two runs under it are equally accurate
+ERROR_FLOOR = 1e-8
+
+
 def dominated_by(row: dict, others: list[dict], cost: str) -> list[str]:
-    """The runs among ``others`` with cost <= and error <= than ``row``'s, one of them strictly."""
-    return [o["strategy"] for o in others if o[cost] <= row[cost] and o["error"] <= row["error"]
-            and (o[cost] < row[cost] or o["error"] < row["error"])]
+    """The runs among ``others`` with cost <= and error <= than ``row``'s, one of them strictly
+    (errors compared above :data:`ERROR_FLOOR`)."""
+    def error(r):
+        return max(r["error"], ERROR_FLOOR)
+    return [o["strategy"] for o in others if o[cost] <= row[cost] and error(o) <= error(row)
+            and (o[cost] < row[cost] or error(o) < error(row))]
 
 
 def analyse(rows: list[dict]) -> list[dict]:

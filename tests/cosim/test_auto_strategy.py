@@ -3,8 +3,9 @@
 The light piston's gas next to the piston (rho = 1 kg/m3, p = 1e5 Pa, gamma = 1.4), its area
 (0.01 m2) and step (1e-5 s) give rho c A H = 3.742e-5 kg; the mass sets the ratio. The expected
 choices follow from the limits measured in docs/measurements/hard.md (CSS with the 2nd-order
-predictor stable up to 1.86, implicit IQN-ILS up to 10 and the fallback beyond) and the default
-margin 0.5: explicit up to 0.93, implicit above.
+predictor stable up to 1.86, implicit IQN-ILS reusing two steps up to 10, IQN-ILS without reuse
+the fallback beyond) and the default margin 0.5: explicit up to 0.93, IQN-ILS with reuse up to 5,
+without reuse above.
 """
 import json
 import math
@@ -57,7 +58,9 @@ def test_auto_picks_explicit_below_the_margin_times_the_limit_else_implicit(rati
     assert (choice.strategy, choice.options["predictor"]) == (strategy, predictor)
     assert f"rho c A H / m = {ratio:.3g}" in choice.reason
     if strategy == "implicit":
-        assert choice.options["acceleration"] == {"name": "iqn-ils"}
+        # IQN-ILS reusing two steps within the margin times its limit (10), without reuse beyond
+        reuse = {"reuse": 2} if ratio <= margin * 10.0 else {}
+        assert choice.options["acceleration"] == {"name": "iqn-ils", **reuse}
         assert "not CSS, 2nd-order predictor" in choice.text()
 
 
