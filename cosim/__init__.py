@@ -3,6 +3,7 @@
 Only :mod:`cosim.fmi` imports fmpy. The run itself talks to FMUs, never to ``fluid``/``structure``
 directly; the exact Riemann solver is used by plots and studies as a reference only.
 """
+
 from importlib import metadata as _metadata
 
 try:

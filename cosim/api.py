@@ -18,6 +18,7 @@ results file written before. A run that fails raises as :func:`cosim.master.run`
 :class:`~cosim.errors.ScenarioError` before anything runs, a :class:`~cosim.errors.CosimError`
 such as a divergence after).
 """
+
 from __future__ import annotations
 
 import copy
@@ -65,8 +66,11 @@ class Results:
     def group(self, name: str) -> dict[str, FloatArray]:
         """The datasets directly in the group ``name`` (``"interface"``, ``"energy/balance"``), by name."""
         prefix = name.strip("/") + "/"
-        return {key[len(prefix):]: value for key, value in self.arrays.items()
-                if key.startswith(prefix) and "/" not in key[len(prefix):]}
+        return {
+            key[len(prefix) :]: value
+            for key, value in self.arrays.items()
+            if key.startswith(prefix) and "/" not in key[len(prefix) :]
+        }
 
     @property
     def complete(self) -> bool:
@@ -94,8 +98,15 @@ def load_results(path: PathLike, summary: RunSummary | None = None) -> Results:
     return Results(data, attrs, units, summary, Path(path))
 
 
-def simulate(scenario: ScenarioLike, overrides: Overrides = (), *, output: PathLike | None = None,
-             overwrite: bool = False, progress: bool = False, base_dir: PathLike | None = None) -> Results:
+def simulate(
+    scenario: ScenarioLike,
+    overrides: Overrides = (),
+    *,
+    output: PathLike | None = None,
+    overwrite: bool = False,
+    progress: bool = False,
+    base_dir: PathLike | None = None,
+) -> Results:
     """Resolve ``scenario`` with ``overrides``, run it, and return its :class:`Results`.
 
     ``scenario``: a path, a mapping (relative FMU paths in it are relative to ``base_dir``, default
@@ -116,8 +127,13 @@ def simulate(scenario: ScenarioLike, overrides: Overrides = (), *, output: PathL
 
 def _resolve(scenario: ScenarioLike, overrides: Overrides, base_dir: PathLike | None) -> Scenario:
     if isinstance(overrides, str):  # a str is a sequence too: of one-letter "overrides"
-        raise ScenarioError([f"overrides = {overrides!r}: must be a mapping {{key path: value}} or a list of "
-                             f"'key.path=value' strings, e.g. [{overrides!r}]"], "simulate")
+        raise ScenarioError(
+            [
+                f"overrides = {overrides!r}: must be a mapping {{key path: value}} or a list of "
+                f"'key.path=value' strings, e.g. [{overrides!r}]"
+            ],
+            "simulate",
+        )
     path: Path | None
     if isinstance(scenario, Scenario):
         data, source, base_dir, path = scenario.mapping(), scenario.source, scenario.base_dir, scenario.path

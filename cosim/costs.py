@@ -15,6 +15,7 @@ rolled-back work included).  The master reads it once, before the FMUs are termi
 A structure FMU reports no per-term time (one HHT step evaluates every term of eq. (28) at
 once): its effects are recorded with the parameters they set.
 """
+
 from __future__ import annotations
 
 import json
@@ -39,11 +40,19 @@ def effects_report(scenario, fluid_costs: dict | None) -> dict:
     """Plain data: the mode, each named effect with its parameters and (fluid) its cost."""
     evaluations = (fluid_costs or {}).get("evaluations", {})
     seconds = (fluid_costs or {}).get("seconds", {})
-    fluid = {name: {"parameters": dict(params), "evaluations": int(evaluations.get(name, 0)),
-                    "seconds": float(seconds.get(name, 0.0))}
-             for name, params in scenario.fluid.effects.items()}
-    core = {name: {"evaluations": int(evaluations.get(name, 0)), "seconds": float(seconds.get(name, 0.0))}
-            for name in sorted(set(seconds) | set(evaluations)) if name not in fluid}
+    fluid = {
+        name: {
+            "parameters": dict(params),
+            "evaluations": int(evaluations.get(name, 0)),
+            "seconds": float(seconds.get(name, 0.0)),
+        }
+        for name, params in scenario.fluid.effects.items()
+    }
+    core = {
+        name: {"evaluations": int(evaluations.get(name, 0)), "seconds": float(seconds.get(name, 0.0))}
+        for name in sorted(set(seconds) | set(evaluations))
+        if name not in fluid
+    }
     for name, entry in fluid.items():  # the solver may fuse an effect into a core kernel ("pressure+...")
         fused = [part for part in core if name in part.split("+")]
         if fused:
@@ -52,19 +61,27 @@ def effects_report(scenario, fluid_costs: dict | None) -> dict:
     if scenario.uses_structure:
         for row in scenario.structure.parameter_roles:
             params = scenario.structure.effects.get(row.effect)
-            entry = structure.setdefault(row.effect, {"parameters": None if params is None else dict(params),
-                                                      "fmu_parameters": {}})
+            entry = structure.setdefault(
+                row.effect, {"parameters": None if params is None else dict(params), "fmu_parameters": {}}
+            )
             if row.fmu_name is not None:
                 entry["fmu_parameters"][row.fmu_name] = row.value
         structure = {name: entry for name, entry in structure.items() if entry["parameters"] is not None}
         # the piston's term of the structure side: the force connection's offset
         force = scenario.interface.force
-        structure["ambient_pressure"] = {"parameters": {"pressure": scenario.interface.ambient_pressure},
-                                         "fmu_parameters": {}, "force_connection": {"factor": force.factor,
-                                                                                    "offset": force.offset}}
-    return {"coupling": scenario.coupling.mode.name, "costs_reported": fluid_costs is not None,
-            "fluid_seconds": float(sum(seconds.values())), "fluid": fluid, "fluid_core": core,
-            "structure": structure}
+        structure["ambient_pressure"] = {
+            "parameters": {"pressure": scenario.interface.ambient_pressure},
+            "fmu_parameters": {},
+            "force_connection": {"factor": force.factor, "offset": force.offset},
+        }
+    return {
+        "coupling": scenario.coupling.mode.name,
+        "costs_reported": fluid_costs is not None,
+        "fluid_seconds": float(sum(seconds.values())),
+        "fluid": fluid,
+        "fluid_core": core,
+        "structure": structure,
+    }
 
 
 def effect_names(report: dict) -> list[str]:
@@ -93,16 +110,22 @@ def summary_lines(report: dict) -> list[str]:
     total = report["fluid_seconds"]
     lines = [f"  coupling       {report['coupling']}"]
     for k, (name, entry) in enumerate(report["fluid"].items()):
-        cost = (f"{entry['seconds']:.3f} s ({_share(entry['seconds'], total)}), {entry['evaluations']} evaluations"
-                if report["costs_reported"] else "cost not reported by the fluid FMU")
+        cost = (
+            f"{entry['seconds']:.3f} s ({_share(entry['seconds'], total)}), {entry['evaluations']} evaluations"
+            if report["costs_reported"]
+            else "cost not reported by the fluid FMU"
+        )
         if "evaluated_in" in entry:
             cost = f"inside {entry['evaluated_in']} (fused kernel), {entry['evaluations']} evaluations"
         lines.append(f"  {'fluid effects' if k == 0 else '':<14} {name} {_params(entry['parameters'])}: {cost}")
     if not report["fluid"]:
         lines.append("  fluid effects  none (pressure terms only)")
     if report["fluid_core"]:
-        core = ", ".join(f"{name} {entry['seconds']:.3f} s ({_share(entry['seconds'], total)})"
-                         for name, entry in report["fluid_core"].items() if entry["seconds"])
+        core = ", ".join(
+            f"{name} {entry['seconds']:.3f} s ({_share(entry['seconds'], total)})"
+            for name, entry in report["fluid_core"].items()
+            if entry["seconds"]
+        )
         lines.append(f"  fluid core     {core}; all components {total:.3f} s")
     for k, (name, entry) in enumerate(report["structure"].items()):
         lines.append(f"  {'structure' if k == 0 else '':<14} {name} {_params(entry['parameters'])}")

@@ -28,6 +28,7 @@ works use only the mapped force and displacement, so they hold for any structure
 master integrates the damper's energy of an FMU that reports none (``dissipation = c``,
 :mod:`cosim.structure_energy`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,8 +44,9 @@ class Side:
     its version has (:mod:`cosim.fmi`); otherwise it gets ``inputs`` before the step.
     """
 
-    def __init__(self, instance, inputs: list[str], outputs: list[str], diagnostics: list[str],
-                 interpolate: bool = False):
+    def __init__(
+        self, instance, inputs: list[str], outputs: list[str], diagnostics: list[str], interpolate: bool = False
+    ):
         self.instance = instance
         self.input_names, self.output_names, self.diagnostic_names = list(inputs), list(outputs), list(diagnostics)
         self.set_inputs = instance.real_setter(self.input_names)
@@ -53,8 +55,9 @@ class Side:
         self.outputs = self.get_outputs.values
         self.starts = type(self.inputs)() if interpolate else None
         #: set inputs, doStep, get outputs in one call, sharing the arrays above
-        self.exchange = instance.stepper(self.input_names, self.output_names + self.diagnostic_names,
-                                         self.inputs, self.outputs, self.starts)
+        self.exchange = instance.stepper(
+            self.input_names, self.output_names + self.diagnostic_names, self.inputs, self.outputs, self.starts
+        )
 
     def diagnostics(self):
         n = len(self.output_names)
@@ -72,16 +75,43 @@ class Transform:
         return self.factor * x + self.offset
 
 
-_BOOKKEEPING = ("q", "v", "a", "a_prev", "v_prev", "p", "F", "q_end", "v_end", "a_end", "p_end", "F_end",
-                "q_fluid", "v_fluid", "work_fluid", "work_structure", "gross_work", "dissipated")
+_BOOKKEEPING = (
+    "q",
+    "v",
+    "a",
+    "a_prev",
+    "v_prev",
+    "p",
+    "F",
+    "q_end",
+    "v_end",
+    "a_end",
+    "p_end",
+    "F_end",
+    "q_fluid",
+    "v_fluid",
+    "work_fluid",
+    "work_structure",
+    "gross_work",
+    "dissipated",
+)
 
 
 class CoupledSystem:
     """Fluid side, optional structure side, the three connections and the tick grid."""
 
-    def __init__(self, fluid: Side, structure: Side | None, connections: dict, t_start: float, H: float,
-                 linear_hold: bool = True, has_acceleration: bool = True, t_end: float | None = None,
-                 dissipation: float = 0.0):
+    def __init__(
+        self,
+        fluid: Side,
+        structure: Side | None,
+        connections: dict,
+        t_start: float,
+        H: float,
+        linear_hold: bool = True,
+        has_acceleration: bool = True,
+        t_end: float | None = None,
+        dissipation: float = 0.0,
+    ):
         self.fluid, self.structure = fluid, structure
         #: c of a structure whose damper's energy the master integrates (``dissipated``); 0: it does not
         self.dissipation = float(dissipation)

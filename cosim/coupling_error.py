@@ -36,6 +36,7 @@ What the model leaves out, so what the estimate cannot see: the waves the error 
 and that come back (the tube's length), the gas's stiffness against a displaced wall, and the
 fluid's and structure's own time-stepping errors, which are not the coupling's.
 """
+
 from __future__ import annotations
 
 import copy
@@ -78,8 +79,11 @@ def why_not_estimated(scenario, mass: float | None) -> str:
         return "no coupling error: the wall does not move"
     roles = {row.role: row for row in scenario.structure.parameter_roles}
     # an unmapped cubic stiffness the scene leaves at 0 is taken as 0, as the energy balance does
-    unknown = [f"{role} (structure.parameter_names.{role})" for role in ("stiffness", "damping", "stiffness_cubic")
-               if roles[role].fmu_name is None and (role != "stiffness_cubic" or roles[role].value != 0.0)]
+    unknown = [
+        f"{role} (structure.parameter_names.{role})"
+        for role in ("stiffness", "damping", "stiffness_cubic")
+        if roles[role].fmu_name is None and (role != "stiffness_cubic" or roles[role].value != 0.0)
+    ]
     if mass is None:
         unknown.insert(0, "mass (structure.parameter_names.mass)")
     return f"the master does not know the structure's {', '.join(unknown)}" if unknown else ""
@@ -97,8 +101,17 @@ def error_model(scenario, mass: float | None, system) -> tuple[ErrorModel | None
     region = scenario.fluid.region_at(scenario.interface.end)
     factor = abs(system.to_force.factor * system.to_wall_v.factor)
     cubic = roles["stiffness_cubic"].value if roles["stiffness_cubic"].fmu_name else 0.0
-    return ErrorModel(mass, roles["damping"].value, roles["stiffness"].value, cubic,
-                      scenario.structure.rest_position, scenario.fluid.gamma, region.rho, region.p, factor), ""
+    return ErrorModel(
+        mass,
+        roles["damping"].value,
+        roles["stiffness"].value,
+        cubic,
+        scenario.structure.rest_position,
+        scenario.fluid.gamma,
+        region.rho,
+        region.p,
+        factor,
+    ), ""
 
 
 class CouplingErrorEstimator:
@@ -117,8 +130,9 @@ class CouplingErrorEstimator:
         self.impedance_range = [math.inf, -math.inf]
         self.local_error = 0.0  #: the displacement amplitude the last step's defect adds [m]
 
-    def step(self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
-             ) -> tuple:
+    def step(
+        self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
+    ) -> tuple:
         """Advance the error over step ``n`` given the step's defect at ``t_{n+1}`` and the mean of
         the structure's force against the curved one per unit second difference (``chord_bias``,
         :class:`cosim.strategies.InterfaceDefect`); the step's row."""
@@ -184,10 +198,15 @@ class CouplingErrorEstimator:
     def totals(self, max_abs_displacement: float | None = None) -> dict:
         """The run's figures, for the summary and the results file's attributes."""
         low, high = self.impedance_range
-        out = {"max_displacement_m": self.max_displacement, "t_max_displacement_s": self.t_max_displacement,
-               "max_force_N": self.max_force, "t_max_force_s": self.t_max_force,
-               "final_displacement_m": self.e, "max_force_defect_N": self.max_defect,
-               "impedance_Ns_per_m": [low, high] if low <= high else []}
+        out = {
+            "max_displacement_m": self.max_displacement,
+            "t_max_displacement_s": self.t_max_displacement,
+            "max_force_N": self.max_force,
+            "t_max_force_s": self.t_max_force,
+            "final_displacement_m": self.e,
+            "max_force_defect_N": self.max_defect,
+            "impedance_Ns_per_m": [low, high] if low <= high else [],
+        }
         if max_abs_displacement:
             out["relative_displacement"] = self.max_displacement / max_abs_displacement
         return out
@@ -234,6 +253,8 @@ def summary_line(totals: dict) -> str:
         return f"  coupling error not estimated: {totals['not_available']}"
     relative = totals.get("relative_displacement")
     share = f" ({relative:.2e} of max |displacement|)" if relative is not None else ""
-    return (f"  coupling error estimated: displacement {totals['max_displacement_m']:.3g} m{share} at "
-            f"t = {totals['t_max_displacement_s']:.6g} s, force {totals['max_force_N']:.3g} N at "
-            f"t = {totals['t_max_force_s']:.6g} s")
+    return (
+        f"  coupling error estimated: displacement {totals['max_displacement_m']:.3g} m{share} at "
+        f"t = {totals['t_max_displacement_s']:.6g} s, force {totals['max_force_N']:.3g} N at "
+        f"t = {totals['t_max_force_s']:.6g} s"
+    )

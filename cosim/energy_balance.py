@@ -39,6 +39,7 @@ the extrapolated wall pressure equals the wall's work on the gas within 2 %) and
 Farhat measure the interface energy against. The gas's initial internal energy is far larger and
 would hide any error; the net exchange can be near zero while much energy goes back and forth.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -56,8 +57,13 @@ NEEDED = {
     "energy/structure_work": "the structure work",
 }
 #: the terms whose sum is the balance error, in the order the docs list them
-CONTRIBUTORS = ("fluid_time_integration", "wall_pressure_mismatch", "interface_energy",
-                "structure_time_integration", "ambient_mismatch")
+CONTRIBUTORS = (
+    "fluid_time_integration",
+    "wall_pressure_mismatch",
+    "interface_energy",
+    "structure_time_integration",
+    "ambient_mismatch",
+)
 
 
 def missing_outputs(series: dict) -> list[str]:
@@ -110,20 +116,30 @@ def energy_balance(series: dict, area: float, ambient_force: float) -> dict:
         values = scale * get[path]
         return values - values[0]
 
-    structure = (get["energy/structure/kinetic"] + get["energy/structure/potential"]
-                 + get["energy/structure/dissipated"])
+    structure = get["energy/structure/kinetic"] + get["energy/structure/potential"] + get["energy/structure/dissipated"]
     gas, dq = area * get["diagnostics/fluid/total_energy"], change("interface/displacement")
     total = gas + structure - ambient_force * dq
-    return {"total": total, "error": total - total[0],
-            **contributions(gas - gas[0], change("diagnostics/fluid/wall_work", area), structure - structure[0], dq,
-                            change("interface/fluid_displacement"), change("energy/fluid_work"),
-                            change("energy/structure_work"), ambient_force)}
+    return {
+        "total": total,
+        "error": total - total[0],
+        **contributions(
+            gas - gas[0],
+            change("diagnostics/fluid/wall_work", area),
+            structure - structure[0],
+            dq,
+            change("interface/fluid_displacement"),
+            change("energy/fluid_work"),
+            change("energy/structure_work"),
+            ambient_force,
+        ),
+    }
 
 
 def gross_wall_work(series: dict, ambient_force: float) -> float:
     """``sum |d(W_F - F_amb q_F)|`` [J]: the gross work of the gas pressure on the moving wall."""
-    gas_work = (np.asarray(series["energy/fluid_work"], dtype=float)
-                - ambient_force * np.asarray(series["interface/fluid_displacement"], dtype=float))
+    gas_work = np.asarray(series["energy/fluid_work"], dtype=float) - ambient_force * np.asarray(
+        series["interface/fluid_displacement"], dtype=float
+    )
     return float(np.sum(np.abs(np.diff(gas_work))))
 
 
@@ -131,9 +147,14 @@ def summarise(balance: dict, scale: float) -> dict:
     """Final and largest error, relative to ``scale``, and each contributor's final and largest value."""
     error = balance["error"]
     largest = float(np.max(np.abs(error))) if error.size else 0.0
-    out = {"scale_J": scale, "error_J": float(error[-1]) if error.size else 0.0, "max_abs_error_J": largest,
-           "relative_error": largest / scale if scale > 0 else float("nan"), "contributors_J": {},
-           "contributors_max_abs_J": {}}
+    out = {
+        "scale_J": scale,
+        "error_J": float(error[-1]) if error.size else 0.0,
+        "max_abs_error_J": largest,
+        "relative_error": largest / scale if scale > 0 else float("nan"),
+        "contributors_J": {},
+        "contributors_max_abs_J": {},
+    }
     for name in CONTRIBUTORS:
         values = balance[name]
         out["contributors_J"][name] = float(values[-1]) if values.size else 0.0

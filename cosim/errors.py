@@ -28,8 +28,10 @@ class FMUCallError(CosimError):
             msg += f" ({detail})"
         if self.log_lines:
             earlier = f"; {omitted} earlier message(s) not shown" if omitted else ""
-            msg += (f"\n  the FMU's latest messages (its warnings and errors, then its last messages{earlier}):\n"
-                    + "\n".join(f"    {line}" for line in self.log_lines))
+            msg += (
+                f"\n  the FMU's latest messages (its warnings and errors, then its last messages{earlier}):\n"
+                + "\n".join(f"    {line}" for line in self.log_lines)
+            )
         else:
             msg += "\n  (the FMU logged nothing"
             msg += ")" if logging_on else "; FMU logging is off: output.fmu_log or --fmu-log turns it on)"

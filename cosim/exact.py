@@ -5,6 +5,7 @@ solution holds in the tube until the first wave reaches an end (a wall, or the p
 the problem there). Plots draw it and studies measure errors against it, as a reference only:
 the run itself never calls the fluid package.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -32,6 +32,7 @@ limit cycle that the energy in play, dominated by E_0, hides. :meth:`DivergenceG
 then warns when the balance error exceeds ``warn_energy_error`` of the gross work G
 (``docs/explanation/coupling.md`` shows where the stability sweeps' runs fall against it).
 """
+
 from __future__ import annotations
 
 import math
@@ -76,8 +77,9 @@ class DivergenceGuard:
         self.e_base = fraction * self.e_0 if fraction is not None else 1e300
         self.warn_fraction = guard.warn_energy_error if energy_tests else None
         self.balance_fraction = guard.max_energy_error if energy_tests else None
-        self._balance = (_BalanceProbe(scenario.interface, sides, structure_energy)
-                         if self.balance_fraction is not None else None)
+        self._balance = (
+            _BalanceProbe(scenario.interface, sides, structure_energy) if self.balance_fraction is not None else None
+        )
         if self._balance is not None and not self._balance.available:
             self._balance = None
 
@@ -89,14 +91,22 @@ class DivergenceGuard:
         q_rest, q_max = self.q_rest, self.q_bound
         e_base, e_fraction, p_max, f_max = self.e_base, self.e_fraction, self.p_max, self.f_max
         if self.check_pressure_and_force:
+
             def passes(system) -> bool:
-                return (abs(system.q - q_rest) <= q_max
-                        and abs(system.work_structure - system.work_fluid) <= e_base + e_fraction * system.gross_work
-                        and abs(system.p) <= p_max and abs(system.F) <= f_max)
+                return (
+                    abs(system.q - q_rest) <= q_max
+                    and abs(system.work_structure - system.work_fluid) <= e_base + e_fraction * system.gross_work
+                    and abs(system.p) <= p_max
+                    and abs(system.F) <= f_max
+                )
         else:
+
             def passes(system) -> bool:
-                return (abs(system.q - q_rest) <= q_max
-                        and abs(system.work_structure - system.work_fluid) <= e_base + e_fraction * system.gross_work)
+                return (
+                    abs(system.q - q_rest) <= q_max
+                    and abs(system.work_structure - system.work_fluid) <= e_base + e_fraction * system.gross_work
+                )
+
         return passes
 
     def start(self, system):
@@ -119,13 +129,18 @@ class DivergenceGuard:
         """A per-step test failed at step ``n``: raise the :class:`DivergenceError` that says which."""
         t = system.time(n)
         cause = self._cause()
-        checks = [("displacement", system.q - self.q_rest, self.q_bound, "m"),
-                  ("wall pressure", system.p, self.p_max, "Pa"),
-                  ("force", system.F, self.f_max, "N"), ("interface energy", system.interface_energy, math.inf, "J")]
+        checks = [
+            ("displacement", system.q - self.q_rest, self.q_bound, "m"),
+            ("wall pressure", system.p, self.p_max, "Pa"),
+            ("force", system.F, self.f_max, "N"),
+            ("interface energy", system.interface_energy, math.inf, "J"),
+        ]
         for what, value, _, _ in checks:
             if not math.isfinite(value):
-                raise DivergenceError(f"diverged at t = {t:.9g} s (step {n}): the {what} is {value}; "
-                                      f"the coupled solution is no longer finite.{cause}")
+                raise DivergenceError(
+                    f"diverged at t = {t:.9g} s (step {n}): the {what} is {value}; "
+                    f"the coupled solution is no longer finite.{cause}"
+                )
         # the energy test first: when it fails too, it names the cause (the coupling created the energy)
         e_int = system.interface_energy
         allowed = self.e_base + self.e_fraction * system.gross_work
@@ -136,12 +151,15 @@ class DivergenceGuard:
                 f"{'created' if e_int > 0 else 'destroyed'} {abs(e_int):.4g} J = {abs(e_int) / in_play:.3g} of the "
                 f"energy in play, E_0 + G = {in_play:.4g} J (the gas's initial energy E_0 = {self.e_0:.4g} J plus the "
                 f"gross work G = {system.gross_work:.4g} J of the gas on the wall so far; allowed: "
-                f"{self.e_fraction:g}, coupling.guard.max_interface_energy).{cause}")
+                f"{self.e_fraction:g}, coupling.guard.max_interface_energy).{cause}"
+            )
         for what, value, bound, unit in checks:
             if abs(value) > bound:
-                raise DivergenceError(f"diverged at t = {t:.9g} s (step {n}): |{what}| = {abs(value):.6g} {unit} "
-                                      f"exceeds the guard {bound:.6g} {unit} (coupling.guard); try a smaller "
-                                      f"coupling.step or another coupling.strategy.{cause}")
+                raise DivergenceError(
+                    f"diverged at t = {t:.9g} s (step {n}): |{what}| = {abs(value):.6g} {unit} "
+                    f"exceeds the guard {bound:.6g} {unit} (coupling.guard); try a smaller "
+                    f"coupling.step or another coupling.strategy.{cause}"
+                )
         raise AssertionError("DivergenceGuard.diverged called on a step that passed every test")
 
     def final_warnings(self, balance: dict | None) -> list[str]:
@@ -159,14 +177,18 @@ class DivergenceGuard:
         sampling = ""
         if largest == "wall_pressure_mismatch" and coupling_share < 0.1 * balance["max_abs_error_J"]:
             # near vacuum: 4.13 of the 4.15 J mismatch is the first step, the coupling's share 2e-7 of G
-            sampling = (f" The coupling's own share (interface energy and ambient mismatch) is {coupling_share:.3g} J: "
-                        "the wall pressure the master exchanges at the step ends misses how the gas's force varies "
-                        "inside the steps (an impulsive start, a wall shaking inside each step); a smaller "
-                        "coupling.step resolves more of it.")
-        return [f"the energy balance is off by {balance['max_abs_error_J']:.4g} J = {relative:.3g} of the gross work "
-                f"of the gas on the piston ({balance['scale_J']:.4g} J; allowed without this warning: "
-                f"{self.warn_fraction:g}, coupling.guard.warn_energy_error): do not trust this result. The largest "
-                f"term is {largest.replace('_', ' ')} ({terms[largest]:.3g} J).{sampling}{self._cause()}"]
+            sampling = (
+                f" The coupling's own share (interface energy and ambient mismatch) is {coupling_share:.3g} J: "
+                "the wall pressure the master exchanges at the step ends misses how the gas's force varies "
+                "inside the steps (an impulsive start, a wall shaking inside each step); a smaller "
+                "coupling.step resolves more of it."
+            )
+        return [
+            f"the energy balance is off by {balance['max_abs_error_J']:.4g} J = {relative:.3g} of the gross work "
+            f"of the gas on the piston ({balance['scale_J']:.4g} J; allowed without this warning: "
+            f"{self.warn_fraction:g}, coupling.guard.warn_energy_error): do not trust this result. The largest "
+            f"term is {largest.replace('_', ' ')} ({terms[largest]:.3g} J).{sampling}{self._cause()}"
+        ]
 
     # -- messages ---------------------------------------------------------------------------
 
@@ -181,15 +203,18 @@ class DivergenceGuard:
         listed = ", ".join(f"{name.replace('_', ' ')} {value:.3g} J" for name, value in largest)
         coupling_share = abs(terms["interface_energy"] + terms["ambient_mismatch"])
         if largest[0][0] == "wall_pressure_mismatch" and coupling_share < 0.1 * abs(error):
-            why = (" The largest term is the wall-work mismatch: the wall, shaking inside each step, does work on the "
-                   "gas that the reported wall pressure does not account for. An explicit coupling near its "
-                   "stability limit does this (a saturated oscillation; its interface energy stays small).")
+            why = (
+                " The largest term is the wall-work mismatch: the wall, shaking inside each step, does work on the "
+                "gas that the reported wall pressure does not account for. An explicit coupling near its "
+                "stability limit does this (a saturated oscillation; its interface energy stays small)."
+            )
         else:
             why = ""
         raise DivergenceError(
             f"energy balance broken at t = {t:.9g} s (step {n}): the closed system's energy changed by {error:.4g} J "
             f"= {abs(error) / in_play:.3g} of the energy in play, E_0 + G = {in_play:.4g} J (allowed: "
-            f"{self.balance_fraction:g}, coupling.guard.max_energy_error); terms: {listed}.{why}{self._cause()}")
+            f"{self.balance_fraction:g}, coupling.guard.max_energy_error); terms: {listed}.{why}{self._cause()}"
+        )
 
 
 class _BalanceProbe:

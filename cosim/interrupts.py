@@ -19,6 +19,7 @@ a background job of a non-interactive shell) stays ignored. :class:`Interrupted`
 ``KeyboardInterrupt``, so code that handles Ctrl-C handles SIGTERM the same way; the CLI exits with
 ``128 + signal number`` (130 for SIGINT, 143 for SIGTERM).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -66,8 +67,11 @@ def where(frame) -> str:
         return "outside Python code"
     chain = []  # innermost first
     while frame is not None:
-        if frame.f_code.co_filename.startswith(_CALL_SITES) and chain \
-                and not chain[-1].f_code.co_filename.startswith(_MASTER_DIR):
+        if (
+            frame.f_code.co_filename.startswith(_CALL_SITES)
+            and chain
+            and not chain[-1].f_code.co_filename.startswith(_MASTER_DIR)
+        ):
             entry = " > ".join(_label(f) for f in reversed(chain[-2:]))
             return f"FMU {entry} (innermost {_label(chain[0])})"
         chain.append(frame)

@@ -13,6 +13,7 @@ brackets (``x[1]``) and parentheses (``der(x)``). In ``KEY.PATH=VALUE`` the valu
 first ``=`` outside quotes. :func:`format_path` writes a path back so that :func:`parse_path`
 reads the same keys: messages name a dotted key in quotes.
 """
+
 from __future__ import annotations
 
 import re
@@ -30,9 +31,11 @@ def parse_assignment(text: str) -> tuple[list, str]:
     """``'KEY.PATH=VALUE'`` -> (the path's keys and indices, the VALUE text)."""
     parts, end = _parse(text, stop="=")
     if end == len(text):
-        raise KeyPathError("expected KEY.PATH=VALUE, e.g. coupling.step=1e-5 or "
-                           'structure.parameters."mass1.m"=0.5 (a key with dots in double quotes)')
-    return parts, text[end + 1:]
+        raise KeyPathError(
+            "expected KEY.PATH=VALUE, e.g. coupling.step=1e-5 or "
+            'structure.parameters."mass1.m"=0.5 (a key with dots in double quotes)'
+        )
+    return parts, text[end + 1 :]
 
 
 def parse_path(text: str) -> list:
@@ -70,8 +73,15 @@ def _parse(text: str, stop: str) -> tuple[list, int]:
         else:
             match = _BARE.match(text, i)
             if match is None:
-                raise KeyPathError(_where(text, i, "a key is missing (two dots, a leading or a trailing dot?)"
-                                          if i == n or text[i] in ".=" else f"{text[i]!r} cannot start a key"))
+                raise KeyPathError(
+                    _where(
+                        text,
+                        i,
+                        "a key is missing (two dots, a leading or a trailing dot?)"
+                        if i == n or text[i] in ".="
+                        else f"{text[i]!r} cannot start a key",
+                    )
+                )
             key = match.group()
             i = match.end()
             if _ends(text, _skip_spaces(text, i), stop):
@@ -86,11 +96,13 @@ def _parse(text: str, stop: str) -> tuple[list, int]:
         if _ends(text, _skip_spaces(text, i), stop):
             return parts, _skip_spaces(text, i)
         if text[i] == '"':
-            raise KeyPathError(_where(text, i, "a quote inside a key; allowed: the whole key in quotes, between "
-                                               'dots: a."b.c"'))
+            raise KeyPathError(
+                _where(text, i, 'a quote inside a key; allowed: the whole key in quotes, between dots: a."b.c"')
+            )
         if text[i] != ".":
-            raise KeyPathError(_where(text, i, f"{text[i]!r} after a key; allowed: '.', '[index]'"
-                                               + (f" or {stop!r}" if stop else "")))
+            raise KeyPathError(
+                _where(text, i, f"{text[i]!r} after a key; allowed: '.', '[index]'" + (f" or {stop!r}" if stop else ""))
+            )
         i += 1
 
 
@@ -113,8 +125,9 @@ def _quoted(text: str, start: int) -> tuple[str, int]:
         else:
             out.append(char)
             i += 1
-    raise KeyPathError(_where(text, start, "a quoted key is not closed; allowed: a closing \" (write a quote "
-                                           "inside a key as \\\")"))
+    raise KeyPathError(
+        _where(text, start, 'a quoted key is not closed; allowed: a closing " (write a quote inside a key as \\")')
+    )
 
 
 def _skip_spaces(text: str, i: int) -> int:

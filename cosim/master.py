@@ -16,6 +16,7 @@ Run sequence (:func:`run`):
 4. always — complete, failed or interrupted — terminate and free the FMUs, merge the fluid's
    snapshots, write the attributes and close the file with ``complete`` and the reason.
 """
+
 from __future__ import annotations
 
 import json
@@ -71,21 +72,24 @@ class RunSummary:
 
     def text(self) -> str:
         calls = ", ".join(f"{name} {sum(c.values())}" for name, c in self.fmu_calls.items())
-        lines = [f"{'complete' if self.complete else 'INCOMPLETE'}: {self.reason}",
-                 f"  results        {self.results}",
-                 f"  strategy       {self.strategy}",
-                 f"  steps          {self.steps_done} of {self.steps_planned}",
-                 f"  wall time      {self.wall_time_s:.3f} s",
-                 f"  FMU calls      {calls}",
-                 *(costs.summary_lines(self.effect_costs)
-                   or [f"  effects        {', '.join(self.effects) or 'none'}"]),
-                 f"  snapshots      {self.snapshots}"]
+        lines = [
+            f"{'complete' if self.complete else 'INCOMPLETE'}: {self.reason}",
+            f"  results        {self.results}",
+            f"  strategy       {self.strategy}",
+            f"  steps          {self.steps_done} of {self.steps_planned}",
+            f"  wall time      {self.wall_time_s:.3f} s",
+            f"  FMU calls      {calls}",
+            *(costs.summary_lines(self.effect_costs) or [f"  effects        {', '.join(self.effects) or 'none'}"]),
+            f"  snapshots      {self.snapshots}",
+        ]
         if self.strategy != "fluid_only":
-            lines += [f"  fluid work     {self.fluid_work_J:.6g} J (done by the gas on the piston)",
-                      f"  structure work {self.structure_work_J:.6g} J (received by the structure)",
-                      f"  interface energy {self.interface_energy_J:.6g} J (created by the coupling; "
-                      f"{_relative(self.interface_energy_J, self.fluid_work_J)} of the fluid work)",
-                      f"  max |displacement| {self.max_abs_displacement_m:.6g} m"]
+            lines += [
+                f"  fluid work     {self.fluid_work_J:.6g} J (done by the gas on the piston)",
+                f"  structure work {self.structure_work_J:.6g} J (received by the structure)",
+                f"  interface energy {self.interface_energy_J:.6g} J (created by the coupling; "
+                f"{_relative(self.interface_energy_J, self.fluid_work_J)} of the fluid work)",
+                f"  max |displacement| {self.max_abs_displacement_m:.6g} m",
+            ]
         lines += _extras_text(self.extras)
         lines += [f"  WARNING        {text}" for text in self.warnings]
         return "\n".join(lines)
@@ -95,9 +99,11 @@ def _extras_text(extras) -> list:
     lines = []
     report = extras.get("strategy")
     if report is not None and "iterations_mean" in report:
-        lines.append(f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
-                     f"{report['iterations_max']} ({report['acceleration']['name']}); "
-                     f"{report['flagged_steps']} step(s) accepted unconverged")
+        lines.append(
+            f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
+            f"{report['iterations_max']} ({report['acceleration']['name']}); "
+            f"{report['flagged_steps']} step(s) accepted unconverged"
+        )
     choice = extras.get("strategy_choice")
     if choice is not None:
         lines.append(f"  chosen (auto)  {choice['reason']}")
@@ -113,14 +119,21 @@ def _extras_text(extras) -> list:
         lines.append(f"  energy balance not available: {balance['not_available']}")
     elif balance is not None:
         terms = ", ".join(f"{k.replace('_', ' ')} {v:.3g}" for k, v in balance["contributors_J"].items())
-        lines.append(f"  energy balance error {balance['error_J']:.3g} J at the end, at most "
-                     f"{balance['max_abs_error_J']:.3g} J = {balance['relative_error']:.2e} of the gross work of "
-                     f"the gas on the piston ({balance['scale_J']:.4g} J); terms [J]: {terms}")
-        computed = {term: source for term, source in balance.get("structure_energy", {}).items()
-                    if not source.startswith("FMU output")}
+        lines.append(
+            f"  energy balance error {balance['error_J']:.3g} J at the end, at most "
+            f"{balance['max_abs_error_J']:.3g} J = {balance['relative_error']:.2e} of the gross work of "
+            f"the gas on the piston ({balance['scale_J']:.4g} J); terms [J]: {terms}"
+        )
+        computed = {
+            term: source
+            for term, source in balance.get("structure_energy", {}).items()
+            if not source.startswith("FMU output")
+        }
         if computed:
-            lines.append("  structure energy computed by the master: "
-                         + "; ".join(f"{term}: {source}" for term, source in computed.items()))
+            lines.append(
+                "  structure energy computed by the master: "
+                + "; ".join(f"{term}: {source}" for term, source in computed.items())
+            )
     return lines
 
 
@@ -136,8 +149,9 @@ def default_results_path(scenario) -> Path:
     return Path("results") / f"{stem}.h5"
 
 
-def run(scenario, output=None, overwrite=False, progress=True, fluid_fmu=None, extra_parameters=None,
-        on_step=None) -> RunSummary:
+def run(
+    scenario, output=None, overwrite=False, progress=True, fluid_fmu=None, extra_parameters=None, on_step=None
+) -> RunSummary:
     """Run a resolved scenario; return its summary. Raises :class:`CosimError` on failure (the
     results file is then left flagged incomplete) and re-raises ``KeyboardInterrupt``.
 
@@ -195,8 +209,14 @@ class _Runner:
         complete, reason, system = False, "running", None
         try:
             choice = {"strategy_choice": plan.strategy_choice.data()} if plan.strategy_choice is not None else {}
-            writer.set_attrs(scenario_yaml=plan.scenario.to_yaml(), scenario_hash=plan.scenario.digest,
-                             strategy=plan.strategy.name, steps_planned=plan.n_steps, **choice, **_versions())
+            writer.set_attrs(
+                scenario_yaml=plan.scenario.to_yaml(),
+                scenario_hash=plan.scenario.digest,
+                strategy=plan.strategy.name,
+                steps_planned=plan.n_steps,
+                **choice,
+                **_versions(),
+            )
             system = self._instantiate_and_initialise()
             self._loop(system)
             complete, reason = True, f"finished at t = {system.time(self.steps_done):.9g} s"
@@ -224,15 +244,17 @@ class _Runner:
         self.fmu_log = FMULogFile.for_run(self.writer.path, plan.sides)
         for side in plan.sides:
             check()
-            inst = side.fmu.instantiate(side.label, self.fmu_log.settings(side.log_categories),
-                                        side.interpolated_inputs)
+            inst = side.fmu.instantiate(
+                side.label, self.fmu_log.settings(side.log_categories), side.interpolated_inputs
+            )
             self.instances[side.label] = inst
             inst.setup(timing.t0, timing.t1, side.tolerance)
             inst.enter_initialization()
             if side.parameters:
                 inst.set_values(side.parameters)
-            sides[side.label] = Side(inst, side.inputs, side.outputs, side.diagnostics,
-                                     interpolate=bool(side.interpolated_inputs))
+            sides[side.label] = Side(
+                inst, side.inputs, side.outputs, side.diagnostics, interpolate=bool(side.interpolated_inputs)
+            )
         check()
         self.sides = sides
         structure = sides.get("structure")
@@ -241,9 +263,17 @@ class _Runner:
         has_acc = structure is not None and st.has_acceleration
         energy = plan.structure_energy
         dissipation = energy.dissipation_coefficient if energy is not None else 0.0
-        system = plan.system_class(sides["fluid"], structure, connections, timing.t0, timing.H,
-                                   linear_hold=linear_hold, has_acceleration=has_acc, t_end=timing.t1,
-                                   dissipation=dissipation)
+        system = plan.system_class(
+            sides["fluid"],
+            structure,
+            connections,
+            timing.t0,
+            timing.H,
+            linear_hold=linear_hold,
+            has_acceleration=has_acc,
+            t_end=timing.t1,
+            dissipation=dissipation,
+        )
         fluid = sides["fluid"]
         fluid.instance.exit_initialization()
         check()
@@ -258,8 +288,11 @@ class _Runner:
             out = structure.get_outputs()
             q0, v0 = out[0], out[1]
             a0 = out[2] if has_acc else 0.0
-            problem = initial_wall_problem(scenario, q0, f"structure output {st.variables['displacement']} at the "
-                                                         "start (the FMU's initial displacement)")
+            problem = initial_wall_problem(
+                scenario,
+                q0,
+                f"structure output {st.variables['displacement']} at the start (the FMU's initial displacement)",
+            )
             if problem and scenario.coupling.mode.moves_wall:
                 raise CosimError(f"cannot start the run: {problem}")
             fluid.inputs[0] = system.to_wall_q(q0)
@@ -279,18 +312,27 @@ class _Runner:
         energy = writer.add_series("energy", ENERGY, derived=ENERGY_DERIVED)
         declared = {side.label: side.fmu.variables for side in plan.sides}  # the FMUs' units
         # the other recorded rows: (a function giving the row's values now, its series)
-        diag_series = [(side.diagnostics, writer.add_series(f"diagnostics/{label}", ["time"] + side.diagnostic_names,
-                                                            units={n: declared[label][n].unit
-                                                                   for n in side.diagnostic_names}))
-                       for label, side in self.sides.items() if side.diagnostic_names]
+        diag_series = [
+            (
+                side.diagnostics,
+                writer.add_series(
+                    f"diagnostics/{label}",
+                    ["time"] + side.diagnostic_names,
+                    units={n: declared[label][n].unit for n in side.diagnostic_names},
+                ),
+            )
+            for label, side in self.sides.items()
+            if side.diagnostic_names
+        ]
         if structure_energy is not None:
             diag_series.append((structure_energy, writer.add_series("energy/structure", STRUCTURE_ENERGY)))
         self._record(system, interface, energy, diag_series, coupled)
         guard.start(system)
         strategy.start(system)
         if coupled:
-            self.coupling_error = coupling_error.RunEstimate(plan.scenario, plan.structure_mass, system, strategy,
-                                                             writer)
+            self.coupling_error = coupling_error.RunEstimate(
+                plan.scenario, plan.structure_mass, system, strategy, writer
+            )
         estimate = self.coupling_error if coupled and self.coupling_error.active else None
         error_row = None
         adaptive = self._adaptive(system, estimate)
@@ -336,8 +378,18 @@ class _Runner:
                     extras_series.append((system.time(done),) + tuple(extras[k] for k in extras_series.names[1:]))
                 if record_all or done % every == 0 or done == n_steps or (adaptive and adaptive.finished):
                     t = ticks[done]
-                    append_interface((t, system.q, system.v, system.a, system.p, system.F if coupled else nan,
-                                      system.q_fluid, system.v_fluid))
+                    append_interface(
+                        (
+                            t,
+                            system.q,
+                            system.v,
+                            system.a,
+                            system.p,
+                            system.F if coupled else nan,
+                            system.q_fluid,
+                            system.v_fluid,
+                        )
+                    )
                     append_energy((t, system.work_fluid, system.work_structure))
                     for row, series in diag_series:
                         series.append((t, *row()))
@@ -362,14 +414,20 @@ class _Runner:
         if settings is None:
             return None
         if estimate is None:
-            raise CosimError("coupling.step_control needs the coupling error estimate, which this run cannot "
-                             f"make: {self.coupling_error.why_not}; allowed: no coupling.step_control (a fixed step)")
+            raise CosimError(
+                "coupling.step_control needs the coupling error estimate, which this run cannot "
+                f"make: {self.coupling_error.why_not}; allowed: no coupling.step_control (a fixed step)"
+            )
         state = Requirements(state_saving=True)
-        cannot = [f"the {side.label} FMU '{side.fmu.name}' declares {side.fmu.flag_name(flag)}=\"false\""
-                  for side in self.plan.sides for flag in state.missing(side.fmu.capabilities)]
+        cannot = [
+            f"the {side.label} FMU '{side.fmu.name}' declares {side.fmu.flag_name(flag)}=\"false\""
+            for side in self.plan.sides
+            for flag in state.missing(side.fmu.capabilities)
+        ]
         why = f"no rollback: {', '.join(cannot)}" if cannot else ""
-        self.adaptive = step_control.AdaptiveRun(settings, system, self.plan.strategy, estimate, self.writer,
-                                                 self._rest_position(), why)
+        self.adaptive = step_control.AdaptiveRun(
+            settings, system, self.plan.strategy, estimate, self.writer, self._rest_position(), why
+        )
         return self.adaptive
 
     def _rest_position(self) -> float:
@@ -442,18 +500,33 @@ class _Runner:
         effects = costs.effect_names(effect_costs)
         max_displacement = _max_abs_displacement(writer, self._rest_position())
         summary = RunSummary(
-            results=str(writer.path), complete=complete, reason=reason, strategy=self.plan.strategy.name,
-            steps_done=self.steps_done, wall_time_s=wall_time, fmu_calls=calls,
+            results=str(writer.path),
+            complete=complete,
+            reason=reason,
+            strategy=self.plan.strategy.name,
+            steps_done=self.steps_done,
+            wall_time_s=wall_time,
+            fmu_calls=calls,
             # an adaptive run that finished planned the steps it took
             steps_planned=self.steps_done if self.adaptive is not None and complete else self.plan.n_steps,
             fluid_work_J=system.work_fluid if system else 0.0,
             structure_work_J=system.work_structure if system else 0.0,
             interface_energy_J=system.interface_energy if system else 0.0,
-            max_abs_displacement_m=max_displacement, effects=effects, snapshots=n_snapshots,
-            extras=self._extras(balance, max_displacement), effect_costs=effect_costs,
-            warnings=self.guard.final_warnings(balance) if complete and self.guard is not None else [])
-        writer.set_attrs(wall_time_s=wall_time, steps_done=self.steps_done, fmu_calls=calls, effects=effects,
-                         summary=summary.__dict__, warnings=summary.warnings)
+            max_abs_displacement_m=max_displacement,
+            effects=effects,
+            snapshots=n_snapshots,
+            extras=self._extras(balance, max_displacement),
+            effect_costs=effect_costs,
+            warnings=self.guard.final_warnings(balance) if complete and self.guard is not None else [],
+        )
+        writer.set_attrs(
+            wall_time_s=wall_time,
+            steps_done=self.steps_done,
+            fmu_calls=calls,
+            effects=effects,
+            summary=summary.__dict__,
+            warnings=summary.warnings,
+        )
         if self.coupling_error is not None:
             self.coupling_error.write_totals(writer, summary.extras["coupling_error"])
         return summary
@@ -479,8 +552,11 @@ class _Runner:
         """``/energy/balance/`` from the recorded series; its summary (or why it is not available)."""
         writer.flush()
         energy = self.plan.structure_energy
-        off = ("; the divergence guard's energy-balance test was off (its interface-energy test ran)"
-               if self.guard is not None and self.guard.balance_fraction is not None else "")
+        off = (
+            "; the divergence guard's energy-balance test was off (its interface-energy test ran)"
+            if self.guard is not None and self.guard.balance_fraction is not None
+            else ""
+        )
         if energy is not None and not energy.available:
             return {"not_available": f"the structure's energy is not known: {energy.why_not()}{off}"}
         series = {path: writer.file[path][()] for path in energy_balance.NEEDED if path in writer.file}
@@ -511,9 +587,14 @@ def _max_abs_displacement(writer, rest: float):
 
 
 def _versions():
-    return {"version_fsi_fmi": __version__, "version_fmpy": fmpy_version(), "version_numpy": np.__version__,
-            "version_h5py": h5py.__version__, "version_python": sys.version.split()[0],
-            "platform": platform.platform()}
+    return {
+        "version_fsi_fmi": __version__,
+        "version_fmpy": fmpy_version(),
+        "version_numpy": np.__version__,
+        "version_h5py": h5py.__version__,
+        "version_python": sys.version.split()[0],
+        "platform": platform.platform(),
+    }
 
 
 def _progress_bar(total):

@@ -3,6 +3,7 @@
 still holds — two gas regions, and no wave has reached a tube end yet; a planar gas's snapshot as
 an image of each field over the plane.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -14,8 +15,12 @@ from .exact import riemann_reference
 from .results import read_results
 from .scenario import Region
 
-FIELD_LABELS = (("rho", "density [kg/m3]"), ("u", "velocity [m/s]"), ("p", "pressure [Pa]"),
-                ("e", "specific internal energy [J/kg]"))
+FIELD_LABELS = (
+    ("rho", "density [kg/m3]"),
+    ("u", "velocity [m/s]"),
+    ("p", "pressure [Pa]"),
+    ("e", "specific internal energy [J/kg]"),
+)
 
 
 def exact_reference(recorded: dict):
@@ -27,6 +32,7 @@ def exact_reference(recorded: dict):
 
 def plot_results(path, out_dir=None) -> list[Path]:
     import matplotlib  # noqa: PLC0415 - heavy; the Agg backend must be chosen before pyplot loads
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt  # noqa: PLC0415
 
@@ -113,5 +119,3 @@ def l1_error(x, values, exact_values, x_left, x_right):
     """Mean absolute error over the particles (a particle metric, as studies use)."""
     inside = (x >= x_left) & (x <= x_right)
     return float(np.mean(np.abs(values[inside] - exact_values[inside])))
-
-

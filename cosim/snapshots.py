@@ -6,6 +6,7 @@ only rows with ``recorded`` true are taken). One group per snapshot ``/snapshots
 with a ``time`` attribute is read too. Snapshots are ordered by
 time and must share a particle count (a rolled-back step rewrites its snapshot, never appends).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -28,8 +29,11 @@ def read_snapshot_file(path) -> tuple[np.ndarray, dict]:
             groups = [root[k] for k in root if isinstance(root[k], h5py.Group)]
             groups.sort(key=lambda g: float(g.attrs["time"]))
             times = np.array([float(g.attrs["time"]) for g in groups])
-            fields = {name: np.array([g[name][()] for g in groups]) for name in SNAPSHOT_FIELDS
-                      if groups and name in groups[0]}
+            fields = {
+                name: np.array([g[name][()] for g in groups])
+                for name in SNAPSHOT_FIELDS
+                if groups and name in groups[0]
+            }
     order = np.argsort(times, kind="stable")
     return times[order], {k: v[order] for k, v in fields.items()}
 

@@ -32,6 +32,7 @@ fallback, and the choice says the ratio lies beyond what was measured. The predi
 structure's acceleration; the limits were measured with an FMU that outputs it, so they do not
 apply to one whose acceleration the master differentiates from the velocity.
 """
+
 from __future__ import annotations
 
 import math
@@ -61,10 +62,14 @@ class AddedMass:
     def describe(self) -> str:
         gas = f"rho = {self.density:.4g} kg/m3, c = {self.sound_speed:.4g} m/s next to the piston"
         if self.ratio is None:
-            return (f"rho c A H = {self.added_mass:.3g} kg ({gas}, A = {self.area:.4g} m2, H = {self.step:.3g} s); "
-                    "compare it with the structure's mass")
-        return (f"rho c A H / m = {self.ratio:.3g} ({gas}, A = {self.area:.4g} m2, H = {self.step:.3g} s, "
-                f"m = {self.mass:.4g} kg)")
+            return (
+                f"rho c A H = {self.added_mass:.3g} kg ({gas}, A = {self.area:.4g} m2, H = {self.step:.3g} s); "
+                "compare it with the structure's mass"
+            )
+        return (
+            f"rho c A H / m = {self.ratio:.3g} ({gas}, A = {self.area:.4g} m2, H = {self.step:.3g} s, "
+            f"m = {self.mass:.4g} kg)"
+        )
 
 
 @dataclass(frozen=True)
@@ -86,18 +91,33 @@ class StabilityLimit:
 #: steps is the cheaper up to its limit (it did not converge at ratio 30); IQN-ILS without reuse
 #: converged at every ratio and is the fallback beyond every measured limit
 STABILITY_LIMITS = (
-    StabilityLimit("serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.86,
-                   uses_acceleration=True),
-    StabilityLimit("serial_staggered", (("predictor", "first_order"),), "CSS, 1st-order predictor", 0.8,
-                   uses_acceleration=True),
+    StabilityLimit(
+        "serial_staggered", (("predictor", "second_order"),), "CSS, 2nd-order predictor", 1.86, uses_acceleration=True
+    ),
+    StabilityLimit(
+        "serial_staggered", (("predictor", "first_order"),), "CSS, 1st-order predictor", 0.8, uses_acceleration=True
+    ),
     StabilityLimit("serial_staggered", (("predictor", "none"),), "CSS, no predictor", 0.685),
-    StabilityLimit("parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.65,
-                   uses_acceleration=True),
-    StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"), ("reuse", 2)))),
-                   "implicit, iqn-ils reuse 2", 10.0, low=1e-3, iterations_per_step=5.6),
-    StabilityLimit("implicit", (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"),))),
-                   "implicit, iqn-ils", 10.0, low=1e-3, iterations_per_step=5.9,
-                   limit_is_measured_edge=False),
+    StabilityLimit(
+        "parallel", (("predictor", "second_order"),), "parallel, 2nd-order predictor", 0.65, uses_acceleration=True
+    ),
+    StabilityLimit(
+        "implicit",
+        (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"), ("reuse", 2)))),
+        "implicit, iqn-ils reuse 2",
+        10.0,
+        low=1e-3,
+        iterations_per_step=5.6,
+    ),
+    StabilityLimit(
+        "implicit",
+        (("predictor", "first_order"), ("acceleration", (("name", "iqn-ils"),))),
+        "implicit, iqn-ils",
+        10.0,
+        low=1e-3,
+        iterations_per_step=5.9,
+        limit_is_measured_edge=False,
+    ),
 )
 
 
@@ -135,11 +155,17 @@ def likely_cause(figures: AddedMass | None, coupling=None) -> str:
         if not implicit:
             remedies.append("coupling.strategy: implicit")
         listed = remedies[0] if len(remedies) == 1 else ", ".join(remedies[:-1]) + ", or " + remedies[-1]
-        return (f" Added mass is an unlikely cause: {figures.describe()} is small; the coupling step is too "
-                f"coarse for the motion: use {listed}.")
+        return (
+            f" Added mass is an unlikely cause: {figures.describe()} is small; the coupling step is too "
+            f"coarse for the motion: use {listed}."
+        )
     if implicit:
-        return (f" The added-mass ratio is {figures.describe()}; implicit coupling is stable at any ratio once "
-                "it converges: check the iterations (/strategy/) or use a smaller coupling.step.")
-    return (f" Likely cause: the added-mass instability of explicit staggering, {figures.describe()} "
-            "(unstable when it is of order one). Use coupling.strategy: implicit (stable at "
-            "any ratio), or a smaller coupling.step (the ratio is proportional to it).")
+        return (
+            f" The added-mass ratio is {figures.describe()}; implicit coupling is stable at any ratio once "
+            "it converges: check the iterations (/strategy/) or use a smaller coupling.step."
+        )
+    return (
+        f" Likely cause: the added-mass instability of explicit staggering, {figures.describe()} "
+        "(unstable when it is of order one). Use coupling.strategy: implicit (stable at "
+        "any ratio), or a smaller coupling.step (the ratio is proportional to it)."
+    )

@@ -21,6 +21,7 @@ step ``h safety r_n^(-k_I)``, until it is within its share or at ``min_step``. W
 cannot, the controller adapts forward only: the step is kept and counted, and the next one is
 smaller; the summary says which.
 """
+
 from __future__ import annotations
 
 import copy
@@ -39,24 +40,36 @@ UNITS = {"step": "s", "error_ratio": "1", "rejected": "1"}
 
 def _check(section: dict, path: str, problems) -> None:
     if section["min_step"] > section["max_step"]:
-        problems.add(f"{path}.min_step", f"{section['min_step']!r} is above max_step ({section['max_step']!r}); "
-                                         "allowed: min_step <= max_step")
+        problems.add(
+            f"{path}.min_step",
+            f"{section['min_step']!r} is above max_step ({section['max_step']!r}); allowed: min_step <= max_step",
+        )
 
 
-OPTIONS = Section({
-    "tolerance": Scalar(float, REQUIRED, "largest coupling error of the piston's displacement (the estimate of "
-                                     "cosim.coupling_error), relative to its largest |displacement| so far",
-                        low=0.0, low_open=True),
-    "absolute": Scalar(float, 0.0, "absolute floor of the displacement tolerance, added to the relative part",
-                       low=0.0, unit="m"),
-    "min_step": Scalar(float, 1.0e-7, "smallest coupling step", low=0.0, low_open=True, unit="s"),
-    "max_step": Scalar(float, 1.0e-3, "largest coupling step", low=0.0, low_open=True, unit="s"),
-    "safety": Scalar(float, 0.9, "safety factor of the next step", low=0.0, low_open=True, high=1.0),
-}, default=ABSENT, doc="adaptive coupling step (cosim.step_control): coupling.step is the first step; a PI "
-                     "controller keeps the estimated displacement error within the tolerance; a step over its "
-                     "share is redone from the FMUs' saved state when both can save it, else kept (forward "
-                     "only); absent: the step is fixed",
-    post=_check)
+OPTIONS = Section(
+    {
+        "tolerance": Scalar(
+            float,
+            REQUIRED,
+            "largest coupling error of the piston's displacement (the estimate of "
+            "cosim.coupling_error), relative to its largest |displacement| so far",
+            low=0.0,
+            low_open=True,
+        ),
+        "absolute": Scalar(
+            float, 0.0, "absolute floor of the displacement tolerance, added to the relative part", low=0.0, unit="m"
+        ),
+        "min_step": Scalar(float, 1.0e-7, "smallest coupling step", low=0.0, low_open=True, unit="s"),
+        "max_step": Scalar(float, 1.0e-3, "largest coupling step", low=0.0, low_open=True, unit="s"),
+        "safety": Scalar(float, 0.9, "safety factor of the next step", low=0.0, low_open=True, high=1.0),
+    },
+    default=ABSENT,
+    doc="adaptive coupling step (cosim.step_control): coupling.step is the first step; a PI "
+    "controller keeps the estimated displacement error within the tolerance; a step over its "
+    "share is redone from the FMUs' saved state when both can save it, else kept (forward "
+    "only); absent: the step is fixed",
+    post=_check,
+)
 
 
 class StepController:
@@ -88,7 +101,7 @@ class StepController:
         elif ratio == math.inf:
             factor = 1.0 / MAX_GROWTH
         else:
-            factor = self.safety * ratio ** -K_I
+            factor = self.safety * ratio**-K_I
             if self._previous_ratio:
                 factor *= (self._previous_ratio / ratio) ** K_P
         if ratio > 1.0:
@@ -99,7 +112,7 @@ class StepController:
 
     def smaller(self, h: float, ratio: float) -> float:
         """The step is rejected: the step to redo it with (the integral part alone)."""
-        factor = self.safety * ratio ** -K_I if ratio < math.inf else 0.0
+        factor = self.safety * ratio**-K_I if ratio < math.inf else 0.0
         return self._bounded(h * max(1.0 / MAX_GROWTH, factor))
 
     def _bounded(self, h: float) -> float:
@@ -114,20 +127,30 @@ class StepController:
 
     def report(self) -> dict:
         steps = sorted(self.steps)
-        return {"steps": len(steps), "min_step_s": steps[0] if steps else math.nan,
-                "median_step_s": steps[len(steps) // 2] if steps else math.nan,
-                "max_step_s": steps[-1] if steps else math.nan, "over_tolerance": self.over_tolerance}
+        return {
+            "steps": len(steps),
+            "min_step_s": steps[0] if steps else math.nan,
+            "median_step_s": steps[len(steps) // 2] if steps else math.nan,
+            "max_step_s": steps[-1] if steps else math.nan,
+            "over_tolerance": self.over_tolerance,
+        }
 
 
 def summary_line(report: dict) -> str:
     if report["rollback"]:
-        how = (f"{report['rejected']} step(s) rejected and redone from the FMUs' saved state; "
-               f"{report['over_tolerance']} kept over their share at the smallest step")
+        how = (
+            f"{report['rejected']} step(s) rejected and redone from the FMUs' saved state; "
+            f"{report['over_tolerance']} kept over their share at the smallest step"
+        )
     else:
-        how = (f"{report['over_tolerance']} step(s) over their share of the tolerance kept: forward adaptation "
-               f"only, {report['why_forward_only']}")
-    return (f"  step control   {report['steps']} steps, H from {report['min_step_s']:.3g} s to "
-            f"{report['max_step_s']:.3g} s (median {report['median_step_s']:.3g} s); {how}")
+        how = (
+            f"{report['over_tolerance']} step(s) over their share of the tolerance kept: forward adaptation "
+            f"only, {report['why_forward_only']}"
+        )
+    return (
+        f"  step control   {report['steps']} steps, H from {report['min_step_s']:.3g} s to "
+        f"{report['max_step_s']:.3g} s (median {report['median_step_s']:.3g} s); {how}"
+    )
 
 
 class AdaptiveRun:
@@ -140,8 +163,7 @@ class AdaptiveRun:
     with the strategy's, the estimator's and the controller's own state as they were).
     """
 
-    def __init__(self, settings: dict, system, strategy, estimate, writer, rest_position: float,
-                 why_forward_only: str):
+    def __init__(self, settings: dict, system, strategy, estimate, writer, rest_position: float, why_forward_only: str):
         grid = system.grid
         self.grid = system.grid = AdaptiveGrid(grid.t_start, grid.t_end, settings["min_step"], settings["max_step"])
         self.controller = StepController(settings, grid.t_start, grid.t_end)
@@ -166,8 +188,12 @@ class AdaptiveRun:
         h = self.grid.advance(self.next)
         system.H_prev, system.H = (system.H if n else h), h
         if self.rollback:
-            self._saved = (system.save(), _strategy_state(self.strategy), self.estimator.state(),
-                           self.controller.state())
+            self._saved = (
+                system.save(),
+                _strategy_state(self.strategy),
+                self.estimator.state(),
+                self.controller.state(),
+            )
 
     def retry(self, n: int) -> bool:
         """After the estimate of step ``n``: True when the step is over its share of the tolerance
@@ -203,8 +229,12 @@ class AdaptiveRun:
         self._rejected_here = 0
 
     def report(self) -> dict:
-        return dict(self.controller.report(), rejected=self.rejected, rollback=self.rollback,
-                    why_forward_only=self.why_forward_only)
+        return dict(
+            self.controller.report(),
+            rejected=self.rejected,
+            rollback=self.rollback,
+            why_forward_only=self.why_forward_only,
+        )
 
 
 def _strategy_state(strategy) -> dict:

@@ -20,6 +20,7 @@ connections convert them, and the energy ``F q`` is the same in either frame). A
 come from neither is named, with what would provide it, in :attr:`StructureEnergy.missing`: the
 balance then is not available and the run's summary says why.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -59,14 +60,18 @@ class StructureEnergy:
         (``names`` in its order), ``system`` the coupled system (its ``q``, ``v``, ``dissipated``)."""
         if not self.available:
             raise ValueError(f"the structure's energy is not available: {self.why_not()}")
+
         def output(name):
             i = names.index(name)
             return lambda: values[i]
 
         m, k, k3, r = self.mass, self.stiffness, self.stiffness_cubic, self.rest_position
-        model = {"kinetic": lambda: 0.5 * m * system.v ** 2,
-                 "potential": lambda: 0.5 * k * (system.q - r) ** 2 + 0.25 * k3 * (system.q - r) ** 4,
-                 "dissipated": lambda: system.dissipated}
-        kinetic, potential, dissipated = (output(self.outputs[term]) if term in self.outputs else model[term]
-                                          for term in TERMS)
+        model = {
+            "kinetic": lambda: 0.5 * m * system.v**2,
+            "potential": lambda: 0.5 * k * (system.q - r) ** 2 + 0.25 * k3 * (system.q - r) ** 4,
+            "dissipated": lambda: system.dissipated,
+        }
+        kinetic, potential, dissipated = (
+            output(self.outputs[term]) if term in self.outputs else model[term] for term in TERMS
+        )
         return lambda: (kinetic(), potential(), dissipated())

@@ -12,6 +12,7 @@ the last tick the stop time itself, ``t_N = t_end``; and each step is the floati
 on every tick. Sub-steps inside a coupling step (:meth:`TimeGrid.sub_steps`) follow the same rule
 and end exactly on the tick.
 """
+
 from __future__ import annotations
 
 import math
@@ -52,9 +53,11 @@ def reachable_steps(points) -> list[tuple[float, float]]:
         h = exact_step(t, target)
         if h is None:
             if k == len(points) - 1:
-                raise CosimError(f"no floating-point step size takes an FMU from t = {t!r} exactly to t = {target!r}; "
-                                 "allowed: start and end times whose last step does not cross 0 (e.g. a start time "
-                                 ">= 0)")
+                raise CosimError(
+                    f"no floating-point step size takes an FMU from t = {t!r} exactly to t = {target!r}; "
+                    "allowed: start and end times whose last step does not cross 0 (e.g. a start time "
+                    ">= 0)"
+                )
             h = target - t
         out.append((t, h))
         t = t + h
@@ -124,8 +127,9 @@ class AdaptiveGrid(TimeGrid):
         step = exact_step(t, target) if target == self.t_end else None
         if step is None:
             if target == self.t_end:
-                raise CosimError(f"no floating-point step size takes an FMU from t = {t!r} exactly to the stop "
-                                 f"time {target!r}")
+                raise CosimError(
+                    f"no floating-point step size takes an FMU from t = {t!r} exactly to the stop time {target!r}"
+                )
             step = target - t
         self.ticks.append(t + step)
         self.steps.append(step)

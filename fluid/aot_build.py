@@ -10,6 +10,7 @@ set of options; the kernels declare their error model (``error_model="numpy"`` w
 by zero may give inf instead of raising), so each export is compiled here with the options of
 its own ``@njit`` (the JIT's): the same code either way.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -39,13 +40,30 @@ def build(path: Path) -> Path:
     original = pycc_compiler.compile_extra
 
     # numba's signature of compile_extra (pipeline_class included); numba leaves it unannotated
-    def with_own_options(typingctx: Any, targetctx: Any, func: Any, args: Any, return_type: Any,
-                         flags: Any, locals: Any, library: Any = None,
-                         pipeline_class: Any = Compiler) -> Any:
+    def with_own_options(
+        typingctx: Any,
+        targetctx: Any,
+        func: Any,
+        args: Any,
+        return_type: Any,
+        flags: Any,
+        locals: Any,
+        library: Any = None,
+        pipeline_class: Any = Compiler,
+    ) -> Any:
         own = flags.copy()
         own.error_model = error_models[func]
-        return original(typingctx, targetctx, func, args, return_type, own, locals=locals,
-                        library=library, pipeline_class=pipeline_class)
+        return original(
+            typingctx,
+            targetctx,
+            func,
+            args,
+            return_type,
+            own,
+            locals=locals,
+            library=library,
+            pipeline_class=pipeline_class,
+        )
 
     pycc_compiler.compile_extra = with_own_options
     try:
@@ -72,6 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         build(Path(args[0]))
         return 0
     from . import compiled
+
     digest = compiled.source_hash()
     compiled.ensure_aot_module()
     print(compiled.module_path(digest))

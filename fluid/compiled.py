@@ -27,6 +27,7 @@ builds it (if needed) and prints where it is.
 The parallel kernels (:mod:`fluid.parallel_kernels`, ``FluidConfig.threads > 1``) are always
 numba's JIT: pycc compiles no parallel loops.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -48,13 +49,29 @@ MODES = ("auto", "jit", "aot")
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 #: the modules whose numba functions make up the kernels (every one's source is hashed)
-KERNEL_MODULES = ("kernel_functions", "neighbour_kernels", "verlet_kernels", "core_kernels",
-                  "step_kernels", "effect_kernels", "conservative_kernels")
+KERNEL_MODULES = (
+    "kernel_functions",
+    "neighbour_kernels",
+    "verlet_kernels",
+    "core_kernels",
+    "step_kernels",
+    "effect_kernels",
+    "conservative_kernels",
+)
 
 # Types of the signatures below: F / I / B contiguous 1-D float64 / int64 / bool arrays, F2 / I2
 # their 2-D forms, f / i / b the scalars.
-_TYPES = {"F": "float64[::1]", "I": "int64[::1]", "B": "boolean[::1]", "F2": "float64[:, ::1]",
-          "I2": "int64[:, ::1]", "f": "float64", "i": "int64", "b": "boolean", "v": "void"}
+_TYPES = {
+    "F": "float64[::1]",
+    "I": "int64[::1]",
+    "B": "boolean[::1]",
+    "F2": "float64[:, ::1]",
+    "I2": "int64[:, ::1]",
+    "f": "float64",
+    "i": "int64",
+    "b": "boolean",
+    "v": "void",
+}
 
 #: every compiled function a Python-level module calls: module -> {name: "result(arguments)"}
 ENTRY_POINTS = {
@@ -76,8 +93,9 @@ ENTRY_POINTS = {
         "continuity_rate": "v(F, F, F, i, I, I, F, i)",
         "equation_of_state": "v(F, F, f, I, i, i, F, F, F, F)",
         "pressure_force": "v(F, F, F, F, F, f, i, I, I, F, i, I, F, F, F, F)",
-        "pressure_and_artificial_viscosity":
-            "v(F, F, F, F, F, F, F, F, F, f, i, I, I, F, F, i, i, f, f, f, I, F, F, F, F)",
+        "pressure_and_artificial_viscosity": (
+            "v(F, F, F, F, F, F, F, F, F, f, i, I, I, F, F, i, i, f, f, f, I, F, F, F, F)"
+        ),
     },
     "step_kernels": {
         "largest": "f(F, i)",
@@ -87,8 +105,7 @@ ENTRY_POINTS = {
         "rk_stage": "i(f, f, i, F, F, F, F, F, F, F, F, F, F, F, b, b, f, F, F, F, F, b, b)",
     },
     "effect_kernels": {
-        "artificial_viscosity":
-            "v(F, F, F, F, F, F, F, F, i, I, I, F, F, i, i, f, f, f, I, F, F, F, F)",
+        "artificial_viscosity": "v(F, F, F, F, F, F, F, F, i, I, I, F, F, i, i, f, f, f, I, F, F, F, F)",
         "strain_rate": "v(F, F, F, F, i, I, I, F, i, I, i)",
         "viscous_stress": "v(F, F, F, F, F, F, F, F, f, i, I, I, F, i, I, F, F, F, F)",
         "wall_repulsion": "v(F, F, F, F, F, F, i, F, F, B, F, f, f, f, F, F)",
@@ -101,20 +118,20 @@ ENTRY_POINTS = {
     },
     "conservative_kernels": {
         "keep_stage": "v(i, F, I, I, i, i, F2, I2, I2, I, b, i, I, I, F, F, I2, I2, F2, F2)",
-        "conserve_step":
-            "i(F, F, F, F2, F2, I, I2, I2, F2, F2, I, I, F, F, i, I2, I2, I, F, F, F)",
+        "conserve_step": "i(F, F, F, F2, F2, I, I2, I2, F2, F2, I, I, F, F, i, I2, I2, I, F, F, F)",
     },
 }
 
 
 def numba_signature(compact: str) -> str:
     """``"(f, i)(F, i)"`` -> ``"Tuple((float64, int64))(float64[::1], int64)"``."""
+
     def types(text: str) -> list[str]:
         return [_TYPES[t.strip()] for t in text.split(",") if t.strip()]
 
     if compact.startswith("("):  # a tuple result
         close = compact.index(")")
-        result, arguments = f"Tuple(({', '.join(types(compact[1:close]))}))", compact[close + 1:]
+        result, arguments = f"Tuple(({', '.join(types(compact[1:close]))}))", compact[close + 1 :]
     else:
         head, _, tail = compact.partition("(")
         result, arguments = _TYPES[head], "(" + tail
@@ -171,8 +188,14 @@ def source_hash() -> str:
     for name in (*KERNEL_MODULES, "compiled", "aot_build", "kernels", "neighbours"):
         digest.update(name.encode() + b"\0" + (PACKAGE_DIR / f"{name}.py").read_bytes())
     import numpy
-    for part in (_version_file("numba"), _version_file("llvmlite"), numpy.__version__.encode(),
-                 sys.version.encode(), _cpu_identity().encode()):
+
+    for part in (
+        _version_file("numba"),
+        _version_file("llvmlite"),
+        numpy.__version__.encode(),
+        sys.version.encode(),
+        _cpu_identity().encode(),
+    ):
         digest.update(part + b"\0")
     return digest.hexdigest()
 
@@ -206,29 +229,33 @@ def ensure_aot_module(build: bool = True) -> ModuleType:
         if not build:
             raise AotUnavailable(f"no AOT kernel module at {path}")
         if not Path(sys.executable or "-").name.startswith("python"):
-            raise AotUnavailable(f"no AOT kernel module at {path}, and this process "
-                                 f"({sys.executable!r}) is not a Python interpreter to build it")
+            raise AotUnavailable(
+                f"no AOT kernel module at {path}, and this process "
+                f"({sys.executable!r}) is not a Python interpreter to build it"
+            )
         path.parent.mkdir(parents=True, exist_ok=True)
-        python_path = os.pathsep.join(filter(None, (str(PACKAGE_DIR.parent),
-                                                    os.environ.get("PYTHONPATH"))))
+        python_path = os.pathsep.join(filter(None, (str(PACKAGE_DIR.parent), os.environ.get("PYTHONPATH"))))
         with _locked(path.parent / "build.lock"):
             if not path.is_file():  # another process may have built it meanwhile
-                print(f"fluid: compiling the kernels once, into {path} (~30 s)", file=sys.stderr,
-                      flush=True)
-                done = subprocess.run([sys.executable, "-m", "fluid.aot_build", str(path)],
-                                      capture_output=True, text=True,
-                                      env={**os.environ, MODE_ENV: "jit",
-                                           "PYTHONPATH": python_path})
+                print(f"fluid: compiling the kernels once, into {path} (~30 s)", file=sys.stderr, flush=True)
+                done = subprocess.run(
+                    [sys.executable, "-m", "fluid.aot_build", str(path)],
+                    capture_output=True,
+                    text=True,
+                    env={**os.environ, MODE_ENV: "jit", "PYTHONPATH": python_path},
+                )
                 if done.returncode != 0 or not path.is_file():
                     tail = "\n".join((done.stderr or done.stdout).strip().splitlines()[-12:])
-                    raise AotUnavailable(f"building the AOT kernel module {path} failed "
-                                         f"(status {done.returncode}):\n{tail}")
+                    raise AotUnavailable(
+                        f"building the AOT kernel module {path} failed (status {done.returncode}):\n{tail}"
+                    )
     return _import_extension(module_name(digest), path)
 
 
 @contextlib.contextmanager
 def _locked(lock_path: Path) -> Iterator[None]:
     import fcntl
+
     with open(lock_path, "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         try:
@@ -251,14 +278,13 @@ def _load() -> tuple[dict[str, Callable[..., Any]], str]:
     if mode != "jit":
         try:
             module = ensure_aot_module()
-            return {name: getattr(module, name) for names in ENTRY_POINTS.values()
-                    for name in names}, "aot"
+            return {name: getattr(module, name) for names in ENTRY_POINTS.values() for name in names}, "aot"
         except (AotUnavailable, ImportError, OSError) as exc:
             if mode == "aot":
                 raise AotUnavailable(f"{MODE_ENV}=aot: {exc}") from exc
             import warnings
-            warnings.warn(f"fluid: using numba's JIT kernels ({exc})", RuntimeWarning,
-                          stacklevel=2)
+
+            warnings.warn(f"fluid: using numba's JIT kernels ({exc})", RuntimeWarning, stacklevel=2)
     return _jit_functions(), "jit"
 
 

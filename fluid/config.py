@@ -1,4 +1,5 @@
 """Fluid configuration as data: :class:`GasRegion`, :class:`FluidConfig` and their mappings."""
+
 from __future__ import annotations
 
 import math
@@ -10,8 +11,8 @@ from .effects import EFFECTS
 from .energy import ENERGY_EQUATIONS
 from .integrators import INTEGRATORS
 from .kernels import KERNELS
-from .wall_pressure import WALL_PRESSURES
 from .params import ConfigError, Param, lookup, resolve_params
+from .wall_pressure import WALL_PRESSURES
 
 WALL_KINDS = ("fixed", "moving")
 SPACINGS = ("equal_mass", "equal_spacing")
@@ -28,33 +29,52 @@ def _summaries(registry: Mapping[str, type]) -> str:
 #: default, allowed values and meaning (:class:`FluidConfig` validates them; a scenario schema
 #: derives its keys from them)
 OPTIONS = (
-    Param("n_particles", int, 500, "number of SPH particles, shared among the regions (at least one each)",
-          low=2),
+    Param("n_particles", int, 500, "number of SPH particles, shared among the regions (at least one each)", low=2),
     Param("gamma", float, 1.4, "ratio of specific heats of the ideal gas", low=1.0, low_open=True),
     Param("kernel", str, "gaussian", "smoothing kernel: " + _summaries(KERNELS), choices=tuple(KERNELS)),
-    Param("density", str, "summation", "density form: " + _summaries(DENSITY_MODELS),
-          choices=tuple(DENSITY_MODELS)),
+    Param("density", str, "summation", "density form: " + _summaries(DENSITY_MODELS), choices=tuple(DENSITY_MODELS)),
     Param("spacing", str, "equal_mass", "initial particle placement", choices=SPACINGS),
-    Param("courant", float, 1.0, "Courant factor of the CFL step, eq. (26)", low=0.0, high=1.0,
-          low_open=True),
-    Param("integrator", str, "ssp_rk3", "time integrator of the SPH equations",
-          choices=tuple(INTEGRATORS)),
-    Param("h_factor", float, 1.3, "initial h / initial particle spacing", low=0.5, high=10.0,
-          low_open=True),
-    Param("pair_h", str, "arithmetic", "pair smoothing length, eqs. (19)/(25)",
-          choices=tuple(PAIR_SMOOTHING)),
-    Param("wall_pressure", str, "ghost_pressure", "how the pressure on a wall is estimated",
-          choices=tuple(WALL_PRESSURES)),
-    Param("energy_equation", str, "compatible", "form of the energy equation",
-          choices=tuple(ENERGY_EQUATIONS)),
-    Param("conservative_energy_step", bool, True,
-          "give each step's pair work to the internal energy with the step's mean velocity"),
-    Param("force_step_factor", float, 0.3, "C_f of the force criterion dt <= C_f sqrt(h / |a|) and of the "
-          "wall-approach limit", low=0.0, high=1.0, low_open=True),
-    Param("energy_step_factor", float, 0.3, "C_e of the energy-step criterion dt <= C_e e / |de/dt|",
-          low=0.0, high=1.0, low_open=True),
-    Param("min_step_fraction", float, 1e-4, "stop when a step falls below this fraction of the "
-          "initial CFL step (0: never)", low=0.0, high=1.0, high_open=True),
+    Param("courant", float, 1.0, "Courant factor of the CFL step, eq. (26)", low=0.0, high=1.0, low_open=True),
+    Param("integrator", str, "ssp_rk3", "time integrator of the SPH equations", choices=tuple(INTEGRATORS)),
+    Param("h_factor", float, 1.3, "initial h / initial particle spacing", low=0.5, high=10.0, low_open=True),
+    Param("pair_h", str, "arithmetic", "pair smoothing length, eqs. (19)/(25)", choices=tuple(PAIR_SMOOTHING)),
+    Param(
+        "wall_pressure", str, "ghost_pressure", "how the pressure on a wall is estimated", choices=tuple(WALL_PRESSURES)
+    ),
+    Param("energy_equation", str, "compatible", "form of the energy equation", choices=tuple(ENERGY_EQUATIONS)),
+    Param(
+        "conservative_energy_step",
+        bool,
+        True,
+        "give each step's pair work to the internal energy with the step's mean velocity",
+    ),
+    Param(
+        "force_step_factor",
+        float,
+        0.3,
+        "C_f of the force criterion dt <= C_f sqrt(h / |a|) and of the wall-approach limit",
+        low=0.0,
+        high=1.0,
+        low_open=True,
+    ),
+    Param(
+        "energy_step_factor",
+        float,
+        0.3,
+        "C_e of the energy-step criterion dt <= C_e e / |de/dt|",
+        low=0.0,
+        high=1.0,
+        low_open=True,
+    ),
+    Param(
+        "min_step_fraction",
+        float,
+        1e-4,
+        "stop when a step falls below this fraction of the initial CFL step (0: never)",
+        low=0.0,
+        high=1.0,
+        high_open=True,
+    ),
     Param("max_substeps", int, 10_000_000, "safety limit of CFL sub-steps per advance", low=1),
     Param("threads", int, 1, "threads of the kernels that have a parallel form (1: serial)", low=1),
 )
@@ -62,13 +82,15 @@ _DEFAULT = {p.name: p.default for p in OPTIONS}
 
 # Measured on Sod (README, "Sod"): variable h is needed in the rarefaction, where a constant h
 # loses its neighbours as the gas expands and the profile breaks.
-DEFAULT_EFFECTS: dict[str, dict[str, Any]] = {"artificial_viscosity": {}, "mirror_particles": {},
-                   "variable_smoothing_length": {}}
+DEFAULT_EFFECTS: dict[str, dict[str, Any]] = {
+    "artificial_viscosity": {},
+    "mirror_particles": {},
+    "variable_smoothing_length": {},
+}
 
 
 def _number(name: str, value: Any, allowed: str, ok: Callable[[float], bool]) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or not ok(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or not ok(value):
         raise ConfigError(f"{name} = {value!r}: allowed is {allowed}")
     return float(value)
 
@@ -85,33 +107,31 @@ class GasRegion:
 
     def __post_init__(self) -> None:
         for name in ("x_start", "x_end", "u"):
-            object.__setattr__(self, name, _number(f"GasRegion.{name}", getattr(self, name),
-                                                   "a finite number", lambda v: True))
+            object.__setattr__(
+                self, name, _number(f"GasRegion.{name}", getattr(self, name), "a finite number", lambda v: True)
+            )
         for name in ("rho", "p"):
-            object.__setattr__(self, name, _number(f"GasRegion.{name}", getattr(self, name),
-                                                   "a number > 0", lambda v: v > 0))
+            object.__setattr__(
+                self, name, _number(f"GasRegion.{name}", getattr(self, name), "a number > 0", lambda v: v > 0)
+            )
         if self.x_end <= self.x_start:
-            raise ConfigError(f"GasRegion.x_end = {self.x_end!r}: allowed is a number > "
-                              f"x_start = {self.x_start!r}")
+            raise ConfigError(f"GasRegion.x_end = {self.x_end!r}: allowed is a number > x_start = {self.x_start!r}")
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> "GasRegion":
         """Build from ``{"x_start", "x_end", "rho", "u", "p"}`` (``u`` defaults to 0)."""
         if not isinstance(data, Mapping):
-            raise ConfigError(f"regions entry = {data!r}: allowed is a mapping with keys "
-                              "x_start, x_end, rho, u, p")
+            raise ConfigError(f"regions entry = {data!r}: allowed is a mapping with keys x_start, x_end, rho, u, p")
         unknown = sorted(set(data) - {"x_start", "x_end", "rho", "u", "p"})
         if unknown:
-            raise ConfigError(f"regions entry key {unknown[0]!r}: allowed are "
-                              "x_start, x_end, rho, u, p")
+            raise ConfigError(f"regions entry key {unknown[0]!r}: allowed are x_start, x_end, rho, u, p")
         missing = [k for k in ("x_start", "x_end", "rho", "p") if k not in data]
         if missing:
             raise ConfigError(f"regions entry {dict(data)!r}: missing {missing[0]!r}")
         return cls(data["x_start"], data["x_end"], data["rho"], data.get("u", 0.0), data["p"])
 
     def to_mapping(self) -> dict:
-        return {"x_start": self.x_start, "x_end": self.x_end, "rho": self.rho, "u": self.u,
-                "p": self.p}
+        return {"x_start": self.x_start, "x_end": self.x_end, "rho": self.rho, "u": self.u, "p": self.p}
 
 
 @dataclass(frozen=True)
@@ -228,27 +248,29 @@ class FluidConfig:
     def __post_init__(self) -> None:
         regions = tuple(self.regions)
         if not regions or not all(isinstance(r, GasRegion) for r in regions):
-            raise ConfigError(f"regions = {self.regions!r}: allowed is a non-empty sequence of "
-                              "GasRegion")
+            raise ConfigError(f"regions = {self.regions!r}: allowed is a non-empty sequence of GasRegion")
         for k in range(1, len(regions)):
             if regions[k].x_start != regions[k - 1].x_end:
                 raise ConfigError(
                     f"regions[{k}].x_start = {regions[k].x_start!r}: allowed is exactly the end "
                     f"of regions[{k - 1}] ({regions[k - 1].x_end!r}); regions must be contiguous "
-                    "(no gaps, no overlaps)")
+                    "(no gaps, no overlaps)"
+                )
         object.__setattr__(self, "regions", regions)
         for param in OPTIONS:
             object.__setattr__(self, param.name, param.check(getattr(self, param.name), ""))
         if self.n_particles < len(regions):
-            raise ConfigError(f"n_particles = {self.n_particles!r}: allowed is an integer >= "
-                              f"{len(regions)} (one per region)")
+            raise ConfigError(
+                f"n_particles = {self.n_particles!r}: allowed is an integer >= {len(regions)} (one per region)"
+            )
         for name in ("left_wall", "right_wall"):
             if getattr(self, name) not in WALL_KINDS:
                 raise ConfigError(f"{name} = {getattr(self, name)!r}: allowed are {list(WALL_KINDS)}")
         effects = self.effects
         if not isinstance(effects, Mapping):
-            raise ConfigError(f"effects = {effects!r}: allowed is a mapping of effect names "
-                              f"({sorted(EFFECTS)}) to parameter mappings")
+            raise ConfigError(
+                f"effects = {effects!r}: allowed is a mapping of effect names ({sorted(EFFECTS)}) to parameter mappings"
+            )
         resolved = {}
         for name, params in effects.items():
             cls = lookup(EFFECTS, "effects key", name)

@@ -1,5 +1,6 @@
 """Compiled passes of the conservative energy step (:mod:`fluid.conservative_step` says why and
 what they compute)."""
+
 from __future__ import annotations
 
 import math
@@ -10,16 +11,18 @@ from .arrays import FloatArray, IntArray
 
 
 @njit(cache=True)
-def mean_velocity_shift(v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int,
-                        n_real: int, shift: FloatArray) -> None:
+def mean_velocity_shift(
+    v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int, n_real: int, shift: FloatArray
+) -> None:
     """shift[k, i] = vbar_i - v_i^(k), vbar = (v^n + v^(n+1))/2: how far each stage's velocity
     is from the step's mean one."""
     mean_velocity_shift_in(v_start, v, keep_v, n_stages, 0, n_real, shift)
 
 
 @njit(cache=True)
-def mean_velocity_shift_in(v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int,
-                           first: int, last: int, shift: FloatArray) -> None:
+def mean_velocity_shift_in(
+    v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int, first: int, last: int, shift: FloatArray
+) -> None:
     """:func:`mean_velocity_shift` for the particles ``first .. last-1`` (on views from 0)."""
     v_start, v = v_start[first:last], v[first:last]
     for k in range(n_stages):
@@ -39,25 +42,48 @@ def same_pairs(n_pairs: int, i0: IntArray, j0: IntArray, i1: IntArray, j1: IntAr
 
 
 @njit(cache=True)
-def conserve_stage_pairs(weight_dt: float, shift: FloatArray, n_pairs: int, pair_i: IntArray,
-                         pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, n_real: int,
-                         ghost_src: IntArray, ghost_side: IntArray, m: FloatArray, e: FloatArray,
-                         wall_work: FloatArray) -> None:
+def conserve_stage_pairs(
+    weight_dt: float,
+    shift: FloatArray,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+    n_real: int,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+) -> None:
     """Move one stage's pair work from its velocities to the step's mean ones
     (:mod:`fluid.conservative_step`): e_i += b_k dt A_p (shift_i - shift_j), e_j += b_k dt B_p
     (shift_i - shift_j); a mirror ghost (velocity 2 v_wall - v_source, the wall's prescribed)
     shifts by minus its source's shift, and the real particle's side of the exchange goes to the
     wall's work."""
-    conserve_pair_range(weight_dt, shift, 0, n_pairs, pair_i, pair_j, pair_ea, pair_eb, n_real,
-                        ghost_src, ghost_side, m, e, wall_work)
+    conserve_pair_range(
+        weight_dt, shift, 0, n_pairs, pair_i, pair_j, pair_ea, pair_eb, n_real, ghost_src, ghost_side, m, e, wall_work
+    )
 
 
 @njit(cache=True)
-def conserve_pair_range(weight_dt: float, shift: FloatArray, first: int, last: int,
-                        pair_i: IntArray, pair_j: IntArray, pair_ea: FloatArray,
-                        pair_eb: FloatArray, n_real: int, ghost_src: IntArray,
-                        ghost_side: IntArray, m: FloatArray, e: FloatArray, wall_work: FloatArray
-                        ) -> None:
+def conserve_pair_range(
+    weight_dt: float,
+    shift: FloatArray,
+    first: int,
+    last: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+    n_real: int,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+) -> None:
     """:func:`conserve_stage_pairs` over pairs ``first .. last-1``."""
     pair_i, pair_j = pair_i[first:last], pair_j[first:last]
     pair_ea, pair_eb = pair_ea[first:last], pair_eb[first:last]
@@ -93,11 +119,28 @@ def first_non_positive_in(e: FloatArray, first: int, last: int) -> int:
 
 
 @njit(cache=True)
-def keep_stage(k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray, n_real: int,
-               n_ghosts: int, keep_v: FloatArray, keep_src: IntArray, keep_side: IntArray,
-               keep_n_ghosts: IntArray, copy_pairs: bool, n_pairs: int, pair_i: IntArray,
-               pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, keep_i: IntArray,
-               keep_j: IntArray, keep_ea: FloatArray, keep_eb: FloatArray) -> None:
+def keep_stage(
+    k: int,
+    v: FloatArray,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    n_real: int,
+    n_ghosts: int,
+    keep_v: FloatArray,
+    keep_src: IntArray,
+    keep_side: IntArray,
+    keep_n_ghosts: IntArray,
+    copy_pairs: bool,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+    keep_i: IntArray,
+    keep_j: IntArray,
+    keep_ea: FloatArray,
+    keep_eb: FloatArray,
+) -> None:
     """Stage ``k``'s velocities, ghosts and (with ``copy_pairs``) pair list and coefficients, in
     one compiled call; the rows must be long enough."""
     for i in range(n_real):
@@ -115,12 +158,29 @@ def keep_stage(k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray,
 
 
 @njit(cache=True)
-def conserve_step(w_dt: FloatArray, v_start: FloatArray, v: FloatArray, keep_v: FloatArray,
-                  shift: FloatArray, counts: IntArray, rec_i: IntArray, rec_j: IntArray,
-                  rec_ea: FloatArray, rec_eb: FloatArray, live_i: IntArray, live_j: IntArray,
-                  live_ea: FloatArray, live_eb: FloatArray, n_real: int, keep_src: IntArray,
-                  keep_side: IntArray, keep_n_ghosts: IntArray, m: FloatArray, e: FloatArray,
-                  wall_work: FloatArray) -> int:
+def conserve_step(
+    w_dt: FloatArray,
+    v_start: FloatArray,
+    v: FloatArray,
+    keep_v: FloatArray,
+    shift: FloatArray,
+    counts: IntArray,
+    rec_i: IntArray,
+    rec_j: IntArray,
+    rec_ea: FloatArray,
+    rec_eb: FloatArray,
+    live_i: IntArray,
+    live_j: IntArray,
+    live_ea: FloatArray,
+    live_eb: FloatArray,
+    n_real: int,
+    keep_src: IntArray,
+    keep_side: IntArray,
+    keep_n_ghosts: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+) -> int:
     """The whole correction of a step in one compiled call: the velocity shifts, one fused pass
     over the pairs when every stage has the same pairs and ghosts (the usual case), else one pass
     per stage; returns :func:`first_non_positive` of the result.
@@ -145,51 +205,179 @@ def conserve_step(w_dt: FloatArray, v_start: FloatArray, v: FloatArray, keep_v: 
             alike = False
             break
     if alike:
-        conserve_stages_same_pairs(w_dt, shift, counts[last], live_i, live_j, rec_ea, rec_eb,
-                                   live_ea, live_eb, n_real, keep_src[last], keep_side[last], m,
-                                   e, wall_work)
+        conserve_stages_same_pairs(
+            w_dt,
+            shift,
+            counts[last],
+            live_i,
+            live_j,
+            rec_ea,
+            rec_eb,
+            live_ea,
+            live_eb,
+            n_real,
+            keep_src[last],
+            keep_side[last],
+            m,
+            e,
+            wall_work,
+        )
     else:
         for k in range(last):
-            conserve_stage_pairs(w_dt[k], shift[k], counts[k], rec_i[k], rec_j[k], rec_ea[k],
-                                 rec_eb[k], n_real, keep_src[k], keep_side[k], m, e, wall_work)
-        conserve_stage_pairs(w_dt[last], shift[last], counts[last], live_i, live_j, live_ea,
-                             live_eb, n_real, keep_src[last], keep_side[last], m, e, wall_work)
+            conserve_stage_pairs(
+                w_dt[k],
+                shift[k],
+                counts[k],
+                rec_i[k],
+                rec_j[k],
+                rec_ea[k],
+                rec_eb[k],
+                n_real,
+                keep_src[k],
+                keep_side[k],
+                m,
+                e,
+                wall_work,
+            )
+        conserve_stage_pairs(
+            w_dt[last],
+            shift[last],
+            counts[last],
+            live_i,
+            live_j,
+            live_ea,
+            live_eb,
+            n_real,
+            keep_src[last],
+            keep_side[last],
+            m,
+            e,
+            wall_work,
+        )
     return first_non_positive(e, n_real)
 
 
 @njit(cache=True)
-def conserve_stages_same_pairs(w_dt: FloatArray, shift: FloatArray, n_pairs: int, pair_i: IntArray,
-                               pair_j: IntArray, rec_ea: FloatArray, rec_eb: FloatArray,
-                               live_ea: FloatArray, live_eb: FloatArray, n_real: int,
-                               ghost_src: IntArray, ghost_side: IntArray, m: FloatArray,
-                               e: FloatArray, wall_work: FloatArray) -> None:
+def conserve_stages_same_pairs(
+    w_dt: FloatArray,
+    shift: FloatArray,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    rec_ea: FloatArray,
+    rec_eb: FloatArray,
+    live_ea: FloatArray,
+    live_eb: FloatArray,
+    n_real: int,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+) -> None:
     """:func:`conserve_stage_pairs` of every stage in one pass, when they all have the same pairs
     and ghosts (the stages before the last in the rows of ``rec_ea`` / ``rec_eb``): written out
     for two and three stages (a loop over the stages inside the pair loop measured slower than
     separate passes), one pass per stage for more."""
     stages = w_dt.size
     if stages == 2:
-        fused_two_stages(w_dt[0], w_dt[1], shift[0], shift[1], n_pairs, pair_i, pair_j,
-                         rec_ea[0], rec_eb[0], live_ea, live_eb, n_real, ghost_src, ghost_side, m,
-                         e, wall_work)
+        fused_two_stages(
+            w_dt[0],
+            w_dt[1],
+            shift[0],
+            shift[1],
+            n_pairs,
+            pair_i,
+            pair_j,
+            rec_ea[0],
+            rec_eb[0],
+            live_ea,
+            live_eb,
+            n_real,
+            ghost_src,
+            ghost_side,
+            m,
+            e,
+            wall_work,
+        )
     elif stages == 3:
-        fused_three_stages(w_dt[0], w_dt[1], w_dt[2], shift[0], shift[1], shift[2], n_pairs,
-                           pair_i, pair_j, rec_ea[0], rec_eb[0], rec_ea[1], rec_eb[1], live_ea,
-                           live_eb, n_real, ghost_src, ghost_side, m, e, wall_work)
+        fused_three_stages(
+            w_dt[0],
+            w_dt[1],
+            w_dt[2],
+            shift[0],
+            shift[1],
+            shift[2],
+            n_pairs,
+            pair_i,
+            pair_j,
+            rec_ea[0],
+            rec_eb[0],
+            rec_ea[1],
+            rec_eb[1],
+            live_ea,
+            live_eb,
+            n_real,
+            ghost_src,
+            ghost_side,
+            m,
+            e,
+            wall_work,
+        )
     else:
         for k in range(stages - 1):
-            conserve_stage_pairs(w_dt[k], shift[k], n_pairs, pair_i, pair_j, rec_ea[k], rec_eb[k],
-                                 n_real, ghost_src, ghost_side, m, e, wall_work)
-        conserve_stage_pairs(w_dt[stages - 1], shift[stages - 1], n_pairs, pair_i, pair_j,
-                             live_ea, live_eb, n_real, ghost_src, ghost_side, m, e, wall_work)
+            conserve_stage_pairs(
+                w_dt[k],
+                shift[k],
+                n_pairs,
+                pair_i,
+                pair_j,
+                rec_ea[k],
+                rec_eb[k],
+                n_real,
+                ghost_src,
+                ghost_side,
+                m,
+                e,
+                wall_work,
+            )
+        conserve_stage_pairs(
+            w_dt[stages - 1],
+            shift[stages - 1],
+            n_pairs,
+            pair_i,
+            pair_j,
+            live_ea,
+            live_eb,
+            n_real,
+            ghost_src,
+            ghost_side,
+            m,
+            e,
+            wall_work,
+        )
 
 
 @njit(cache=True)
-def fused_two_stages(w0: float, w1: float, s0: FloatArray, s1: FloatArray, n_pairs: int,
-                     pair_i: IntArray, pair_j: IntArray, ea0: FloatArray, eb0: FloatArray,
-                     ea1: FloatArray, eb1: FloatArray, n_real: int, ghost_src: IntArray,
-                     ghost_side: IntArray, m: FloatArray, e: FloatArray, wall_work: FloatArray
-                     ) -> None:
+def fused_two_stages(
+    w0: float,
+    w1: float,
+    s0: FloatArray,
+    s1: FloatArray,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    ea0: FloatArray,
+    eb0: FloatArray,
+    ea1: FloatArray,
+    eb1: FloatArray,
+    n_real: int,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+) -> None:
     """Two stages' :func:`conserve_pair_range` in one pass (stage weights w_k = b_k dt, velocity
     shifts s_k)."""
     for p in range(n_pairs):
@@ -208,17 +396,33 @@ def fused_two_stages(w0: float, w1: float, s0: FloatArray, s1: FloatArray, n_pai
             di0, di1 = s0[i], s1[i]
             dg0, dg1 = -s0[source], -s1[source]
             e[i] += a0 * (di0 - dg0) + a1 * (di1 - dg1)
-            wall_work[ghost_side[g]] += m[i] * (w0 * eb0[p] * di0 - a0 * dg0
-                                                + w1 * eb1[p] * di1 - a1 * dg1)
+            wall_work[ghost_side[g]] += m[i] * (w0 * eb0[p] * di0 - a0 * dg0 + w1 * eb1[p] * di1 - a1 * dg1)
 
 
 @njit(cache=True)
-def fused_three_stages(w0: float, w1: float, w2: float, s0: FloatArray, s1: FloatArray,
-                       s2: FloatArray, n_pairs: int, pair_i: IntArray, pair_j: IntArray,
-                       ea0: FloatArray, eb0: FloatArray, ea1: FloatArray, eb1: FloatArray,
-                       ea2: FloatArray, eb2: FloatArray, n_real: int, ghost_src: IntArray,
-                       ghost_side: IntArray, m: FloatArray, e: FloatArray, wall_work: FloatArray
-                       ) -> None:
+def fused_three_stages(
+    w0: float,
+    w1: float,
+    w2: float,
+    s0: FloatArray,
+    s1: FloatArray,
+    s2: FloatArray,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    ea0: FloatArray,
+    eb0: FloatArray,
+    ea1: FloatArray,
+    eb1: FloatArray,
+    ea2: FloatArray,
+    eb2: FloatArray,
+    n_real: int,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+) -> None:
     """Three stages' :func:`conserve_pair_range` in one pass (SSP-RK3)."""
     for p in range(n_pairs):
         i = pair_i[p]
@@ -238,6 +442,6 @@ def fused_three_stages(w0: float, w1: float, w2: float, s0: FloatArray, s1: Floa
             di0, di1, di2 = s0[i], s1[i], s2[i]
             dg0, dg1, dg2 = -s0[source], -s1[source], -s2[source]
             e[i] += a0 * (di0 - dg0) + a1 * (di1 - dg1) + a2 * (di2 - dg2)
-            wall_work[ghost_side[g]] += m[i] * (w0 * eb0[p] * di0 - a0 * dg0
-                                                + w1 * eb1[p] * di1 - a1 * dg1
-                                                + w2 * eb2[p] * di2 - a2 * dg2)
+            wall_work[ghost_side[g]] += m[i] * (
+                w0 * eb0[p] * di0 - a0 * dg0 + w1 * eb1[p] * di1 - a1 * dg1 + w2 * eb2[p] * di2 - a2 * dg2
+            )

@@ -11,7 +11,8 @@ What: every pair term of the momentum equation (21) (pressure, artificial viscos
 viscous stress (15)) also writes, per pair p = (i, j), the coefficients of its energy rates,
 de_i/dt += A_p (v_i - v_j) and de_j/dt += B_p (v_i - v_j) with m_i A_p + m_j B_p = m_i m_j
 S_p dW_ij/dx_i, the work of the pair's force (:mod:`fluid.energy`).  :func:`keep_stage` keeps
-them and the stage's velocities (the last stage's list is still the live one at the step's end); after the last stage :func:`conserve_stage_pairs` replaces each
+them and the stage's velocities (the last stage's list is still the live one at the step's end);
+after the last stage :func:`conserve_stage_pairs` replaces each
 stage's v_i - v_j by vbar_i - vbar_j.  Summed over a step, a pair's internal energy change then
 equals minus the kinetic energy its force gave, dt sum_k b_k m_i m_j S_p^k dW^k (vbar_i - vbar_j),
 exactly.  A pair with a wall's mirror ghost, velocity 2 v_wall - v_source, takes vbar of its
@@ -29,6 +30,7 @@ Cost (``benchmarks/fluid/ab_cost.py``, Sod to t = 0.15): one copy of the first s
 per step and one compiled pass over both stages' pairs, about 15 % of the time of a step at 3204
 particles; ``conservative_energy_step=False`` switches it off.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -77,7 +79,7 @@ class StageRecord:
         new = np.zeros(shape, dtype=dtype)
         old = getattr(self, name, None)
         if old is not None:  # keep the stages of this step already recorded
-            new[:, :old.shape[1]] = old
+            new[:, : old.shape[1]] = old
         return new
 
     def _ghost_rows(self, capacity: int) -> None:
@@ -103,10 +105,28 @@ class StageRecord:
         self._live = (pairs.i, pairs.j, pairs.ea, pairs.eb) if last else None
         if ws.parallel:
             self.chunk_pairs[k] = pairs.chunk_pairs.copy()
-        ws.kernels.keep_stage(k, ws.v, ws.ghost_src, ws.ghost_side, ws.n_real, n_ghosts, self.v,
-                              self.ghost_src, self.ghost_side, self.n_ghosts, not last,
-                              pairs.count, pairs.i, pairs.j, pairs.ea, pairs.eb, self.i, self.j,
-                              self.ea, self.eb)
+        ws.kernels.keep_stage(
+            k,
+            ws.v,
+            ws.ghost_src,
+            ws.ghost_side,
+            ws.n_real,
+            n_ghosts,
+            self.v,
+            self.ghost_src,
+            self.ghost_side,
+            self.n_ghosts,
+            not last,
+            pairs.count,
+            pairs.i,
+            pairs.j,
+            pairs.ea,
+            pairs.eb,
+            self.i,
+            self.j,
+            self.ea,
+            self.eb,
+        )
 
     def _stage_pairs(self, k: int) -> PairArrays:
         if k == self.n_stages - 1:
@@ -118,22 +138,52 @@ class StageRecord:
             raise RuntimeError("the conservative step needs the last stage kept (StageRecord.keep)")
         return self._live
 
-    def conserve(self, weights: FloatArray, dt: float, v_start: FloatArray, ws: Workspace,
-                 wall_work: FloatArray) -> int:
+    def conserve(
+        self, weights: FloatArray, dt: float, v_start: FloatArray, ws: Workspace, wall_work: FloatArray
+    ) -> int:
         """Apply the step's correction; the first particle left with e <= 0, else -1."""
         n = ws.n_real
         if not ws.parallel:
             np.multiply(weights, dt, out=self.weight_dt)
-            return compiled.conserve_step(self.weight_dt, v_start, ws.v, self.v, self.shift,
-                                          self.count, self.i, self.j, self.ea, self.eb,
-                                          *self._recorded_live(), n, self.ghost_src, self.ghost_side,
-                                          self.n_ghosts, ws.m, ws.e, wall_work)
+            return compiled.conserve_step(
+                self.weight_dt,
+                v_start,
+                ws.v,
+                self.v,
+                self.shift,
+                self.count,
+                self.i,
+                self.j,
+                self.ea,
+                self.eb,
+                *self._recorded_live(),
+                n,
+                self.ghost_src,
+                self.ghost_side,
+                self.n_ghosts,
+                ws.m,
+                ws.e,
+                wall_work,
+            )
         kernels = ws.kernels
         kernels.mean_velocity_shift(v_start, ws.v, self.v, self.n_stages, n, self.shift)
         for k in range(self.n_stages):
             i, j, ea, eb = self._stage_pairs(k)
-            arguments = (weights[k] * dt, self.shift[k], self.count[k], i, j, ea, eb, n,
-                         self.ghost_src[k], self.ghost_side[k], ws.m, ws.e, wall_work)
+            arguments = (
+                weights[k] * dt,
+                self.shift[k],
+                self.count[k],
+                i,
+                j,
+                ea,
+                eb,
+                n,
+                self.ghost_src[k],
+                self.ghost_side[k],
+                ws.m,
+                ws.e,
+                wall_work,
+            )
             if ws.parallel:
                 kernels.conserve_stage_pairs(*arguments, chunk_pairs=self.chunk_pairs[k])
             else:

@@ -12,6 +12,7 @@ have the same ``i`` (the pair list groups them) and store them once per run: mea
 time than updating the arrays at every pair, at the cost of a different summation order
 (round-off).
 """
+
 from __future__ import annotations
 
 import math
@@ -21,9 +22,9 @@ from numba import njit
 from .arrays import FloatArray, IntArray
 from .kernel_functions import kernel_w_dw
 from .neighbour_kernels import pair_smoothing_length
+
 # the step kernels were defined here: callers import them from this module too
-from .step_kernels import (cfl_step, largest, nearest_to_wall, rk_stage,  # noqa: F401
-                           time_step)
+from .step_kernels import cfl_step, largest, nearest_to_wall, rk_stage, time_step  # noqa: F401
 
 
 @njit(cache=True)
@@ -42,9 +43,20 @@ def self_kernel_unit(kernel_id: int) -> float:
 
 
 @njit(cache=True, error_model="numpy")  # no zero-division branch: the self-term loop vectorises
-def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: IntArray,
-                      n_real: int, n_total: int, kernel_id: int, pair_h_id: int, pair_i: IntArray,
-                      pair_j: IntArray, pair_w: FloatArray, n_pairs: int) -> None:
+def summation_density(
+    rho: FloatArray,
+    m: FloatArray,
+    h: FloatArray,
+    ghost_src: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    pair_h_id: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_w: FloatArray,
+    n_pairs: int,
+) -> None:
     """Density by summation, eq. (10): rho_i = sum_j m_j W_ij, including the self term; ghosts
     get their sources' density.
 
@@ -57,8 +69,7 @@ def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: 
 
 
 @njit(cache=True, error_model="numpy")  # no zero-division branch: the loop vectorises
-def self_density(rho: FloatArray, m: FloatArray, h: FloatArray, kernel_id: int, pair_h_id: int
-                 ) -> None:
+def self_density(rho: FloatArray, m: FloatArray, h: FloatArray, kernel_id: int, pair_h_id: int) -> None:
     """rho_i = m_i W(0, h_ii), the self term of (10), over equal-length views."""
     w0_unit = self_kernel_unit(kernel_id)
     for i in range(rho.size):
@@ -66,8 +77,16 @@ def self_density(rho: FloatArray, m: FloatArray, h: FloatArray, kernel_id: int, 
 
 
 @njit(cache=True)
-def density_pairs(rho: FloatArray, m: FloatArray, n_real: int, pair_i: IntArray, pair_j: IntArray,
-                  pair_w: FloatArray, first: int, last: int) -> None:
+def density_pairs(
+    rho: FloatArray,
+    m: FloatArray,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_w: FloatArray,
+    first: int,
+    last: int,
+) -> None:
     """The pair sum of (10) over pairs ``first .. last-1``, added to rho of real particles (the
     pair arrays as views from 0, as every range function here: faster loops)."""
     pair_i, pair_j, pair_w = pair_i[first:last], pair_j[first:last], pair_w[first:last]
@@ -81,10 +100,21 @@ def density_pairs(rho: FloatArray, m: FloatArray, n_real: int, pair_i: IntArray,
 
 
 @njit(cache=True, error_model="numpy")
-def shepard_normalise(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: IntArray,
-                      n_real: int, n_total: int, kernel_id: int, pair_h_id: int, pair_i: IntArray,
-                      pair_j: IntArray, pair_w: FloatArray, n_pairs: int, norm: FloatArray
-                      ) -> None:
+def shepard_normalise(
+    rho: FloatArray,
+    m: FloatArray,
+    h: FloatArray,
+    ghost_src: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    pair_h_id: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_w: FloatArray,
+    n_pairs: int,
+    norm: FloatArray,
+) -> None:
     """Normalised density, eq. (14): divide the summation (10) by sum_j (m_j/rho_j) W_ij.
 
     ``rho`` holds the summation density of real particles and ghosts on entry (the rho_j of
@@ -106,8 +136,16 @@ def shepard_normalise(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: 
 
 
 @njit(cache=True)
-def continuity_rate(drho: FloatArray, m: FloatArray, v: FloatArray, n_real: int, pair_i: IntArray,
-                    pair_j: IntArray, pair_gw: FloatArray, n_pairs: int) -> None:
+def continuity_rate(
+    drho: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+) -> None:
     """Continuity equation (13)/(20): drho_i/dt = sum_j m_j v_ij dW_ij/dx_i."""
     for i in range(n_real):
         drho[i] = 0.0
@@ -123,9 +161,18 @@ def continuity_rate(drho: FloatArray, m: FloatArray, v: FloatArray, n_real: int,
 # error_model="numpy": a division by zero gives inf/nan (caught by the CFL check as a
 # non-physical state) instead of a branch per division, which lets this loop be vectorised.
 @njit(cache=True, error_model="numpy")
-def equation_of_state(rho: FloatArray, e: FloatArray, gamma: float, ghost_src: IntArray,
-                      n_real: int, n_total: int, p: FloatArray, c: FloatArray, signal: FloatArray,
-                      p_over_rho2: FloatArray) -> None:
+def equation_of_state(
+    rho: FloatArray,
+    e: FloatArray,
+    gamma: float,
+    ghost_src: IntArray,
+    n_real: int,
+    n_total: int,
+    p: FloatArray,
+    c: FloatArray,
+    signal: FloatArray,
+    p_over_rho2: FloatArray,
+) -> None:
     """Ideal-gas equation of state p = (gamma-1) rho e, c = sqrt(gamma p / rho).
 
     Gives the ghosts their sources' e first (``rho`` must be complete, ghosts included).  Also
@@ -138,9 +185,17 @@ def equation_of_state(rho: FloatArray, e: FloatArray, gamma: float, ghost_src: I
 
 
 @njit(cache=True, error_model="numpy")
-def equation_of_state_in(rho: FloatArray, e: FloatArray, gamma: float, p: FloatArray,
-                         c: FloatArray, signal: FloatArray, p_over_rho2: FloatArray, first: int,
-                         last: int) -> None:
+def equation_of_state_in(
+    rho: FloatArray,
+    e: FloatArray,
+    gamma: float,
+    p: FloatArray,
+    c: FloatArray,
+    signal: FloatArray,
+    p_over_rho2: FloatArray,
+    first: int,
+    last: int,
+) -> None:
     """:func:`equation_of_state` for the particles ``first .. last-1`` (their e complete), on
     views from 0 (a loop from a variable start is not vectorised)."""
     rho, e, p, c = rho[first:last], e[first:last], p[first:last], c[first:last]
@@ -155,11 +210,24 @@ def equation_of_state_in(rho: FloatArray, e: FloatArray, gamma: float, p: FloatA
 
 
 @njit(cache=True, error_model="numpy")
-def pressure_force(acc: FloatArray, dedt: FloatArray, m: FloatArray, v: FloatArray,
-                   p_over_rho2: FloatArray, own_share: float, n_real: int, pair_i: IntArray,
-                   pair_j: IntArray, pair_gw: FloatArray, n_pairs: int, ghost_side: IntArray,
-                   wall_force: FloatArray, wall_power: FloatArray, pair_ea: FloatArray,
-                   pair_eb: FloatArray) -> None:
+def pressure_force(
+    acc: FloatArray,
+    dedt: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    p_over_rho2: FloatArray,
+    own_share: float,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    ghost_side: IntArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+) -> None:
     """Pressure part of momentum (21) and of the energy equation, with sigma = -p (Euler system).
 
     Sets (not adds) ``acc`` and ``dedt`` of real particles and ``wall_force`` /
@@ -215,15 +283,33 @@ def pressure_force(acc: FloatArray, dedt: FloatArray, m: FloatArray, v: FloatArr
 
 
 @njit(cache=True, error_model="numpy")
-def pressure_and_artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal: FloatArray,
-                                      m: FloatArray, v: FloatArray, rho: FloatArray, c: FloatArray,
-                                      h: FloatArray, p_over_rho2: FloatArray, own_share: float,
-                                      n_real: int, pair_i: IntArray, pair_j: IntArray,
-                                      pair_dx: FloatArray, pair_gw: FloatArray, n_pairs: int,
-                                      pair_h_id: int, a: float, b: float, phi_factor: float,
-                                      ghost_side: IntArray, wall_force: FloatArray,
-                                      wall_power: FloatArray, pair_ea: FloatArray,
-                                      pair_eb: FloatArray) -> None:
+def pressure_and_artificial_viscosity(
+    acc: FloatArray,
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    rho: FloatArray,
+    c: FloatArray,
+    h: FloatArray,
+    p_over_rho2: FloatArray,
+    own_share: float,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    pair_h_id: int,
+    a: float,
+    b: float,
+    phi_factor: float,
+    ghost_side: IntArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+) -> None:
     """:func:`pressure_force` and Monaghan's artificial viscosity (17)–(19) in one pass.
 
     The same terms as :func:`pressure_force` followed by
@@ -240,26 +326,73 @@ def pressure_and_artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal:
         dedt[i] = 0.0
     wall_force[:] = 0.0
     wall_power[:] = 0.0
-    pressure_and_viscosity_pairs(acc, dedt, signal, m, v, rho, c, h, p_over_rho2, own_share,
-                                 n_real, pair_i, pair_j, pair_dx, pair_gw, 0, n_pairs, pair_h_id,
-                                 a, b, phi_factor, ghost_side, wall_force, wall_power, pair_ea,
-                                 pair_eb)
+    pressure_and_viscosity_pairs(
+        acc,
+        dedt,
+        signal,
+        m,
+        v,
+        rho,
+        c,
+        h,
+        p_over_rho2,
+        own_share,
+        n_real,
+        pair_i,
+        pair_j,
+        pair_dx,
+        pair_gw,
+        0,
+        n_pairs,
+        pair_h_id,
+        a,
+        b,
+        phi_factor,
+        ghost_side,
+        wall_force,
+        wall_power,
+        pair_ea,
+        pair_eb,
+    )
 
 
 @njit(cache=True, error_model="numpy")
-def pressure_and_viscosity_pairs(acc: FloatArray, dedt: FloatArray, signal: FloatArray,
-                                 m: FloatArray, v: FloatArray, rho: FloatArray, c: FloatArray,
-                                 h: FloatArray, p_over_rho2: FloatArray, own_share: float,
-                                 n_real: int, pair_i: IntArray, pair_j: IntArray,
-                                 pair_dx: FloatArray, pair_gw: FloatArray, first: int, last: int,
-                                 pair_h_id: int, a: float, b: float, phi_factor: float,
-                                 ghost_side: IntArray, wall_force: FloatArray,
-                                 wall_power: FloatArray, pair_ea: FloatArray, pair_eb: FloatArray
-                                 ) -> None:
+def pressure_and_viscosity_pairs(
+    acc: FloatArray,
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    rho: FloatArray,
+    c: FloatArray,
+    h: FloatArray,
+    p_over_rho2: FloatArray,
+    own_share: float,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_gw: FloatArray,
+    first: int,
+    last: int,
+    pair_h_id: int,
+    a: float,
+    b: float,
+    phi_factor: float,
+    ghost_side: IntArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+) -> None:
     """The pair loop of :func:`pressure_and_artificial_viscosity` over pairs ``first ..
     last-1``, adding to ``acc``, ``dedt``, ``signal``, ``wall_force`` and ``wall_power``."""
-    pair_i, pair_j, pair_dx, pair_gw = (pair_i[first:last], pair_j[first:last],
-                                        pair_dx[first:last], pair_gw[first:last])
+    pair_i, pair_j, pair_dx, pair_gw = (
+        pair_i[first:last],
+        pair_j[first:last],
+        pair_dx[first:last],
+        pair_gw[first:last],
+    )
     pair_ea, pair_eb = pair_ea[first:last], pair_eb[first:last]
     sound_factor = 1.0 + 0.6 * a
     other_share = 1.0 - own_share

@@ -4,6 +4,7 @@ A model's ``compute(ws)`` sets the density of the real particles and ghosts for 
 stage from the pair list; a model with ``INTEGRATED = True`` instead integrates the density in
 time and supplies ``rate(ws)``.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -36,9 +37,20 @@ class SummationDensity(DensityModel):
 
     def compute(self, ws: Workspace) -> None:
         pairs = ws.pairs
-        ws.kernels.summation_density(ws.rho, ws.m, ws.h, ws.ghost_src, ws.n_real, ws.n_total,
-                                     ws.kernel_id, ws.pair_h_id, pairs.i, pairs.j, pairs.w,
-                                     pairs.count)
+        ws.kernels.summation_density(
+            ws.rho,
+            ws.m,
+            ws.h,
+            ws.ghost_src,
+            ws.n_real,
+            ws.n_total,
+            ws.kernel_id,
+            ws.pair_h_id,
+            pairs.i,
+            pairs.j,
+            pairs.w,
+            pairs.count,
+        )
 
 
 class NormalisedDensity(DensityModel):
@@ -54,11 +66,35 @@ class NormalisedDensity(DensityModel):
 
     def compute(self, ws: Workspace) -> None:
         pairs = ws.pairs
-        ws.kernels.summation_density(ws.rho, ws.m, ws.h, ws.ghost_src, ws.n_real, ws.n_total,
-                                     ws.kernel_id, ws.pair_h_id, pairs.i, pairs.j, pairs.w,
-                                     pairs.count)
-        shepard_normalise(ws.rho, ws.m, ws.h, ws.ghost_src, ws.n_real, ws.n_total, ws.kernel_id,
-                          ws.pair_h_id, pairs.i, pairs.j, pairs.w, pairs.count, ws.scratch)
+        ws.kernels.summation_density(
+            ws.rho,
+            ws.m,
+            ws.h,
+            ws.ghost_src,
+            ws.n_real,
+            ws.n_total,
+            ws.kernel_id,
+            ws.pair_h_id,
+            pairs.i,
+            pairs.j,
+            pairs.w,
+            pairs.count,
+        )
+        shepard_normalise(
+            ws.rho,
+            ws.m,
+            ws.h,
+            ws.ghost_src,
+            ws.n_real,
+            ws.n_total,
+            ws.kernel_id,
+            ws.pair_h_id,
+            pairs.i,
+            pairs.j,
+            pairs.w,
+            pairs.count,
+            ws.scratch,
+        )
 
 
 class ContinuityDensity(DensityModel):
@@ -74,5 +110,4 @@ class ContinuityDensity(DensityModel):
         continuity_rate(ws.drho, ws.m, ws.v, ws.n_real, pairs.i, pairs.j, pairs.gw, pairs.count)
 
 
-DENSITY_MODELS = {"summation": SummationDensity, "normalised": NormalisedDensity,
-                  "continuity": ContinuityDensity}
+DENSITY_MODELS = {"summation": SummationDensity, "normalised": NormalisedDensity, "continuity": ContinuityDensity}

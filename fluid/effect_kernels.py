@@ -1,4 +1,5 @@
 """Compiled kernels of the optional effects (array conventions in :mod:`fluid.core_kernels`)."""
+
 from __future__ import annotations
 
 import math
@@ -14,12 +15,31 @@ APPROACH = 0.1
 
 
 @njit(cache=True)
-def artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal: FloatArray, m: FloatArray,
-                         v: FloatArray, rho: FloatArray, c: FloatArray, h: FloatArray, n_real: int,
-                         pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
-                         pair_gw: FloatArray, n_pairs: int, pair_h_id: int, a: float, b: float,
-                         phi_factor: float, ghost_side: IntArray, wall_force: FloatArray,
-                         wall_power: FloatArray, pair_ea: FloatArray, pair_eb: FloatArray) -> None:
+def artificial_viscosity(
+    acc: FloatArray,
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    rho: FloatArray,
+    c: FloatArray,
+    h: FloatArray,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    pair_h_id: int,
+    a: float,
+    b: float,
+    phi_factor: float,
+    ghost_side: IntArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+) -> None:
     """Monaghan's artificial viscosity, eqs. (17)–(19), added to (21) and (22).
 
     Theta_ij = (-a cbar_ij phi_ij + b phi_ij^2) / rhobar_ij for approaching pairs, with
@@ -73,9 +93,19 @@ def artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal: FloatArray, 
 
 
 @njit(cache=True)
-def strain_rate(eps: FloatArray, m: FloatArray, v: FloatArray, rho: FloatArray, n_real: int,
-                pair_i: IntArray, pair_j: IntArray, pair_gw: FloatArray, n_pairs: int,
-                ghost_src: IntArray, n_total: int) -> None:
+def strain_rate(
+    eps: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    rho: FloatArray,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    ghost_src: IntArray,
+    n_total: int,
+) -> None:
     """1D deformation rate, eq. (16): eps_i = 4/3 sum_j (m_j/rho_j) v_ji dW_ij/dx_i.
 
     In 1D the three terms of (16) reduce to (2 - 2/3) du/dx.  Ghost values are copied from
@@ -97,11 +127,27 @@ def strain_rate(eps: FloatArray, m: FloatArray, v: FloatArray, rho: FloatArray, 
 
 
 @njit(cache=True)
-def viscous_stress(acc: FloatArray, dedt: FloatArray, signal: FloatArray, m: FloatArray,
-                   v: FloatArray, rho: FloatArray, h: FloatArray, eps: FloatArray, mu: float,
-                   n_real: int, pair_i: IntArray, pair_j: IntArray, pair_gw: FloatArray,
-                   n_pairs: int, ghost_side: IntArray, wall_force: FloatArray,
-                   wall_power: FloatArray, pair_ea: FloatArray, pair_eb: FloatArray) -> None:
+def viscous_stress(
+    acc: FloatArray,
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    rho: FloatArray,
+    h: FloatArray,
+    eps: FloatArray,
+    mu: float,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    ghost_side: IntArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+) -> None:
     """Navier–Stokes viscous term of (15) with S_i = mu eps_i, and its work in (22).
 
     dv_i/dt += sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) dW/dx_i and
@@ -136,10 +182,24 @@ def viscous_stress(acc: FloatArray, dedt: FloatArray, signal: FloatArray, m: Flo
 
 
 @njit(cache=True)
-def wall_repulsion(acc: FloatArray, force_signal: FloatArray, m: FloatArray, x: FloatArray,
-                   v: FloatArray, h: FloatArray, n_real: int, wall_x: FloatArray,
-                   wall_v: FloatArray, wall_active: BoolArray, r0: FloatArray, strength: float,
-                   n1: float, n2: float, wall_force: FloatArray, wall_power: FloatArray) -> None:
+def wall_repulsion(
+    acc: FloatArray,
+    force_signal: FloatArray,
+    m: FloatArray,
+    x: FloatArray,
+    v: FloatArray,
+    h: FloatArray,
+    n_real: int,
+    wall_x: FloatArray,
+    wall_v: FloatArray,
+    wall_active: BoolArray,
+    r0: FloatArray,
+    strength: float,
+    n1: float,
+    n2: float,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+) -> None:
     """Repulsive force of the type-1 wall particle, eq. (27), per unit mass.
 
     a_i = D [(r0/r)^n1 - (r0/r)^n2] x_iw / r^2 for r = |x_i - x_w| < r0 (divided by r^2, as
@@ -178,7 +238,7 @@ def wall_repulsion(acc: FloatArray, force_signal: FloatArray, m: FloatArray, x: 
             if r >= r0s:
                 continue
             q = r0s / r
-            a = strength * (q ** n1 - q ** n2) * dx / (r * r)
+            a = strength * (q**n1 - q**n2) * dx / (r * r)
             acc[i] += a
             wall_force[side] += m[i] * a
             wall_power[side] += m[i] * a * v[i]
@@ -188,10 +248,21 @@ def wall_repulsion(acc: FloatArray, force_signal: FloatArray, m: FloatArray, x: 
 
 
 @njit(cache=True)
-def make_mirror_ghosts(x: FloatArray, v: FloatArray, m: FloatArray, e: FloatArray, h: FloatArray,
-                       rho: FloatArray, n_real: int, wall_x: FloatArray, wall_v: FloatArray,
-                       wall_active: BoolArray, reach: float, ghost_src: IntArray,
-                       ghost_side: IntArray) -> int:
+def make_mirror_ghosts(
+    x: FloatArray,
+    v: FloatArray,
+    m: FloatArray,
+    e: FloatArray,
+    h: FloatArray,
+    rho: FloatArray,
+    n_real: int,
+    wall_x: FloatArray,
+    wall_v: FloatArray,
+    wall_active: BoolArray,
+    reach: float,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+) -> int:
     """Type-2 virtual particles: mirror every real particle within ``reach`` of a wall.
 
     Ghost position 2 x_w - x, velocity 2 v_w - v; mass, energy, h and density copied.  Returns
@@ -226,8 +297,9 @@ def make_mirror_ghosts(x: FloatArray, v: FloatArray, m: FloatArray, e: FloatArra
 
 
 @njit(cache=True)
-def variable_smoothing_length(h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray,
-                              n_real: int, dim: int) -> None:
+def variable_smoothing_length(
+    h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, dim: int
+) -> None:
     """Smoothing length from the density, eq. (24): h = h0 (rho0/rho)^(1/d)."""
     if dim == 1:  # a general power costs ~20 ns per particle, as much as a pair
         for i in range(n_real):
@@ -238,9 +310,18 @@ def variable_smoothing_length(h: FloatArray, h0: FloatArray, rho0: FloatArray, r
 
 
 @njit(cache=True)
-def wall_interpolation(values: FloatArray, x: FloatArray, m: FloatArray, rho: FloatArray,
-                       h: FloatArray, n_real: int, wall_x: float, kernel_id: int, support: float,
-                       limited: bool) -> float:
+def wall_interpolation(
+    values: FloatArray,
+    x: FloatArray,
+    m: FloatArray,
+    rho: FloatArray,
+    h: FloatArray,
+    n_real: int,
+    wall_x: float,
+    kernel_id: int,
+    support: float,
+    limited: bool,
+) -> float:
     """Value at the wall by a moving-least-squares linear fit ("diffuse approximation", §3).
 
     Minimises sum_j w_j (f_j - a - b xi_j)^2 over the real particles near the wall,
@@ -291,11 +372,24 @@ def wall_interpolation(values: FloatArray, x: FloatArray, m: FloatArray, rho: Fl
 
 
 @njit(cache=True)
-def artificial_conduction(dedt: FloatArray, signal: FloatArray, m: FloatArray, v: FloatArray,
-                          e: FloatArray, rho: FloatArray, p: FloatArray, c: FloatArray,
-                          n_real: int, pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
-                          pair_gw: FloatArray, n_pairs: int, alpha: float, alpha_pressure: float
-                          ) -> None:
+def artificial_conduction(
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    e: FloatArray,
+    rho: FloatArray,
+    p: FloatArray,
+    c: FloatArray,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    alpha: float,
+    alpha_pressure: float,
+) -> None:
     """Artificial heat conduction of the specific internal energy, added to (22).
 
     de_i/dt += sum_j m_j (v_sig,ij / rhobar_ij) (e_i - e_j) dW/dr(|x_ij|, h_ij)   (dW/dr <= 0)
@@ -343,8 +437,7 @@ def artificial_conduction(dedt: FloatArray, signal: FloatArray, m: FloatArray, v
 
 
 @njit(cache=True)
-def body_force(acc: FloatArray, force_signal: FloatArray, h: FloatArray, n_real: int, g: float
-               ) -> None:
+def body_force(acc: FloatArray, force_signal: FloatArray, h: FloatArray, n_real: int, g: float) -> None:
     """Constant acceleration g along +x on every real particle, added to (21).
 
     The explicit step must also resolve the free fall over a smoothing length,
@@ -360,9 +453,18 @@ def body_force(acc: FloatArray, force_signal: FloatArray, h: FloatArray, n_real:
 
 
 @njit(cache=True)
-def ghost_pressure_push(m: FloatArray, rho: FloatArray, p_over_rho2: FloatArray, n_real: int,
-                        pair_j: IntArray, pair_i: IntArray, pair_gw: FloatArray, n_pairs: int,
-                        ghost_side: IntArray, side: int) -> tuple[float, float]:
+def ghost_pressure_push(
+    m: FloatArray,
+    rho: FloatArray,
+    p_over_rho2: FloatArray,
+    n_real: int,
+    pair_j: IntArray,
+    pair_i: IntArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    ghost_side: IntArray,
+    side: int,
+) -> tuple[float, float]:
     """``(push, unit_push)``: the mirror ghosts' pressure push on the gas per unit area,
     sum w_ig (p_i/rho_i^2 + p_g/rho_g^2), and the same with p = 1, sum w_ig (1/rho_i^2 +
     1/rho_g^2), with w_ig = m_i m_g |dW_ig/dx_i|, over the ghost pairs of wall ``side``.

@@ -10,6 +10,7 @@ right-hand-side evaluation it runs:
 An effect that is not configured is not instantiated, so it is never evaluated.  ``apply(ws)``
 receives the solver workspace (arrays and the pair list; see :mod:`fluid.core_kernels`).
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -17,8 +18,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .arrays import FloatArray
-from .compiled import (artificial_conduction, artificial_viscosity, body_force, make_mirror_ghosts,
-                       strain_rate, viscous_stress, wall_repulsion)
+from .compiled import (
+    artificial_conduction,
+    artificial_viscosity,
+    body_force,
+    make_mirror_ghosts,
+    strain_rate,
+    viscous_stress,
+    wall_repulsion,
+)
 from .params import ConfigError, Param
 
 if TYPE_CHECKING:
@@ -62,8 +70,15 @@ class ArtificialViscosity(Effect):
     PARAMS = (
         Param("a", float, 1.0, "linear (bulk) coefficient of (17)", low=0.0),
         Param("b", float, 1.0, "quadratic (von Neumann–Richtmyer) coefficient of (17)", low=0.0),
-        Param("phi_factor", float, 0.1, "varphi = phi_factor * h_ij in (18), keeps phi finite",
-              low=0.0, low_open=True, high=1.0),
+        Param(
+            "phi_factor",
+            float,
+            0.1,
+            "varphi = phi_factor * h_ij in (18), keeps phi finite",
+            low=0.0,
+            low_open=True,
+            high=1.0,
+        ),
     )
 
     def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
@@ -72,10 +87,31 @@ class ArtificialViscosity(Effect):
 
     def apply(self, ws: Workspace) -> None:
         p = ws.pairs
-        artificial_viscosity(ws.acc, ws.dedt, ws.signal, ws.m, ws.v, ws.rho, ws.c, ws.h,
-                             ws.n_real, p.i, p.j, p.dx, p.gw, p.count, ws.pair_h_id, self.a,
-                             self.b, self.phi_factor, ws.ghost_side, ws.wall_force, ws.wall_power,
-                             p.ea, p.eb)
+        artificial_viscosity(
+            ws.acc,
+            ws.dedt,
+            ws.signal,
+            ws.m,
+            ws.v,
+            ws.rho,
+            ws.c,
+            ws.h,
+            ws.n_real,
+            p.i,
+            p.j,
+            p.dx,
+            p.gw,
+            p.count,
+            ws.pair_h_id,
+            self.a,
+            self.b,
+            self.phi_factor,
+            ws.ghost_side,
+            ws.wall_force,
+            ws.wall_power,
+            p.ea,
+            p.eb,
+        )
 
 
 class PhysicalViscosity(Effect):
@@ -89,11 +125,28 @@ class PhysicalViscosity(Effect):
 
     def apply(self, ws: Workspace) -> None:
         p = ws.pairs
-        strain_rate(ws.scratch, ws.m, ws.v, ws.rho, ws.n_real, p.i, p.j, p.gw, p.count,
-                    ws.ghost_src, ws.n_total)
-        viscous_stress(ws.acc, ws.dedt, ws.signal, ws.m, ws.v, ws.rho, ws.h, ws.scratch, self.mu,
-                       ws.n_real, p.i, p.j, p.gw, p.count, ws.ghost_side, ws.wall_force,
-                       ws.wall_power, p.ea, p.eb)
+        strain_rate(ws.scratch, ws.m, ws.v, ws.rho, ws.n_real, p.i, p.j, p.gw, p.count, ws.ghost_src, ws.n_total)
+        viscous_stress(
+            ws.acc,
+            ws.dedt,
+            ws.signal,
+            ws.m,
+            ws.v,
+            ws.rho,
+            ws.h,
+            ws.scratch,
+            self.mu,
+            ws.n_real,
+            p.i,
+            p.j,
+            p.gw,
+            p.count,
+            ws.ghost_side,
+            ws.wall_force,
+            ws.wall_power,
+            p.ea,
+            p.eb,
+        )
 
 
 class WallRepulsion(Effect):
@@ -108,8 +161,7 @@ class WallRepulsion(Effect):
 
     PARAMS = (
         Param("strength_factor", float, 1.0, "D / c0_max^2 of (27)", low=0.0, low_open=True),
-        Param("r0_factor", float, 0.5, "r0 / initial particle spacing at the wall", low=0.0,
-              low_open=True, high=2.0),
+        Param("r0_factor", float, 0.5, "r0 / initial particle spacing at the wall", low=0.0, low_open=True, high=2.0),
         Param("n1", int, 12, "repulsive exponent n1 of (27)", low=1),
         Param("n2", int, 4, "attractive exponent n2 of (27)", low=0),
     )
@@ -118,17 +170,32 @@ class WallRepulsion(Effect):
     def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
         super().__init__(params, setup)
         if params["n1"] <= params["n2"]:
-            raise ConfigError(f"effects.wall_repulsion.n1 = {params['n1']!r}: allowed is an "
-                              f"integer > n2 = {params['n2']!r}")
-        self.r0 = np.array([params["r0_factor"] * setup.wall_spacing[0],
-                            params["r0_factor"] * setup.wall_spacing[1]])
-        self.strength = params["strength_factor"] * setup.sound_speed_max ** 2
+            raise ConfigError(
+                f"effects.wall_repulsion.n1 = {params['n1']!r}: allowed is an integer > n2 = {params['n2']!r}"
+            )
+        self.r0 = np.array([params["r0_factor"] * setup.wall_spacing[0], params["r0_factor"] * setup.wall_spacing[1]])
+        self.strength = params["strength_factor"] * setup.sound_speed_max**2
         self.n1, self.n2 = float(params["n1"]), float(params["n2"])
 
     def apply(self, ws: Workspace) -> None:
-        wall_repulsion(ws.acc, ws.force_signal, ws.m, ws.x, ws.v, ws.h, ws.n_real, ws.wall_x,
-                       ws.wall_v, ws.wall_active, self.r0, self.strength, self.n1, self.n2,
-                       ws.wall_force, ws.wall_power)
+        wall_repulsion(
+            ws.acc,
+            ws.force_signal,
+            ws.m,
+            ws.x,
+            ws.v,
+            ws.h,
+            ws.n_real,
+            ws.wall_x,
+            ws.wall_v,
+            ws.wall_active,
+            self.r0,
+            self.strength,
+            self.n1,
+            self.n2,
+            ws.wall_force,
+            ws.wall_power,
+        )
 
 
 class MirrorParticles(Effect):
@@ -166,8 +233,7 @@ class HeatConduction(Effect):
 
     PARAMS = (
         Param("alpha", float, 1.0, "weight of the compression signal speed", low=0.0),
-        Param("alpha_pressure", float, 0.0, "weight of the pressure signal speed (Price 2008)",
-              low=0.0),
+        Param("alpha_pressure", float, 0.0, "weight of the pressure signal speed (Price 2008)", low=0.0),
     )
 
     def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
@@ -176,9 +242,24 @@ class HeatConduction(Effect):
 
     def apply(self, ws: Workspace) -> None:
         p = ws.pairs
-        artificial_conduction(ws.dedt, ws.signal, ws.m, ws.v, ws.e, ws.rho, ws.p, ws.c,
-                              ws.n_real, p.i, p.j, p.dx, p.gw, p.count, self.alpha,
-                              self.alpha_pressure)
+        artificial_conduction(
+            ws.dedt,
+            ws.signal,
+            ws.m,
+            ws.v,
+            ws.e,
+            ws.rho,
+            ws.p,
+            ws.c,
+            ws.n_real,
+            p.i,
+            p.j,
+            p.dx,
+            p.gw,
+            p.count,
+            self.alpha,
+            self.alpha_pressure,
+        )
 
 
 class BodyForce(Effect):

@@ -26,6 +26,7 @@ particles, 5.12e-4 against 5.19e-4 at 1600); on the paper's Fig. 7 it has the sm
 500 particles (1.607e-2 against 1.639e-2) and the larger at 4000 (4.33e-3 against 4.28e-3), and
 L1(p) 1 % (500) to 3 % (4000) larger.  The paper's (22) stays selectable.
 """
+
 from __future__ import annotations
 
 from typing import Any

@@ -1,4 +1,5 @@
 """Initial particles from piecewise-constant gas regions."""
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -28,8 +29,9 @@ def apportion(n_total: int, shares: npt.ArrayLike) -> IntArray:
     return counts
 
 
-def place_particles(regions: Sequence[GasRegion], n_particles: int, spacing: str,
-                    gamma: float) -> dict[str, FloatArray]:
+def place_particles(
+    regions: Sequence[GasRegion], n_particles: int, spacing: str, gamma: float
+) -> dict[str, FloatArray]:
     """Positions, masses, densities, velocities and specific energies of the real particles.
 
     Each region [x_start, x_end] of length L and density rho gets n_k particles at the centres
@@ -42,8 +44,7 @@ def place_particles(regions: Sequence[GasRegion], n_particles: int, spacing: str
     masses = np.array([r.rho for r in regions]) * lengths
     counts = apportion(n_particles, masses if spacing == "equal_mass" else lengths)
     if np.any(counts < 1):
-        raise ConfigError(f"n_particles = {n_particles!r}: allowed is enough particles for one "
-                          "per region")
+        raise ConfigError(f"n_particles = {n_particles!r}: allowed is enough particles for one per region")
     parts: dict[str, list[FloatArray]] = {"x": [], "m": [], "rho": [], "u": [], "e": [], "dx": []}
     for region, n in zip(regions, counts):
         dx = (region.x_end - region.x_start) / n

@@ -6,6 +6,7 @@ evaluated at t + c_(k-1) dt.  ``weights`` are the equivalent Butcher weights b, 
 the stage values of wall power and impulse over a step with the same accuracy as the state; the
 compiled stage update is :func:`fluid.step_kernels.rk_stage`.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -56,5 +57,3 @@ class SSPRK3(Integrator):
 
 
 INTEGRATORS = {"ssp_rk2": SSPRK2, "ssp_rk3": SSPRK3}
-
-

@@ -3,24 +3,23 @@
 The compiled functions take an integer kernel id so one compiled pair loop serves every kernel
 (numba cannot cache functions that receive other compiled functions as arguments cheaply).
 """
+
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
-import numpy as np
-
 from .arrays import FloatArray
-from .kernels import (GAUSSIAN_SUPPORT, QUARTIC_ID, QUARTIC_SUPPORT, WIDE_GAUSSIAN_ID,
-                      WIDE_GAUSSIAN_SUPPORT)
+from .kernels import GAUSSIAN_SUPPORT, QUARTIC_ID, QUARTIC_SUPPORT, WIDE_GAUSSIAN_ID, WIDE_GAUSSIAN_SUPPORT
 
 LOG2_E = 1.4426950408889634
 # ln 2 split so that m * LN2_HIGH is exact for the m of exp_negative (Cody & Waite)
 LN2_HIGH = 6.93147180369123816490e-01
 LN2_LOW = 1.90821492927058770002e-10
 #: 2^-m, m = 0 .. 63 (exp_negative's scale)
-POWERS_OF_HALF = np.array([2.0 ** -m for m in range(64)])
+POWERS_OF_HALF = np.array([2.0**-m for m in range(64)])
 #: the 1D Gaussian's normalisation for h = 1, 1 / sqrt(pi)
 GAUSSIAN_UNIT_NORM = 1.0 / math.sqrt(math.pi)
 
@@ -38,7 +37,7 @@ def quartic_norm(h: float, dim: int) -> float:
 @njit(cache=True)
 def gaussian_norm(h: float, dim: int) -> float:
     """Normalisation 1 / (pi^(d/2) h^d) of the Gaussian kernel (Monaghan 1985, ref. [2])."""
-    return 1.0 / (math.pi ** (0.5 * dim) * h ** dim)
+    return 1.0 / (math.pi ** (0.5 * dim) * h**dim)
 
 
 @njit(cache=True)
@@ -71,8 +70,9 @@ def kernel_w_dw(kernel_id: int, r: float, h: float, dim: int) -> tuple[float, fl
 
 
 @njit(cache=True)
-def kernel_values(kernel_id: int, r: FloatArray, h: FloatArray, dim: int, w_out: FloatArray,
-                  dw_out: FloatArray) -> None:
+def kernel_values(
+    kernel_id: int, r: FloatArray, h: FloatArray, dim: int, w_out: FloatArray, dw_out: FloatArray
+) -> None:
     """Vectorised :func:`kernel_w_dw` over arrays ``r`` and ``h`` (tests, interpolation)."""
     for k in range(r.shape[0]):
         w_out[k], dw_out[k] = kernel_w_dw(kernel_id, r[k], h[k], dim)
@@ -90,9 +90,44 @@ def exp_negative(t: float) -> float:
     """
     m = np.int64(t * LOG2_E + 0.5)
     x = m * LN2_HIGH - t + m * LN2_LOW  # -r
-    e = 1.0 + x * (1.0 + x * (1.0 / 2 + x * (1.0 / 6 + x * (1.0 / 24 + x * (1.0 / 120 + x * (
-        1.0 / 720 + x * (1.0 / 5040 + x * (1.0 / 40320 + x * (1.0 / 362880 + x * (
-            1.0 / 3628800 + x * (1.0 / 39916800 + x * (1.0 / 479001600 + x * (
-                1.0 / 6227020800)))))))))))))
+    e = 1.0 + x * (
+        1.0
+        + x
+        * (
+            1.0 / 2
+            + x
+            * (
+                1.0 / 6
+                + x
+                * (
+                    1.0 / 24
+                    + x
+                    * (
+                        1.0 / 120
+                        + x
+                        * (
+                            1.0 / 720
+                            + x
+                            * (
+                                1.0 / 5040
+                                + x
+                                * (
+                                    1.0 / 40320
+                                    + x
+                                    * (
+                                        1.0 / 362880
+                                        + x
+                                        * (
+                                            1.0 / 3628800
+                                            + x * (1.0 / 39916800 + x * (1.0 / 479001600 + x * (1.0 / 6227020800)))
+                                        )
+                                    )
+                                )
+                            )
+                        )
+                    )
+                )
+            )
+        )
+    )
     return e * POWERS_OF_HALF[m]
-

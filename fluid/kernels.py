@@ -4,6 +4,7 @@ It maps a name to a small class carrying the kernel's integer id (the compiled f
 :mod:`fluid.kernel_functions`, take it, so that one compiled pair loop serves every kernel), its
 support radius in units of h and a Python-level evaluator used by tests.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -47,6 +48,7 @@ class Kernel:
         r_flat, h_flat = np.ascontiguousarray(rs).ravel(), np.ascontiguousarray(hs).ravel()
         w, dw = np.empty_like(r_flat), np.empty_like(r_flat)
         from .compiled import kernel_values  # noqa: PLC0415 - compiled imports this module
+
         kernel_values(cls.KERNEL_ID, r_flat, h_flat, dim, w, dw)
         return w.reshape(rs.shape), dw.reshape(rs.shape)
 
@@ -82,5 +84,4 @@ class WideGaussianKernel(Kernel):
     SUPPORT = WIDE_GAUSSIAN_SUPPORT
 
 
-KERNELS = {"quartic": QuarticKernel, "gaussian": GaussianKernel,
-           "wide_gaussian": WideGaussianKernel}
+KERNELS = {"quartic": QuarticKernel, "gaussian": GaussianKernel, "wide_gaussian": WideGaussianKernel}

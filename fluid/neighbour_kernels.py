@@ -1,6 +1,7 @@
 """Compiled neighbour search: the pair smoothing length and pair kernel, and the full cell-list
 search (:mod:`fluid.neighbours`); the search reused from stage to stage is in
 :mod:`fluid.verlet_kernels`."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -94,9 +95,20 @@ def sort_by_position(x: FloatArray, n_total: int, cell: float) -> IntArray:
 
 
 @njit(cache=True)
-def build_pairs(x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int,
-                support: float, pair_h_id: int, pair_i: IntArray, pair_j: IntArray,
-                pair_dx: FloatArray, pair_w: FloatArray, pair_gw: FloatArray) -> int:
+def build_pairs(
+    x: FloatArray,
+    h: FloatArray,
+    n_total: int,
+    n_real: int,
+    kernel_id: int,
+    support: float,
+    pair_h_id: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_w: FloatArray,
+    pair_gw: FloatArray,
+) -> int:
     """Fill the pair arrays for the first ``n_total`` particles; return the number of pairs.
 
     Particles are ordered along x on an auxiliary cell grid (:func:`sort_by_position`), then
@@ -169,8 +181,9 @@ def build_pairs(x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_
 
 
 @njit(cache=True)
-def brute_force_pair_count(x: FloatArray, h: FloatArray, n_total: int, n_real: int, support: float,
-                           pair_h_id: int) -> int:
+def brute_force_pair_count(
+    x: FloatArray, h: FloatArray, n_total: int, n_real: int, support: float, pair_h_id: int
+) -> int:
     """O(N^2) reference count of interacting pairs (tests only)."""
     count = 0
     for i in range(n_total):
@@ -180,5 +193,3 @@ def brute_force_pair_count(x: FloatArray, h: FloatArray, n_total: int, n_real: i
             if abs(x[i] - x[j]) < support * pair_smoothing_length(pair_h_id, h[i], h[j]):
                 count += 1
     return count
-
-

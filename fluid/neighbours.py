@@ -10,6 +10,7 @@ Ghost–ghost pairs are never formed: ghosts only serve as neighbours of real pa
 The solver is one-dimensional, so the grid is a line of cells; the kernel itself is
 dimension-generic (:mod:`fluid.kernels`).
 """
+
 from __future__ import annotations
 
 import math
@@ -45,15 +46,17 @@ class PairList:
         self.w = np.empty(capacity)
         self.gw = np.empty(capacity)
 
-    def build(self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float,
-              pair_h_id: int) -> int:
+    def build(
+        self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float, pair_h_id: int
+    ) -> int:
         """Run the full search (``build_pairs``), growing the arrays when they are too small."""
         from .compiled import build_pairs  # noqa: PLC0415 - see __getattr__
-        n = build_pairs(x, h, n_total, n_real, kernel_id, support, pair_h_id,
-                        self.i, self.j, self.dx, self.w, self.gw)
+
+        n = build_pairs(x, h, n_total, n_real, kernel_id, support, pair_h_id, self.i, self.j, self.dx, self.w, self.gw)
         if n < 0:
             self._allocate(int(math.ceil(1.25 * -n)))
-            n = build_pairs(x, h, n_total, n_real, kernel_id, support, pair_h_id,
-                            self.i, self.j, self.dx, self.w, self.gw)
+            n = build_pairs(
+                x, h, n_total, n_real, kernel_id, support, pair_h_id, self.i, self.j, self.dx, self.w, self.gw
+            )
         self.count = n
         return n

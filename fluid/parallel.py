@@ -5,6 +5,7 @@ kernels of :mod:`fluid.parallel_kernels` where there is a parallel form, bound t
 the solver's pair list, and every other kernel serial, unchanged.  Importing this module imports
 numba (the parallel kernels are JIT-compiled; see :mod:`fluid.compiled`).
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -52,8 +53,9 @@ class ParallelKernels:
     def __init__(self, threads: int, ws: Workspace) -> None:
         most = thread_limit()
         if threads > most:
-            raise ConfigError(f"threads = {threads!r}: allowed is an integer in [1, "
-                              f"{most}] (numba's NUMBA_NUM_THREADS)")
+            raise ConfigError(
+                f"threads = {threads!r}: allowed is an integer in [1, {most}] (numba's NUMBA_NUM_THREADS)"
+            )
         self.threads = threads
         self._ws = ws
 
@@ -68,81 +70,274 @@ class ParallelKernels:
     def _ranks(self) -> IntArray:
         return self._ws.pairs.chunk_ranks
 
-    def summation_density(self, rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: IntArray,
-                          n_real: int, n_total: int, kernel_id: int, pair_h_id: int,
-                          pair_i: IntArray, pair_j: IntArray, pair_w: FloatArray, n_pairs: int
-                          ) -> None:
-        threaded.summation_density(rho, m, h, ghost_src, n_real, n_total, kernel_id, pair_h_id,
-                                   pair_i, pair_j, pair_w, n_pairs, self._ranks,
-                                   self._ws.pairs.chunk_pairs)
+    def summation_density(
+        self,
+        rho: FloatArray,
+        m: FloatArray,
+        h: FloatArray,
+        ghost_src: IntArray,
+        n_real: int,
+        n_total: int,
+        kernel_id: int,
+        pair_h_id: int,
+        pair_i: IntArray,
+        pair_j: IntArray,
+        pair_w: FloatArray,
+        n_pairs: int,
+    ) -> None:
+        threaded.summation_density(
+            rho,
+            m,
+            h,
+            ghost_src,
+            n_real,
+            n_total,
+            kernel_id,
+            pair_h_id,
+            pair_i,
+            pair_j,
+            pair_w,
+            n_pairs,
+            self._ranks,
+            self._ws.pairs.chunk_pairs,
+        )
 
-    def pressure_and_artificial_viscosity(self, acc: FloatArray, dedt: FloatArray,
-                                          signal: FloatArray, m: FloatArray, v: FloatArray,
-                                          rho: FloatArray, c: FloatArray, h: FloatArray,
-                                          p_over_rho2: FloatArray, own_share: float, n_real: int,
-                                          pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
-                                          pair_gw: FloatArray, n_pairs: int, pair_h_id: int,
-                                          a: float, b: float, phi_factor: float,
-                                          ghost_side: IntArray, wall_force: FloatArray,
-                                          wall_power: FloatArray, pair_ea: FloatArray,
-                                          pair_eb: FloatArray) -> None:
-        threaded.pressure_and_artificial_viscosity(acc, dedt, signal, m, v, rho, c, h, p_over_rho2,
-                                                   own_share, n_real, pair_i, pair_j, pair_dx,
-                                                   pair_gw, n_pairs, pair_h_id, a, b, phi_factor,
-                                                   ghost_side, wall_force, wall_power, pair_ea,
-                                                   pair_eb, self._ranks, self._ws.pairs.chunk_pairs)
+    def pressure_and_artificial_viscosity(
+        self,
+        acc: FloatArray,
+        dedt: FloatArray,
+        signal: FloatArray,
+        m: FloatArray,
+        v: FloatArray,
+        rho: FloatArray,
+        c: FloatArray,
+        h: FloatArray,
+        p_over_rho2: FloatArray,
+        own_share: float,
+        n_real: int,
+        pair_i: IntArray,
+        pair_j: IntArray,
+        pair_dx: FloatArray,
+        pair_gw: FloatArray,
+        n_pairs: int,
+        pair_h_id: int,
+        a: float,
+        b: float,
+        phi_factor: float,
+        ghost_side: IntArray,
+        wall_force: FloatArray,
+        wall_power: FloatArray,
+        pair_ea: FloatArray,
+        pair_eb: FloatArray,
+    ) -> None:
+        threaded.pressure_and_artificial_viscosity(
+            acc,
+            dedt,
+            signal,
+            m,
+            v,
+            rho,
+            c,
+            h,
+            p_over_rho2,
+            own_share,
+            n_real,
+            pair_i,
+            pair_j,
+            pair_dx,
+            pair_gw,
+            n_pairs,
+            pair_h_id,
+            a,
+            b,
+            phi_factor,
+            ghost_side,
+            wall_force,
+            wall_power,
+            pair_ea,
+            pair_eb,
+            self._ranks,
+            self._ws.pairs.chunk_pairs,
+        )
 
-    def equation_of_state(self, rho: FloatArray, e: FloatArray, gamma: float, ghost_src: IntArray,
-                          n_real: int, n_total: int, p: FloatArray, c: FloatArray,
-                          signal: FloatArray, p_over_rho2: FloatArray) -> None:
-        threaded.equation_of_state(rho, e, gamma, ghost_src, n_real, n_total, p, c, signal,
-                                   p_over_rho2, self._ranks)
+    def equation_of_state(
+        self,
+        rho: FloatArray,
+        e: FloatArray,
+        gamma: float,
+        ghost_src: IntArray,
+        n_real: int,
+        n_total: int,
+        p: FloatArray,
+        c: FloatArray,
+        signal: FloatArray,
+        p_over_rho2: FloatArray,
+    ) -> None:
+        threaded.equation_of_state(rho, e, gamma, ghost_src, n_real, n_total, p, c, signal, p_over_rho2, self._ranks)
 
-    def rk_stage(self, alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArray,
-                 e0: FloatArray, rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray,
-                 rho: FloatArray, acc: FloatArray, dedt: FloatArray, drho: FloatArray,
-                 integrate_rho: bool, save_start: bool, weight_dt: float, wall_force: FloatArray,
-                 wall_power: FloatArray, wall_impulse: FloatArray, wall_work: FloatArray,
-                 check: bool, check_energy: bool) -> int:
-        return threaded.rk_stage(alpha, beta_dt, n, x0, v0, e0, rho0, x, v, e, rho, acc, dedt,
-                                 drho, integrate_rho, save_start, weight_dt, wall_force,
-                                 wall_power, wall_impulse, wall_work, check, check_energy,
-                                 self._ranks)
+    def rk_stage(
+        self,
+        alpha: float,
+        beta_dt: float,
+        n: int,
+        x0: FloatArray,
+        v0: FloatArray,
+        e0: FloatArray,
+        rho0: FloatArray,
+        x: FloatArray,
+        v: FloatArray,
+        e: FloatArray,
+        rho: FloatArray,
+        acc: FloatArray,
+        dedt: FloatArray,
+        drho: FloatArray,
+        integrate_rho: bool,
+        save_start: bool,
+        weight_dt: float,
+        wall_force: FloatArray,
+        wall_power: FloatArray,
+        wall_impulse: FloatArray,
+        wall_work: FloatArray,
+        check: bool,
+        check_energy: bool,
+    ) -> int:
+        return threaded.rk_stage(
+            alpha,
+            beta_dt,
+            n,
+            x0,
+            v0,
+            e0,
+            rho0,
+            x,
+            v,
+            e,
+            rho,
+            acc,
+            dedt,
+            drho,
+            integrate_rho,
+            save_start,
+            weight_dt,
+            wall_force,
+            wall_power,
+            wall_impulse,
+            wall_work,
+            check,
+            check_energy,
+            self._ranks,
+        )
 
-    def time_step(self, h: FloatArray, signal: FloatArray, force_signal: FloatArray,
-                  force_limited: bool, e: FloatArray, dedt: FloatArray, n_real: int,
-                  courant: float, force_factor: float, energy_factor: float
-                  ) -> tuple[float, int, int]:
-        return threaded.time_step(h, signal, force_signal, force_limited, e, dedt, n_real, courant,
-                                  force_factor, energy_factor, self._ranks)
+    def time_step(
+        self,
+        h: FloatArray,
+        signal: FloatArray,
+        force_signal: FloatArray,
+        force_limited: bool,
+        e: FloatArray,
+        dedt: FloatArray,
+        n_real: int,
+        courant: float,
+        force_factor: float,
+        energy_factor: float,
+    ) -> tuple[float, int, int]:
+        return threaded.time_step(
+            h, signal, force_signal, force_limited, e, dedt, n_real, courant, force_factor, energy_factor, self._ranks
+        )
 
-    def mean_velocity_shift(self, v_start: FloatArray, v: FloatArray, keep_v: FloatArray,
-                            n_stages: int, n_real: int, shift: FloatArray) -> None:
+    def mean_velocity_shift(
+        self, v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int, n_real: int, shift: FloatArray
+    ) -> None:
         threaded.mean_velocity_shift(v_start, v, keep_v, n_stages, n_real, shift, self._ranks)
 
     def first_non_positive(self, e: FloatArray, n_real: int) -> int:
         return threaded.first_non_positive(e, n_real, self._ranks)
 
-    def conserve_stage_pairs(self, weight_dt: float, shift: FloatArray, n_pairs: int,
-                             pair_i: IntArray, pair_j: IntArray, pair_ea: FloatArray,
-                             pair_eb: FloatArray, n_real: int, ghost_src: IntArray,
-                             ghost_side: IntArray, m: FloatArray, e: FloatArray,
-                             wall_work: FloatArray, *, chunk_pairs: IntArray) -> None:
-        threaded.conserve_stage_pairs(weight_dt, shift, n_pairs, pair_i, pair_j, pair_ea, pair_eb,
-                                      n_real, ghost_src, ghost_side, m, e, wall_work, chunk_pairs)
+    def conserve_stage_pairs(
+        self,
+        weight_dt: float,
+        shift: FloatArray,
+        n_pairs: int,
+        pair_i: IntArray,
+        pair_j: IntArray,
+        pair_ea: FloatArray,
+        pair_eb: FloatArray,
+        n_real: int,
+        ghost_src: IntArray,
+        ghost_side: IntArray,
+        m: FloatArray,
+        e: FloatArray,
+        wall_work: FloatArray,
+        *,
+        chunk_pairs: IntArray,
+    ) -> None:
+        threaded.conserve_stage_pairs(
+            weight_dt,
+            shift,
+            n_pairs,
+            pair_i,
+            pair_j,
+            pair_ea,
+            pair_eb,
+            n_real,
+            ghost_src,
+            ghost_side,
+            m,
+            e,
+            wall_work,
+            chunk_pairs,
+        )
 
-    def keep_stage(self, k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray,
-                   n_real: int, n_ghosts: int, keep_v: FloatArray, keep_src: IntArray,
-                   keep_side: IntArray, keep_n_ghosts: IntArray, copy_pairs: bool, n_pairs: int,
-                   pair_i: IntArray, pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray,
-                   keep_i: IntArray, keep_j: IntArray, keep_ea: FloatArray, keep_eb: FloatArray
-                   ) -> None:
-        threaded.keep_stage(k, v, ghost_src, ghost_side, n_real, n_ghosts, keep_v, keep_src,
-                            keep_side, keep_n_ghosts, copy_pairs, n_pairs, pair_i, pair_j, pair_ea,
-                            pair_eb, keep_i, keep_j, keep_ea, keep_eb, self._ranks)
+    def keep_stage(
+        self,
+        k: int,
+        v: FloatArray,
+        ghost_src: IntArray,
+        ghost_side: IntArray,
+        n_real: int,
+        n_ghosts: int,
+        keep_v: FloatArray,
+        keep_src: IntArray,
+        keep_side: IntArray,
+        keep_n_ghosts: IntArray,
+        copy_pairs: bool,
+        n_pairs: int,
+        pair_i: IntArray,
+        pair_j: IntArray,
+        pair_ea: FloatArray,
+        pair_eb: FloatArray,
+        keep_i: IntArray,
+        keep_j: IntArray,
+        keep_ea: FloatArray,
+        keep_eb: FloatArray,
+    ) -> None:
+        threaded.keep_stage(
+            k,
+            v,
+            ghost_src,
+            ghost_side,
+            n_real,
+            n_ghosts,
+            keep_v,
+            keep_src,
+            keep_side,
+            keep_n_ghosts,
+            copy_pairs,
+            n_pairs,
+            pair_i,
+            pair_j,
+            pair_ea,
+            pair_eb,
+            keep_i,
+            keep_j,
+            keep_ea,
+            keep_eb,
+            self._ranks,
+        )
 
-    def variable_smoothing_length(self, h: FloatArray, h0: FloatArray, rho0: FloatArray,
-                                  rho: FloatArray, n_real: int, dim: int) -> None:
+    def variable_smoothing_length(
+        self, h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, dim: int
+    ) -> None:
         if dim == 1:
             threaded.variable_smoothing_length(h, h0, rho0, rho, n_real, self._ranks)
         else:

@@ -15,31 +15,54 @@ functions of the kernel modules) over chunks of particles, in parallel:
   particle that is not physical) are combined in chunk order, exactly as the serial loop finds
   them.
 """
+
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
 
 from .arrays import FloatArray, IntArray
-from .conservative_kernels import conserve_pair_range, first_non_positive_in
+from .conservative_kernels import conserve_pair_range, first_non_positive_in, mean_velocity_shift_in
 from .conservative_kernels import keep_stage as serial_keep_stage
-from .conservative_kernels import mean_velocity_shift_in
-from .core_kernels import (copy_to_ghosts, density_pairs, equation_of_state_in,
-                           pressure_and_viscosity_pairs, self_density)
+from .core_kernels import (
+    copy_to_ghosts,
+    density_pairs,
+    equation_of_state_in,
+    pressure_and_viscosity_pairs,
+    self_density,
+)
 from .step_kernels import rk_update, step_from_limits, step_limits_in
-from .verlet_kernels import (add_ghost_pairs, kernel_values_of, select_real_pairs,
-                             select_real_pairs_in_index_order)
+from .verlet_kernels import add_ghost_pairs, kernel_values_of, select_real_pairs, select_real_pairs_in_index_order
 
 
 @njit(cache=True, parallel=True)
-def pairs_from_kept_ranges(x: FloatArray, h: FloatArray, order: IntArray, in_index_order: bool,
-                           right_count: IntArray, left_count: IntArray, span: IntArray,
-                           end_ranks: IntArray, n_real: int, n_total: int, kernel_id: int,
-                           support: float, pair_h_id: int, chunk_ranks: IntArray,
-                           chunk_candidates: IntArray, chunk_pairs: IntArray, scratch_i: IntArray,
-                           scratch_j: IntArray, scratch_dx: FloatArray, scratch_hij: FloatArray,
-                           pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
-                           pair_w: FloatArray, pair_gw: FloatArray) -> tuple[bool, int]:
+def pairs_from_kept_ranges(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    in_index_order: bool,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    end_ranks: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    support: float,
+    pair_h_id: int,
+    chunk_ranks: IntArray,
+    chunk_candidates: IntArray,
+    chunk_pairs: IntArray,
+    scratch_i: IntArray,
+    scratch_j: IntArray,
+    scratch_dx: FloatArray,
+    scratch_hij: FloatArray,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_w: FloatArray,
+    pair_gw: FloatArray,
+) -> tuple[bool, int]:
     """:func:`fluid.verlet_kernels.pairs_from_kept_ranges` by chunks: each chunk checks its
     ranks and selects its pairs into the scratch arrays, from its first candidate's place
     (``chunk_candidates``: no chunk has more pairs than candidates); then, from the counts'
@@ -48,10 +71,26 @@ def pairs_from_kept_ranges(x: FloatArray, h: FloatArray, order: IntArray, in_ind
     n_chunks = chunk_ranks.size - 1
     counts = np.empty(n_chunks, dtype=np.int64)
     for c in prange(n_chunks):
-        counts[c] = select_chunk(x, h, order, in_index_order, right_count, left_count, span,
-                                 n_real, support, pair_h_id, chunk_ranks[c], chunk_ranks[c + 1],
-                                 chunk_candidates[c], True, scratch_i, scratch_j, scratch_dx,
-                                 scratch_hij)
+        counts[c] = select_chunk(
+            x,
+            h,
+            order,
+            in_index_order,
+            right_count,
+            left_count,
+            span,
+            n_real,
+            support,
+            pair_h_id,
+            chunk_ranks[c],
+            chunk_ranks[c + 1],
+            chunk_candidates[c],
+            True,
+            scratch_i,
+            scratch_j,
+            scratch_dx,
+            scratch_hij,
+        )
     total = 0
     for c in range(n_chunks):
         if counts[c] < 0:
@@ -63,36 +102,113 @@ def pairs_from_kept_ranges(x: FloatArray, h: FloatArray, order: IntArray, in_ind
         return True, -total
     for c in prange(n_chunks):
         source, target, count = chunk_candidates[c], chunk_pairs[c], counts[c]
-        pair_i[target:target + count] = scratch_i[source:source + count]
-        pair_j[target:target + count] = scratch_j[source:source + count]
-        pair_dx[target:target + count] = scratch_dx[source:source + count]
-        kernel_values_of(kernel_id, scratch_dx[source:source + count],
-                         scratch_hij[source:source + count], pair_w[target:target + count],
-                         pair_gw[target:target + count])
-    return True, add_ghost_pairs(x, h, order, end_ranks, n_real, n_total, kernel_id, support,
-                                 pair_h_id, total, pair_i, pair_j, pair_dx, pair_w, pair_gw)
+        pair_i[target : target + count] = scratch_i[source : source + count]
+        pair_j[target : target + count] = scratch_j[source : source + count]
+        pair_dx[target : target + count] = scratch_dx[source : source + count]
+        kernel_values_of(
+            kernel_id,
+            scratch_dx[source : source + count],
+            scratch_hij[source : source + count],
+            pair_w[target : target + count],
+            pair_gw[target : target + count],
+        )
+    return True, add_ghost_pairs(
+        x,
+        h,
+        order,
+        end_ranks,
+        n_real,
+        n_total,
+        kernel_id,
+        support,
+        pair_h_id,
+        total,
+        pair_i,
+        pair_j,
+        pair_dx,
+        pair_w,
+        pair_gw,
+    )
 
 
 @njit(cache=True)
-def select_chunk(x: FloatArray, h: FloatArray, order: IntArray, in_index_order: bool,
-                 right_count: IntArray, left_count: IntArray, span: IntArray, n_real: int,
-                 support: float, pair_h_id: int, first: int, last: int, offset: int, write: bool,
-                 pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray, pair_hij: FloatArray
-                 ) -> int:
+def select_chunk(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    in_index_order: bool,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    n_real: int,
+    support: float,
+    pair_h_id: int,
+    first: int,
+    last: int,
+    offset: int,
+    write: bool,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_hij: FloatArray,
+) -> int:
     if in_index_order:
-        return select_real_pairs_in_index_order(x, h, right_count, left_count, span, n_real,
-                                                support, pair_h_id, first, last, offset, write,
-                                                pair_i, pair_j, pair_dx, pair_hij)
-    return select_real_pairs(x, h, order, right_count, left_count, span, n_real, support,
-                             pair_h_id, first, last, offset, write, pair_i, pair_j, pair_dx,
-                             pair_hij)
+        return select_real_pairs_in_index_order(
+            x,
+            h,
+            right_count,
+            left_count,
+            span,
+            n_real,
+            support,
+            pair_h_id,
+            first,
+            last,
+            offset,
+            write,
+            pair_i,
+            pair_j,
+            pair_dx,
+            pair_hij,
+        )
+    return select_real_pairs(
+        x,
+        h,
+        order,
+        right_count,
+        left_count,
+        span,
+        n_real,
+        support,
+        pair_h_id,
+        first,
+        last,
+        offset,
+        write,
+        pair_i,
+        pair_j,
+        pair_dx,
+        pair_hij,
+    )
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: IntArray,
-                      n_real: int, n_total: int, kernel_id: int, pair_h_id: int, pair_i: IntArray,
-                      pair_j: IntArray, pair_w: FloatArray, n_pairs: int, chunk_ranks: IntArray,
-                      chunk_pairs: IntArray) -> None:
+def summation_density(
+    rho: FloatArray,
+    m: FloatArray,
+    h: FloatArray,
+    ghost_src: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    pair_h_id: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_w: FloatArray,
+    n_pairs: int,
+    chunk_ranks: IntArray,
+    chunk_pairs: IntArray,
+) -> None:
     """:func:`fluid.core_kernels.summation_density`: the self terms by chunks of particles, the
     pairs by chunks of pairs (two colours)."""
     for c in prange(chunk_ranks.size - 1):
@@ -102,36 +218,63 @@ def summation_density(rho: FloatArray, m: FloatArray, h: FloatArray, ghost_src: 
     for colour in range(2):
         for c in prange((n_chunks - colour + 1) // 2):
             k = 2 * c + colour
-            density_pairs(rho, m, n_real, pair_i, pair_j, pair_w, chunk_pairs[k],
-                          chunk_pairs[k + 1])
+            density_pairs(rho, m, n_real, pair_i, pair_j, pair_w, chunk_pairs[k], chunk_pairs[k + 1])
     density_pairs(rho, m, n_real, pair_i, pair_j, pair_w, chunk_pairs[n_chunks], n_pairs)
     copy_to_ghosts(rho, ghost_src, n_real, n_total)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def equation_of_state(rho: FloatArray, e: FloatArray, gamma: float, ghost_src: IntArray,
-                      n_real: int, n_total: int, p: FloatArray, c: FloatArray, signal: FloatArray,
-                      p_over_rho2: FloatArray, chunk_ranks: IntArray) -> None:
+def equation_of_state(
+    rho: FloatArray,
+    e: FloatArray,
+    gamma: float,
+    ghost_src: IntArray,
+    n_real: int,
+    n_total: int,
+    p: FloatArray,
+    c: FloatArray,
+    signal: FloatArray,
+    p_over_rho2: FloatArray,
+    chunk_ranks: IntArray,
+) -> None:
     """:func:`fluid.core_kernels.equation_of_state` by chunks of particles (ghosts alone)."""
     for g in range(n_total - n_real):
         e[n_real + g] = e[ghost_src[g]]
     for k in prange(chunk_ranks.size - 1):
-        equation_of_state_in(rho, e, gamma, p, c, signal, p_over_rho2, chunk_ranks[k],
-                             chunk_ranks[k + 1])
+        equation_of_state_in(rho, e, gamma, p, c, signal, p_over_rho2, chunk_ranks[k], chunk_ranks[k + 1])
     equation_of_state_in(rho, e, gamma, p, c, signal, p_over_rho2, n_real, n_total)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def pressure_and_artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal: FloatArray,
-                                      m: FloatArray, v: FloatArray, rho: FloatArray, c: FloatArray,
-                                      h: FloatArray, p_over_rho2: FloatArray, own_share: float,
-                                      n_real: int, pair_i: IntArray, pair_j: IntArray,
-                                      pair_dx: FloatArray, pair_gw: FloatArray, n_pairs: int,
-                                      pair_h_id: int, a: float, b: float, phi_factor: float,
-                                      ghost_side: IntArray, wall_force: FloatArray,
-                                      wall_power: FloatArray, pair_ea: FloatArray,
-                                      pair_eb: FloatArray, chunk_ranks: IntArray,
-                                      chunk_pairs: IntArray) -> None:
+def pressure_and_artificial_viscosity(
+    acc: FloatArray,
+    dedt: FloatArray,
+    signal: FloatArray,
+    m: FloatArray,
+    v: FloatArray,
+    rho: FloatArray,
+    c: FloatArray,
+    h: FloatArray,
+    p_over_rho2: FloatArray,
+    own_share: float,
+    n_real: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_gw: FloatArray,
+    n_pairs: int,
+    pair_h_id: int,
+    a: float,
+    b: float,
+    phi_factor: float,
+    ghost_side: IntArray,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+    chunk_ranks: IntArray,
+    chunk_pairs: IntArray,
+) -> None:
     """:func:`fluid.core_kernels.pressure_and_artificial_viscosity` by chunks of pairs."""
     for chunk in prange(chunk_ranks.size - 1):  # (c is the sound speed)
         first, last = chunk_ranks[chunk], chunk_ranks[chunk + 1]
@@ -143,24 +286,91 @@ def pressure_and_artificial_viscosity(acc: FloatArray, dedt: FloatArray, signal:
     for colour in range(2):
         for cc in prange((n_chunks - colour + 1) // 2):
             k = 2 * cc + colour
-            pressure_and_viscosity_pairs(acc, dedt, signal, m, v, rho, c, h, p_over_rho2,
-                                         own_share, n_real, pair_i, pair_j, pair_dx, pair_gw,
-                                         chunk_pairs[k], chunk_pairs[k + 1], pair_h_id, a, b,
-                                         phi_factor, ghost_side, wall_force, wall_power, pair_ea,
-                                         pair_eb)
-    pressure_and_viscosity_pairs(acc, dedt, signal, m, v, rho, c, h, p_over_rho2, own_share,
-                                 n_real, pair_i, pair_j, pair_dx, pair_gw, chunk_pairs[n_chunks],
-                                 n_pairs, pair_h_id, a, b, phi_factor, ghost_side, wall_force,
-                                 wall_power, pair_ea, pair_eb)
+            pressure_and_viscosity_pairs(
+                acc,
+                dedt,
+                signal,
+                m,
+                v,
+                rho,
+                c,
+                h,
+                p_over_rho2,
+                own_share,
+                n_real,
+                pair_i,
+                pair_j,
+                pair_dx,
+                pair_gw,
+                chunk_pairs[k],
+                chunk_pairs[k + 1],
+                pair_h_id,
+                a,
+                b,
+                phi_factor,
+                ghost_side,
+                wall_force,
+                wall_power,
+                pair_ea,
+                pair_eb,
+            )
+    pressure_and_viscosity_pairs(
+        acc,
+        dedt,
+        signal,
+        m,
+        v,
+        rho,
+        c,
+        h,
+        p_over_rho2,
+        own_share,
+        n_real,
+        pair_i,
+        pair_j,
+        pair_dx,
+        pair_gw,
+        chunk_pairs[n_chunks],
+        n_pairs,
+        pair_h_id,
+        a,
+        b,
+        phi_factor,
+        ghost_side,
+        wall_force,
+        wall_power,
+        pair_ea,
+        pair_eb,
+    )
 
 
 @njit(cache=True, parallel=True)
-def rk_stage(alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArray, e0: FloatArray,
-             rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray, rho: FloatArray,
-             acc: FloatArray, dedt: FloatArray, drho: FloatArray, integrate_rho: bool,
-             save_start: bool, weight_dt: float, wall_force: FloatArray, wall_power: FloatArray,
-             wall_impulse: FloatArray, wall_work: FloatArray, check: bool, check_energy: bool,
-             chunk_ranks: IntArray) -> int:
+def rk_stage(
+    alpha: float,
+    beta_dt: float,
+    n: int,
+    x0: FloatArray,
+    v0: FloatArray,
+    e0: FloatArray,
+    rho0: FloatArray,
+    x: FloatArray,
+    v: FloatArray,
+    e: FloatArray,
+    rho: FloatArray,
+    acc: FloatArray,
+    dedt: FloatArray,
+    drho: FloatArray,
+    integrate_rho: bool,
+    save_start: bool,
+    weight_dt: float,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    wall_impulse: FloatArray,
+    wall_work: FloatArray,
+    check: bool,
+    check_energy: bool,
+    chunk_ranks: IntArray,
+) -> int:
     """:func:`fluid.step_kernels.rk_stage` by chunks of particles; the same first bad particle."""
     for side in range(2):
         wall_impulse[side] += weight_dt * wall_force[side]
@@ -169,9 +379,27 @@ def rk_stage(alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArra
     bad = np.empty(n_chunks, dtype=np.int64)
     bad_rho = np.empty(n_chunks, dtype=np.int64)
     for c in prange(n_chunks):
-        bad[c], bad_rho[c] = rk_update(alpha, beta_dt, chunk_ranks[c], chunk_ranks[c + 1], x0, v0,
-                                       e0, rho0, x, v, e, rho, acc, dedt, drho, integrate_rho,
-                                       save_start, check, check_energy)
+        bad[c], bad_rho[c] = rk_update(
+            alpha,
+            beta_dt,
+            chunk_ranks[c],
+            chunk_ranks[c + 1],
+            x0,
+            v0,
+            e0,
+            rho0,
+            x,
+            v,
+            e,
+            rho,
+            acc,
+            dedt,
+            drho,
+            integrate_rho,
+            save_start,
+            check,
+            check_energy,
+        )
     first = first_found(bad)
     return first if first >= 0 else first_found(bad_rho)
 
@@ -186,16 +414,27 @@ def first_found(per_chunk: IntArray) -> int:
 
 
 @njit(cache=True, parallel=True)
-def time_step(h: FloatArray, signal: FloatArray, force_signal: FloatArray, force_limited: bool,
-              e: FloatArray, dedt: FloatArray, n_real: int, courant: float, force_factor: float,
-              energy_factor: float, chunk_ranks: IntArray) -> tuple[float, int, int]:
+def time_step(
+    h: FloatArray,
+    signal: FloatArray,
+    force_signal: FloatArray,
+    force_limited: bool,
+    e: FloatArray,
+    dedt: FloatArray,
+    n_real: int,
+    courant: float,
+    force_factor: float,
+    energy_factor: float,
+    chunk_ranks: IntArray,
+) -> tuple[float, int, int]:
     """:func:`fluid.step_kernels.time_step` by chunks; the minima combined in chunk order (the
     same step and particle)."""
     n_chunks = chunk_ranks.size - 1
     limits = np.empty((n_chunks, 6))
     for c in prange(n_chunks):
         cfl, i_cfl, force, i_force, energy, i_energy = step_limits_in(
-            h, signal, force_signal, force_limited, e, dedt, chunk_ranks[c], chunk_ranks[c + 1])
+            h, signal, force_signal, force_limited, e, dedt, chunk_ranks[c], chunk_ranks[c + 1]
+        )
         limits[c, 0], limits[c, 1], limits[c, 2] = cfl, i_cfl, force
         limits[c, 3], limits[c, 4], limits[c, 5] = i_force, energy, i_energy
     best = limits[0].copy()
@@ -204,22 +443,67 @@ def time_step(h: FloatArray, signal: FloatArray, force_signal: FloatArray, force
             if limits[c, q] < best[q]:
                 best[q] = limits[c, q]
                 best[q + 1] = limits[c, q + 1]
-    return step_from_limits(best[0], np.int64(best[1]), best[2], np.int64(best[3]), best[4],
-                            np.int64(best[5]), courant, force_factor, energy_factor)
+    return step_from_limits(
+        best[0],
+        np.int64(best[1]),
+        best[2],
+        np.int64(best[3]),
+        best[4],
+        np.int64(best[5]),
+        courant,
+        force_factor,
+        energy_factor,
+    )
 
 
 @njit(cache=True, parallel=True)
-def keep_stage(k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray, n_real: int,
-               n_ghosts: int, keep_v: FloatArray, keep_src: IntArray, keep_side: IntArray,
-               keep_n_ghosts: IntArray, copy_pairs: bool, n_pairs: int, pair_i: IntArray,
-               pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, keep_i: IntArray,
-               keep_j: IntArray, keep_ea: FloatArray, keep_eb: FloatArray, chunk_ranks: IntArray
-               ) -> None:
+def keep_stage(
+    k: int,
+    v: FloatArray,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    n_real: int,
+    n_ghosts: int,
+    keep_v: FloatArray,
+    keep_src: IntArray,
+    keep_side: IntArray,
+    keep_n_ghosts: IntArray,
+    copy_pairs: bool,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+    keep_i: IntArray,
+    keep_j: IntArray,
+    keep_ea: FloatArray,
+    keep_eb: FloatArray,
+    chunk_ranks: IntArray,
+) -> None:
     """:func:`fluid.conservative_kernels.keep_stage`: the ghosts by the serial kernel, the
     velocities and pairs by chunks (any split of the pairs serves a copy)."""
-    serial_keep_stage(k, v, ghost_src, ghost_side, 0, n_ghosts, keep_v, keep_src, keep_side,
-                      keep_n_ghosts, False, 0, pair_i, pair_j, pair_ea, pair_eb, keep_i, keep_j,
-                      keep_ea, keep_eb)
+    serial_keep_stage(
+        k,
+        v,
+        ghost_src,
+        ghost_side,
+        0,
+        n_ghosts,
+        keep_v,
+        keep_src,
+        keep_side,
+        keep_n_ghosts,
+        False,
+        0,
+        pair_i,
+        pair_j,
+        pair_ea,
+        pair_eb,
+        keep_i,
+        keep_j,
+        keep_ea,
+        keep_eb,
+    )
     n_chunks = chunk_ranks.size - 1
     for c in prange(n_chunks):
         first, last = chunk_ranks[c], chunk_ranks[c + 1]
@@ -233,30 +517,75 @@ def keep_stage(k: int, v: FloatArray, ghost_src: IntArray, ghost_side: IntArray,
 
 
 @njit(cache=True, parallel=True)
-def mean_velocity_shift(v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int,
-                        n_real: int, shift: FloatArray, chunk_ranks: IntArray) -> None:
+def mean_velocity_shift(
+    v_start: FloatArray,
+    v: FloatArray,
+    keep_v: FloatArray,
+    n_stages: int,
+    n_real: int,
+    shift: FloatArray,
+    chunk_ranks: IntArray,
+) -> None:
     """:func:`fluid.conservative_kernels.mean_velocity_shift` by chunks of particles."""
     for c in prange(chunk_ranks.size - 1):
-        mean_velocity_shift_in(v_start, v, keep_v, n_stages, chunk_ranks[c], chunk_ranks[c + 1],
-                               shift)
+        mean_velocity_shift_in(v_start, v, keep_v, n_stages, chunk_ranks[c], chunk_ranks[c + 1], shift)
 
 
 @njit(cache=True, parallel=True)
-def conserve_stage_pairs(weight_dt: float, shift: FloatArray, n_pairs: int, pair_i: IntArray,
-                         pair_j: IntArray, pair_ea: FloatArray, pair_eb: FloatArray, n_real: int,
-                         ghost_src: IntArray, ghost_side: IntArray, m: FloatArray, e: FloatArray,
-                         wall_work: FloatArray, chunk_pairs: IntArray) -> None:
+def conserve_stage_pairs(
+    weight_dt: float,
+    shift: FloatArray,
+    n_pairs: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_ea: FloatArray,
+    pair_eb: FloatArray,
+    n_real: int,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    m: FloatArray,
+    e: FloatArray,
+    wall_work: FloatArray,
+    chunk_pairs: IntArray,
+) -> None:
     """:func:`fluid.conservative_kernels.conserve_stage_pairs` by chunks of pairs (two colours;
     the ghost pairs, which add to the wall's work, alone)."""
     n_chunks = chunk_pairs.size - 1
     for colour in range(2):
         for c in prange((n_chunks - colour + 1) // 2):
             k = 2 * c + colour
-            conserve_pair_range(weight_dt, shift, chunk_pairs[k], chunk_pairs[k + 1], pair_i,
-                                pair_j, pair_ea, pair_eb, n_real, ghost_src, ghost_side, m, e,
-                                wall_work)
-    conserve_pair_range(weight_dt, shift, chunk_pairs[n_chunks], n_pairs, pair_i, pair_j, pair_ea,
-                        pair_eb, n_real, ghost_src, ghost_side, m, e, wall_work)
+            conserve_pair_range(
+                weight_dt,
+                shift,
+                chunk_pairs[k],
+                chunk_pairs[k + 1],
+                pair_i,
+                pair_j,
+                pair_ea,
+                pair_eb,
+                n_real,
+                ghost_src,
+                ghost_side,
+                m,
+                e,
+                wall_work,
+            )
+    conserve_pair_range(
+        weight_dt,
+        shift,
+        chunk_pairs[n_chunks],
+        n_pairs,
+        pair_i,
+        pair_j,
+        pair_ea,
+        pair_eb,
+        n_real,
+        ghost_src,
+        ghost_side,
+        m,
+        e,
+        wall_work,
+    )
 
 
 @njit(cache=True, parallel=True)
@@ -270,8 +599,9 @@ def first_non_positive(e: FloatArray, n_real: int, chunk_ranks: IntArray) -> int
 
 
 @njit(cache=True, parallel=True)
-def variable_smoothing_length(h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray,
-                              n_real: int, chunk_ranks: IntArray) -> None:
+def variable_smoothing_length(
+    h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, chunk_ranks: IntArray
+) -> None:
     """:func:`fluid.effect_kernels.variable_smoothing_length` in 1D by chunks of particles."""
     for c in prange(chunk_ranks.size - 1):
         first, last = chunk_ranks[c], chunk_ranks[c + 1]

@@ -5,6 +5,7 @@ a tuple ``PARAMS`` of :class:`Param`.  :func:`resolve_params` turns a user mappi
 validated ``dict`` and raises :class:`ConfigError` naming the parameter, the value and what is
 allowed.
 """
+
 from __future__ import annotations
 
 import math
@@ -82,10 +83,17 @@ class Param:
 
     def to_mapping(self) -> dict[str, Any]:
         """Plain-data description (for a scenario schema or a planner)."""
-        return {"name": self.name, "type": self.kind.__name__, "default": self.default,
-                "low": self.low, "high": self.high, "low_open": self.low_open,
-                "high_open": self.high_open, "doc": self.doc,
-                "choices": None if self.choices is None else list(self.choices)}
+        return {
+            "name": self.name,
+            "type": self.kind.__name__,
+            "default": self.default,
+            "low": self.low,
+            "high": self.high,
+            "low_open": self.low_open,
+            "high_open": self.high_open,
+            "doc": self.doc,
+            "choices": None if self.choices is None else list(self.choices),
+        }
 
 
 class Registered(Protocol):
@@ -118,6 +126,7 @@ def lookup(registry: Mapping[str, Entry], what: str, name: Any) -> Entry:
 
 def describe_registry(registry: Mapping[str, type[Registered]]) -> dict[str, dict[str, Any]]:
     """``{name: {"doc": ..., "params": [...]}}`` for every entry of a registry."""
-    return {name: {"doc": (cls.__doc__ or "").strip().splitlines()[0],
-                   "params": [p.to_mapping() for p in cls.PARAMS]}
-            for name, cls in registry.items()}
+    return {
+        name: {"doc": (cls.__doc__ or "").strip().splitlines()[0], "params": [p.to_mapping() for p in cls.PARAMS]}
+        for name, cls in registry.items()
+    }

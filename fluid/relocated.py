@@ -1,5 +1,6 @@
 """Forwarding of the compiled functions a module used to define to the kernel module that now
 holds them (``from fluid.neighbours import build_pairs`` keeps working)."""
+
 from __future__ import annotations
 
 import importlib

@@ -10,6 +10,7 @@ generation (Sec. 4.6), a vectorised sampler of the self-similar solution (Sec. 4
 and arrival times, and the shock driven by a rigid piston, hence the shock reflected from a rigid
 wall (the wall is a piston at rest).
 """
+
 from __future__ import annotations
 
 import math
@@ -35,8 +36,12 @@ def _require(name: str, value: object, allowed: str, ok: bool) -> None:
 
 
 def _check_gamma(gamma: float) -> float:
-    _require("gamma", gamma, "the ratio of specific heats must be a finite number > 1",
-             isinstance(gamma, (int, float)) and math.isfinite(gamma) and gamma > 1.0)
+    _require(
+        "gamma",
+        gamma,
+        "the ratio of specific heats must be a finite number > 1",
+        isinstance(gamma, (int, float)) and math.isfinite(gamma) and gamma > 1.0,
+    )
     return float(gamma)
 
 
@@ -49,9 +54,11 @@ class GasState:
     p: float
 
     def __post_init__(self) -> None:
-        for name, allowed, positive in (("rho", "the density must be a finite number > 0", True),
-                                        ("u", "the velocity must be a finite number", False),
-                                        ("p", "the pressure must be a finite number > 0", True)):
+        for name, allowed, positive in (
+            ("rho", "the density must be a finite number > 0", True),
+            ("u", "the velocity must be a finite number", False),
+            ("p", "the pressure must be a finite number > 0", True),
+        ):
             value = getattr(self, name)
             ok = isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value)
             _require(name, value, allowed, ok and (value > 0 or not positive))
@@ -126,16 +133,16 @@ def _initial_guess(left: GasState, right: GasState, gamma: float) -> float:
     """Toro's adaptive guess (Sec. 4.3.2): PVRS (4.47), two-rarefaction (4.46) or two-shock (4.48)."""
     a_left, a_right = left.sound_speed(gamma), right.sound_speed(gamma)
     p_min, p_max = min(left.p, right.p), max(left.p, right.p)
-    p_pv = max(0.0, 0.5 * (left.p + right.p)
-               - 0.125 * (right.u - left.u) * (left.rho + right.rho) * (a_left + a_right))
+    p_pv = max(0.0, 0.5 * (left.p + right.p) - 0.125 * (right.u - left.u) * (left.rho + right.rho) * (a_left + a_right))
     if p_max / p_min <= _PVRS_PRESSURE_RATIO and p_min <= p_pv <= p_max:
         return p_pv
     if p_pv < p_min:
         z = (gamma - 1.0) / (2.0 * gamma)
         numerator = a_left + a_right - 0.5 * (gamma - 1.0) * (right.u - left.u)
-        return (numerator / (a_left / left.p ** z + a_right / right.p ** z)) ** (1.0 / z)
-    weights = [math.sqrt(2.0 / ((gamma + 1.0) * s.rho) / ((gamma - 1.0) / (gamma + 1.0) * s.p + p_pv))
-               for s in (left, right)]
+        return (numerator / (a_left / left.p**z + a_right / right.p**z)) ** (1.0 / z)
+    weights = [
+        math.sqrt(2.0 / ((gamma + 1.0) * s.rho) / ((gamma - 1.0) / (gamma + 1.0) * s.p + p_pv)) for s in (left, right)
+    ]
     guess = (weights[0] * left.p + weights[1] * right.p - (right.u - left.u)) / sum(weights)
     return guess if guess > 0.0 else p_min  # a non-positive two-shock guess is only a start point
 
@@ -163,8 +170,10 @@ def _star_pressure(left: GasState, right: GasState, gamma: float) -> tuple[float
         if abs(p_next - p) <= _RELATIVE_TOLERANCE * 0.5 * (p_next + p):
             return p_next, iteration
         p = p_next
-    raise RuntimeError(f"Newton iteration for p* did not converge in {_MAX_NEWTON_ITERATIONS} steps "
-                       f"(left={left}, right={right}, gamma={gamma}, last p={p})")
+    raise RuntimeError(
+        f"Newton iteration for p* did not converge in {_MAX_NEWTON_ITERATIONS} steps "
+        f"(left={left}, right={right}, gamma={gamma}, last p={p})"
+    )
 
 
 def _left_side(state: GasState, p_star: float, gamma: float) -> tuple[float, float, Wave]:
@@ -178,8 +187,7 @@ def _left_side(state: GasState, p_star: float, gamma: float) -> tuple[float, flo
     if p_star > state.p:
         g = (gamma - 1.0) / (gamma + 1.0)
         rho_star = state.rho * (ratio + g) / (g * ratio + 1.0)  # (4.50)
-        speed = state.u - a * math.sqrt((gamma + 1.0) / (2.0 * gamma) * ratio
-                                        + (gamma - 1.0) / (2.0 * gamma))  # (4.52)
+        speed = state.u - a * math.sqrt((gamma + 1.0) / (2.0 * gamma) * ratio + (gamma - 1.0) / (2.0 * gamma))  # (4.52)
         return rho_star, u_star_side, Wave("shock", speed, speed)
     rho_star = state.rho * ratio ** (1.0 / gamma)  # (4.53)
     a_star = a * ratio ** ((gamma - 1.0) / (2.0 * gamma))  # (4.54)
@@ -190,8 +198,9 @@ def _mirror(wave: Wave) -> Wave:
     return Wave(wave.kind, -wave.head_speed, -wave.tail_speed)
 
 
-def _sample_left_side(s: FloatArray, state: GasState, wave: Wave, rho_star: float, p_star: float,
-                      u_star_side: float, gamma: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _sample_left_side(
+    s: FloatArray, state: GasState, wave: Wave, rho_star: float, p_star: float, u_star_side: float, gamma: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Left half of the self-similar solution W(s = x/t) (Toro Sec. 4.5, Fig. 4.14, fan (4.56))."""
     undisturbed = s < wave.head_speed
     rho = np.where(undisturbed, state.rho, rho_star)
@@ -230,9 +239,13 @@ class RiemannSolution:
 
     def wave_speeds(self) -> dict[str, float]:
         """Speeds of left head/tail, contact and right tail/head, ordered from left to right."""
-        return {"left_head": self.left_wave.head_speed, "left_tail": self.left_wave.tail_speed,
-                "contact": self.u_star, "right_tail": self.right_wave.tail_speed,
-                "right_head": self.right_wave.head_speed}
+        return {
+            "left_head": self.left_wave.head_speed,
+            "left_tail": self.left_wave.tail_speed,
+            "contact": self.u_star,
+            "right_tail": self.right_wave.tail_speed,
+            "right_head": self.right_wave.head_speed,
+        }
 
     def wave_positions(self, t: float, x0: float = 0.0) -> dict[str, float]:
         """Positions at time ``t`` of the waves of :meth:`wave_speeds`, started from ``x0``."""
@@ -284,10 +297,16 @@ class RiemannSolution:
         # In vacuum each side's star velocity is its vacuum front (its rarefaction tail, a* = 0).
         left_u_star = self.left_wave.tail_speed if self.vacuum else self.u_star
         right_u_star = self.right_wave.tail_speed if self.vacuum else self.u_star
-        left = _sample_left_side(s, self.left, self.left_wave, self.rho_star_left, self.p_star,
-                                 left_u_star, self.gamma)
-        right = _sample_left_side(-s, self.right.mirrored(), _mirror(self.right_wave),
-                                  self.rho_star_right, self.p_star, -right_u_star, self.gamma)
+        left = _sample_left_side(s, self.left, self.left_wave, self.rho_star_left, self.p_star, left_u_star, self.gamma)
+        right = _sample_left_side(
+            -s,
+            self.right.mirrored(),
+            _mirror(self.right_wave),
+            self.rho_star_right,
+            self.p_star,
+            -right_u_star,
+            self.gamma,
+        )
         split = 0.5 * (left_u_star + right_u_star)
         on_left = s <= split
         rho = np.where(on_left, left[0], right[0])
@@ -332,8 +351,9 @@ def solve_riemann(left: StateLike, right: StateLike, gamma: float = 1.4) -> Riem
     rho_left, u_left, left_wave = _left_side(left, p_star, gamma)
     rho_right, minus_u_right, right_wave = _left_side(right.mirrored(), p_star, gamma)
     u_star = math.nan if vacuum else 0.5 * (u_left - minus_u_right)  # (4.9)
-    return RiemannSolution(left, right, gamma, p_star, u_star, rho_left, rho_right, left_wave,
-                           _mirror(right_wave), vacuum, iterations)
+    return RiemannSolution(
+        left, right, gamma, p_star, u_star, rho_left, rho_right, left_wave, _mirror(right_wave), vacuum, iterations
+    )
 
 
 @dataclass(frozen=True)
@@ -345,8 +365,7 @@ class ShockSolution:
     behind: GasState
 
 
-def piston_shock(gas: StateLike, piston_velocity: float, gamma: float = 1.4,
-                 gas_side: str = "right") -> ShockSolution:
+def piston_shock(gas: StateLike, piston_velocity: float, gamma: float = 1.4, gas_side: str = "right") -> ShockSolution:
     """Shock driven by a rigid piston moving at constant velocity into a uniform gas.
 
     Behind the shock the gas moves with the piston; its pressure solves f_K(p) = w (Toro (4.6)),
@@ -379,15 +398,23 @@ def piston_shock(gas: StateLike, piston_velocity: float, gamma: float = 1.4,
     gamma = _check_gamma(gamma)
     gas = _as_state(gas, "gas")
     _require("gas_side", gas_side, 'use "left" or "right"', gas_side in ("left", "right"))
-    _require("piston_velocity", piston_velocity, "must be a finite number",
-             isinstance(piston_velocity, (int, float)) and math.isfinite(piston_velocity))
+    _require(
+        "piston_velocity",
+        piston_velocity,
+        "must be a finite number",
+        isinstance(piston_velocity, (int, float)) and math.isfinite(piston_velocity),
+    )
     seen_from_right = gas if gas_side == "right" else gas.mirrored()  # piston on the left
     approach = (piston_velocity if gas_side == "right" else -piston_velocity) - seen_from_right.u
-    _require("piston_velocity", piston_velocity,
-             f"the piston must move into the gas (velocity towards the gas >= gas velocity "
-             f"{gas.u!r}); a withdrawing piston makes a rarefaction: use solve_riemann with the "
-             f"mirrored state", approach >= 0.0)
-    k = approach ** 2 * (gamma + 1.0) * gas.rho / 2.0  # w^2 / A_K
+    _require(
+        "piston_velocity",
+        piston_velocity,
+        f"the piston must move into the gas (velocity towards the gas >= gas velocity "
+        f"{gas.u!r}); a withdrawing piston makes a rarefaction: use solve_riemann with the "
+        f"mirrored state",
+        approach >= 0.0,
+    )
+    k = approach**2 * (gamma + 1.0) * gas.rho / 2.0  # w^2 / A_K
     offset = gas.p + (gamma - 1.0) / (gamma + 1.0) * gas.p  # p_K + B_K
     p_behind = gas.p + 0.5 * (k + math.sqrt(k * k + 4.0 * k * offset))
     rho_behind, _, wave = _left_side(seen_from_right.mirrored(), p_behind, gamma)
@@ -395,8 +422,9 @@ def piston_shock(gas: StateLike, piston_velocity: float, gamma: float = 1.4,
     return ShockSolution(speed, gas, GasState(rho_behind, float(piston_velocity), p_behind))
 
 
-def reflected_shock(pre_shock: StateLike, post_shock: StateLike, gamma: float = 1.4,
-                    rtol: float = 1e-6) -> ShockSolution:
+def reflected_shock(
+    pre_shock: StateLike, post_shock: StateLike, gamma: float = 1.4, rtol: float = 1e-6
+) -> ShockSolution:
     """Shock reflected from a rigid fixed wall when an incident shock arrives there.
 
     The reflected shock runs back into the post-shock gas and brings it to rest: it is
@@ -428,18 +456,36 @@ def reflected_shock(pre_shock: StateLike, post_shock: StateLike, gamma: float = 
     gamma = _check_gamma(gamma)
     pre, post = _as_state(pre_shock, "pre_shock"), _as_state(post_shock, "post_shock")
     scale = post.sound_speed(gamma) + abs(post.u)
-    _require("pre_shock.u", pre.u, "the gas between the incident shock and a fixed wall is at rest (u = 0)",
-             abs(pre.u) <= 1e-12 * scale)
-    _require("post_shock.p", post.p, f"an incident shock compresses the gas: need p > pre_shock.p = {pre.p!r}",
-             post.p > pre.p)
-    _require("post_shock.rho", post.rho,
-             f"an incident shock compresses the gas: need rho > pre_shock.rho = {pre.rho!r}", post.rho > pre.rho)
+    _require(
+        "pre_shock.u",
+        pre.u,
+        "the gas between the incident shock and a fixed wall is at rest (u = 0)",
+        abs(pre.u) <= 1e-12 * scale,
+    )
+    _require(
+        "post_shock.p",
+        post.p,
+        f"an incident shock compresses the gas: need p > pre_shock.p = {pre.p!r}",
+        post.p > pre.p,
+    )
+    _require(
+        "post_shock.rho",
+        post.rho,
+        f"an incident shock compresses the gas: need rho > pre_shock.rho = {pre.rho!r}",
+        post.rho > pre.rho,
+    )
     incident_speed = post.rho * post.u / (post.rho - pre.rho)  # mass conservation across the shock
     mismatch = 0.0
-    for flux in (lambda s, w: s.rho * w * w + s.p,  # momentum and enthalpy fluxes, shock frame
-                 lambda s, w: gamma * s.p / ((gamma - 1.0) * s.rho) + 0.5 * w * w):
+    for flux in (
+        lambda s, w: s.rho * w * w + s.p,  # momentum and enthalpy fluxes, shock frame
+        lambda s, w: gamma * s.p / ((gamma - 1.0) * s.rho) + 0.5 * w * w,
+    ):
         ahead, behind = flux(pre, -incident_speed), flux(post, post.u - incident_speed)
         mismatch = max(mismatch, abs(behind - ahead) / abs(ahead))
-    _require("post_shock", post, f"it is not joined to pre_shock by a shock: relative Rankine-Hugoniot "
-             f"mismatch {mismatch:.3g} > rtol = {rtol}", mismatch <= rtol)
+    _require(
+        "post_shock",
+        post,
+        f"it is not joined to pre_shock by a shock: relative Rankine-Hugoniot mismatch {mismatch:.3g} > rtol = {rtol}",
+        mismatch <= rtol,
+    )
     return piston_shock(post, 0.0, gamma, gas_side="left" if post.u > 0.0 else "right")

@@ -10,6 +10,7 @@ each component.  When the artificial viscosity is the first rate effect it share
 term's pass over the pairs: one call, counted for both, timed jointly as
 ``"pressure+artificial_viscosity"``.
 """
+
 from __future__ import annotations
 
 import math
@@ -19,9 +20,9 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .compiled import cfl_step, pressure_force
 from .config import PAIR_SMOOTHING, SELF_PAIR_H, FluidConfig
 from .conservative_step import StageRecord
-from .compiled import cfl_step, pressure_force
 from .density import DENSITY_MODELS
 from .effects import EFFECTS, ArtificialViscosity
 from .energy import ENERGY_EQUATIONS
@@ -61,8 +62,9 @@ class SPHSolver:
 
     def __init__(self, config: FluidConfig) -> None:
         if not isinstance(config, FluidConfig):
-            raise ConfigError(f"config = {config!r}: allowed is a FluidConfig "
-                              "(use FluidConfig.from_mapping for plain data)")
+            raise ConfigError(
+                f"config = {config!r}: allowed is a FluidConfig (use FluidConfig.from_mapping for plain data)"
+            )
         self.config = config
         init = place_particles(config.regions, config.n_particles, config.spacing, config.gamma)
         n = init["x"].size
@@ -88,6 +90,7 @@ class SPHSolver:
         ws.pairs = VerletPairList(n, 2 * n, threads=config.threads)  # grown to 1.25x as needed
         if config.threads > 1:
             from .parallel import ParallelKernels  # noqa: PLC0415 - imports numba
+
             ws.kernels, ws.parallel = ParallelKernels(config.threads, ws), True
         self._ws = ws
         self._gamma = config.gamma
@@ -95,12 +98,14 @@ class SPHSolver:
         self._x_wall_initial = (config.x_left, config.x_right)
         ws.wall_x[:] = self._x_wall_initial
         sound = np.sqrt(config.gamma * np.array([r.p / r.rho for r in config.regions]))
-        setup = InitialSetup(wall_spacing=(float(init["dx"][0]), float(init["dx"][-1])),
-                             sound_speed_max=float(sound.max()))
+        setup = InitialSetup(
+            wall_spacing=(float(init["dx"][0]), float(init["dx"][-1])), sound_speed_max=float(sound.max())
+        )
         effects = [EFFECTS[name](params, setup) for name, params in config.effects.items()]
-        self._phase = {phase: [(name, eff) for name, eff in zip(config.effects, effects)
-                               if eff.PHASE == phase]
-                       for phase in ("smoothing", "ghosts", "rates")}
+        self._phase = {
+            phase: [(name, eff) for name, eff in zip(config.effects, effects) if eff.PHASE == phase]
+            for phase in ("smoothing", "ghosts", "rates")
+        }
         self._force_limited = any(eff.FORCE_LIMITED for eff in effects)
         # (26) over the pair's own smoothing scale: h_ii = h_i / 2 with (25) as printed
         self._courant = config.courant * SELF_PAIR_H[config.pair_h]
@@ -118,8 +123,7 @@ class SPHSolver:
         self._wall_impulse = np.zeros(2)
         self._wall_pressure_work = np.zeros(2)
         self._start = {k: np.empty(n) for k in ("x", "v", "e", "rho")}
-        self._stage_record = (StageRecord(len(self._integrator.stages), n)
-                              if config.conservative_energy_step else None)
+        self._stage_record = StageRecord(len(self._integrator.stages), n) if config.conservative_energy_step else None
         self._weights = np.array(self._integrator.WEIGHTS)
         self._refresh()
         # the reference of the collapse test: the CFL step (26) of the initial state, from the
@@ -130,8 +134,9 @@ class SPHSolver:
         for _, effect in rates:
             np.maximum(signal, effect.signal_floor(ws.h[:n]), out=signal)
             np.maximum(force_signal, effect.force_signal_floor(ws.h[:n]), out=force_signal)
-        self._initial_step = min(cfl_step(ws.h[:n], signal, n, self._courant),
-                                 cfl_step(ws.h[:n], force_signal, n, config.force_step_factor))
+        self._initial_step = min(
+            cfl_step(ws.h[:n], signal, n, self._courant), cfl_step(ws.h[:n], force_signal, n, config.force_step_factor)
+        )
         self._wall_pressure.calibrate(ws)
         self._smallest_step = math.inf  # the smallest step limit met so far (before landing)
 
@@ -164,11 +169,21 @@ class SPHSolver:
         ws.n_total = ws.n_real
         for name, eff in self._phase["ghosts"]:
             self._timed(name, eff.apply, ws)
-        self._timed("neighbour_search", ws.pairs.build, ws.x, ws.h, ws.n_total, ws.n_real,
-                    ws.kernel_id, ws.support, ws.pair_h_id)
+        self._timed(
+            "neighbour_search",
+            ws.pairs.build,
+            ws.x,
+            ws.h,
+            ws.n_total,
+            ws.n_real,
+            ws.kernel_id,
+            ws.support,
+            ws.pair_h_id,
+        )
         self._timed("density", self._density.compute, ws)
-        ws.kernels.equation_of_state(ws.rho, ws.e, self._gamma, ws.ghost_src, ws.n_real,
-                                     ws.n_total, ws.p, ws.c, ws.signal, ws.p_over_rho2)
+        ws.kernels.equation_of_state(
+            ws.rho, ws.e, self._gamma, ws.ghost_src, ws.n_real, ws.n_total, ws.p, ws.c, ws.signal, ws.p_over_rho2
+        )
 
     def _rates(self) -> None:
         """Rates of every term of (20)–(23) at the current state (after :meth:`_particle_set`)."""
@@ -177,17 +192,58 @@ class SPHSolver:
         av = self._fused_viscosity
         if av is not None:
             name = self._phase["rates"][0][0]
-            self._timed_together(("pressure", name), ws.kernels.pressure_and_artificial_viscosity,
-                                 ws.acc, ws.dedt, ws.signal, ws.m, ws.v, ws.rho, ws.c, ws.h,
-                                 ws.p_over_rho2, self._own_share, ws.n_real, p.i, p.j, p.dx,
-                                 p.gw, p.count, ws.pair_h_id, av.a, av.b, av.phi_factor,
-                                 ws.ghost_side, ws.wall_force, ws.wall_power, p.ea, p.eb)
+            self._timed_together(
+                ("pressure", name),
+                ws.kernels.pressure_and_artificial_viscosity,
+                ws.acc,
+                ws.dedt,
+                ws.signal,
+                ws.m,
+                ws.v,
+                ws.rho,
+                ws.c,
+                ws.h,
+                ws.p_over_rho2,
+                self._own_share,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.dx,
+                p.gw,
+                p.count,
+                ws.pair_h_id,
+                av.a,
+                av.b,
+                av.phi_factor,
+                ws.ghost_side,
+                ws.wall_force,
+                ws.wall_power,
+                p.ea,
+                p.eb,
+            )
         else:
-            self._timed("pressure", pressure_force, ws.acc, ws.dedt, ws.m, ws.v, ws.p_over_rho2,
-                        self._own_share, ws.n_real, p.i, p.j, p.gw, p.count, ws.ghost_side,
-                        ws.wall_force, ws.wall_power, p.ea, p.eb)
+            self._timed(
+                "pressure",
+                pressure_force,
+                ws.acc,
+                ws.dedt,
+                ws.m,
+                ws.v,
+                ws.p_over_rho2,
+                self._own_share,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.gw,
+                p.count,
+                ws.ghost_side,
+                ws.wall_force,
+                ws.wall_power,
+                p.ea,
+                p.eb,
+            )
         if self._force_limited:  # raised by the effects that set it, below
-            ws.force_signal[:ws.n_real] = 0.0
+            ws.force_signal[: ws.n_real] = 0.0
         if self._density.INTEGRATED:  # reads and writes nothing of the other rate terms
             self._timed("density_rate", self._density.rate, ws)
         for name, eff in self._separate_rates:
@@ -217,8 +273,7 @@ class SPHSolver:
         self._particle_set()
 
     # ------------------------------------------------------------------ time stepping
-    def advance(self, t_end: float, left: WallPath | None = None,
-                right: WallPath | None = None) -> int:
+    def advance(self, t_end: float, left: WallPath | None = None, right: WallPath | None = None) -> int:
         """Integrate from the current time to exactly ``t_end`` in CFL sub-steps.
 
         Parameters
@@ -235,24 +290,21 @@ class SPHSolver:
             Number of sub-steps taken.
         """
         paths = (left, right)
-        if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \
-                or not math.isfinite(t_end) or t_end < self.t:
-            raise ConfigError(f"t_end = {t_end!r}: allowed is a finite number >= the current "
-                              f"time {self.t!r}")
+        if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) or not math.isfinite(t_end) or t_end < self.t:
+            raise ConfigError(f"t_end = {t_end!r}: allowed is a finite number >= the current time {self.t!r}")
         slack = 1e-12 * max(1.0, abs(t_end))
         for side, path in enumerate(paths):
             name = SIDES[side]
             if not self._moving[side]:
                 if path is not None:
-                    raise ConfigError(f"{name} = {path!r}: the {name} wall is 'fixed'; allowed "
-                                      "is None")
+                    raise ConfigError(f"{name} = {path!r}: the {name} wall is 'fixed'; allowed is None")
                 continue
             if not isinstance(path, WallPath):
-                raise ConfigError(f"{name} = {path!r}: the {name} wall is 'moving'; allowed is a "
-                                  "WallPath covering [t, t_end]")
+                raise ConfigError(
+                    f"{name} = {path!r}: the {name} wall is 'moving'; allowed is a WallPath covering [t, t_end]"
+                )
             if path.t0 > self.t + slack or path.t1 < t_end - slack:
-                raise ConfigError(f"{name} = {path!r}: allowed is a WallPath covering "
-                                  f"[{self.t!r}, {t_end!r}]")
+                raise ConfigError(f"{name} = {path!r}: allowed is a WallPath covering [{self.t!r}, {t_end!r}]")
         ws = self._ws
         if ws.parallel:
             ws.kernels.use_threads()
@@ -273,8 +325,9 @@ class SPHSolver:
         taken = 0
         while self.t < t_end:
             if taken >= config.max_substeps:
-                raise SimulationError(f"max_substeps = {config.max_substeps} reached at "
-                                      f"t = {self.t!r} before t_end = {t_end!r}")
+                raise SimulationError(
+                    f"max_substeps = {config.max_substeps} reached at t = {self.t!r} before t_end = {t_end!r}"
+                )
             t0 = self.t
             dt = 0.0
             last = False
@@ -285,13 +338,23 @@ class SPHSolver:
                     record.keep(k, ws)
                 if k == 0:
                     dt, limiting, code = ws.kernels.time_step(
-                        ws.h, ws.signal, ws.force_signal, self._force_limited, ws.e, ws.dedt, n,
-                        self._courant, config.force_step_factor, config.energy_step_factor)
-                    dt, limiting, limit = wall_approach_limit(ws, dt, limiting, LIMIT_NAMES[code],
-                                                              closing, config.force_step_factor,
-                                                              t0, self._failure)
-                    check_step(dt, smallest, self._initial_step, config.min_step_fraction, t0,
-                               limiting, limit, self._failure)
+                        ws.h,
+                        ws.signal,
+                        ws.force_signal,
+                        self._force_limited,
+                        ws.e,
+                        ws.dedt,
+                        n,
+                        self._courant,
+                        config.force_step_factor,
+                        config.energy_step_factor,
+                    )
+                    dt, limiting, limit = wall_approach_limit(
+                        ws, dt, limiting, LIMIT_NAMES[code], closing, config.force_step_factor, t0, self._failure
+                    )
+                    check_step(
+                        dt, smallest, self._initial_step, config.min_step_fraction, t0, limiting, limit, self._failure
+                    )
                     self._smallest_step = min(self._smallest_step, dt)
                     remaining = t_end - t0
                     if dt >= remaining:
@@ -300,16 +363,38 @@ class SPHSolver:
                         dt = 0.5 * remaining
                 self._accumulate_pressure_work(b * dt)
                 bad = ws.kernels.rk_stage(
-                    alpha, beta * dt, n, start["x"], start["v"], start["e"], start["rho"], ws.x,
-                    ws.v, ws.e, ws.rho, ws.acc, ws.dedt, ws.drho, integrate_rho, k == 0, b * dt,
-                    ws.wall_force, ws.wall_power, self._wall_impulse, self._wall_work,
-                    k == last_stage, record is None)
+                    alpha,
+                    beta * dt,
+                    n,
+                    start["x"],
+                    start["v"],
+                    start["e"],
+                    start["rho"],
+                    ws.x,
+                    ws.v,
+                    ws.e,
+                    ws.rho,
+                    ws.acc,
+                    ws.dedt,
+                    ws.drho,
+                    integrate_rho,
+                    k == 0,
+                    b * dt,
+                    ws.wall_force,
+                    ws.wall_power,
+                    self._wall_impulse,
+                    self._wall_work,
+                    k == last_stage,
+                    record is None,
+                )
             if record is not None and bad < 0:
                 bad = record.conserve(self._weights, dt, start["v"], ws, self._wall_work)
             if bad >= 0:
-                raise SimulationError(self._failure(
-                    f"step {self.steps + 1} (dt = {dt:.4g} s) left a state that is not "
-                    "physical", t0 + dt, bad))
+                raise SimulationError(
+                    self._failure(
+                        f"step {self.steps + 1} (dt = {dt:.4g} s) left a state that is not physical", t0 + dt, bad
+                    )
+                )
             self.t = t_end if last else t0 + dt
             self.steps += 1
             taken += 1
@@ -325,14 +410,17 @@ class SPHSolver:
             self._particle_set()
             self._rates()
         except (ZeroDivisionError, FloatingPointError, OverflowError) as exc:
-            thinnest = int(np.argmin(self._ws.rho[:self._ws.n_real]))
-            raise SimulationError(self._failure(
-                f"{type(exc).__name__} ({exc}) in a right-hand-side evaluation: the state is no "
-                "longer physical", t, thinnest)) from exc
+            thinnest = int(np.argmin(self._ws.rho[: self._ws.n_real]))
+            raise SimulationError(
+                self._failure(
+                    f"{type(exc).__name__} ({exc}) in a right-hand-side evaluation: the state is no longer physical",
+                    t,
+                    thinnest,
+                )
+            ) from exc
 
     def _failure(self, what: str, t: float, particle: int, by_energy: bool = False) -> str:
-        return failure_message(self._ws, t, particle, what, self.config.energy_equation,
-                               by_energy)
+        return failure_message(self._ws, t, particle, what, self.config.energy_equation, by_energy)
 
     def _accumulate_pressure_work(self, weight_dt: float) -> None:
         """Add a stage's p_wall v_wall (the impulse and work are added by ``rk_stage``); the
@@ -341,8 +429,9 @@ class SPHSolver:
         for side in range(2):
             if self._moving[side] and ws.wall_v[side] != 0.0:
                 sign = 1.0 if side == 0 else -1.0
-                self._wall_pressure_work[side] += (weight_dt * sign * ws.wall_v[side]
-                                                   * self._wall_pressure.value(ws, side))
+                self._wall_pressure_work[side] += (
+                    weight_dt * sign * ws.wall_v[side] * self._wall_pressure.value(ws, side)
+                )
 
     # ------------------------------------------------------------------ outputs
     def _side(self, side: str) -> int:
@@ -367,9 +456,15 @@ class SPHSolver:
     def fields(self) -> dict:
         """Copies of the real particles' x, rho, u, p, e, h, m."""
         ws, n = self._ws, self._ws.n_real
-        return {"x": ws.x[:n].copy(), "rho": ws.rho[:n].copy(), "u": ws.v[:n].copy(),
-                "p": ws.p[:n].copy(), "e": ws.e[:n].copy(), "h": ws.h[:n].copy(),
-                "m": ws.m[:n].copy()}
+        return {
+            "x": ws.x[:n].copy(),
+            "rho": ws.rho[:n].copy(),
+            "u": ws.v[:n].copy(),
+            "p": ws.p[:n].copy(),
+            "e": ws.e[:n].copy(),
+            "h": ws.h[:n].copy(),
+            "m": ws.m[:n].copy(),
+        }
 
     def diagnostics(self) -> dict:
         """Conserved sums, extrema, step count, wall exchanges and per-component evaluations.
@@ -394,14 +489,26 @@ class SPHSolver:
         outside = int(np.sum(x <= ws.wall_x[0]) + np.sum(x >= ws.wall_x[1]))
         # how far the worst particle is beyond a wall (0 while every particle is inside)
         penetration = max(0.0, float(ws.wall_x[0] - x.min()), float(x.max() - ws.wall_x[1]))
-        out = {"t": self.t, "mass": float(m.sum()), "momentum": float(np.sum(m * v)),
-               "kinetic": kinetic, "internal": internal, "total_energy": kinetic + internal,
-               "min_rho": float(ws.rho[:n].min()), "min_p": float(ws.p[:n].min()),
-               "min_e": float(e.min()), "steps": self.steps,
-               "initial_step": self._initial_step, "smallest_step": self._smallest_step,
-               "particles_outside": outside, "max_penetration": penetration,
-               "n_particles": n, "n_ghosts": ws.n_total - n,
-               "evaluations": dict(self._evaluations), "seconds": dict(self._seconds)}
+        out = {
+            "t": self.t,
+            "mass": float(m.sum()),
+            "momentum": float(np.sum(m * v)),
+            "kinetic": kinetic,
+            "internal": internal,
+            "total_energy": kinetic + internal,
+            "min_rho": float(ws.rho[:n].min()),
+            "min_p": float(ws.p[:n].min()),
+            "min_e": float(e.min()),
+            "steps": self.steps,
+            "initial_step": self._initial_step,
+            "smallest_step": self._smallest_step,
+            "particles_outside": outside,
+            "max_penetration": penetration,
+            "n_particles": n,
+            "n_ghosts": ws.n_total - n,
+            "evaluations": dict(self._evaluations),
+            "seconds": dict(self._seconds),
+        }
         for phase in self._phase.values():  # energies an effect adds, e.g. a body force's potential
             for _, effect in phase:
                 out.update(effect.energy(ws))
@@ -415,22 +522,28 @@ class SPHSolver:
     def save_state(self) -> dict:
         """Deep copy of everything that affects later results (and of the counters)."""
         ws, n = self._ws, self._ws.n_real
-        return {"arrays": {k: getattr(ws, k)[:n].copy()
-                           for k in ("x", "v", "e", "rho", "h", "p", "c")},
-                "t": self.t, "steps": self.steps, "smallest_step": self._smallest_step,
-                "wall_x": ws.wall_x.copy(),
-                "wall_v": ws.wall_v.copy(), "wall_work": self._wall_work.copy(),
-                "wall_impulse": self._wall_impulse.copy(),
-                "wall_pressure_work": self._wall_pressure_work.copy(),
-                "evaluations": dict(self._evaluations), "seconds": dict(self._seconds)}
+        return {
+            "arrays": {k: getattr(ws, k)[:n].copy() for k in ("x", "v", "e", "rho", "h", "p", "c")},
+            "t": self.t,
+            "steps": self.steps,
+            "smallest_step": self._smallest_step,
+            "wall_x": ws.wall_x.copy(),
+            "wall_v": ws.wall_v.copy(),
+            "wall_work": self._wall_work.copy(),
+            "wall_impulse": self._wall_impulse.copy(),
+            "wall_pressure_work": self._wall_pressure_work.copy(),
+            "evaluations": dict(self._evaluations),
+            "seconds": dict(self._seconds),
+        }
 
     def restore_state(self, state: dict) -> None:
         """Return to a state from :meth:`save_state`; the next advance repeats bit for bit."""
         ws, n = self._ws, self._ws.n_real
         for k, values in state["arrays"].items():
             if values.shape != (n,):
-                raise ConfigError(f"state['arrays'][{k!r}] has shape {values.shape}: allowed is "
-                                  f"({n},), a state of this solver")
+                raise ConfigError(
+                    f"state['arrays'][{k!r}] has shape {values.shape}: allowed is ({n},), a state of this solver"
+                )
             getattr(ws, k)[:n] = values
         self.t = state["t"]
         self.steps = state["steps"]

@@ -1,5 +1,6 @@
 """Compiled kernels of the time step: its limits (:func:`time_step`) and the Runge–Kutta stage
 update (:func:`rk_stage`); array conventions in :mod:`fluid.core_kernels`."""
+
 from __future__ import annotations
 
 import math
@@ -37,8 +38,7 @@ def smallest_ratio(h: FloatArray, signal: FloatArray, first: int, last: int) -> 
 
 
 @njit(cache=True)
-def smallest_energy_ratio(e: FloatArray, dedt: FloatArray, first: int, last: int
-                          ) -> tuple[float, int]:
+def smallest_energy_ratio(e: FloatArray, dedt: FloatArray, first: int, last: int) -> tuple[float, int]:
     """``(min_i e_i / -de_i/dt, i)`` over the particles ``first .. last-1`` whose e falls."""
     best = math.inf
     at = -1
@@ -52,9 +52,16 @@ def smallest_energy_ratio(e: FloatArray, dedt: FloatArray, first: int, last: int
 
 
 @njit(cache=True)
-def step_limits_in(h: FloatArray, signal: FloatArray, force_signal: FloatArray,
-                   force_limited: bool, e: FloatArray, dedt: FloatArray, first: int, last: int
-                   ) -> tuple[float, int, float, int, float, int]:
+def step_limits_in(
+    h: FloatArray,
+    signal: FloatArray,
+    force_signal: FloatArray,
+    force_limited: bool,
+    e: FloatArray,
+    dedt: FloatArray,
+    first: int,
+    last: int,
+) -> tuple[float, int, float, int, float, int]:
     """The three ratios of :func:`time_step` over particles ``first .. last-1``:
     ``(cfl, i_cfl, force, i_force, energy, i_energy)`` (force ``(inf, -1)`` unless
     ``force_limited``)."""
@@ -67,9 +74,17 @@ def step_limits_in(h: FloatArray, signal: FloatArray, force_signal: FloatArray,
 
 
 @njit(cache=True)
-def step_from_limits(cfl: float, i_cfl: int, force: float, i_force: int, energy: float,
-                     i_energy: int, courant: float, force_factor: float, energy_factor: float
-                     ) -> tuple[float, int, int]:
+def step_from_limits(
+    cfl: float,
+    i_cfl: int,
+    force: float,
+    i_force: int,
+    energy: float,
+    i_energy: int,
+    courant: float,
+    force_factor: float,
+    energy_factor: float,
+) -> tuple[float, int, int]:
     """:func:`time_step`'s result from the smallest ratios."""
     dt, at, limit = courant * cfl, i_cfl, CFL_LIMIT
     if force_factor * force < dt:
@@ -80,9 +95,18 @@ def step_from_limits(cfl: float, i_cfl: int, force: float, i_force: int, energy:
 
 
 @njit(cache=True)
-def time_step(h: FloatArray, signal: FloatArray, force_signal: FloatArray, force_limited: bool,
-              e: FloatArray, dedt: FloatArray, n_real: int, courant: float, force_factor: float,
-              energy_factor: float) -> tuple[float, int, int]:
+def time_step(
+    h: FloatArray,
+    signal: FloatArray,
+    force_signal: FloatArray,
+    force_limited: bool,
+    e: FloatArray,
+    dedt: FloatArray,
+    n_real: int,
+    courant: float,
+    force_factor: float,
+    energy_factor: float,
+) -> tuple[float, int, int]:
     """Time step of the CFL condition (26), the force criterion and the energy-step criterion.
 
     dt = min(courant * min_i h_i / signal_i, force_factor * min_i h_i / force_signal_i,
@@ -98,9 +122,9 @@ def time_step(h: FloatArray, signal: FloatArray, force_signal: FloatArray, force
     smallest and which limit it is (:data:`CFL_LIMIT`, :data:`FORCE_LIMIT`, :data:`ENERGY_LIMIT`).
     """
     cfl, i_cfl, force, i_force, energy, i_energy = step_limits_in(
-        h, signal, force_signal, force_limited, e, dedt, 0, n_real)
-    return step_from_limits(cfl, i_cfl, force, i_force, energy, i_energy, courant, force_factor,
-                            energy_factor)
+        h, signal, force_signal, force_limited, e, dedt, 0, n_real
+    )
+    return step_from_limits(cfl, i_cfl, force, i_force, energy, i_energy, courant, force_factor, energy_factor)
 
 
 @njit(cache=True)
@@ -111,8 +135,7 @@ def cfl_step(h: FloatArray, signal: FloatArray, n_real: int, courant: float) -> 
 
 
 @njit(cache=True)
-def nearest_to_wall(x: FloatArray, v: FloatArray, n_real: int, wall_x: float, side: int
-                    ) -> tuple[int, float, float]:
+def nearest_to_wall(x: FloatArray, v: FloatArray, n_real: int, wall_x: float, side: int) -> tuple[int, float, float]:
     """``(i, gap, velocity)`` of the real particle nearest to wall ``side`` (0 = left): its
     distance into the gas (negative when beyond the wall) and its velocity towards the gas."""
     best = 0
@@ -126,12 +149,31 @@ def nearest_to_wall(x: FloatArray, v: FloatArray, n_real: int, wall_x: float, si
 
 
 @njit(cache=True)
-def rk_stage(alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArray, e0: FloatArray,
-             rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray, rho: FloatArray,
-             acc: FloatArray, dedt: FloatArray, drho: FloatArray, integrate_rho: bool,
-             save_start: bool, weight_dt: float, wall_force: FloatArray, wall_power: FloatArray,
-             wall_impulse: FloatArray, wall_work: FloatArray, check: bool, check_energy: bool
-             ) -> int:
+def rk_stage(
+    alpha: float,
+    beta_dt: float,
+    n: int,
+    x0: FloatArray,
+    v0: FloatArray,
+    e0: FloatArray,
+    rho0: FloatArray,
+    x: FloatArray,
+    v: FloatArray,
+    e: FloatArray,
+    rho: FloatArray,
+    acc: FloatArray,
+    dedt: FloatArray,
+    drho: FloatArray,
+    integrate_rho: bool,
+    save_start: bool,
+    weight_dt: float,
+    wall_force: FloatArray,
+    wall_power: FloatArray,
+    wall_impulse: FloatArray,
+    wall_work: FloatArray,
+    check: bool,
+    check_energy: bool,
+) -> int:
     """One Shu–Osher stage in place on (x, v, e[, rho]); dx/dt = v is eq. (23).
 
     With ``save_start`` (the first stage, which starts from U(n)) the state is first copied to
@@ -145,17 +187,52 @@ def rk_stage(alpha: float, beta_dt: float, n: int, x0: FloatArray, v0: FloatArra
     for side in range(2):
         wall_impulse[side] += weight_dt * wall_force[side]
         wall_work[side] += weight_dt * wall_power[side]
-    bad, bad_rho = rk_update(alpha, beta_dt, 0, n, x0, v0, e0, rho0, x, v, e, rho, acc, dedt,
-                             drho, integrate_rho, save_start, check, check_energy)
+    bad, bad_rho = rk_update(
+        alpha,
+        beta_dt,
+        0,
+        n,
+        x0,
+        v0,
+        e0,
+        rho0,
+        x,
+        v,
+        e,
+        rho,
+        acc,
+        dedt,
+        drho,
+        integrate_rho,
+        save_start,
+        check,
+        check_energy,
+    )
     return bad if bad >= 0 else bad_rho
 
 
 @njit(cache=True)
-def rk_update(alpha: float, beta_dt: float, first: int, last: int, x0: FloatArray, v0: FloatArray,
-              e0: FloatArray, rho0: FloatArray, x: FloatArray, v: FloatArray, e: FloatArray,
-              rho: FloatArray, acc: FloatArray, dedt: FloatArray, drho: FloatArray,
-              integrate_rho: bool, save_start: bool, check: bool, check_energy: bool
-              ) -> tuple[int, int]:
+def rk_update(
+    alpha: float,
+    beta_dt: float,
+    first: int,
+    last: int,
+    x0: FloatArray,
+    v0: FloatArray,
+    e0: FloatArray,
+    rho0: FloatArray,
+    x: FloatArray,
+    v: FloatArray,
+    e: FloatArray,
+    rho: FloatArray,
+    acc: FloatArray,
+    dedt: FloatArray,
+    drho: FloatArray,
+    integrate_rho: bool,
+    save_start: bool,
+    check: bool,
+    check_energy: bool,
+) -> tuple[int, int]:
     """The particle loop of :func:`rk_stage` over ``first .. last-1``: ``(bad, bad_rho)``, the
     first particle whose x, v (or e) and the first whose integrated rho is not physical (-1 if
     none).  On views from 0: a loop from a variable start is not vectorised."""
@@ -172,8 +249,13 @@ def rk_update(alpha: float, beta_dt: float, first: int, last: int, x0: FloatArra
         x[i] = alpha * x0[i] + keep * x[i] + beta_dt * v[i]
         v[i] = alpha * v0[i] + keep * v[i] + beta_dt * acc[i]
         e[i] = alpha * e0[i] + keep * e[i] + beta_dt * dedt[i]
-        if check and bad < 0 and not (math.isfinite(x[i]) and math.isfinite(v[i]) and (
-                not check_energy or (e[i] > 0.0 and e[i] < math.inf))):
+        if (
+            check
+            and bad < 0
+            and not (
+                math.isfinite(x[i]) and math.isfinite(v[i]) and (not check_energy or (e[i] > 0.0 and e[i] < math.inf))
+            )
+        ):
             bad = first + i
     bad_rho = -1
     if integrate_rho:

@@ -3,6 +3,7 @@
 Used by :meth:`fluid.SPHSolver.advance` once per step, after the first stage's rates; ``failure``
 is the solver's message maker (:func:`fluid.failure.failure_message` with its state).
 """
+
 from __future__ import annotations
 
 import math
@@ -26,9 +27,16 @@ class FailureMessage(Protocol):
 LIMIT_NAMES = ("CFL condition (26)", "force criterion", "energy-step criterion")
 
 
-def wall_approach_limit(ws: Workspace, dt: float, limiting: int, limit: str,
-                        closing: Sequence[float], factor: float, t: float,
-                        failure: FailureMessage) -> tuple[float, int, str]:
+def wall_approach_limit(
+    ws: Workspace,
+    dt: float,
+    limiting: int,
+    limit: str,
+    closing: Sequence[float],
+    factor: float,
+    t: float,
+    failure: FailureMessage,
+) -> tuple[float, int, str]:
     """Limit the step so that no wall closes more than ``factor`` (the force criterion's,
     ``FluidConfig.force_step_factor``) of its gap to the nearest particle in one step, and stop
     when a particle is already at or beyond a wall.
@@ -42,24 +50,37 @@ def wall_approach_limit(ws: Workspace, dt: float, limiting: int, limit: str,
     for side in range(2):
         i, gap, speed = nearest_to_wall(ws.x, ws.v, ws.n_real, ws.wall_x[side], side)
         if gap <= 0.0:
-            raise SimulationError(failure(
-                f"impermeability lost: a particle is at or beyond the {SIDES[side]} wall", t, i))
+            raise SimulationError(
+                failure(f"impermeability lost: a particle is at or beyond the {SIDES[side]} wall", t, i)
+            )
         approach = closing[side] - speed
         if approach > 0.0 and factor * gap < dt * approach:
             dt, limiting, limit = factor * gap / approach, i, "wall's approach"
     return dt, limiting, limit
 
 
-def check_step(dt: float, smallest: float, initial_step: float, min_step_fraction: float,
-               t: float, limiting: int, limit: str, failure: FailureMessage) -> None:
+def check_step(
+    dt: float,
+    smallest: float,
+    initial_step: float,
+    min_step_fraction: float,
+    t: float,
+    limiting: int,
+    limit: str,
+    failure: FailureMessage,
+) -> None:
     """Stop on a time step that is not finite and positive, or has collapsed below ``smallest``
     (``min_step_fraction`` of the initial CFL step)."""
     by_energy = limit == LIMIT_NAMES[2]
     if not (dt > 0.0 and math.isfinite(dt)):
-        raise SimulationError(failure(f"time step {dt!r}: the state is no longer physical", t,
-                                      limiting, by_energy))
+        raise SimulationError(failure(f"time step {dt!r}: the state is no longer physical", t, limiting, by_energy))
     if dt < smallest:
-        raise SimulationError(failure(
-            f"time step collapse: dt = {dt:.4g} s by the {limit} is below min_step_fraction "
-            f"= {min_step_fraction:g} of the initial CFL step {initial_step:.4g} s", t, limiting,
-            by_energy))
+        raise SimulationError(
+            failure(
+                f"time step collapse: dt = {dt:.4g} s by the {limit} is below min_step_fraction "
+                f"= {min_step_fraction:g} of the initial CFL step {initial_step:.4g} s",
+                t,
+                limiting,
+                by_energy,
+            )
+        )

@@ -3,6 +3,7 @@
 One definition of each measure, so that this solver and a peer's output are compared like for
 like.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -17,8 +18,7 @@ def l1_error(values: npt.ArrayLike, exact: npt.ArrayLike) -> float:
     """
     q, q_exact = np.asarray(values, dtype=float), np.asarray(exact, dtype=float)
     if q.shape != q_exact.shape or q.size == 0:
-        raise ValueError(f"values shape {q.shape} and exact shape {q_exact.shape}: allowed are "
-                         "equal, non-empty shapes")
+        raise ValueError(f"values shape {q.shape} and exact shape {q_exact.shape}: allowed are equal, non-empty shapes")
     return float(np.mean(np.abs(q - q_exact)))
 
 
@@ -47,6 +47,5 @@ def plateau_value(x: npt.ArrayLike, values: npt.ArrayLike, x_from: float, x_to: 
     xs, qs = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
     inside = (xs >= min(x_from, x_to)) & (xs <= max(x_from, x_to))
     if not inside.any():
-        raise ValueError(f"[x_from, x_to] = [{x_from!r}, {x_to!r}]: allowed is an interval "
-                         "containing particles")
+        raise ValueError(f"[x_from, x_to] = [{x_from!r}, {x_to!r}]: allowed is an interval containing particles")
     return float(np.median(qs[inside]))

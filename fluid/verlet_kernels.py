@@ -1,5 +1,6 @@
 """Compiled kernels of the neighbour search reused from stage to stage (:mod:`fluid.verlet_list`
 explains the kept ranges and the checks)."""
+
 from __future__ import annotations
 
 from numba import njit
@@ -10,9 +11,17 @@ from .neighbour_kernels import gaussian_pair, pair_kernel, pair_smoothing_length
 
 
 @njit(cache=True)
-def count_ranges(x: FloatArray, h: FloatArray, order: IntArray, n_real: int, reach_factor: float,
-                 right_count: IntArray, left_count: IntArray, span: IntArray, end_ranks: IntArray
-                 ) -> int:
+def count_ranges(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    n_real: int,
+    reach_factor: float,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    end_ranks: IntArray,
+) -> int:
     """Neighbours of each rank within ``reach_factor * h_i`` on each side (contiguous ranks),
     the candidate span of each rank (a+1 .. a+span_a covers a's own right range and every b
     whose left range reaches a) and the end ranks of :func:`add_ghost_pairs`.  Returns the
@@ -49,11 +58,25 @@ def count_ranges(x: FloatArray, h: FloatArray, order: IntArray, n_real: int, rea
 
 
 @njit(cache=True)
-def select_real_pairs(x: FloatArray, h: FloatArray, order: IntArray, right_count: IntArray,
-                      left_count: IntArray, span: IntArray, n_real: int, support: float,
-                      pair_h_id: int, first: int, last: int, offset: int, write: bool,
-                      pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray, pair_hij: FloatArray
-                      ) -> int:
+def select_real_pairs(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    n_real: int,
+    support: float,
+    pair_h_id: int,
+    first: int,
+    last: int,
+    offset: int,
+    write: bool,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_hij: FloatArray,
+) -> int:
     """Check (i) and (ii) of :mod:`fluid.verlet_list` and select the candidates within support of
     the ranks ``first .. last-1``, in one pass; with ``write``, into the arrays from ``offset``.
 
@@ -98,11 +121,24 @@ def select_real_pairs(x: FloatArray, h: FloatArray, order: IntArray, right_count
 
 
 @njit(cache=True)
-def select_real_pairs_in_index_order(x: FloatArray, h: FloatArray, right_count: IntArray,
-                                     left_count: IntArray, span: IntArray, n_real: int,
-                                     support: float, pair_h_id: int, first: int, last: int,
-                                     offset: int, write: bool, pair_i: IntArray, pair_j: IntArray,
-                                     pair_dx: FloatArray, pair_hij: FloatArray) -> int:
+def select_real_pairs_in_index_order(
+    x: FloatArray,
+    h: FloatArray,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    n_real: int,
+    support: float,
+    pair_h_id: int,
+    first: int,
+    last: int,
+    offset: int,
+    write: bool,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_hij: FloatArray,
+) -> int:
     """:func:`select_real_pairs` when the order is the identity (rank = index), the usual case
     in 1D: the particles are placed in index order and do not overtake each other.  The same
     pairs in the same order, without the order lookups (measured 10 % faster).
@@ -136,8 +172,9 @@ def select_real_pairs_in_index_order(x: FloatArray, h: FloatArray, right_count: 
 
 
 @njit(cache=True)
-def pair_kernel_values(kernel_id: int, n_pairs: int, pair_dx: FloatArray, pair_w: FloatArray,
-                       pair_gw: FloatArray) -> None:
+def pair_kernel_values(
+    kernel_id: int, n_pairs: int, pair_dx: FloatArray, pair_w: FloatArray, pair_gw: FloatArray
+) -> None:
     """W and dW/dx_i of the selected pairs, whose h_ij the selection left in ``pair_w``.
 
     A loop of its own, without the selection's branches, so that successive kernel evaluations
@@ -154,8 +191,7 @@ def pair_kernel_values(kernel_id: int, n_pairs: int, pair_dx: FloatArray, pair_w
 
 
 @njit(cache=True, error_model="numpy")
-def kernel_values_of(kernel_id: int, dx: FloatArray, hij: FloatArray, w: FloatArray, gw: FloatArray
-                     ) -> None:
+def kernel_values_of(kernel_id: int, dx: FloatArray, hij: FloatArray, w: FloatArray, gw: FloatArray) -> None:
     """W and dW/dx_i of the pairs at ``dx`` with smoothing lengths ``hij`` into ``w``, ``gw``:
     :func:`pair_kernel_values` out of place, on equal-length views (views from 0, not ranges: a
     loop from a variable start measured 6x slower, not vectorised; and in place, where ``hij`` is
@@ -184,10 +220,23 @@ def first_rank_above(x: FloatArray, order: IntArray, n_real: int, value: float) 
 
 
 @njit(cache=True)
-def add_ghost_pairs(x: FloatArray, h: FloatArray, order: IntArray, end_ranks: IntArray,
-                    n_real: int, n_total: int, kernel_id: int, support: float, pair_h_id: int,
-                    count: int, pair_i: IntArray, pair_j: IntArray, pair_dx: FloatArray,
-                    pair_w: FloatArray, pair_gw: FloatArray) -> int:
+def add_ghost_pairs(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    end_ranks: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    support: float,
+    pair_h_id: int,
+    count: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_w: FloatArray,
+    pair_gw: FloatArray,
+) -> int:
     """Append the pairs of each ghost with the real particles within support, by rank.
 
     A pair is within support * h_ij <= support * max(h_ghost, h_real), so a real particle pairs
@@ -239,28 +288,89 @@ def add_ghost_pairs(x: FloatArray, h: FloatArray, order: IntArray, end_ranks: In
 
 
 @njit(cache=True)
-def pairs_from_kept_ranges(x: FloatArray, h: FloatArray, order: IntArray, in_index_order: bool,
-                           right_count: IntArray, left_count: IntArray, span: IntArray,
-                           end_ranks: IntArray, n_real: int, n_total: int, kernel_id: int,
-                           support: float, pair_h_id: int, pair_i: IntArray, pair_j: IntArray,
-                           pair_dx: FloatArray, pair_w: FloatArray, pair_gw: FloatArray
-                           ) -> tuple[bool, int]:
+def pairs_from_kept_ranges(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    in_index_order: bool,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    end_ranks: IntArray,
+    n_real: int,
+    n_total: int,
+    kernel_id: int,
+    support: float,
+    pair_h_id: int,
+    pair_i: IntArray,
+    pair_j: IntArray,
+    pair_dx: FloatArray,
+    pair_w: FloatArray,
+    pair_gw: FloatArray,
+) -> tuple[bool, int]:
     """A stage's whole pair list in one compiled call (each call costs ~1 us of dispatch).
 
     Returns ``(False, 0)`` if the kept ranges no longer hold (a search is needed), else
     ``(True, count)`` with ``count = -(needed)`` when the pair arrays are too short.
     """
     if in_index_order:
-        n = select_real_pairs_in_index_order(x, h, right_count, left_count, span, n_real,
-                                             support, pair_h_id, 0, n_real, 0, True, pair_i,
-                                             pair_j, pair_dx, pair_w)
+        n = select_real_pairs_in_index_order(
+            x,
+            h,
+            right_count,
+            left_count,
+            span,
+            n_real,
+            support,
+            pair_h_id,
+            0,
+            n_real,
+            0,
+            True,
+            pair_i,
+            pair_j,
+            pair_dx,
+            pair_w,
+        )
     else:
-        n = select_real_pairs(x, h, order, right_count, left_count, span, n_real, support,
-                              pair_h_id, 0, n_real, 0, True, pair_i, pair_j, pair_dx, pair_w)
+        n = select_real_pairs(
+            x,
+            h,
+            order,
+            right_count,
+            left_count,
+            span,
+            n_real,
+            support,
+            pair_h_id,
+            0,
+            n_real,
+            0,
+            True,
+            pair_i,
+            pair_j,
+            pair_dx,
+            pair_w,
+        )
     if n < 0:
         return False, 0
     if n > pair_i.shape[0]:
         return True, -n
     pair_kernel_values(kernel_id, n, pair_dx, pair_w, pair_gw)
-    return True, add_ghost_pairs(x, h, order, end_ranks, n_real, n_total, kernel_id, support,
-                                 pair_h_id, n, pair_i, pair_j, pair_dx, pair_w, pair_gw)
+    return True, add_ghost_pairs(
+        x,
+        h,
+        order,
+        end_ranks,
+        n_real,
+        n_total,
+        kernel_id,
+        support,
+        pair_h_id,
+        n,
+        pair_i,
+        pair_j,
+        pair_dx,
+        pair_w,
+        pair_gw,
+    )

@@ -25,6 +25,7 @@ repeats bit for bit.  Ghosts are made anew every stage, so their pairs are searc
 among the few real particles that can reach them
 (:func:`fluid.verlet_kernels.add_ghost_pairs`).
 """
+
 from __future__ import annotations
 
 import math
@@ -77,8 +78,7 @@ class VerletPairList(PairList):
         self.chunk_ranks = np.array([0, n_real], dtype=np.int64)
         self.chunk_pairs = np.zeros(2, dtype=np.int64)
         self.chunk_candidates = np.zeros(2, dtype=np.int64)
-        self.scratch = (np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64), np.empty(0),
-                        np.empty(0))
+        self.scratch = (np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64), np.empty(0), np.empty(0))
         self.order = np.arange(n_real, dtype=np.int64)
         self.in_index_order = True
         self.right_count = np.zeros(n_real, dtype=np.int64)
@@ -100,13 +100,14 @@ class VerletPairList(PairList):
         hmin = float(h[:n_real].min())
         self.order[:] = compiled.sort_by_position(x, n_real, support * hmin)
         self.in_index_order = bool(np.array_equal(self.order, np.arange(n_real)))
-        self.n_cand = compiled.count_ranges(x, h, self.order, n_real, self.skin * support,
-                                            self.right_count, self.left_count, self.span,
-                                            self.end_ranks)
+        self.n_cand = compiled.count_ranges(
+            x, h, self.order, n_real, self.skin * support, self.right_count, self.left_count, self.span, self.end_ranks
+        )
         self.searches += 1
         self._kept = True
         if self.threads > 1:
             from .parallel import chunk_count  # noqa: PLC0415 - imports numba
+
             n_chunks = chunk_count(n_real, self.threads, int(self.span.max()))
             self.chunk_ranks = np.linspace(0, n_real, n_chunks + 1).astype(np.int64)
             self.chunk_pairs = np.zeros(n_chunks + 1, dtype=np.int64)
@@ -114,25 +115,67 @@ class VerletPairList(PairList):
             self.chunk_candidates = np.concatenate(([0], np.cumsum(self.span)))[self.chunk_ranks]
             if self.scratch[0].size < self.n_cand:
                 size = int(1.25 * self.n_cand) + 16
-                self.scratch = (np.empty(size, dtype=np.int64), np.empty(size, dtype=np.int64),
-                                np.empty(size), np.empty(size))
+                self.scratch = (
+                    np.empty(size, dtype=np.int64),
+                    np.empty(size, dtype=np.int64),
+                    np.empty(size),
+                    np.empty(size),
+                )
 
-    def _pairs(self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float,
-               pair_h_id: int) -> tuple[bool, int]:
+    def _pairs(
+        self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float, pair_h_id: int
+    ) -> tuple[bool, int]:
         if self.threads > 1:
             from .parallel_kernels import pairs_from_kept_ranges  # noqa: PLC0415 - numba
-            return pairs_from_kept_ranges(
-                x, h, self.order, self.in_index_order, self.right_count, self.left_count,
-                self.span, self.end_ranks, n_real, n_total, kernel_id, support, pair_h_id,
-                self.chunk_ranks, self.chunk_candidates, self.chunk_pairs, *self.scratch, self.i,
-                self.j, self.dx, self.w, self.gw)
-        return compiled.pairs_from_kept_ranges(
-            x, h, self.order, self.in_index_order, self.right_count, self.left_count, self.span,
-            self.end_ranks, n_real, n_total, kernel_id, support, pair_h_id, self.i, self.j, self.dx,
-            self.w, self.gw)
 
-    def build(self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float,
-              pair_h_id: int) -> int:
+            return pairs_from_kept_ranges(
+                x,
+                h,
+                self.order,
+                self.in_index_order,
+                self.right_count,
+                self.left_count,
+                self.span,
+                self.end_ranks,
+                n_real,
+                n_total,
+                kernel_id,
+                support,
+                pair_h_id,
+                self.chunk_ranks,
+                self.chunk_candidates,
+                self.chunk_pairs,
+                *self.scratch,
+                self.i,
+                self.j,
+                self.dx,
+                self.w,
+                self.gw,
+            )
+        return compiled.pairs_from_kept_ranges(
+            x,
+            h,
+            self.order,
+            self.in_index_order,
+            self.right_count,
+            self.left_count,
+            self.span,
+            self.end_ranks,
+            n_real,
+            n_total,
+            kernel_id,
+            support,
+            pair_h_id,
+            self.i,
+            self.j,
+            self.dx,
+            self.w,
+            self.gw,
+        )
+
+    def build(
+        self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float, pair_h_id: int
+    ) -> int:
         """Pairs within support of the first ``n_total`` particles (reals first); their number."""
         args = (x, h, n_total, n_real, kernel_id, support, pair_h_id)
         held, n = self._pairs(*args) if self._kept else (False, 0)

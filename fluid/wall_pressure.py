@@ -40,6 +40,7 @@ pressure-ratio shock reflected from a wall at rest (exact reflected pressure 3.6
 ``ghost_pressure`` and ``wall_force`` 3.681e6 Pa, ``mls_limited`` 4.32e6 (+17 %), ``mls`` 4.76e6
 (+29 %, and -1.2e5 Pa as the shock arrives).
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
@@ -61,8 +62,11 @@ def __getattr__(name: str) -> Any:
 
 def mls_value(ws: Workspace, side: int, limited: bool) -> float:
     """The linear MLS fit of the real particles' pressure at wall ``side``."""
-    return float(compiled.wall_interpolation(ws.p, ws.x, ws.m, ws.rho, ws.h, ws.n_real,
-                                             ws.wall_x[side], ws.kernel_id, ws.support, limited))
+    return float(
+        compiled.wall_interpolation(
+            ws.p, ws.x, ws.m, ws.rho, ws.h, ws.n_real, ws.wall_x[side], ws.kernel_id, ws.support, limited
+        )
+    )
 
 
 class WallPressure:
@@ -105,8 +109,9 @@ class GhostPressure(WallPressure):
 
     def _push(self, ws: Workspace, side: int) -> tuple[float, float]:
         pairs = ws.pairs
-        return compiled.ghost_pressure_push(ws.m, ws.rho, ws.p_over_rho2, ws.n_real, pairs.j,
-                                            pairs.i, pairs.gw, pairs.count, ws.ghost_side, side)
+        return compiled.ghost_pressure_push(
+            ws.m, ws.rho, ws.p_over_rho2, ws.n_real, pairs.j, pairs.i, pairs.gw, pairs.count, ws.ghost_side, side
+        )
 
     def value(self, ws: Workspace, side: int) -> float:
         if not self.has_ghosts[side]:
@@ -141,5 +146,9 @@ class LimitedMlsPressure(MlsPressure):
     LIMITED = True
 
 
-WALL_PRESSURES = {"ghost_pressure": GhostPressure, "wall_force": WallForcePressure,
-                  "mls_limited": LimitedMlsPressure, "mls": MlsPressure}
+WALL_PRESSURES = {
+    "ghost_pressure": GhostPressure,
+    "wall_force": WallForcePressure,
+    "mls_limited": LimitedMlsPressure,
+    "mls": MlsPressure,
+}

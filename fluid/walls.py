@@ -1,4 +1,5 @@
 """Wall motion over an advance interval: the small value :class:`WallPath`."""
+
 from __future__ import annotations
 
 import math
@@ -28,8 +29,7 @@ class WallPath:
     def __post_init__(self) -> None:
         for name in ("t0", "t1", "x0", "x1", "v0", "v1"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not math.isfinite(value):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ConfigError(f"WallPath.{name} = {value!r}: allowed is a finite number")
         if not self.t1 >= self.t0:
             raise ConfigError(f"WallPath.t1 = {self.t1!r}: allowed is a number >= t0 = {self.t0!r}")
@@ -73,8 +73,11 @@ class WallPath:
             return self.x0 + s * (self.x1 - self.x0), self.v0 + s * (self.v1 - self.v0)
         s2, s3 = s * s, s * s * s
         dx = self.x1 - self.x0
-        x = ((2 * s3 - 3 * s2 + 1) * self.x0 + (s3 - 2 * s2 + s) * span * self.v0
-             + (-2 * s3 + 3 * s2) * self.x1 + (s3 - s2) * span * self.v1)
-        v = ((6 * s - 6 * s2) * dx / span + (3 * s2 - 4 * s + 1) * self.v0
-             + (3 * s2 - 2 * s) * self.v1)
+        x = (
+            (2 * s3 - 3 * s2 + 1) * self.x0
+            + (s3 - 2 * s2 + s) * span * self.v0
+            + (-2 * s3 + 3 * s2) * self.x1
+            + (s3 - s2) * span * self.v1
+        )
+        v = (6 * s - 6 * s2) * dx / span + (3 * s2 - 4 * s + 1) * self.v0 + (3 * s2 - 2 * s) * self.v1
         return x, v

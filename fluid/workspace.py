@@ -1,5 +1,6 @@
 """The arrays the compiled kernels share (:class:`Workspace`) and the facts of the initial
 particle set that effects derive their parameters from (:class:`InitialSetup`)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -12,8 +13,23 @@ from .arrays import BoolArray, FloatArray, IntArray
 from .verlet_list import VerletPairList
 
 #: the per-particle float fields, real particles and ghosts alike (:meth:`Workspace._allocate`)
-PARTICLE_FIELDS = ("x", "v", "e", "rho", "h", "m", "p", "c", "signal", "force_signal", "acc",
-                   "dedt", "drho", "scratch", "p_over_rho2")
+PARTICLE_FIELDS = (
+    "x",
+    "v",
+    "e",
+    "rho",
+    "h",
+    "m",
+    "p",
+    "c",
+    "signal",
+    "force_signal",
+    "acc",
+    "dedt",
+    "drho",
+    "scratch",
+    "p_over_rho2",
+)
 #: the fields a growing ghost capacity keeps for the real particles (the rest are recomputed)
 KEPT_FIELDS = ("x", "v", "e", "rho", "h", "m")
 
@@ -93,9 +109,24 @@ class Workspace:
 
     def make_ghosts(self, kernel: Callable[..., int]) -> None:
         """Run a ghost-making kernel, growing the ghost capacity when it asks for more."""
-        args = lambda: (self.x, self.v, self.m, self.e, self.h, self.rho, self.n_real,  # noqa: E731
-                        self.wall_x, self.wall_v, self.wall_active, self.ghost_reach,
-                        self.ghost_src, self.ghost_side)
+
+        def args() -> tuple:  # read again after a reallocation
+            return (
+                self.x,
+                self.v,
+                self.m,
+                self.e,
+                self.h,
+                self.rho,
+                self.n_real,
+                self.wall_x,
+                self.wall_v,
+                self.wall_active,
+                self.ghost_reach,
+                self.ghost_src,
+                self.ghost_side,
+            )
+
         n = kernel(*args())
         if n < 0:
             self._allocate(int(1.5 * -n) + 8)

@@ -10,6 +10,7 @@
 Interfaces and capabilities are tables in :mod:`fmus.specs`; :func:`ensure_fmu` returns an
 up-to-date FMU, building it when its sources changed.
 """
+
 from .build import FMU_NAMES, build_all, default_build_dir, ensure_fmu
 from .specs import SPECS
 

@@ -15,6 +15,7 @@ Outputs are valid from fmi2EnterInitializationMode on (:class:`OutputsInInitiali
 may read them in initialization mode, after setting parameters and inputs there (libcosim does, to
 settle its connections before the first step).
 """
+
 from __future__ import annotations
 
 import functools
@@ -48,12 +49,14 @@ def register_interface(slave, spec: FmuSpec) -> None:
     for var in spec.variables:
         if not hasattr(slave, var.name):
             setattr(slave, var.name, var.start if var.start is not None else _zero(var.type))
-        slave.register_variable(_VARIABLE_TYPES[var.type](
-            var.name,
-            causality=getattr(Fmi2Causality, var.causality),
-            variability=getattr(Fmi2Variability, var.variability),
-            description=var.description or None,
-        ))
+        slave.register_variable(
+            _VARIABLE_TYPES[var.type](
+                var.name,
+                causality=getattr(Fmi2Causality, var.causality),
+                variability=getattr(Fmi2Variability, var.variability),
+                description=var.description or None,
+            )
+        )
 
 
 def _zero(type_name: str):
@@ -93,8 +96,11 @@ def fmi_call(failed=None):
                 _log(self, f"{self.modelName}: {method.__name__}: {exc}", Fmi2Status.error)
             except BaseException:  # noqa: BLE001 - nothing may reach pythonfmu (see module docstring),
                 # KeyboardInterrupt included: a Python signal handler that raises runs inside FMU code
-                _log(self, f"{self.modelName}: {method.__name__} failed unexpectedly:\n{traceback.format_exc()}",
-                     Fmi2Status.fatal)
+                _log(
+                    self,
+                    f"{self.modelName}: {method.__name__} failed unexpectedly:\n{traceback.format_exc()}",
+                    Fmi2Status.fatal,
+                )
             return failed
 
         return wrapper
@@ -167,8 +173,13 @@ class ComponentCosts:
         if solver is None:
             return "{}"
         d = solver.diagnostics()
-        return json.dumps({key: {k: v for k, v in added(d[key], self._cost_offset[key]).items() if v}
-                           for key in ("evaluations", "seconds")}, sort_keys=True)
+        return json.dumps(
+            {
+                key: {k: v for k, v in added(d[key], self._cost_offset[key]).items() if v}
+                for key in ("evaluations", "seconds")
+            },
+            sort_keys=True,
+        )
 
     @component_costs.setter
     def component_costs(self, value):
@@ -183,8 +194,7 @@ class ComponentCosts:
         """Before restoring ``saved_solver_state``: keep the work done since it was saved."""
         now = self._solver.diagnostics()
         for key in ("evaluations", "seconds"):
-            self._cost_offset[key] = added(self._cost_offset[key],
-                                           subtracted(now[key], saved_solver_state[key]))
+            self._cost_offset[key] = added(self._cost_offset[key], subtracted(now[key], saved_solver_state[key]))
 
 
 def added(a: dict, b: dict) -> dict:
@@ -208,17 +218,22 @@ def step_call(slave, name: str, current_time: float, step_size: float, tolerance
     return wall_end, solver.t, current_time + step_size - slave._start_time
 
 
-def check_step_call(slave, name: str, now: float, current_time: float, step_size: float,
-                    tolerance: float) -> None:
+def check_step_call(slave, name: str, now: float, current_time: float, step_size: float, tolerance: float) -> None:
     """Reject a doStep with a step size that is not > 0 and finite, or a communication point
     other than the FMU's time ``now`` (relative ``tolerance``)."""
     if not (step_size > 0.0 and math.isfinite(step_size)):
-        reject(slave, f"{name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
-                      "allowed values are > 0 and finite")
+        reject(
+            slave,
+            f"{name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
+            "allowed values are > 0 and finite",
+        )
     if abs(current_time - now) > tolerance * max(abs(now), step_size):
-        reject(slave, f"{name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
-                      f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
-                      "step from another time")
+        reject(
+            slave,
+            f"{name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
+            f"allowed: the FMU is at t = {now!r}; restore a saved state (fmi2SetFMUstate) to "
+            "step from another time",
+        )
 
 
 def checked_wall_inputs(slave, where: str) -> tuple:
@@ -237,8 +252,11 @@ def configured(slave, spec: FmuSpec, config_class, name: str, call: str):
     try:
         mapping = json.loads(slave.config)
     except json.JSONDecodeError as exc:
-        reject(slave, f"{spec.name}: {call}: parameter config = {slave.config!r} is not allowed: "
-                      f"allowed is a JSON object for {name}.from_mapping ({exc})")
+        reject(
+            slave,
+            f"{spec.name}: {call}: parameter config = {slave.config!r} is not allowed: "
+            f"allowed is a JSON object for {name}.from_mapping ({exc})",
+        )
     return config_class.from_mapping(mapping)
 
 

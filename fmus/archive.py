@@ -1,4 +1,5 @@
 """Reproducible FMU archives: same entries, same bytes."""
+
 from __future__ import annotations
 
 import os

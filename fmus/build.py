@@ -27,6 +27,7 @@ tables, the shim, pythonfmu's version and files, fmpy's FMI headers, the C compi
 The same sources give the same bytes: the model description carries no date, zip entries have
 fixed timestamps and order, and the C code is compiled without debug information.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -60,8 +61,16 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 BUILD_DIR_ENV = "FSI_FMI_BUILD_DIR"
 FMU_NAMES = ("fsi_structure", "fsi_fluid", "fsi_planar_fluid", "c_structure", "c_structure3")
 
-_BUILD_CODE = ("build.py", "archive.py", "native.py", "c_header.py", "model_description.py",
-               "model_description3.py", "interface.py", "specs.py")
+_BUILD_CODE = (
+    "build.py",
+    "archive.py",
+    "native.py",
+    "c_header.py",
+    "model_description.py",
+    "model_description3.py",
+    "interface.py",
+    "specs.py",
+)
 _SHIM_SOURCE = "c_shim/pythonfmu_shim.c"
 #: the C structure FMUs: their FMI layer (the main file) over the shared model core
 _C_STRUCTURE_SOURCES = {"c_structure": "c_structure/fmi2.c", "c_structure3": "c_structure/fmi3.c"}
@@ -172,15 +181,17 @@ def install_shim(entries: dict[str, bytes], model_identifier: str) -> dict[str, 
     platform_dir = f"binaries/{fmi_platform()}"
     pythonfmu_binary = entries.get(f"{platform_dir}/{model_identifier}.so")
     if pythonfmu_binary is None:
-        raise RuntimeError(f"pythonfmu built no {platform_dir}/{model_identifier}.so: is modelName "
-                           f"{model_identifier!r}?")
+        raise RuntimeError(
+            f"pythonfmu built no {platform_dir}/{model_identifier}.so: is modelName {model_identifier!r}?"
+        )
     # binaries for other platforms would run without the shim: leave them out rather than ship
     # an FMU that behaves differently there
     entries = {n: c for n, c in entries.items() if not n.startswith("binaries/")}
     entries["resources/pythonfmu-export.so"] = pythonfmu_binary
     shim_source = (PACKAGE_DIR / _SHIM_SOURCE).read_bytes()
     entries[f"{platform_dir}/{model_identifier}.so"] = compile_shared_library(
-        {"pythonfmu_shim.c": shim_source}, "pythonfmu_shim.c", libraries=("dl",))
+        {"pythonfmu_shim.c": shim_source}, "pythonfmu_shim.c", libraries=("dl",)
+    )
     return entries
 
 
@@ -199,8 +210,7 @@ def _isolated_import(module_name: str):
 
 def build_structure_fmu(out_dir: Path) -> Path:
     """``fsi_structure.fmu``: :mod:`fmus.structure_fmu` (HHT-α, paper §4)."""
-    return build_python_fmu(PACKAGE_DIR / "structure_fmu.py", out_dir, specs.STRUCTURE,
-                            content_hash("fsi_structure"))
+    return build_python_fmu(PACKAGE_DIR / "structure_fmu.py", out_dir, specs.STRUCTURE, content_hash("fsi_structure"))
 
 
 def build_fluid_fmu(out_dir: Path) -> Path:
@@ -210,8 +220,9 @@ def build_fluid_fmu(out_dir: Path) -> Path:
 
 def build_planar_fluid_fmu(out_dir: Path) -> Path:
     """``fsi_planar_fluid.fmu``: :mod:`fmus.planar_fluid_fmu` (planar SPH, :mod:`fluid.planar`)."""
-    return build_python_fmu(PACKAGE_DIR / "planar_fluid_fmu.py", out_dir, specs.PLANAR_FLUID,
-                            content_hash("fsi_planar_fluid"))
+    return build_python_fmu(
+        PACKAGE_DIR / "planar_fluid_fmu.py", out_dir, specs.PLANAR_FLUID, content_hash("fsi_planar_fluid")
+    )
 
 
 def build_c_structure_fmu(out_dir: Path) -> Path:

@@ -1,5 +1,6 @@
 """The C header with value references, start values and bounds of a C FMU, written from its
 :class:`~fmus.interface.FmuSpec` — the same table its ``modelDescription.xml`` comes from."""
+
 from __future__ import annotations
 
 import re

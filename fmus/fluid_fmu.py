@@ -34,6 +34,7 @@ State saving is complete: :meth:`fluid.SPHSolver.save_state` (particle arrays, t
 state and works), the wall inputs of the last communication point, the snapshots taken so far and
 every variable's value.
 """
+
 from __future__ import annotations
 
 from pythonfmu import Fmi2Slave
@@ -87,9 +88,12 @@ class FsiFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
         self._solver_for_config("fmi2ExitInitializationMode")
         self._wall_start = checked_wall_inputs(self, where)
         if self._moving and self._wall_start[0] != 0.0:
-            self.log(f"{where}: wall_displacement = {self._wall_start[0]!r} at the start time: the wall "
-                     "starts at its configured position and reaches it over the first step",
-                     Fmi2Status.warning, "logStatusWarning")
+            self.log(
+                f"{where}: wall_displacement = {self._wall_start[0]!r} at the start time: the wall "
+                "starts at its configured position and reaches it over the first step",
+                Fmi2Status.warning,
+                "logStatusWarning",
+            )
         self._open_snapshots(where)
         self._publish()
 
@@ -98,8 +102,11 @@ class FsiFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
         config = configured(self, FLUID, FluidConfig, "fluid.FluidConfig", call)
         moving = [side for side in ("left", "right") if getattr(config, f"{side}_wall") == "moving"]
         if len(moving) > 1:
-            reject(self, f"{where}: parameter config has left_wall = right_wall = 'moving': allowed is at "
-                         "most one moving wall (the FMU has one pair of wall inputs)")
+            reject(
+                self,
+                f"{where}: parameter config has left_wall = right_wall = 'moving': allowed is at "
+                "most one moving wall (the FMU has one pair of wall inputs)",
+            )
         self._moving = bool(moving)
         self._side = moving[0] if moving else "left"
         self._solver = SPHSolver(config)
@@ -107,8 +114,7 @@ class FsiFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
 
     @fmi_call(failed=False)
     def do_step(self, current_time, step_size):
-        wall_end, t_start, t_end = step_call(self, FLUID.name, current_time, step_size,
-                                             TIME_TOLERANCE)
+        wall_end, t_start, t_end = step_call(self, FLUID.name, current_time, step_size, TIME_TOLERANCE)
         solver = self._solver
         path = None
         if self._moving:

@@ -11,6 +11,7 @@ flags.  The same object is used
 
 so that what an FMU does and what its model description claims cannot drift apart.
 """
+
 from __future__ import annotations
 
 import math

@@ -7,6 +7,7 @@ references, causalities, variabilities and start values: :func:`check_against_sp
 replaces the file by :func:`render`, which is deterministic: the GUID is derived from the sources'
 content hash and no date is written, so the same sources give the same bytes.
 """
+
 from __future__ import annotations
 
 import math
@@ -44,15 +45,18 @@ def _format_value(var: Variable, value) -> str:
 
 def render(spec: FmuSpec, guid: str, generation_tool: str) -> bytes:
     """The complete model description of ``spec`` as UTF-8 bytes."""
-    root = ET.Element("fmiModelDescription", {
-        "fmiVersion": "2.0",
-        "modelName": spec.name,
-        "guid": guid,
-        "description": spec.description,
-        "generationTool": generation_tool,
-        "variableNamingConvention": "structured",
-        "numberOfEventIndicators": "0",
-    })
+    root = ET.Element(
+        "fmiModelDescription",
+        {
+            "fmiVersion": "2.0",
+            "modelName": spec.name,
+            "guid": guid,
+            "description": spec.description,
+            "generationTool": generation_tool,
+            "variableNamingConvention": "structured",
+            "numberOfEventIndicators": "0",
+        },
+    )
     flags = {"modelIdentifier": spec.name}
     for flag, value in spec.capabilities.items():
         flags[flag] = str(value).lower() if isinstance(value, bool) else str(value)

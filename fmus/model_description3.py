@@ -7,6 +7,7 @@ value reference. FMI 3.0 has no ``canInterpolateInputs``: a spec that declares i
 ``providesIntermediateUpdate="true"`` and ``intermediateUpdate="true"`` on its Real inputs (the
 importer sets them inside ``doStep``); FMI 2.0-only flags are left out.
 """
+
 from __future__ import annotations
 
 from xml.etree import ElementTree as ET
@@ -32,9 +33,17 @@ _TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String":
 
 def render3(spec: FmuSpec, token: str, generation_tool: str) -> bytes:
     """The complete FMI 3.0 model description of ``spec`` as UTF-8 bytes."""
-    root = ET.Element("fmiModelDescription", {
-        "fmiVersion": "3.0", "modelName": spec.name, "instantiationToken": token, "description": spec.description,
-        "generationTool": generation_tool, "variableNamingConvention": "structured"})
+    root = ET.Element(
+        "fmiModelDescription",
+        {
+            "fmiVersion": "3.0",
+            "modelName": spec.name,
+            "instantiationToken": token,
+            "description": spec.description,
+            "generationTool": generation_tool,
+            "variableNamingConvention": "structured",
+        },
+    )
     flags = {"modelIdentifier": spec.name}
     for flag, value in spec.capabilities.items():
         attribute = FMI3_FLAGS[flag]
@@ -46,21 +55,33 @@ def render3(spec: FmuSpec, token: str, generation_tool: str) -> bytes:
     if units:
         unit_defs = ET.SubElement(root, "UnitDefinitions")
         for unit in units:
-            ET.SubElement(ET.SubElement(unit_defs, "Unit", {"name": unit}), "BaseUnit",
-                          {k: str(e) for k, e in UNITS[unit].items()})
+            ET.SubElement(
+                ET.SubElement(unit_defs, "Unit", {"name": unit}),
+                "BaseUnit",
+                {k: str(e) for k, e in UNITS[unit].items()},
+            )
         type_defs = ET.SubElement(root, "TypeDefinitions")
         for unit in units:
-            ET.SubElement(type_defs, "Float64Type", {"name": QUANTITIES[unit], "quantity": QUANTITIES[unit],
-                                                     "unit": unit})
+            ET.SubElement(
+                type_defs, "Float64Type", {"name": QUANTITIES[unit], "quantity": QUANTITIES[unit], "unit": unit}
+            )
     categories = ET.SubElement(root, "LogCategories")
     for name, text in LOG_CATEGORIES.items():
         ET.SubElement(categories, "Category", {"name": name, "description": text.replace("fmi2", "fmi3")})
 
     interpolates = bool(spec.capabilities.get("canInterpolateInputs"))
     variables = ET.SubElement(root, "ModelVariables")
-    ET.SubElement(variables, "Float64", {"name": "time", "valueReference": str(len(spec.variables)),
-                                         "causality": "independent", "variability": "continuous",
-                                         "description": "Simulation time"})
+    ET.SubElement(
+        variables,
+        "Float64",
+        {
+            "name": "time",
+            "valueReference": str(len(spec.variables)),
+            "causality": "independent",
+            "variability": "continuous",
+            "description": "Simulation time",
+        },
+    )
     for vr, var in enumerate(spec.variables):
         attrs = {"name": var.name, "valueReference": str(vr)}
         if var.description:

@@ -1,4 +1,5 @@
 """Compiling the FMUs' C code with the system C compiler against the FMI 2.0 and 3.0 headers that fmpy ships."""
+
 from __future__ import annotations
 
 import os
@@ -65,8 +66,9 @@ def sanitizer() -> str:
     """
     name = os.environ.get(SANITIZE_ENV, "").strip()
     if name and name not in _SANITIZER_FLAGS:
-        raise RuntimeError(f"{SANITIZE_ENV} = {name!r} is not allowed: allowed values are "
-                           f"{', '.join(_SANITIZER_FLAGS)} or empty")
+        raise RuntimeError(
+            f"{SANITIZE_ENV} = {name!r} is not allowed: allowed values are {', '.join(_SANITIZER_FLAGS)} or empty"
+        )
     return name
 
 
@@ -93,10 +95,25 @@ def compile_shared_library(sources: Mapping[str, bytes], main: str, libraries: S
             (work / name).write_bytes(content)
         output = work / "out.so"
         command = [
-            c_compiler(), "-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra",
-            "-D_POSIX_C_SOURCE=200809L", f"-ffile-prefix-map={work}=.",
-            "-I", str(work), "-I", str(fmi2_headers_dir()), *_SANITIZER_FLAGS.get(sanitizer(), ()),
-            str(work / main), "-o", str(output), "-lm", *[f"-l{lib}" for lib in libraries],
+            c_compiler(),
+            "-std=c99",
+            "-O2",
+            "-fPIC",
+            "-shared",
+            "-Wall",
+            "-Wextra",
+            "-D_POSIX_C_SOURCE=200809L",
+            f"-ffile-prefix-map={work}=.",
+            "-I",
+            str(work),
+            "-I",
+            str(fmi2_headers_dir()),
+            *_SANITIZER_FLAGS.get(sanitizer(), ()),
+            str(work / main),
+            "-o",
+            str(output),
+            "-lm",
+            *[f"-l{lib}" for lib in libraries],
         ]
         result = subprocess.run(command, capture_output=True, text=True, cwd=work)
         if result.returncode != 0:

@@ -24,6 +24,7 @@ start time.  Snapshots as in :mod:`fmus.fluid_fmu` (:mod:`fmus.snapshots`), with
 the snapshots taken so far, every variable's value); the cost report ``component_costs`` counts rolled-back work, as in
 :mod:`fmus.fluid_fmu`.
 """
+
 from __future__ import annotations
 
 from pythonfmu import Fmi2Slave
@@ -79,18 +80,21 @@ class FsiPlanarFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slav
         config = configured(self, SPEC, PlanarConfig, "fluid.planar.PlanarConfig", call)
         moving = [w.name for w in config.walls if w.motion == "moving"]
         if len(moving) != 1:
-            reject(self, f"{SPEC.name}: {call}: parameter config has {len(moving)} moving walls {moving}: "
-                         "allowed is exactly one (the piston the wall inputs drive)")
+            reject(
+                self,
+                f"{SPEC.name}: {call}: parameter config has {len(moving)} moving walls {moving}: "
+                "allowed is exactly one (the piston the wall inputs drive)",
+            )
         self._piston = moving[0]
         self._solver = PlanarSolver(config)
 
     @fmi_call(failed=False)
     def do_step(self, current_time, step_size):
-        wall_end, t_start, t_end = step_call(self, SPEC.name, current_time, step_size,
-                                             TIME_TOLERANCE)
+        wall_end, t_start, t_end = step_call(self, SPEC.name, current_time, step_size, TIME_TOLERANCE)
         solver = self._solver
-        path = WALL_PATHS[self.wall_motion](t_start, t_end, self._wall_start[0], wall_end[0],
-                                             self._wall_start[1], wall_end[1])
+        path = WALL_PATHS[self.wall_motion](
+            t_start, t_end, self._wall_start[0], wall_end[0], self._wall_start[1], wall_end[1]
+        )
         try:
             for stop in self._stops_within(t_start, t_end):
                 solver.advance(stop, walls={self._piston: path})
@@ -123,10 +127,12 @@ class FsiPlanarFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slav
     # ------------------------------------------------------------------ state
     @fmi_call()
     def _get_fmu_state(self):
-        return {"variables": {name: getattr(self, name) for name in _STORED_VARIABLES},
-                "solver": None if self._solver is None else self._solver.save_state(),
-                "wall_start": self._wall_start,
-                "snapshots": dict(self._snapshots)}  # Snapshot objects are immutable: share them
+        return {
+            "variables": {name: getattr(self, name) for name in _STORED_VARIABLES},
+            "solver": None if self._solver is None else self._solver.save_state(),
+            "wall_start": self._wall_start,
+            "snapshots": dict(self._snapshots),
+        }  # Snapshot objects are immutable: share them
 
     @fmi_call()
     def _set_fmu_state(self, state):

@@ -18,6 +18,7 @@ repeated rewrites it, and restoring a state from before snapshot k marks it not 
 time NaN) until the run passes that time again — the file never holds duplicates or snapshots of
 an abandoned branch.
 """
+
 from __future__ import annotations
 
 import math
@@ -43,15 +44,16 @@ def parse_snapshot_times(text: str, start_time: float) -> tuple[float, ...]:
         Naming the parameter, the value and what is allowed: finite numbers, strictly
         increasing, none before the start time.
     """
-    allowed = (f"allowed values are finite numbers >= the start time {start_time!r}, strictly "
-               "increasing, separated by commas or spaces")
+    allowed = (
+        f"allowed values are finite numbers >= the start time {start_time!r}, strictly "
+        "increasing, separated by commas or spaces"
+    )
     tokens = text.replace(",", " ").split()
     try:
         times = tuple(float(t) for t in tokens)
     except ValueError:
         raise ValueError(f"parameter snapshot_times = {text!r} is not allowed: {allowed}") from None
-    if any(not math.isfinite(t) or t < start_time for t in times) or any(
-            b <= a for a, b in zip(times, times[1:])):
+    if any(not math.isfinite(t) or t < start_time for t in times) or any(b <= a for a, b in zip(times, times[1:])):
         raise ValueError(f"parameter snapshot_times = {text!r} is not allowed: {allowed}")
     return times
 
@@ -88,8 +90,14 @@ class SnapshotFile:
         The fields each snapshot holds and the FMU writing them (attribute ``fmu``).
     """
 
-    def __init__(self, path: str | Path, requested_times: Sequence[float], n_particles: int,
-                 fields: Sequence[str] = FIELDS, fmu: str = "fsi_fluid"):
+    def __init__(
+        self,
+        path: str | Path,
+        requested_times: Sequence[float],
+        n_particles: int,
+        fields: Sequence[str] = FIELDS,
+        fmu: str = "fsi_fluid",
+    ):
         import h5py
 
         self.path = Path(path)
@@ -97,13 +105,14 @@ class SnapshotFile:
         self.fields = tuple(fields)
         self._written: dict[int, Snapshot] = {}
         if self.path.parent and not self.path.parent.exists():
-            raise ValueError(f"parameter snapshot_file = {str(path)!r} is not allowed: its folder "
-                             f"{str(self.path.parent)!r} does not exist")
+            raise ValueError(
+                f"parameter snapshot_file = {str(path)!r} is not allowed: its folder "
+                f"{str(self.path.parent)!r} does not exist"
+            )
         k, n = len(self.requested_times), int(n_particles)
         self._file = h5py.File(self.path, "w")
         group = self._file.create_group("snapshots")
-        group.attrs.update({"fmu": fmu, "n_snapshots": k, "n_particles": n,
-                            "time_policy": "exact"})
+        group.attrs.update({"fmu": fmu, "n_snapshots": k, "n_particles": n, "time_policy": "exact"})
         group.create_dataset("requested_time", data=np.array(self.requested_times, dtype=float))
         group.create_dataset("time", data=np.full(k, np.nan))
         group.create_dataset("recorded", data=np.zeros(k, dtype=bool))
@@ -159,12 +168,14 @@ class SnapshotTaking:
     def _open_snapshots(self, where: str) -> None:
         self._snapshot_times = parse_snapshot_times(self.snapshot_times, self._start_time)
         if self._snapshot_times and not self.snapshot_file:
-            reject(self, f"{where}: parameter snapshot_file = '' is not allowed when snapshot_times is "
-                         "set: allowed is the path of the HDF5 file to write")
+            reject(
+                self,
+                f"{where}: parameter snapshot_file = '' is not allowed when snapshot_times is "
+                "set: allowed is the path of the HDF5 file to write",
+            )
         if self.snapshot_file:
             n = self._solver.fields()["x"].size
-            self._file = SnapshotFile(self.snapshot_file, self._snapshot_times, n, self.SNAPSHOT_FIELDS,
-                                      self.modelName)
+            self._file = SnapshotFile(self.snapshot_file, self._snapshot_times, n, self.SNAPSHOT_FIELDS, self.modelName)
         self._snapshots = {}
         self._take_due_snapshots()
 

@@ -27,6 +27,7 @@ variable's value, so restore-and-repeat is bit-identical.
 A Newton failure (nonlinear spring) makes ``doStep`` return fmi2Discard with the state unchanged
 at t_n, after a warning naming the step; invalid parameters or inputs return fmi2Error.
 """
+
 from __future__ import annotations
 
 import math
@@ -89,8 +90,9 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
             self._model = piston_model(self.mass, self.damping, self.stiffness)  # linear: no Newton
         else:
             self._model = CubicSpringModel(self.mass, self.damping, self.stiffness, self.stiffness_cubic)
-        self._stepper = HHTStepper(self._model, alpha=self.alpha, newton_tol=self.newton_tol,
-                                   newton_max_iter=self.newton_max_iter)
+        self._stepper = HHTStepper(
+            self._model, alpha=self.alpha, newton_tol=self.newton_tol, newton_max_iter=self.newton_max_iter
+        )
         force = self._checked_force(call)
         self._state = self._stepper.initial_state(self._start_time, self.x0, self.v0, force)
         self._force_start = force
@@ -102,17 +104,22 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
         if state is None or self._initializing:
             reject(self, f"{STRUCTURE.name}: fmi2DoStep before fmi2ExitInitializationMode")
         if not (step_size > 0.0 and math.isfinite(step_size)):
-            reject(self, f"{STRUCTURE.name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
-                         "allowed values are > 0 and finite")
+            reject(
+                self,
+                f"{STRUCTURE.name}: fmi2DoStep: communicationStepSize = {step_size!r} is not allowed: "
+                "allowed values are > 0 and finite",
+            )
         if abs(current_time - state.t) > TIME_TOLERANCE * max(abs(state.t), step_size):
-            reject(self, f"{STRUCTURE.name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
-                         f"allowed: the FMU is at t = {state.t!r}; restore a saved state (fmi2SetFMUstate) "
-                         "to step from another time")
+            reject(
+                self,
+                f"{STRUCTURE.name}: fmi2DoStep: currentCommunicationPoint = {current_time!r} is not "
+                f"allowed: the FMU is at t = {state.t!r}; restore a saved state (fmi2SetFMUstate) "
+                "to step from another time",
+            )
         force_end = self._checked_force("fmi2DoStep")
         force_start = self._force_start if self.force_interpolation == "linear" else force_end
         try:
-            new_state = self._stepper.advance(state, current_time + step_size, force_start, force_end,
-                                              self.max_step)
+            new_state = self._stepper.advance(state, current_time + step_size, force_start, force_end, self.max_step)
         except NewtonConvergenceError as exc:
             self.log(str(exc).replace("%", "%%"), Fmi2Status.warning, "logStatusWarning")
             return False  # fmi2Discard: the state stays at t_n
@@ -124,8 +131,9 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
     def _checked_force(self, where):
         force = float(self.force)
         if not math.isfinite(force):
-            reject(self, f"{STRUCTURE.name}: {where}: input force = {force!r} is not allowed: allowed values "
-                         "are finite")
+            reject(
+                self, f"{STRUCTURE.name}: {where}: input force = {force!r} is not allowed: allowed values are finite"
+            )
         return force
 
     def _publish(self, load):

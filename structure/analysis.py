@@ -46,14 +46,20 @@ def amplification_matrix(alpha: float, omega_dt: float) -> FloatArray:
     alpha, beta, gamma = hht_coefficients(alpha)
     omega2 = non_negative_scalar("omega_dt", omega_dt) ** 2
     denominator = 1.0 + (1.0 + alpha) * beta * omega2
-    return np.array(
-        [
-            [1.0 + alpha * beta * omega2, 1.0, 0.5 - beta],
-            [-gamma * omega2, 1.0 - (1.0 + alpha) * (gamma - beta) * omega2,
-             1.0 - gamma - (1.0 + alpha) * (0.5 * gamma - beta) * omega2],
-            [-omega2, -(1.0 + alpha) * omega2, -(1.0 + alpha) * (0.5 - beta) * omega2],
-        ]
-    ) / denominator
+    return (
+        np.array(
+            [
+                [1.0 + alpha * beta * omega2, 1.0, 0.5 - beta],
+                [
+                    -gamma * omega2,
+                    1.0 - (1.0 + alpha) * (gamma - beta) * omega2,
+                    1.0 - gamma - (1.0 + alpha) * (0.5 * gamma - beta) * omega2,
+                ],
+                [-omega2, -(1.0 + alpha) * omega2, -(1.0 + alpha) * (0.5 - beta) * omega2],
+            ]
+        )
+        / denominator
+    )
 
 
 def spectral_properties(alpha: float, omega_dt: float) -> SpectralProperties:

@@ -36,9 +36,7 @@ class NewtonConvergenceError(ArithmeticError):
         Why the iteration stopped (iteration limit, non-finite residual, singular tangent).
     """
 
-    def __init__(
-        self, t: float, dt: float, residual: float, tolerance: float, iterations: int, reason: str
-    ) -> None:
+    def __init__(self, t: float, dt: float, residual: float, tolerance: float, iterations: int, reason: str) -> None:
         self.t, self.dt = t, dt
         self.residual, self.tolerance = residual, tolerance
         self.iterations, self.reason = iterations, reason

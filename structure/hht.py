@@ -55,7 +55,9 @@ def hht_coefficients(alpha: float) -> tuple[float, float, float]:
     alpha = real_scalar("alpha", alpha)
     if not ALPHA_MIN <= alpha <= ALPHA_MAX:
         raise StructureInputError(
-            "alpha", alpha, "must lie in [-1/3, 0]: HHT-α is second-order accurate and unconditionally stable only there"
+            "alpha",
+            alpha,
+            "must lie in [-1/3, 0]: HHT-α is second-order accurate and unconditionally stable only there",
         )
     return alpha, (1.0 - alpha) ** 2 / 4.0, (1.0 - 2.0 * alpha) / 2.0
 
@@ -265,7 +267,8 @@ class HHTStepper:
         load_n = np.hstack((zero, zero, zero, eye, zero))
         load_np1 = np.hstack((zero, zero, zero, zero, eye))
         rhs = (
-            (1.0 + alpha) * load_np1 - alpha * load_n
+            (1.0 + alpha) * load_np1
+            - alpha * load_n
             + alpha * (K @ q_old + C @ v_old)
             - (1.0 + alpha) * (C @ v_pred + K @ q_pred)
         )
@@ -278,8 +281,15 @@ class HHTStepper:
         )
 
     def _linear_step(
-        self, x: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
-        load_n: FloatArray, load_np1: FloatArray, trace: Trace | None,
+        self,
+        x: FloatArray,
+        load_work: float,
+        damping_work: float,
+        t: float,
+        dt: float,
+        load_n: FloatArray,
+        load_np1: FloatArray,
+        trace: Trace | None,
     ) -> tuple[FloatArray, float, float]:
         n = self._n
         z = np.empty(5 * n)
@@ -292,8 +302,15 @@ class HHTStepper:
         return w[: 3 * n], load_work + float(dq @ w[4 * n : 5 * n]), damping_work + float(dq @ w[5 * n :])
 
     def _linear_step_one_dof(
-        self, x: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
-        load_n: float, load_np1: float, trace: Trace | None,
+        self,
+        x: FloatArray,
+        load_work: float,
+        damping_work: float,
+        t: float,
+        dt: float,
+        load_n: float,
+        load_np1: float,
+        trace: Trace | None,
     ) -> tuple[FloatArray, float, float]:
         # The same product as _linear_step with Python floats around it: about 2 µs less per step,
         # which matters at one call per communication step (see docs/explanation/structure.md).
@@ -322,8 +339,15 @@ class HHTStepper:
         return False
 
     def _newton_step(
-        self, x0: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
-        load_n: Load, load_np1: Load, trace: Trace | None,
+        self,
+        x0: FloatArray,
+        load_work: float,
+        damping_work: float,
+        t: float,
+        dt: float,
+        load_n: Load,
+        load_np1: Load,
+        trace: Trace | None,
     ) -> tuple[FloatArray, float, float]:
         n, alpha, beta, gamma = self._n, self.alpha, self.beta, self.gamma
         model, M = self.model, self._mass
@@ -367,10 +391,16 @@ class HHTStepper:
         damping_work += 0.5 * float(dq @ dissipative)
         return np.concatenate((q, v, a)), load_work, damping_work
 
-
     def _newton_step_one_dof(
-        self, x0: FloatArray, load_work: float, damping_work: float, t: float, dt: float,
-        load_n: float, load_np1: float, trace: Trace | None,
+        self,
+        x0: FloatArray,
+        load_work: float,
+        damping_work: float,
+        t: float,
+        dt: float,
+        load_n: float,
+        load_np1: float,
+        trace: Trace | None,
     ) -> tuple[FloatArray, float, float]:
         # _newton_step in Python floats for one DOF: same iteration, same scale, same errors.
         alpha, beta, gamma = self.alpha, self.beta, self.gamma

@@ -66,7 +66,9 @@ class StructuralModel:
         HHT-α's own acceleration a_n approximates q̈(t_n + αΔt), so it is only first-order accurate
         as q̈(t_n) when α < 0; this is second order wherever q and q̇ are.
         """
-        return np.linalg.solve(self._mass, np.asarray(load, dtype=float).reshape(self.n_dof) - self.internal_force(q, v))
+        return np.linalg.solve(
+            self._mass, np.asarray(load, dtype=float).reshape(self.n_dof) - self.internal_force(q, v)
+        )
 
     def internal_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         raise NotImplementedError
@@ -188,8 +190,12 @@ class CubicSpringModel(StructuralModel):
     def evaluate_one_dof(self, q: float, v: float) -> tuple[float, float, float, float]:
         """f, ∂f/∂q, ∂f/∂q̇ and the damping force at floats q, v."""
         damping_force = self.damping * v
-        return (self.stiffness + self.stiffness_cubic * q * q) * q + damping_force, \
-            self.stiffness + 3.0 * self.stiffness_cubic * q * q, self.damping, damping_force
+        return (
+            (self.stiffness + self.stiffness_cubic * q * q) * q + damping_force,
+            self.stiffness + 3.0 * self.stiffness_cubic * q * q,
+            self.damping,
+            damping_force,
+        )
 
     def damping_force(self, q: FloatArray, v: FloatArray) -> FloatArray:
         return self.damping * v
@@ -233,8 +239,12 @@ class CallableModel(StructuralModel):
         damping_force: Callable[[FloatArray, FloatArray], ArrayLike] | None = None,
     ) -> None:
         super().__init__(M)
-        for name, function in (("force", force), ("tangent", tangent), ("potential", potential),
-                               ("damping_force", damping_force)):
+        for name, function in (
+            ("force", force),
+            ("tangent", tangent),
+            ("potential", potential),
+            ("damping_force", damping_force),
+        ):
             if function is not None and not callable(function):
                 raise StructureInputError(name, repr(function), "must be a callable")
         self._force, self._tangent = force, tangent

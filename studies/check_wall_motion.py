@@ -9,6 +9,7 @@ that study's common time grid; run that study first.
 
     .venv/bin/python studies/check_wall_motion.py [STUDIES_RESULTS_FOLDER]
 """
+
 from __future__ import annotations
 
 import csv
@@ -38,12 +39,14 @@ def main(results=HERE / "results"):
     print("| wall_motion | H [s] | max abs(q - q_ref) [m] | RMS [m] |\n|---|---|---|---|")
     for motion in ("linear", "hermite"):
         for step in (6e-5, 3e-5, 1.5e-5, 7.5e-6):
-            scenario = load_scenario(HERE.parent / "scenarios" / "seed_piston.yaml",
-                                     [f"coupling.step={step}", "coupling.predictor=second_order"])
+            scenario = load_scenario(
+                HERE.parent / "scenarios" / "seed_piston.yaml",
+                [f"coupling.step={step}", "coupling.predictor=second_order"],
+            )
             run(scenario, out, overwrite=True, progress=False, extra_parameters={"fluid": {"wall_motion": motion}})
             data = read_results(out)
             e = np.interp(grid, data["interface/time"], data["interface/displacement"]) - q_ref
-            print(f"| {motion} | {step:g} | {np.max(np.abs(e)):.3e} | {np.sqrt(np.mean(e ** 2)):.3e} |", flush=True)
+            print(f"| {motion} | {step:g} | {np.max(np.abs(e)):.3e} | {np.sqrt(np.mean(e**2)):.3e} |", flush=True)
 
 
 if __name__ == "__main__":

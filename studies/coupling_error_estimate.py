@@ -20,6 +20,7 @@ Usage::
     python studies/coupling_error_estimate.py run [--workers 2] [--resume]
     python studies/coupling_error_estimate.py report          # tables and plot from the JSON
 """
+
 from __future__ import annotations
 
 import argparse
@@ -35,12 +36,18 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-RESULTS = Path(__file__).resolve().parent / "coupling_error" / "results.json"  #: every run's histories (not kept in git)
+RESULTS = (
+    Path(__file__).resolve().parent / "coupling_error" / "results.json"
+)  #: every run's histories (not kept in git)
 ERRORS = RESULTS.with_name("errors.json")  #: the figures of every run: estimates, measured errors, floors
 FIGURE = ROOT / "docs" / "figures" / "coupling_error_estimate.png"
 
-SUBCYCLED = ("coupling.strategy=subcycled", "coupling.predictor=second_order", "coupling.fluid_substeps=2",
-             "coupling.structure_substeps=2")
+SUBCYCLED = (
+    "coupling.strategy=subcycled",
+    "coupling.predictor=second_order",
+    "coupling.fluid_substeps=2",
+    "coupling.structure_substeps=2",
+)
 STRATEGIES = {
     "CSS, no predictor": ("coupling.strategy=serial_staggered", "coupling.predictor=none"),
     "CSS, 2nd-order predictor": ("coupling.strategy=serial_staggered", "coupling.predictor=second_order"),
@@ -52,8 +59,11 @@ STRATEGIES = {
 CASES = {
     "seed_piston": ("scenarios/seed_piston.yaml", ("end_time=0.01",), tuple(STRATEGIES)),
     "strong_shock": ("scenarios/hard/strong_shock.yaml", (), tuple(STRATEGIES)),
-    "hard_compression": ("scenarios/hard/hard_compression.yaml", ("end_time=6.0e-3",),
-                         ("CSS, 2nd-order predictor", "implicit, iqn-ils")),
+    "hard_compression": (
+        "scenarios/hard/hard_compression.yaml",
+        ("end_time=6.0e-3",),
+        ("CSS, 2nd-order predictor", "implicit, iqn-ils"),
+    ),
     "light_piston": ("scenarios/hard/light_piston.yaml", (), ("implicit, iqn-ils",)),
 }
 #: a case's own coupling steps, where those of STEPS do not suit it (the light piston's implicit
@@ -81,9 +91,11 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
     from cosim.master import run
     from cosim.results import read_results
     from cosim.scenario import load_scenario
+
     path, fixed, _ = CASES[case]
-    scenario = load_scenario(ROOT / path, list(fixed) + list(SAME_SOLVER_STEPS) + list(overrides)
-                             + ["output.snapshot_times=[]"])
+    scenario = load_scenario(
+        ROOT / path, list(fixed) + list(SAME_SOLVER_STEPS) + list(overrides) + ["output.snapshot_times=[]"]
+    )
     row = {"case": case, "strategy": label, "overrides": list(overrides), "H": scenario.timing.H}
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as scratch:
@@ -101,8 +113,11 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
     for key in ("displacement", "force"):
         if f"coupling_error/{key}" in res:
             row[f"estimated_{key}"] = res[f"coupling_error/{key}"].tolist()
-    print(f"{case:17s} {label:36s} H = {row['H']:.3g} s: {row['outcome']} in {row['cpu_wall_s']:.1f} s",
-          file=sys.stderr, flush=True)
+    print(
+        f"{case:17s} {label:36s} H = {row['H']:.3g} s: {row['outcome']} in {row['cpu_wall_s']:.1f} s",
+        file=sys.stderr,
+        flush=True,
+    )
     return row
 
 
@@ -111,10 +126,15 @@ def jobs() -> list[tuple]:
     for case, (_, _, labels) in CASES.items():
         out.append((case, "reference", REFERENCE + (f"coupling.step={REFERENCE_STEP!r}",)))
         floor = FLOOR_STRATEGY.get(case, "CSS, 2nd-order predictor")
-        out += [(case, f"floor: {floor}", STRATEGIES[floor] + (f"coupling.step={H!r}", FLOOR_COURANT))
-                for H in CASE_STEPS.get(case, STEPS)]
-        out += [(case, label, STRATEGIES[label] + (f"coupling.step={H!r}",)) for label in labels
-                for H in CASE_STEPS.get(case, STEPS)]
+        out += [
+            (case, f"floor: {floor}", STRATEGIES[floor] + (f"coupling.step={H!r}", FLOOR_COURANT))
+            for H in CASE_STEPS.get(case, STEPS)
+        ]
+        out += [
+            (case, label, STRATEGIES[label] + (f"coupling.step={H!r}",))
+            for label in labels
+            for H in CASE_STEPS.get(case, STEPS)
+        ]
     return out
 
 
@@ -141,8 +161,8 @@ def measured_errors(rows: list[dict]) -> list[dict]:
     runs = {(row["case"], row["strategy"], row["H"]): row for row in finished}
     floors = {}  # (case, H) -> how far halving the fluid's CFL number moves that run
     for (case, label, H), row in runs.items():
-        if label.startswith("floor: ") and (case, label[len("floor: "):], H) in runs:
-            floors[case, H] = row, runs[case, label[len("floor: "):], H]
+        if label.startswith("floor: ") and (case, label[len("floor: ") :], H) in runs:
+            floors[case, H] = row, runs[case, label[len("floor: ") :], H]
     out = []
     for row in finished:
         if row["strategy"] == "reference" or row["strategy"].startswith("floor") or row["case"] not in refs:
@@ -150,8 +170,13 @@ def measured_errors(rows: list[dict]) -> list[dict]:
         ref, estimate = refs[row["case"]], row["estimate"]
         if "max_displacement_m" not in estimate:
             continue
-        entry = {"case": row["case"], "strategy": row["strategy"], "H": row["H"], "cpu_wall_s": row["cpu_wall_s"],
-                 "max_abs_displacement": float(np.max(np.abs(row["displacement"])))}
+        entry = {
+            "case": row["case"],
+            "strategy": row["strategy"],
+            "H": row["H"],
+            "cpu_wall_s": row["cpu_wall_s"],
+            "max_abs_displacement": float(np.max(np.abs(row["displacement"]))),
+        }
         for key in ("displacement", "force"):
             measured = _difference(row, ref, key)
             estimated = np.asarray(row[f"estimated_{key}"])
@@ -160,7 +185,7 @@ def measured_errors(rows: list[dict]) -> list[dict]:
             entry[f"estimated_{key}"] = float(np.max(np.abs(estimated)))
             entry[f"measured_{key}"] = float(np.max(np.abs(measured)))
             entry[f"ratio_{key}"] = entry[f"estimated_{key}"] / entry[f"measured_{key}"]
-            entry[f"rms_ratio_{key}"] = float(np.sqrt(np.mean(estimated ** 2) / np.mean(measured ** 2)))
+            entry[f"rms_ratio_{key}"] = float(np.sqrt(np.mean(estimated**2) / np.mean(measured**2)))
             entry[f"floor_{key}"] = float(np.max(np.abs(floor))) if floor is not None else math.nan
             entry[f"measurable_{key}"] = bool(entry[f"measured_{key}"] >= ABOVE_FLOOR * entry[f"floor_{key}"])
         out.append(entry)
@@ -172,22 +197,28 @@ def _distribution(errors: list[dict], key: str, measurable_only: bool) -> str:
     if not ratios.size:
         return "no runs"
     inside = np.mean((ratios >= 1 / 3) & (ratios <= 3))
-    return (f"{ratios.size} runs: min {ratios.min():.3g}, median {np.median(ratios):.3g}, max {ratios.max():.3g}; "
-            f"within a factor 3: {inside:.0%}")
+    return (
+        f"{ratios.size} runs: min {ratios.min():.3g}, median {np.median(ratios):.3g}, max {ratios.max():.3g}; "
+        f"within a factor 3: {inside:.0%}"
+    )
 
 
 def report(rows: list[dict]) -> None:
     errors = measured_errors(rows)
     ERRORS.write_text(json.dumps(errors, indent=1))
-    print("| case | strategy | H [s] | estimated max displacement error [m] | measured [m] | ratio | "
-          "estimated max force error [N] | measured [N] | ratio | ratio of RMS force |")
+    print(
+        "| case | strategy | H [s] | estimated max displacement error [m] | measured [m] | ratio | "
+        "estimated max force error [N] | measured [N] | ratio | ratio of RMS force |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for e in errors:
         mark = {key: "" if e[f"measurable_{key}"] else " (floor)" for key in ("displacement", "force")}
-        print(f"| {e['case']} | {e['strategy']} | {e['H']:.3g} | {e['estimated_displacement']:.3g} | "
-              f"{e['measured_displacement']:.3g}{mark['displacement']} | {e['ratio_displacement']:.2f} | "
-              f"{e['estimated_force']:.3g} | {e['measured_force']:.3g}{mark['force']} | {e['ratio_force']:.2f} | "
-              f"{e['rms_ratio_force']:.2f} |")
+        print(
+            f"| {e['case']} | {e['strategy']} | {e['H']:.3g} | {e['estimated_displacement']:.3g} | "
+            f"{e['measured_displacement']:.3g}{mark['displacement']} | {e['ratio_displacement']:.2f} | "
+            f"{e['estimated_force']:.3g} | {e['measured_force']:.3g}{mark['force']} | {e['ratio_force']:.2f} | "
+            f"{e['rms_ratio_force']:.2f} |"
+        )
     print("\n| case | H [s] | floor: displacement [m] | floor: force [N] |")
     print("|---|---|---|---|")
     shown = set()
@@ -207,8 +238,10 @@ def report(rows: list[dict]) -> None:
 
 def plot(errors: list[dict]) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(1, 2, figsize=(11, 5))
     markers = dict(zip(STRATEGIES, "osD^v"))
     colours = dict(zip(CASES, ("C0", "C1", "C2", "C3")))
@@ -216,8 +249,9 @@ def plot(errors: list[dict]) -> None:
         values = [(e[f"measured_{name}"], e[f"estimated_{name}"]) for e in errors]
         for e, (x, y) in zip(errors, values):
             measurable = e[f"measurable_{name}"]
-            ax.loglog(x, y, markers[e["strategy"]], color=colours[e["case"]],
-                      mfc=colours[e["case"]] if measurable else "none")
+            ax.loglog(
+                x, y, markers[e["strategy"]], color=colours[e["case"]], mfc=colours[e["case"]] if measurable else "none"
+            )
             ax.annotate(f"{e['H'] * 1e6:.0f}", (x, y), textcoords="offset points", xytext=(4, 2), fontsize=6)
         low = min(min(v) for v in values) / 2
         high = max(max(v) for v in values) * 2
@@ -231,8 +265,14 @@ def plot(errors: list[dict]) -> None:
     handles = [plt.Line2D([], [], ls="", marker=markers[s], color="k", mfc="none", label=s) for s in STRATEGIES]
     handles += [plt.Line2D([], [], ls="", marker="s", color=c, label=case) for case, c in colours.items()]
     axes[0].legend(handles=handles + axes[0].get_legend_handles_labels()[0][:2], fontsize=7, loc="upper left")
-    fig.text(0.5, 0.01, f"labels: coupling step H in microseconds; filled: measured error above {ABOVE_FLOOR:g} x the "
-             "floor (the fluid's own time integration), hollow: at the floor", ha="center", fontsize=8)
+    fig.text(
+        0.5,
+        0.01,
+        f"labels: coupling step H in microseconds; filled: measured error above {ABOVE_FLOOR:g} x the "
+        "floor (the fluid's own time integration), hollow: at the floor",
+        ha="center",
+        fontsize=8,
+    )
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     FIGURE.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(FIGURE, dpi=130)
@@ -243,8 +283,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("what", choices=("run", "report"))
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--resume", action="store_true", help="keep the runs of the results file that are still "
-                                                              "wanted, make only the others")
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the runs of the results file that are still wanted, make only the others",
+    )
     args = parser.parse_args(argv)
     if args.what == "run":
         rows = run_all(args.workers, json.loads(RESULTS.read_text()) if args.resume and RESULTS.exists() else [])

@@ -1,4 +1,5 @@
 """Project-wide test hygiene."""
+
 import sys
 
 import pytest

@@ -7,6 +7,7 @@ fails while any part differs from what its function writes today.
     .venv/bin/python tools/regenerate_docs.py            # rewrite every generated part
     .venv/bin/python tools/regenerate_docs.py --check    # exit 1 and name the stale parts
 """
+
 from __future__ import annotations
 
 import argparse
@@ -21,11 +22,13 @@ BLOCK = re.compile(r"(<!-- generated: (?P<name>[\w.-]+) -->\n)(?P<body>.*?)(<!--
 
 def _scenario_reference() -> str:
     from cosim.scenario import reference_table
+
     return reference_table()
 
 
 def _study_reference() -> str:
     from cosim.study.schema import reference_table
+
     return reference_table()
 
 
@@ -35,20 +38,24 @@ def _cell(value) -> str:
 
 def _fmu_variables(name: str) -> str:
     from fmus.specs import SPECS
+
     rows = ["| variable | causality | type | unit | start | allowed | meaning |", "|---|---|---|---|---|---|---|"]
     for var in SPECS[name].variables:
         allowed = var.allowed() if var.causality in ("input", "parameter") else ""
         start = "" if var.causality == "output" else var.start
         if var.type == "String" and start is not None and len(str(start)) > 24:
             start = f"({len(str(start))} characters)"
-        rows.append(f"| `{var.name}` | {var.causality} | {var.type} | {_cell(var.unit)} | {_cell(start)} "
-                    f"| {_cell(allowed)} | {_cell(var.description)} |")
+        rows.append(
+            f"| `{var.name}` | {var.causality} | {var.type} | {_cell(var.unit)} | {_cell(start)} "
+            f"| {_cell(allowed)} | {_cell(var.description)} |"
+        )
     return "\n".join(rows)
 
 
 def _fmu_capabilities() -> str:
     from fmus.interface import CAPABILITY_FLAGS
     from fmus.specs import SPECS
+
     names = sorted(SPECS)
     rows = ["| flag | " + " | ".join(f"`{n}`" for n in names) + " |", "|---|" + "---|" * len(names)]
     for flag in CAPABILITY_FLAGS:
@@ -64,6 +71,7 @@ def _cli_reference() -> str:
     from unittest import mock
 
     from cosim.cli import build_parser
+
     with mock.patch.dict(os.environ, {"COLUMNS": "100"}):
         parser = build_parser()
     subparsers = next(a for a in parser._actions if a.choices and a.dest == "command")
@@ -76,8 +84,12 @@ def _cli_reference() -> str:
 
 #: the run whose file the results reference describes: the seed case, short and coarse, implicit
 #: (so the strategy's history is recorded) with one snapshot of the gas
-LAYOUT_RUN = {"end_time": 2.0e-4, "fluid.n_particles": 50, "coupling.strategy": "implicit",
-              "output.snapshot_times": [1.0e-4]}
+LAYOUT_RUN = {
+    "end_time": 2.0e-4,
+    "fluid.n_particles": 50,
+    "coupling.strategy": "implicit",
+    "output.snapshot_times": [1.0e-4],
+}
 
 
 def _dimensions(dataset) -> str:
@@ -98,6 +110,7 @@ def _results_layout() -> str:
     import h5py
 
     from cosim.api import simulate
+
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "layout.h5"
         simulate(ROOT / "scenarios" / "seed_piston.yaml", LAYOUT_RUN, output=out)
@@ -112,6 +125,7 @@ def _results_layout() -> str:
                     rows.append(f"| `/{name}` | {_dimensions(obj)} | {units} |")
                 elif not any(True for _ in obj.values() if isinstance(_, h5py.Dataset)) and not len(obj):
                     rows.append(f"| `/{name}/` | group (attributes only) | |")
+
             f.visititems(visit)
     rows.append("")
     rows.append("Root attributes: " + ", ".join(f"`{a}`" for a in attributes) + ".")
@@ -125,8 +139,10 @@ PARTS = {
     "cli-reference": _cli_reference,
     "results-layout": _results_layout,
     "fmu-capabilities": _fmu_capabilities,
-    **{f"fmu-variables.{name}": (lambda name=name: _fmu_variables(name))
-       for name in ("fsi_structure", "fsi_fluid", "c_structure", "c_structure3")},
+    **{
+        f"fmu-variables.{name}": (lambda name=name: _fmu_variables(name))
+        for name in ("fsi_structure", "fsi_fluid", "c_structure", "c_structure3")
+    },
 }
 
 

@@ -10,6 +10,7 @@ Usage::
 
     python tools/replot_study.py studies/coupling_over_H.yaml docs/figures/coupling_over_H.csv docs/figures
 """
+
 from __future__ import annotations
 
 import argparse
@@ -32,6 +33,7 @@ def replot(study_file, table, out_dir) -> list[Path]:
     from cosim.study.output import write_orders_csv
     from cosim.study.plots import plot_study
     from cosim.study.report import analyse_rows, reference_text
+
     study = load_study(study_file, fmu_identity=lambda scenario: {})
     with open(table, newline="") as f:
         by_title = {(row["role"], row["run"]): {k: _value(v) for k, v in row.items()} for row in csv.DictReader(f)}

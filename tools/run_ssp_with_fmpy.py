@@ -20,6 +20,7 @@ It imports nothing of the project (copy it next to your package). Usage::
 
 The CSV has a ``time`` column and one column per connector (``component.connector``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,9 +35,12 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.ssp.ssd import read_ssd
 from lxml import etree
 
-NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
-      "fsi": "urn:fsi-fmi:ssp:scene:1", "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "fsi": "urn:fsi-fmi:ssp:scene:1",
+    "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+}
 
 
 def connections(ssd_root):
@@ -45,8 +49,14 @@ def connections(ssd_root):
     for c in ssd_root.iterfind(".//ssd:Connections/ssd:Connection", NS):
         t = c.find("ssc:LinearTransformation", NS)  # fmpy's reader looks for it in the wrong namespace
         factor, offset = (float(t.get("factor", 1.0)), float(t.get("offset", 0.0))) if t is not None else (1.0, 0.0)
-        out.append(((c.get("startElement"), c.get("startConnector")), (c.get("endElement"), c.get("endConnector")),
-                    factor, offset))
+        out.append(
+            (
+                (c.get("startElement"), c.get("startConnector")),
+                (c.get("endElement"), c.get("endConnector")),
+                factor,
+                offset,
+            )
+        )
     return out
 
 
@@ -59,8 +69,11 @@ def experiment(ssd_root):
     osp = element.find(".//osp:FixedStepAlgorithm", NS)
     value = step.get("value") if step is not None else osp.get("baseStepSize") if osp is not None else None
     stop = element.get("stopTime")
-    return (float(element.get("startTime", 0.0)), float(stop) if stop is not None else None,
-            float(value) if value is not None else None)
+    return (
+        float(element.get("startTime", 0.0)),
+        float(stop) if stop is not None else None,
+        float(value) if value is not None else None,
+    )
 
 
 class Component:
@@ -72,8 +85,12 @@ class Component:
         unzipped = folder / f"{self.name}.unzipped"
         with zipfile.ZipFile(path) as fmu:
             fmu.extractall(unzipped)
-        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped),
-                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=self.name)
+        self.slave = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=str(unzipped),
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=self.name,
+        )
         self.slave.instantiate()
         self.slave.setupExperiment(startTime=start, stopTime=stop)
         self.slave.enterInitializationMode()
@@ -145,8 +162,13 @@ def write_history(times, series, output=None):
     """The history as CSV (``time`` and a column per connector), or its last row printed."""
     if output:
         names = list(series)
-        np.savetxt(output, np.column_stack([times] + [series[n] for n in names]), delimiter=",",
-                   header=",".join(["time"] + names), comments="")
+        np.savetxt(
+            output,
+            np.column_stack([times] + [series[n] for n in names]),
+            delimiter=",",
+            header=",".join(["time"] + names),
+            comments="",
+        )
         print(output)
     else:
         print(f"t = {times[-1]:.9g} s: " + ", ".join(f"{n} = {v[-1]:.9g}" for n, v in series.items()))

@@ -9,6 +9,7 @@ package's experiment and connections are read the same way). Usage::
     python tools/run_ssp_with_libcosim.py system.ssp                  # prints the last values
     python tools/run_ssp_with_libcosim.py system.ssp --stop 2e-3 -o history.csv
 """
+
 from __future__ import annotations
 
 import zipfile

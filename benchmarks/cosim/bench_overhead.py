@@ -23,6 +23,7 @@ being the one through ``FMU2Slave`` (~16 us, the loop the issue's "libcosim cost
 to: libcosim runs these FMUs at 60-160 us, GUIDE). Our stricter goal: <= 1.3 against the raw
 ctypes floor (~10 us).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -37,18 +38,32 @@ ROOT = HERE.parents[1]
 
 def build(out_dir):
     from pythonfmu.builder import FmuBuilder
-    return (Path(FmuBuilder.build_FMU(HERE / "trivial_fluid.py", dest=out_dir)),
-            Path(FmuBuilder.build_FMU(HERE / "trivial_structure.py", dest=out_dir)))
+
+    return (
+        Path(FmuBuilder.build_FMU(HERE / "trivial_fluid.py", dest=out_dir)),
+        Path(FmuBuilder.build_FMU(HERE / "trivial_structure.py", dest=out_dir)),
+    )
 
 
 def scenario(structure_fmu, steps, H=1e-6):
     from cosim.scenario import load_scenario
-    return load_scenario(ROOT / "scenarios" / "seed_piston.yaml", [
-        f"end_time={steps * H!r}", f"coupling.step={H!r}", "coupling.predictor=none",
-        f"structure.fmu={structure_fmu}", "structure.input_hold=constant", "structure.parameters={}",
-        "structure.variables={force: force, displacement: displacement, velocity: velocity, "
-        "acceleration: acceleration}",
-        "output.snapshot_times=[]", "output.flush_seconds=0.25", "coupling.guard.max_displacement=1.0e9"])
+
+    return load_scenario(
+        ROOT / "scenarios" / "seed_piston.yaml",
+        [
+            f"end_time={steps * H!r}",
+            f"coupling.step={H!r}",
+            "coupling.predictor=none",
+            f"structure.fmu={structure_fmu}",
+            "structure.input_hold=constant",
+            "structure.parameters={}",
+            "structure.variables={force: force, displacement: displacement, velocity: velocity, "
+            "acceleration: acceleration}",
+            "output.snapshot_times=[]",
+            "output.flush_seconds=0.25",
+            "coupling.guard.max_displacement=1.0e9",
+        ],
+    )
 
 
 def time_master(fluid_fmu, structure_fmu, steps, out_dir, clock=time.perf_counter):
@@ -63,9 +78,16 @@ def time_master(fluid_fmu, structure_fmu, steps, out_dir, clock=time.perf_counte
     the CPU time of this process (the FMUs run in it), which a shared machine disturbs less.
     """
     from cosim.master import run
+
     marks = []
-    summary = run(scenario(structure_fmu, steps), out_dir / "bench.h5", overwrite=True, progress=False,
-                  fluid_fmu=fluid_fmu, on_step=lambda n, system: marks.append((n, clock())))
+    summary = run(
+        scenario(structure_fmu, steps),
+        out_dir / "bench.h5",
+        overwrite=True,
+        progress=False,
+        fluid_fmu=fluid_fmu,
+        on_step=lambda n, system: marks.append((n, clock())),
+    )
     assert summary.complete and summary.steps_done == steps
     (n0, t0), (n1, t1) = marks[0], marks[-1]
     return (t1 - t0) / (n1 - n0)
@@ -101,24 +123,32 @@ def fused_step(self, system, n):
 def compare_fused(fluid_fmu, structure_fmu, steps, repeats, out_dir):
     """Per-step CPU times of the master with its serial staggered step and with :func:`fused_step`."""
     from cosim.strategies.staggered import SerialStaggered
+
     unfused_step = SerialStaggered.step
     fused, unfused = [], []
     for k in range(repeats):
-        for variant in ((fused_step, unfused_step) if k % 2 == 0 else (unfused_step, fused_step)):
+        for variant in (fused_step, unfused_step) if k % 2 == 0 else (unfused_step, fused_step):
             SerialStaggered.step = variant
             try:
                 (fused if variant is fused_step else unfused).append(
-                    time_master(fluid_fmu, structure_fmu, steps, out_dir, clock=time.process_time))
+                    time_master(fluid_fmu, structure_fmu, steps, out_dir, clock=time.process_time)
+                )
             finally:
                 SerialStaggered.step = unfused_step
     ratios = [u / f for u, f in zip(unfused, fused)]
     print(f"CPU time per coupling step (median of {repeats}, {steps} steps, interleaved ABBA):")
-    print(f"  master, fused_step (written out)  : {statistics.median(fused) * 1e6:7.2f} us "
-          f"({min(fused) * 1e6:.2f} .. {max(fused) * 1e6:.2f})")
-    print(f"  master, advance_fluid + _structure: {statistics.median(unfused) * 1e6:7.2f} us "
-          f"({min(unfused) * 1e6:.2f} .. {max(unfused) * 1e6:.2f})")
-    print(f"  ratio two parts / fused: median {statistics.median(ratios):.3f}, spread {min(ratios):.3f} .. "
-          f"{max(ratios):.3f} (a fused twin is kept only at a median >= 1.05)")
+    print(
+        f"  master, fused_step (written out)  : {statistics.median(fused) * 1e6:7.2f} us "
+        f"({min(fused) * 1e6:.2f} .. {max(fused) * 1e6:.2f})"
+    )
+    print(
+        f"  master, advance_fluid + _structure: {statistics.median(unfused) * 1e6:7.2f} us "
+        f"({min(unfused) * 1e6:.2f} .. {max(unfused) * 1e6:.2f})"
+    )
+    print(
+        f"  ratio two parts / fused: median {statistics.median(ratios):.3f}, spread {min(ratios):.3f} .. "
+        f"{max(ratios):.3f} (a fused twin is kept only at a median >= 1.05)"
+    )
 
 
 class _StandInSide:
@@ -139,10 +169,14 @@ def compare_fused_bookkeeping(repeats, steps=200_000):
     from cosim.strategies.staggered import SerialStaggered
 
     def system():
-        connections = {"structure.force": Transform(-0.01, 1000.0), "fluid.wall_displacement": Transform(),
-                       "fluid.wall_velocity": Transform()}
-        s = CoupledSystem(_StandInSide(2, [1e5]), _StandInSide(1, [0.0, 0.0, 0.0]), connections, 0.0, 1e-6,
-                          linear_hold=False)
+        connections = {
+            "structure.force": Transform(-0.01, 1000.0),
+            "fluid.wall_displacement": Transform(),
+            "fluid.wall_velocity": Transform(),
+        }
+        s = CoupledSystem(
+            _StandInSide(2, [1e5]), _StandInSide(1, [0.0, 0.0, 0.0]), connections, 0.0, 1e-6, linear_hold=False
+        )
         s.initialise(1e5, 0.0, 0.0, 0.0, 0.0)
         return s
 
@@ -159,21 +193,28 @@ def compare_fused_bookkeeping(repeats, steps=200_000):
 
     two, fused = [], []
     for k in range(repeats):
-        for step in ((fused_step, SerialStaggered.step) if k % 2 == 0 else (SerialStaggered.step, fused_step)):
+        for step in (fused_step, SerialStaggered.step) if k % 2 == 0 else (SerialStaggered.step, fused_step):
             (fused if step is fused_step else two).append(seconds(step))
     saved = statistics.median(two) - statistics.median(fused)
-    print(f"  the same on stand-in sides (no FMI calls): two parts {statistics.median(two) * 1e9:.0f} ns, fused "
-          f"{statistics.median(fused) * 1e9:.0f} ns: {saved * 1e9:.0f} ns saved per step")
+    print(
+        f"  the same on stand-in sides (no FMI calls): two parts {statistics.median(two) * 1e9:.0f} ns, fused "
+        f"{statistics.median(fused) * 1e9:.0f} ns: {saved * 1e9:.0f} ns saved per step"
+    )
 
 
 def time_hand_loop(fluid_fmu, structure_fmu, steps, raw=True, H=1e-6):
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
+
     slaves = []
     for path, name in ((fluid_fmu, "fluid"), (structure_fmu, "structure")):
         md = read_model_description(str(path))
-        slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
-                          modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        slave = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=extract(str(path)),
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         slave.instantiate()
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
@@ -227,8 +268,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=200_000)
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--fused", action="store_true", help="time the fused serial staggered step against its "
-                                                             "two parts instead")
+    parser.add_argument(
+        "--fused", action="store_true", help="time the fused serial staggered step against its two parts instead"
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -258,10 +300,13 @@ def main():
         print(f"  hand-written loop, fmpy FMU2Slave methods: {s:7.2f} us")
         print(f"  cosim master (serial_staggered, HDF5)    : {m:7.2f} us")
         for what, values, note in (
-                ("FMU2Slave loop", slave_ratios, "issue 5's target: median <= 1.3 (the loop libcosim costs 4-10x of)"),
-                ("raw loop", ratios, "our stricter goal: median <= 1.3 of the floor")):
-            print(f"  ratio master / {what}: median {statistics.median(values):.3f}, spread {min(values):.3f} .. "
-                  f"{max(values):.3f} over {args.repeats} interleaved repeats  ({note})")
+            ("FMU2Slave loop", slave_ratios, "issue 5's target: median <= 1.3 (the loop libcosim costs 4-10x of)"),
+            ("raw loop", ratios, "our stricter goal: median <= 1.3 of the floor"),
+        ):
+            print(
+                f"  ratio master / {what}: median {statistics.median(values):.3f}, spread {min(values):.3f} .. "
+                f"{max(values):.3f} over {args.repeats} interleaved repeats  ({note})"
+            )
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ the command (children included; the Dask workers' CPU is not the command's, so o
 ratio compares like with like). The study: the seed tube with rigid ends (no structure), 0.1 ms of
 gas, ``--runs`` particle counts from 100 up, one repeat each, against the exact solution.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -37,7 +38,7 @@ def study_text(runs: int) -> str:
     counts = ", ".join(str(100 + 10 * k) for k in range(runs))
     return f"""
 name: short_runs
-scenario: {ROOT / 'scenarios' / 'shock_tube_rigid.yaml'}
+scenario: {ROOT / "scenarios" / "shock_tube_rigid.yaml"}
 set: {{end_time: 1.0e-4, output.snapshot_times: [1.0e-4]}}
 axes:
   - key: fluid.n_particles
@@ -49,6 +50,7 @@ reference: {{exact: true}}
 
 def wait_for_workers(address: str, count: int, timeout: float = 60.0) -> None:
     from distributed import Client
+
     with Client(address, timeout=timeout) as client:
         client.wait_for_workers(count, timeout=timeout)
 
@@ -72,23 +74,43 @@ def main() -> None:
     args = parser.parse_args()
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
-    cluster = [subprocess.Popen([str(BIN / "dask"), "scheduler", "--port", str(port),
-                                 "--dashboard-address", ":0"], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL)]
+    cluster = [
+        subprocess.Popen(
+            [str(BIN / "dask"), "scheduler", "--port", str(port), "--dashboard-address", ":0"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
     with tempfile.TemporaryDirectory() as scratch:
         scratch = Path(scratch)
         try:
             time.sleep(2.0)
-            cluster.append(subprocess.Popen(
-                [str(BIN / "dask"), "worker", address, "--nworkers", str(args.workers),
-                 "--nthreads", "1", "--dashboard-address", ":0"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=scratch))
+            cluster.append(
+                subprocess.Popen(
+                    [
+                        str(BIN / "dask"),
+                        "worker",
+                        address,
+                        "--nworkers",
+                        str(args.workers),
+                        "--nthreads",
+                        "1",
+                        "--dashboard-address",
+                        ":0",
+                    ],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                    cwd=scratch,
+                )
+            )
             wait_for_workers(address, args.workers)
             study = scratch / "study.yaml"
             study.write_text(study_text(args.runs))
             cosim = str(BIN / "cosim")
-            commands = {"dask": [cosim, "study", str(study), "--scheduler", address],
-                        "local": [cosim, "study", str(study), "-j", str(args.workers)]}
+            commands = {
+                "dask": [cosim, "study", str(study), "--scheduler", address],
+                "local": [cosim, "study", str(study), "-j", str(args.workers)],
+            }
             times = {name: [] for name in commands}
             for repeat in range(args.repeats + 1):  # the first round warms both (not counted)
                 for name, command in commands.items():
@@ -101,17 +123,23 @@ def main() -> None:
             for process in reversed(cluster):
                 process.terminate()
                 process.wait(timeout=30)
-    print(f"## A study of {args.runs} short runs: Dask ({args.workers} workers x 1 thread, real "
-          f"scheduler) against -j {args.workers}; {args.repeats} alternating repeats")
+    print(
+        f"## A study of {args.runs} short runs: Dask ({args.workers} workers x 1 thread, real "
+        f"scheduler) against -j {args.workers}; {args.repeats} alternating repeats"
+    )
     print("| executor | wall s: median [min, max] | command CPU s (median) |")
     print("|---|---|---|")
     for name, rows in times.items():
         walls = [w for w, _ in rows]
-        print(f"| {name} | {statistics.median(walls):.2f} [{min(walls):.2f}, {max(walls):.2f}] | "
-              f"{statistics.median(c for _, c in rows):.2f} |")
-    ratios = [d[0] / l[0] for d, l in zip(times["dask"], times["local"])]
-    print(f"wall ratio Dask / local, pair by pair: median {statistics.median(ratios):.2f} "
-          f"[{min(ratios):.2f}, {max(ratios):.2f}]; load average {os.getloadavg()[0]:.1f}")
+        print(
+            f"| {name} | {statistics.median(walls):.2f} [{min(walls):.2f}, {max(walls):.2f}] | "
+            f"{statistics.median(c for _, c in rows):.2f} |"
+        )
+    ratios = [dask[0] / local[0] for dask, local in zip(times["dask"], times["local"])]
+    print(
+        f"wall ratio Dask / local, pair by pair: median {statistics.median(ratios):.2f} "
+        f"[{min(ratios):.2f}, {max(ratios):.2f}]; load average {os.getloadavg()[0]:.1f}"
+    )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ nesting; hostile ``--set`` strings), loaded as ``cosim run`` loads it, then plan
 ScenarioError (or the plan's CosimError), within CASE_SECONDS. Any other exception, or a hang,
 stops the run with the (shrunk) case that caused it.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,8 +46,7 @@ def main(argv=None) -> int:
     signal.signal(signal.SIGALRM, timeout)
 
     @seed(args.seed)
-    @settings(max_examples=args.cases, deadline=None, database=None,
-              suppress_health_check=list(HealthCheck))
+    @settings(max_examples=args.cases, deadline=None, database=None, suppress_health_check=list(HealthCheck))
     @given(hostile_case())
     def check(case):
         tic = time.perf_counter()
@@ -67,8 +67,9 @@ def main(argv=None) -> int:
     for name, count in counts.most_common():
         print(f"  {name:<16} {count:6d}  ({count / n:.1%})")
     print("  other exceptions      0, hangs 0")
-    print(f"  seconds per case: min {min(seconds):.2g}, median {statistics.median(seconds):.2g}, "
-          f"max {max(seconds):.2g}")
+    print(
+        f"  seconds per case: min {min(seconds):.2g}, median {statistics.median(seconds):.2g}, max {max(seconds):.2g}"
+    )
     return 0
 
 

@@ -19,6 +19,7 @@ kind and printed. Where each signal landed (``interrupt_landed_in``) is tallied 
 
     .venv/bin/python benchmarks/cosim/interrupt_stress.py --tries 100
 """
+
 from __future__ import annotations
 
 import argparse
@@ -42,27 +43,40 @@ REASON = re.compile(r"interrupted \((SIGINT|SIGTERM)\) at t = (\S+) s after (\d+
 
 def start(out: Path, tmp: Path) -> subprocess.Popen:
     # default dispositions: a background job of a non-interactive shell starts with SIGINT ignored
-    return subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(SEED), "-o", str(out), "--overwrite", "-q"],
-                            cwd=ROOT, env=dict(os.environ, TMPDIR=str(tmp)), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    return subprocess.Popen(
+        [sys.executable, "-m", "cosim.cli", "run", str(SEED), "-o", str(out), "--overwrite", "-q"],
+        cwd=ROOT,
+        env=dict(os.environ, TMPDIR=str(tmp)),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
 
 
 def judge(code: int, err: str, out: Path, tmp: Path, signum: int) -> tuple[str, str]:
     """(outcome, where the signal landed)."""
     from cosim.results import read_results
+
     left = sorted(p.name for p in tmp.iterdir()) + sorted(p.name for p in out.parent.glob(out.name + ".*"))
     if left:
         return f"BAD temporary files left: {left[:3]}", ""
-    if (code == -signal.SIGINT and not out.exists() and err.strip().endswith("KeyboardInterrupt")
-            and "Fatal Python error" not in err):
+    if (
+        code == -signal.SIGINT
+        and not out.exists()
+        and err.strip().endswith("KeyboardInterrupt")
+        and "Fatal Python error" not in err
+    ):
         # before cosim's main() installed its handlers: interpreter start-up and the first imports
         return "clean: stopped while Python started (its default handler; nothing created)", ""
     if "Traceback" in err or "Fatal Python error" in err:
         return f"BAD exit {code}: {err.strip().splitlines()[-1][:100]}", ""
     if not out.exists():
-        return ("clean: stopped before the run began" if code in (128 + signum, -signum)
-                else f"BAD exit {code} and no results file"), ""
+        return (
+            "clean: stopped before the run began"
+            if code in (128 + signum, -signum)
+            else f"BAD exit {code} and no results file"
+        ), ""
     try:
         res = read_results(out)
     except Exception as exc:  # noqa: BLE001 - any failure to read it is the finding
@@ -84,8 +98,9 @@ def judge(code: int, err: str, out: Path, tmp: Path, signum: int) -> tuple[str, 
     if t >= SNAPSHOT and list(res.get("fluid/time", [])) != [SNAPSHOT]:
         problems.append("snapshot not merged")
     for label, counts in calls.items():
-        if counts.get("fmi2FreeInstance") != 1 or (counts.get("fmi2ExitInitializationMode")
-                                                    and counts.get("fmi2Terminate") != 1):
+        if counts.get("fmi2FreeInstance") != 1 or (
+            counts.get("fmi2ExitInitializationMode") and counts.get("fmi2Terminate") != 1
+        ):
             problems.append(f"{label} not terminated and freed")
     if problems:
         return f"BAD interrupted file: {', '.join(problems)}", landed
@@ -116,11 +131,14 @@ def main() -> int:
         proc = start(work / "full.h5", work / "tmp")
         proc.communicate()
         length = time.perf_counter() - began
-        print(f"uninterrupted seed run: {length:.1f} s (exit {proc.returncode}); {args.tries} tries, delays "
-              f"uniform in [0, {length:.1f}] s")
+        print(
+            f"uninterrupted seed run: {length:.1f} s (exit {proc.returncode}); {args.tries} tries, delays "
+            f"uniform in [0, {length:.1f}] s"
+        )
         for k in range(args.tries):
             signum = {"SIGINT": signal.SIGINT, "SIGTERM": signal.SIGTERM}.get(
-                args.signal, (signal.SIGINT, signal.SIGTERM)[k % 2])
+                args.signal, (signal.SIGINT, signal.SIGTERM)[k % 2]
+            )
             tmp = work / f"tmp{k}"
             tmp.mkdir()
             out = work / f"run{k}.h5"

@@ -13,6 +13,7 @@ and the largest difference of its displacement history from the 1D seed run's, f
 run's and from the next finer run of its kind (2D or 1D at equal spacing: its own resolution
 error), relative to the seed run's largest excursion.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,9 @@ PLANAR = "scenarios/seed_piston_2d.yaml"
 LINE = "scenarios/seed_piston.yaml"
 
 
-def history(folder: Path, name: str, scenario: str, overrides: dict,
-            wall_pressure: str | None = None) -> tuple[np.ndarray, np.ndarray, str]:
+def history(
+    folder: Path, name: str, scenario: str, overrides: dict, wall_pressure: str | None = None
+) -> tuple[np.ndarray, np.ndarray, str]:
     """(time, piston displacement, where it came from) of one run, run unless its file exists;
     ``wall_pressure`` replaces the planar fluid's wall-load estimate (``PlanarConfig.wall_pressure``)."""
     path = folder / f"{name}.h5"
@@ -56,31 +58,55 @@ def main() -> None:
     parser.add_argument("--planar", type=int, nargs="*", default=[50, 100, 200])
     parser.add_argument("--line", type=int, nargs="*", default=[50, 100, 200, 400, 1000])
     parser.add_argument("--end-time", type=float, default=0.03)
-    parser.add_argument("--planar-wall-pressure", default=None,
-                        help="the planar fluid's wall-load estimate (fluid.planar.PLANAR_WALL_PRESSURES); "
-                             "its runs are named planar_<estimate>_<n>")
+    parser.add_argument(
+        "--planar-wall-pressure",
+        default=None,
+        help="the planar fluid's wall-load estimate (fluid.planar.PLANAR_WALL_PRESSURES); "
+        "its runs are named planar_<estimate>_<n>",
+    )
     args = parser.parse_args()
     folder = Path(args.folder)
     folder.mkdir(parents=True, exist_ok=True)
     common = {"end_time": args.end_time}
     line = {**common, "output.snapshot_times": []}
-    runs = [("line_seed", LINE, line, "1D seed run (500, equal mass)"),
-            ("line_seed2000", LINE, {**line, "fluid.n_particles": 2000}, "1D, 2000 equal mass (finest)")]
-    runs += [(f"line_{n}", LINE, {**line, "fluid.n_particles": n, "fluid.spacing": "equal_spacing"},
-              f"1D, {n} equal spacing") for n in args.line]
+    runs = [
+        ("line_seed", LINE, line, "1D seed run (500, equal mass)"),
+        ("line_seed2000", LINE, {**line, "fluid.n_particles": 2000}, "1D, 2000 equal mass (finest)"),
+    ]
+    runs += [
+        (
+            f"line_{n}",
+            LINE,
+            {**line, "fluid.n_particles": n, "fluid.spacing": "equal_spacing"},
+            f"1D, {n} equal spacing",
+        )
+        for n in args.line
+    ]
     estimate = args.planar_wall_pressure
     prefix = f"planar_{estimate}" if estimate else "planar"
-    runs += [(f"{prefix}_{n}", PLANAR, {**common, "fluid.n_particles": n},
-              f"2D, {n} along x{f', {estimate}' if estimate else ''}") for n in args.planar]
-    histories = {name: history(folder, name, scenario, overrides, estimate if name.startswith("planar") else None)
-                 for name, scenario, overrides, _ in runs}
+    runs += [
+        (
+            f"{prefix}_{n}",
+            PLANAR,
+            {**common, "fluid.n_particles": n},
+            f"2D, {n} along x{f', {estimate}' if estimate else ''}",
+        )
+        for n in args.planar
+    ]
+    histories = {
+        name: history(folder, name, scenario, overrides, estimate if name.startswith("planar") else None)
+        for name, scenario, overrides, _ in runs
+    }
     t_ref, seed, _ = histories["line_seed"]
     finest = histories["line_seed2000"][1]
     scale = np.abs(seed).max()
-    print(f"piston displacement q(t) to t = {args.end_time} s; differences: max over t of |q - q_ref| / "
-          f"max |q_seed| (max |q_seed| = {scale:.5f} m)")
-    print("| run | spacing [mm] | max abs(q) [m] | vs 1D seed run | vs 1D finest | vs the next finer of its kind | "
-          "run |")
+    print(
+        f"piston displacement q(t) to t = {args.end_time} s; differences: max over t of |q - q_ref| / "
+        f"max |q_seed| (max |q_seed| = {scale:.5f} m)"
+    )
+    print(
+        "| run | spacing [mm] | max abs(q) [m] | vs 1D seed run | vs 1D finest | vs the next finer of its kind | run |"
+    )
     print("|---|---|---|---|---|---|---|")
     kinds = {name: name.split("_")[0] for name, *_ in runs if name[-1].isdigit() and "seed" not in name}
     for index, (name, _, overrides, label) in enumerate(runs):
@@ -89,11 +115,15 @@ def main() -> None:
             raise SystemExit(f"{name}: its recorded times differ from the seed run's")
         equal_spacing = name.startswith("planar") or overrides.get("fluid.spacing") == "equal_spacing"
         spacing = f"{1000.0 / overrides['fluid.n_particles']:.1f}" if equal_spacing else "equal mass"
-        finer = next((other for other, *_ in runs[index + 1:] if name in kinds and kinds.get(other) == kinds[name]),
-                     None)
+        finer = next(
+            (other for other, *_ in runs[index + 1 :] if name in kinds and kinds.get(other) == kinds[name]), None
+        )
         step = f"{np.abs(q - histories[finer][1]).max() / scale:.2%}" if finer else "-"
-        print(f"| {label} | {spacing} | {np.abs(q).max():.5f} | {np.abs(q - seed).max() / scale:.2%} | "
-              f"{np.abs(q - finest).max() / scale:.2%} | {step} | {origin} |", flush=True)
+        print(
+            f"| {label} | {spacing} | {np.abs(q).max():.5f} | {np.abs(q - seed).max() / scale:.2%} | "
+            f"{np.abs(q - finest).max() / scale:.2%} | {step} | {origin} |",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ the master's own error; the script prints the counts and exits non-zero on any c
     .venv/bin/python benchmarks/cosim/stress_runs.py --mode in-process --runs 500
     .venv/bin/python benchmarks/cosim/stress_runs.py --mode processes --runs 500 --jobs 2
 """
+
 from __future__ import annotations
 
 import argparse
@@ -44,6 +45,7 @@ def in_process(runs: int) -> collections.Counter:
     from cosim.errors import CosimError
     from cosim.master import run
     from cosim.scenario import load_scenario
+
     counts = collections.Counter()
     with tempfile.TemporaryDirectory(prefix="stress-") as tmp:
         for k in range(runs):
@@ -60,8 +62,7 @@ def one_process(k: int, tmp: str) -> str:
     name, scenario, overrides = variant(k)
     out = Path(tmp) / f"run{k}.h5"
     args = [sys.executable, "-X", "faulthandler", "-m", "cosim.cli", "run", str(scenario), "-o", str(out), "-q"]
-    proc = subprocess.run(args + [a for o in overrides for a in ("--set", o)], cwd=ROOT, capture_output=True,
-                          text=True)
+    proc = subprocess.run(args + [a for o in overrides for a in ("--set", o)], cwd=ROOT, capture_output=True, text=True)
     out.unlink(missing_ok=True)
     if proc.returncode == 0:
         return "complete"

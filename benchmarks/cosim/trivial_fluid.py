@@ -1,4 +1,5 @@
 """A trivial fluid FMU for the overhead benchmark: p = p0 + Z v, nothing else."""
+
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
 
 
@@ -12,8 +13,7 @@ class trivial_fluid(Fmi2Slave):
             self.register_variable(Real(name, causality=Fmi2Causality.input))
         self.register_variable(Real("wall_pressure", causality=Fmi2Causality.output))
         for name in ("config", "snapshot_times", "snapshot_file"):
-            self.register_variable(String(name, causality=Fmi2Causality.parameter,
-                                          variability=Fmi2Variability.tunable))
+            self.register_variable(String(name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable))
 
     def do_step(self, current_time, step_size):
         self.wall_pressure = 1.0e5 + 400.0 * self.wall_velocity

@@ -1,4 +1,5 @@
 """A trivial structure FMU for the overhead benchmark: explicit Euler of a mass on a spring."""
+
 from pythonfmu import Fmi2Causality, Fmi2Slave, Real
 
 

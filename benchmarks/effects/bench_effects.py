@@ -19,6 +19,7 @@ against the real run: CFL sub-steps and wall time.
 Run:  .venv/bin/python benchmarks/effects/bench_effects.py [--part costs|structure|estimates|all]
       [--end-time 5e-3] [--repeats 5]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,8 +39,15 @@ VARIANTS = {  # label -> (scenario, overrides)
     "+ heat_conduction (alpha = 1)": (SEED, ("fluid.effects.heat_conduction=true",)),
     "+ wall_repulsion (eq. 27)": (SEED, ("fluid.effects.wall_repulsion=true",)),
     "+ body_force (g = -9.81)": (SEED, ("fluid.effects.body_force=true",)),
-    "+ all four": (SEED, ("fluid.effects.physical_viscosity=true", "fluid.effects.heat_conduction=true",
-                          "fluid.effects.wall_repulsion=true", "fluid.effects.body_force=true")),
+    "+ all four": (
+        SEED,
+        (
+            "fluid.effects.physical_viscosity=true",
+            "fluid.effects.heat_conduction=true",
+            "fluid.effects.wall_repulsion=true",
+            "fluid.effects.body_force=true",
+        ),
+    ),
     "- variable h (constant h)": (SEED, ("fluid.effects.variable_smoothing_length=false",)),
     "coupling none (no structure FMU)": (SEED, ("coupling.mode=none",)),
 }
@@ -48,6 +56,7 @@ VARIANTS = {  # label -> (scenario, overrides)
 def run_once(scenario_path, overrides, end_time, out_dir):
     from cosim.master import run
     from cosim.scenario import load_scenario
+
     scenario = load_scenario(scenario_path, [f"end_time={end_time!r}", "output.snapshot_times=[]", *overrides])
     fd, name = tempfile.mkstemp(suffix=".h5", dir=out_dir)
     os.close(fd)
@@ -62,12 +71,14 @@ def run_once(scenario_path, overrides, end_time, out_dir):
 
 
 def costs_table(end_time, repeats, out_dir):
-    print(f"\n## Cost of the named effects: seed scenario to {end_time * 1e3:g} ms, {repeats} interleaved rounds, "
-          f"load average {os.getloadavg()[0]:.2f} at the start")
+    print(
+        f"\n## Cost of the named effects: seed scenario to {end_time * 1e3:g} ms, {repeats} interleaved rounds, "
+        f"load average {os.getloadavg()[0]:.2f} at the start"
+    )
     times = {label: [] for label in VARIANTS}
     cpus = {label: [] for label in VARIANTS}
     steps, components = {}, {}
-    for label, (path, overrides) in VARIANTS.items():  # warm: compiled kernels loaded, FMUs built
+    for path, overrides in VARIANTS.values():  # warm: compiled kernels loaded, FMUs built
         run_once(path, overrides, min(end_time, 2e-4), out_dir)
     for _ in range(repeats):
         for label, (path, overrides) in VARIANTS.items():
@@ -77,16 +88,21 @@ def costs_table(end_time, repeats, out_dir):
             steps[label], components[label] = substeps, costs
     first = next(iter(VARIANTS))
     base, base_cpu = statistics.median(times[first]), statistics.median(cpus[first])
-    print("| scene | CPU s (median) | CPU ratio to seed | wall s (median) | wall ratio | fluid sub-steps | "
-          "CPU us per sub-step | time in the added effects |")
+    print(
+        "| scene | CPU s (median) | CPU ratio to seed | wall s (median) | wall ratio | fluid sub-steps | "
+        "CPU us per sub-step | time in the added effects |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     base_fluid = set(components[next(iter(VARIANTS))]["fluid"])
     for label in VARIANTS:
         median, cpu = statistics.median(times[label]), statistics.median(cpus[label])
         added = {k: v for k, v in components[label]["fluid"].items() if k not in base_fluid}
         share = ", ".join(f"{k} {v['seconds']:.3f} s" for k, v in added.items()) or "-"
-        print(f"| {label} | {cpu:.3f} | {cpu / base_cpu:.3f} | {median:.3f} | {median / base:.3f} | "
-              f"{steps[label]:.0f} | {cpu / steps[label] * 1e6:.1f} | {share} |", flush=True)
+        print(
+            f"| {label} | {cpu:.3f} | {cpu / base_cpu:.3f} | {median:.3f} | {median / base:.3f} | "
+            f"{steps[label]:.0f} | {cpu / steps[label] * 1e6:.1f} | {share} |",
+            flush=True,
+        )
 
 
 ESTIMATED = {  # label -> (scenario, overrides): the whole run unless end_time is overridden
@@ -104,6 +120,7 @@ def estimates_table(out_dir):
     from cosim.master import run
     from cosim.plan import build_plan, estimate_run
     from cosim.scenario import load_scenario
+
     print(f"\n## cosim plan's estimate against the run (load average {os.getloadavg()[0]:.2f})")
     print("| scene | sub-steps estimated | run | error | wall time estimated s | run s | error | probe s |")
     print("|---|---|---|---|---|---|---|---|")
@@ -117,9 +134,12 @@ def estimates_table(out_dir):
         out = Path(out_dir) / "estimate.h5"
         summary = run(scenario, out, overwrite=True, progress=False)
         substeps = summary.effect_costs["fluid_core"]["pressure"]["evaluations"] / 2
-        print(f"| {label} | {estimate.fluid_substeps} | {substeps:.0f} | {estimate.fluid_substeps / substeps - 1:+.0%} | "
-              f"{estimate.total_seconds:.2f} | {summary.wall_time_s:.2f} | "
-              f"{estimate.total_seconds / summary.wall_time_s - 1:+.0%} | {probe:.2f} |", flush=True)
+        print(
+            f"| {label} | {estimate.fluid_substeps} | {substeps:.0f} | {estimate.fluid_substeps / substeps - 1:+.0%} | "
+            f"{estimate.total_seconds:.2f} | {summary.wall_time_s:.2f} | "
+            f"{estimate.total_seconds / summary.wall_time_s - 1:+.0%} | {probe:.2f} |",
+            flush=True,
+        )
 
 
 STRUCTURE_VARIANTS = {
@@ -132,6 +152,7 @@ STRUCTURE_VARIANTS = {
 
 def structure_table(repeats):
     from cosim.plan.estimate import _probe_structure
+
     times = {label: [] for label in STRUCTURE_VARIANTS}
     for _ in range(repeats):
         for label, params in STRUCTURE_VARIANTS.items():

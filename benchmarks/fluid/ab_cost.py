@@ -9,6 +9,7 @@ configuration, in a warm process (one short run first to load the compiled kerne
 advance timed (process CPU time); also the CFL steps and L1(rho).  Prints medians (and minima, the steadier estimate
 on a machine whose speed varies) and the ratios current / baseline.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -41,8 +42,14 @@ print(json.dumps({"wall": wall, "cpu": cpu, "steps": solver.steps, "l1": l1_erro
 
 
 def run(path: Path, n: int) -> dict:
-    out = subprocess.run([sys.executable, "-c", RUN, str(n)], cwd=path, capture_output=True, text=True,
-                         env={"PYTHONPATH": str(path), "PATH": "/usr/bin:/bin"}, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", RUN, str(n)],
+        cwd=path,
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(path), "PATH": "/usr/bin:/bin"},
+        check=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -54,11 +61,14 @@ def main() -> None:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as scratch:
         base = Path(scratch)
-        archive = subprocess.run(["git", "archive", args.baseline, "fluid"], cwd=ROOT, capture_output=True,
-                                 check=True).stdout
+        archive = subprocess.run(
+            ["git", "archive", args.baseline, "fluid"], cwd=ROOT, capture_output=True, check=True
+        ).stdout
         subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
-        print(f"| N | baseline {args.baseline}: median (min) s | current: median (min) s | ratio of medians "
-              "(of minima) | steps base / current | L1(rho) base / current |")
+        print(
+            f"| N | baseline {args.baseline}: median (min) s | current: median (min) s | ratio of medians "
+            "(of minima) | steps base / current | L1(rho) base / current |"
+        )
         print("|---|---|---|---|---|---|")
         for n in args.sizes:
             rows = {"base": [], "current": []}
@@ -68,9 +78,13 @@ def main() -> None:
             med = {k: statistics.median(r["cpu"] for r in v) for k, v in rows.items()}
             low = {k: min(r["cpu"] for r in v) for k, v in rows.items()}
             b, c = rows["base"][0], rows["current"][0]
-            print(f"| {n} | {med['base']:.3f} ({low['base']:.3f}) | {med['current']:.3f} ({low['current']:.3f}) | "
-                  f"{med['current'] / med['base']:.3f} ({low['current'] / low['base']:.3f}) | {b['steps']} / "
-                  f"{c['steps']} | {b['l1']:.4e} / {c['l1']:.4e} |", flush=True)
+            print(
+                f"| {n} | {med['base']:.3f} ({low['base']:.3f}) | {med['current']:.3f} ({low['current']:.3f}) | "
+                f"{med['current'] / med['base']:.3f} ({low['current'] / low['base']:.3f}) | {b['steps']} / "
+                f"{c['steps']} | {b['l1']:.4e} / {c['l1']:.4e} |",
+                flush=True,
+            )
+
 
 if __name__ == "__main__":
     main()

@@ -11,6 +11,7 @@ JIT kernels (``FSI_FMI_KERNELS=jit``) and, with ``--peer-python``, PySPH's Sod f
 site packages, exit).  With ``--empty``, one more run of each kind into empty caches (the first
 run on a new machine: the AOT module built, or numba compiling).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,8 +39,9 @@ print(json.dumps({"seconds": time.perf_counter() - start, "source": fluid.compil
 
 def fresh(env: dict) -> dict:
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", FIRST_STEP], capture_output=True, text=True,
-                          env={**os.environ, **env}, check=True)
+    done = subprocess.run(
+        [sys.executable, "-c", FIRST_STEP], capture_output=True, text=True, env={**os.environ, **env}, check=True
+    )
     result = json.loads(done.stdout.strip().splitlines()[-1])
     result["process"] = time.perf_counter() - start
     return result
@@ -48,9 +50,23 @@ def fresh(env: dict) -> dict:
 def peer_first_step(python: str) -> dict:
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
-        subprocess.run([python, "-m", "pysph.examples.gas_dynamics.sod_shocktube", "--nl", "352",
-                        "-d", out, "--tf", "1e-4", "--pfreq", "100000"], capture_output=True,
-                       check=True)
+        subprocess.run(
+            [
+                python,
+                "-m",
+                "pysph.examples.gas_dynamics.sod_shocktube",
+                "--nl",
+                "352",
+                "-d",
+                out,
+                "--tf",
+                "1e-4",
+                "--pfreq",
+                "100000",
+            ],
+            capture_output=True,
+            check=True,
+        )
         return {"process": time.perf_counter() - start}
 
 
@@ -75,23 +91,25 @@ def main() -> None:
             runs[name].append(fresh(env))
         if args.peer_python:
             peer.append(peer_first_step(args.peer_python))
-    print(f"## Fresh process, 396-particle Sod: median [min, max] of {args.repeats} alternating "
-          f"repeats; load average {os.getloadavg()[0]:.1f}")
+    print(
+        f"## Fresh process, 396-particle Sod: median [min, max] of {args.repeats} alternating "
+        f"repeats; load average {os.getloadavg()[0]:.1f}"
+    )
     print("| kernels | import to first step, s | whole process, s | numba imported |")
     print("|---|---|---|---|")
     for name, rows in runs.items():
-        print(f"| {name} | {spread(r['seconds'] for r in rows)} | "
-              f"{spread(r['process'] for r in rows)} | {rows[0]['numba_imported']} |")
+        print(
+            f"| {name} | {spread(r['seconds'] for r in rows)} | "
+            f"{spread(r['process'] for r in rows)} | {rows[0]['numba_imported']} |"
+        )
     if peer:
-        print(f"| PySPH 1.0b2, one step of its Sod (whole process) | — | "
-              f"{spread(r['process'] for r in peer)} | — |")
+        print(f"| PySPH 1.0b2, one step of its Sod (whole process) | — | {spread(r['process'] for r in peer)} | — |")
     if args.empty:
         print("\n## First run with empty caches (one run each)")
         for name, env in kinds.items():
             with tempfile.TemporaryDirectory() as cache:
                 result = fresh({**env, "NUMBA_CACHE_DIR": cache})
-            print(f"- {name}: {result['seconds']:.1f} s from import to the first step "
-                  f"({result['source']})")
+            print(f"- {name}: {result['seconds']:.1f} s from import to the first step ({result['source']})")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ reports its peak resident set (``ru_maxrss``) and the bytes of the solver's own 
 resident bytes per particle are the growth of the peak between two sizes, so the fixed part of
 the process (interpreter, numpy, the compiled kernels) drops out.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -32,8 +33,9 @@ print(json.dumps({"n": n, "steps": solver.steps,
 
 
 def peak(n: int, steps: int) -> dict:
-    out = subprocess.run([sys.executable, "-c", CHILD, str(n), str(steps)], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", CHILD, str(n), str(steps)], capture_output=True, text=True, check=True
+    ).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
@@ -47,9 +49,10 @@ def main(argv=None) -> int:
     print("|---|---|---|---|")
     previous = None
     for row in rows:
-        growth = "" if previous is None else \
-            f"{(row['peak_rss'] - previous['peak_rss']) / (row['n'] - previous['n']):.0f} B"
-        print(f"| {row['n']:,} | {row['steps']} | {row['peak_rss'] / 2 ** 20:.1f} MiB | {growth} |")
+        growth = (
+            "" if previous is None else f"{(row['peak_rss'] - previous['peak_rss']) / (row['n'] - previous['n']):.0f} B"
+        )
+        print(f"| {row['n']:,} | {row['steps']} | {row['peak_rss'] / 2**20:.1f} MiB | {growth} |")
         previous = row
     return 0
 

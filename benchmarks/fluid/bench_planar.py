@@ -17,6 +17,7 @@ post-shock density and shock radius; Sedov: peak density, shock radius and L1(rh
 least as close to the exact value as the peer's.  Times are time to solution (set-up +
 integration, a warm process) against the peer's own "Run took"; CPU times beside them.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -37,14 +38,26 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from planar_peer import record, reuse, run_example  # noqa: E402
 
 CASES = {
-    "noh": {"build": noh, "measure": noh_errors, "exact": NohSolution(), "t": NOH_TIME,
-            "spacing": 0.02, "sides": (100, 140, 200),
-            "criteria": ("post_shock_error", "shock_radius_error"),
-            "report": ("post_shock_error", "wall_heating_error", "shock_radius_error", "l1_rho")},
-    "sedov": {"build": sedov, "measure": sedov_errors, "exact": SedovSolution(5.0 / 3.0),
-              "t": SEDOV_TIME, "spacing": 0.01, "sides": (104, 130),
-              "criteria": ("peak_density_error", "shock_radius_error", "l1_rho"),
-              "report": ("peak_density_error", "shock_radius_error", "l1_rho")},
+    "noh": {
+        "build": noh,
+        "measure": noh_errors,
+        "exact": NohSolution(),
+        "t": NOH_TIME,
+        "spacing": 0.02,
+        "sides": (100, 140, 200),
+        "criteria": ("post_shock_error", "shock_radius_error"),
+        "report": ("post_shock_error", "wall_heating_error", "shock_radius_error", "l1_rho"),
+    },
+    "sedov": {
+        "build": sedov,
+        "measure": sedov_errors,
+        "exact": SedovSolution(5.0 / 3.0),
+        "t": SEDOV_TIME,
+        "spacing": 0.01,
+        "sides": (104, 130),
+        "criteria": ("peak_density_error", "shock_radius_error", "l1_rho"),
+        "report": ("peak_density_error", "shock_radius_error", "l1_rho"),
+    },
 }
 
 
@@ -57,8 +70,7 @@ def ours(case: dict, side: int) -> dict:
     seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     f = solver.fields()
     errors = case["measure"](f["x"], f["y"], f["rho"], case["t"], case["exact"], config.spacing)
-    return {"side": side, "n": f["x"].size, "seconds": seconds, "cpu_seconds": cpu,
-            "steps": steps, **errors}
+    return {"side": side, "n": f["x"].size, "seconds": seconds, "cpu_seconds": cpu, "steps": steps, **errors}
 
 
 def peer_errors(case: dict, result: dict) -> dict:
@@ -69,8 +81,7 @@ def peer_errors(case: dict, result: dict) -> dict:
 
 
 def fmt(errors: dict, keys) -> str:
-    return " | ".join(f"{errors[k]:+.2%}" if k.endswith("error") else f"{errors[k]:.4g}"
-                      for k in keys)
+    return " | ".join(f"{errors[k]:+.2%}" if k.endswith("error") else f"{errors[k]:.4g}" for k in keys)
 
 
 def compare(name: str, peer: dict | None, repeats: int, python: str | None) -> dict | None:
@@ -89,28 +100,33 @@ def compare(name: str, peer: dict | None, repeats: int, python: str | None) -> d
     peer_err = None
     if peer is not None:
         peer_err = peer_errors(case, peer)
-        print(f"| PySPH {peer['module'].rsplit('.', 1)[1]} (default scheme) | {len(peer['fields']['x'])} "
-              f"| {peer['steps']} | {peer['seconds']:.1f} | {peer['cpu_seconds']:.1f} (process) | "
-              f"{fmt(peer_err, keys)} |")
+        print(
+            f"| PySPH {peer['module'].rsplit('.', 1)[1]} (default scheme) | {len(peer['fields']['x'])} "
+            f"| {peer['steps']} | {peer['seconds']:.1f} | {peer['cpu_seconds']:.1f} (process) | "
+            f"{fmt(peer_err, keys)} |"
+        )
     chosen = None
     for side in case["sides"]:
         median = sorted(runs[side], key=lambda r: r["seconds"])[len(runs[side]) // 2]
         cpu = float(np.median([r["cpu_seconds"] for r in runs[side]]))
         spread = [round(r["seconds"], 1) for r in runs[side]]
-        print(f"| ours {side} x {side} | {median['n']} | {median['steps']} | {median['seconds']:.1f} "
-              f"{spread} | {cpu:.1f} | {fmt(median, keys)} |")
-        if peer_err and chosen is None and all(abs(median[k]) <= abs(peer_err[k])
-                                               for k in case["criteria"]):
+        print(
+            f"| ours {side} x {side} | {median['n']} | {median['steps']} | {median['seconds']:.1f} "
+            f"{spread} | {cpu:.1f} | {fmt(median, keys)} |"
+        )
+        if peer_err and chosen is None and all(abs(median[k]) <= abs(peer_err[k]) for k in case["criteria"]):
             chosen = (side, median, cpu)
     if peer_err is not None:
         if chosen is None:
             print(f"none of ours reaches PySPH's error in every criterion {case['criteria']}")
         else:
             side, median, cpu = chosen
-            print(f"equal or better error ({', '.join(case['criteria'])}): ours at {side} x {side}"
-                  f" in {median['seconds']:.1f} s against PySPH's {peer['seconds']:.1f} s: "
-                  f"{peer['seconds'] / median['seconds']:.1f}x shorter (CPU "
-                  f"{peer['cpu_seconds'] / cpu:.1f}x)")
+            print(
+                f"equal or better error ({', '.join(case['criteria'])}): ours at {side} x {side}"
+                f" in {median['seconds']:.1f} s against PySPH's {peer['seconds']:.1f} s: "
+                f"{peer['seconds'] / median['seconds']:.1f}x shorter (CPU "
+                f"{peer['cpu_seconds'] / cpu:.1f}x)"
+            )
     return peer
 
 
@@ -132,11 +148,12 @@ def scaling(repeats: int) -> None:
             memory[n] = (solver._ws.nbytes() + solver._start.nbytes) / n
     cost = {n: float(np.median(v)) / n * 1e9 for n, v in per_step.items()}
     for n in shapes:
-        print(f"| {n:,} | {taken[n]} | {np.median(per_step[n]):.3g} | {cost[n]:.0f} | "
-              f"{memory[n]:.0f} |")
+        print(f"| {n:,} | {taken[n]} | {np.median(per_step[n]):.3g} | {cost[n]:.0f} | {memory[n]:.0f} |")
     mean = float(np.mean(list(cost.values())))
-    print(f"cost per particle-step within {min(cost.values()) / mean - 1:+.0%} ... "
-          f"{max(cost.values()) / mean - 1:+.0%} of its mean ({mean:.0f} ns)")
+    print(
+        f"cost per particle-step within {min(cost.values()) / mean - 1:+.0%} ... "
+        f"{max(cost.values()) / mean - 1:+.0%} of its mean ({mean:.0f} ns)"
+    )
 
 
 def main() -> None:
@@ -156,13 +173,14 @@ def main() -> None:
         peers = reuse(args.reuse_peer)
         print(f"PySPH results reused from {args.reuse_peer} (recorded earlier, not run now)")
     elif not args.peer_python:
-        print("PySPH peer skipped: give --peer-python or set PYSPH_PYTHON (the docstring of "
-              "benchmarks/fluid/bench_sph.py says how to install it)")
+        print(
+            "PySPH peer skipped: give --peer-python or set PYSPH_PYTHON (the docstring of "
+            "benchmarks/fluid/bench_sph.py says how to install it)"
+        )
     ours(CASES["sedov"], 26)  # load the compiled kernels from numba's cache
     for name in ("noh", "sedov"):
         if args.part in (name, "all"):
-            peer = compare(name, peers.get(name), args.repeats,
-                           None if args.reuse_peer else args.peer_python)
+            peer = compare(name, peers.get(name), args.repeats, None if args.reuse_peer else args.peer_python)
             if peer is not None:
                 peers[name] = peer
                 if args.record_peer:

@@ -18,6 +18,7 @@ timed run is repeated (interleaved) and the median reported with the spread; the
 ours) is printed beside the wall-time ratio as a check less sensitive to load.  The fresh-process
 ratio compares whole processes, interpreter start-up and imports included.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,14 +30,13 @@ import time
 from pathlib import Path
 
 import numpy as np
+from pysph_peer import EXACT, PEER_SIZES, SOD_TIME, peer_sod, tuned_steps
 
 from fluid import FluidConfig, GasRegion, SPHSolver
 from fluid.verification import l1_error
-from pysph_peer import EXACT, PEER_SIZES, SOD_TIME, peer_sod, tuned_steps
 
 #: our variants timed against the peer: the defaults, and the defaults before the step study
-OURS = {"default (SSP-RK3, Courant 1.0)": {},
-        "SSP-RK2, Courant 0.3": {"integrator": "ssp_rk2", "courant": 0.3}}
+OURS = {"default (SSP-RK3, Courant 1.0)": {}, "SSP-RK2, Courant 0.3": {"integrator": "ssp_rk2", "courant": 0.3}}
 FRESH = """
 import json, sys, time
 start = time.perf_counter()
@@ -50,8 +50,9 @@ print(json.dumps({"in_process": time.perf_counter() - start}))
 
 
 def sod(n: int, **overrides) -> FluidConfig:
-    return FluidConfig(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0),
-                                GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)), n_particles=n, **overrides)
+    return FluidConfig(
+        regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)), n_particles=n, **overrides
+    )
 
 
 def our_sod(n: int, **overrides) -> dict:
@@ -62,10 +63,15 @@ def our_sod(n: int, **overrides) -> dict:
     seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     f = solver.fields()
     stages = solver.diagnostics()["evaluations"]["neighbour_search"]
-    return {"n": n, "seconds": seconds, "cpu_seconds": cpu, "steps": steps,
-            "l1_rho": l1_error(f["rho"], EXACT.sample(f["x"], SOD_TIME).rho),
-            "particle_steps_per_s": n * steps / seconds,
-            "searches_per_stage": solver._ws.pairs.searches / stages}
+    return {
+        "n": n,
+        "seconds": seconds,
+        "cpu_seconds": cpu,
+        "steps": steps,
+        "l1_rho": l1_error(f["rho"], EXACT.sample(f["x"], SOD_TIME).rho),
+        "particle_steps_per_s": n * steps / seconds,
+        "searches_per_stage": solver._ws.pairs.searches / stages,
+    }
 
 
 def median_run(runs: list) -> dict:
@@ -80,10 +86,8 @@ def median_of(runs: list, key: str) -> float:
 def our_fresh_process(n: int) -> dict:
     """Our Sod in a new interpreter: the whole process's wall time, measured from outside."""
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", FRESH, str(n)], capture_output=True, text=True,
-                          check=True)
-    return {"seconds": time.perf_counter() - start,
-            "in_process": json.loads(done.stdout)["in_process"]}
+    done = subprocess.run([sys.executable, "-c", FRESH, str(n)], capture_output=True, text=True, check=True)
+    return {"seconds": time.perf_counter() - start, "in_process": json.loads(done.stdout)["in_process"]}
 
 
 def spread(runs: list, key: str = "seconds") -> str:
@@ -92,11 +96,15 @@ def spread(runs: list, key: str = "seconds") -> str:
 
 
 def compare_with_peer(python: str | None, repeats: int, steps_file: str | None) -> None:
-    print(f"\n## Sod, t = 0.15: this solver vs PySPH (same run, serial, median [min, max] of "
-          f"{repeats} interleaved repeats)")
+    print(
+        f"\n## Sod, t = 0.15: this solver vs PySPH (same run, serial, median [min, max] of "
+        f"{repeats} interleaved repeats)"
+    )
     if python is None:
-        print("PySPH peer skipped: give --peer-python or set PYSPH_PYTHON (see "
-              "benchmarks/fluid/pysph_peer.py for the install commands).")
+        print(
+            "PySPH peer skipped: give --peer-python or set PYSPH_PYTHON (see "
+            "benchmarks/fluid/pysph_peer.py for the install commands)."
+        )
     tuned = tuned_steps(python, PEER_SIZES, steps_file) if python else {}
     runs = {}
     for _ in range(repeats):  # interleaved, so that a busy spell of the machine hits all alike
@@ -111,45 +119,55 @@ def compare_with_peer(python: str | None, repeats: int, steps_file: str | None) 
         print()
         for key in ("peer", "tuned") if python else ():
             peer = median_run(runs[(n, key)])
-            what = "its own step 1e-4" if key == "peer" else \
-                f"its largest accurate step {tuned[n]['step']:.4g} (L1 within 10 % of 1e-4's)"
-            print(f"N = {n}: PySPH ADKE at {what}: {spread(runs[(n, key)])} s solve, process "
-                  f"{spread(runs[(n, key)], 'process_seconds')} s, solve CPU "
-                  f"{median_of(runs[(n, key)], 'cpu_seconds'):.3f} s, {peer['steps']} steps, "
-                  f"L1(rho) = {peer['l1_rho']:.3e}, {peer['particle_steps_per_s']:.3g} "
-                  f"particle-steps/s, h/dx on the dense side {peer['h_over_dx_dense']:.2f}")
+            what = (
+                "its own step 1e-4"
+                if key == "peer"
+                else f"its largest accurate step {tuned[n]['step']:.4g} (L1 within 10 % of 1e-4's)"
+            )
+            print(
+                f"N = {n}: PySPH ADKE at {what}: {spread(runs[(n, key)])} s solve, process "
+                f"{spread(runs[(n, key)], 'process_seconds')} s, solve CPU "
+                f"{median_of(runs[(n, key)], 'cpu_seconds'):.3f} s, {peer['steps']} steps, "
+                f"L1(rho) = {peer['l1_rho']:.3e}, {peer['particle_steps_per_s']:.3g} "
+                f"particle-steps/s, h/dx on the dense side {peer['h_over_dx_dense']:.2f}"
+            )
         for label in OURS:
             ours = median_run(runs[(n, label)])
-            line = (f"N = {n}: ours, {label}: {spread(runs[(n, label)])} s, {ours['steps']} steps, "
-                    f"L1(rho) = {ours['l1_rho']:.3e}, {ours['particle_steps_per_s']:.3g} "
-                    f"particle-steps/s, full searches on {100 * ours['searches_per_stage']:.1f} % "
-                    "of the stages")
+            line = (
+                f"N = {n}: ours, {label}: {spread(runs[(n, label)])} s, {ours['steps']} steps, "
+                f"L1(rho) = {ours['l1_rho']:.3e}, {ours['particle_steps_per_s']:.3g} "
+                f"particle-steps/s, full searches on {100 * ours['searches_per_stage']:.1f} % "
+                "of the stages"
+            )
             for key in ("peer", "tuned") if python else ():
                 peer = median_run(runs[(n, key)])
-                ratios = [p["seconds"] / o["seconds"] for p, o in zip(runs[(n, key)],
-                                                                        runs[(n, label)])]
-                cpu = median_of(runs[(n, key)], "cpu_seconds") / median_of(runs[(n, label)],
-                                                                           "cpu_seconds")
-                line += (f"; vs PySPH {key}: {np.median(ratios):.1f}x [{min(ratios):.1f}, "
-                         f"{max(ratios):.1f}] shorter (CPU {cpu:.1f}x), L1 "
-                         f"{ours['l1_rho'] / peer['l1_rho']:.2f} of its")
+                ratios = [p["seconds"] / o["seconds"] for p, o in zip(runs[(n, key)], runs[(n, label)])]
+                cpu = median_of(runs[(n, key)], "cpu_seconds") / median_of(runs[(n, label)], "cpu_seconds")
+                line += (
+                    f"; vs PySPH {key}: {np.median(ratios):.1f}x [{min(ratios):.1f}, "
+                    f"{max(ratios):.1f}] shorter (CPU {cpu:.1f}x), L1 "
+                    f"{ours['l1_rho'] / peer['l1_rho']:.2f} of its"
+                )
             print(line)
         fresh = runs[(n, "fresh")]
-        line = (f"N = {n}: ours in a fresh process: {spread(fresh)} s from start to exit "
-                f"({spread(fresh, 'in_process')} s of it from import to the solution)")
+        line = (
+            f"N = {n}: ours in a fresh process: {spread(fresh)} s from start to exit "
+            f"({spread(fresh, 'in_process')} s of it from import to the solution)"
+        )
         for key in ("peer", "tuned") if python else ():
             ratios = [p["process_seconds"] / o["seconds"] for p, o in zip(runs[(n, key)], fresh)]
-            line += (f"; PySPH {key}'s process / ours: {np.median(ratios):.1f}x "
-                     f"[{min(ratios):.1f}, {max(ratios):.1f}]")
+            line += f"; PySPH {key}'s process / ours: {np.median(ratios):.1f}x [{min(ratios):.1f}, {max(ratios):.1f}]"
         print(line)
         if python:  # fewest of our particles reaching the tuned PySPH's error, default config
             target = median_run(runs[(n, "tuned")])
             for m in (100, 150, 200, 300, 400, 600, 800, 1200, 1600, 2400, 3200):
                 ours = median_run([our_sod(m) for _ in range(repeats)])
                 if ours["l1_rho"] <= target["l1_rho"]:
-                    print(f"  equal accuracy: ours with N = {m} reaches L1 = "
-                          f"{ours['l1_rho']:.3e} <= the tuned PySPH's in {ours['seconds']:.3f} s: "
-                          f"{target['seconds'] / ours['seconds']:.0f}x shorter")
+                    print(
+                        f"  equal accuracy: ours with N = {m} reaches L1 = "
+                        f"{ours['l1_rho']:.3e} <= the tuned PySPH's in {ours['seconds']:.3f} s: "
+                        f"{target['seconds'] / ours['seconds']:.0f}x shorter"
+                    )
                     break
 
 
@@ -169,11 +187,17 @@ def where_the_time_goes() -> None:
         d = solver.diagnostics()
         stages = d["evaluations"]["pressure"]
         parts = sorted(d["seconds"].items(), key=lambda kv: -kv[1])
-        parts.append(("rest (equation of state, RK update, step limits, conservative energy step, Python)",
-                      wall - sum(d["seconds"].values())))
+        parts.append(
+            (
+                "rest (equation of state, RK update, step limits, conservative energy step, Python)",
+                wall - sum(d["seconds"].values()),
+            )
+        )
         for name, seconds in parts:
-            print(f"| {n:,} | {name} | {seconds / stages * 1e6:.1f} | "
-                  f"{seconds / stages / n * 1e9:.1f} | {100 * seconds / wall:.0f} % |")
+            print(
+                f"| {n:,} | {name} | {seconds / stages * 1e6:.1f} | "
+                f"{seconds / stages / n * 1e9:.1f} | {100 * seconds / wall:.0f} % |"
+            )
 
 
 def workspace_bytes(solver: SPHSolver) -> int:
@@ -188,8 +212,7 @@ def workspace_bytes(solver: SPHSolver) -> int:
 
 
 def scaling(repeats: int) -> None:
-    print(f"\n## Cost per particle-step (Sod set-up, default configuration, median of {repeats} "
-          "interleaved repeats)")
+    print(f"\n## Cost per particle-step (Sod set-up, default configuration, median of {repeats} interleaved repeats)")
     sizes = (100, 1_000, 10_000, 100_000, 1_000_000)
     per_step = {n: [] for n in sizes}
     memory, taken = {}, {}
@@ -210,16 +233,18 @@ def scaling(repeats: int) -> None:
     print("|---|---|---|---|---|")
     median = {n: float(np.median(per_step[n])) for n in sizes}
     for n in sizes:
-        print(f"| {n:,} | {taken[n]} | {median[n]:.3g} | {median[n] / n * 1e9:.0f} | "
-              f"{memory[n]:.0f} |")
+        print(f"| {n:,} | {taken[n]} | {median[n]:.3g} | {median[n] / n * 1e9:.0f} | {memory[n]:.0f} |")
     marginal = median[100_000] / 100_000
-    print(f"Fixed cost per step: {(median[100] - 100 * marginal) * 1e6:.1f} us (s/step at "
-          f"N = 100 less 100 times the cost per particle-step at N = 100,000)")
+    print(
+        f"Fixed cost per step: {(median[100] - 100 * marginal) * 1e6:.1f} us (s/step at "
+        f"N = 100 less 100 times the cost per particle-step at N = 100,000)"
+    )
 
 
 def dispatch_cost() -> None:
     """Fixed cost of one compiled call from the Python stage loop, and calls per stage."""
     from fluid.step_kernels import cfl_step
+
     h = np.ones(2)
     cfl_step(h, h, 2, 0.3)
     calls = 100_000
@@ -232,20 +257,27 @@ def dispatch_cost() -> None:
     d = solver.diagnostics()
     stages = d["evaluations"]["pressure"]
     timed = sum(d["evaluations"].values()) / stages
-    print(f"\n## Fixed cost: {per_call * 1e6:.2f} us per compiled call with 4 arguments; "
-          f"{timed:.1f} timed component calls per stage (+ equation of state and RK update), "
-          "at N = 100: "
-          f"{sum(d['seconds'].values()) / stages * 1e6:.1f} us per stage in the components")
+    print(
+        f"\n## Fixed cost: {per_call * 1e6:.2f} us per compiled call with 4 arguments; "
+        f"{timed:.1f} timed component calls per stage (+ equation of state and RK update), "
+        "at N = 100: "
+        f"{sum(d['seconds'].values()) / stages * 1e6:.1f} us per stage in the components"
+    )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--peer-python", default=os.environ.get("PYSPH_PYTHON"),
-                        help="python of a virtual environment with pysph installed")
-    parser.add_argument("--repeats", type=int, default=3,
-                        help="interleaved repeats of each timed Sod run (median reported)")
-    parser.add_argument("--peer-steps", metavar="FILE.json",
-                        help="record PySPH's tuned steps here (searched only if it lacks them)")
+    parser.add_argument(
+        "--peer-python",
+        default=os.environ.get("PYSPH_PYTHON"),
+        help="python of a virtual environment with pysph installed",
+    )
+    parser.add_argument(
+        "--repeats", type=int, default=3, help="interleaved repeats of each timed Sod run (median reported)"
+    )
+    parser.add_argument(
+        "--peer-steps", metavar="FILE.json", help="record PySPH's tuned steps here (searched only if it lacks them)"
+    )
     parser.add_argument("--skip-scaling", action="store_true")
     args = parser.parse_args()
     if args.repeats < 1:

@@ -12,6 +12,7 @@ threads... or wall well above CPU / threads), the load average, and how far the 
 are from the serial ones after the span.  The machine is shared: a speed-up measured while other
 processes hold the cores is the machine's, not the solver's; the CPU columns tell them apart.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,9 +26,11 @@ from fluid import FluidConfig, GasRegion, SPHSolver
 
 
 def sod(n: int, threads: int) -> FluidConfig:
-    return FluidConfig(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0),
-                                GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)), n_particles=n,
-                       threads=threads)
+    return FluidConfig(
+        regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)),
+        n_particles=n,
+        threads=threads,
+    )
 
 
 def span(n: int) -> float:
@@ -42,10 +45,14 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--sizes", type=int, nargs="+", default=[1_000, 10_000, 100_000, 1_000_000])
     args = parser.parse_args()
-    print(f"## Threads: Sod, serial against {args.threads} threads, median [min, max] of "
-          f"{args.repeats} alternating repeats")
-    print("| N | steps | serial s/step | threads s/step | speed-up | serial CPU/step | threads "
-          "CPU/step | CPU / (wall x threads) | load | max relative difference |")
+    print(
+        f"## Threads: Sod, serial against {args.threads} threads, median [min, max] of "
+        f"{args.repeats} alternating repeats"
+    )
+    print(
+        "| N | steps | serial s/step | threads s/step | speed-up | serial CPU/step | threads "
+        "CPU/step | CPU / (wall x threads) | load | max relative difference |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for n in args.sizes:
         t_end = span(n)
@@ -70,18 +77,22 @@ def main() -> None:
                 fields[threads] = solver.fields()
         serial, threaded = wall[1], wall[args.threads]
         speedups = [s / t for s, t in zip(serial, threaded)]
-        efficiency = statistics.median(cpu[args.threads]) / (statistics.median(threaded)
-                                                              * args.threads)
-        difference = max(float(np.max(np.abs(fields[args.threads][k] - fields[1][k]))
-                               / np.max(np.abs(fields[1][k]))) for k in ("x", "rho", "u", "e"))
+        efficiency = statistics.median(cpu[args.threads]) / (statistics.median(threaded) * args.threads)
+        difference = max(
+            float(np.max(np.abs(fields[args.threads][k] - fields[1][k])) / np.max(np.abs(fields[1][k])))
+            for k in ("x", "rho", "u", "e")
+        )
 
         def spread(values):
             return f"{statistics.median(values):.3g} [{min(values):.3g}, {max(values):.3g}]"
 
-        print(f"| {n:,} | {taken} | {spread(serial)} | {spread(threaded)} | "
-              f"{statistics.median(speedups):.2f} [{min(speedups):.2f}, {max(speedups):.2f}] | "
-              f"{statistics.median(cpu[1]):.3g} | {statistics.median(cpu[args.threads]):.3g} | "
-              f"{efficiency:.2f} | {statistics.median(loads):.1f} | {difference:.1e} |", flush=True)
+        print(
+            f"| {n:,} | {taken} | {spread(serial)} | {spread(threaded)} | "
+            f"{statistics.median(speedups):.2f} [{min(speedups):.2f}, {max(speedups):.2f}] | "
+            f"{statistics.median(cpu[1]):.3g} | {statistics.median(cpu[args.threads]):.3g} | "
+            f"{efficiency:.2f} | {statistics.median(loads):.1f} | {difference:.1e} |",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ Run:  .venv/bin/python benchmarks/fluid/planar_accuracy.py [--part sod|noh|sedov
 - the seed case's reflected shock at a held piston: the piston pressure against the exact one.
 Figures: the radial density profiles of Noh and Sedov at each resolution against the exact one.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,8 +35,10 @@ SOD = solve_riemann((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), gamma=1.4)
 
 def order(errors, sizes) -> str:
     """Observed orders between successive resolutions (sizes: particles per unit length)."""
-    return ", ".join(f"{np.log(abs(a) / abs(b)) / np.log(m / n):.2f}"
-                     for (a, b), (n, m) in zip(zip(errors, errors[1:]), zip(sizes, sizes[1:])))
+    return ", ".join(
+        f"{np.log(abs(a) / abs(b)) / np.log(m / n):.2f}"
+        for (a, b), (n, m) in zip(zip(errors, errors[1:]), zip(sizes, sizes[1:]))
+    )
 
 
 def sod_table() -> None:
@@ -55,8 +58,11 @@ def sod_table() -> None:
         g = line.fields()
         reference = l1_error(g["rho"], SOD.sample(g["x"], SOD_TIME).rho)
         planar_errors.append(planar)
-        print(f"| {cells} | {f['x'].size} | {planar:.3e} | {reference:.3e} | "
-              f"{planar / reference:.3f} | {steps} | {seconds:.1f} |", flush=True)
+        print(
+            f"| {cells} | {f['x'].size} | {planar:.3e} | {reference:.3e} | "
+            f"{planar / reference:.3f} | {steps} | {seconds:.1f} |",
+            flush=True,
+        )
     print(f"observed order (planar): {order(planar_errors, sizes)}")
 
 
@@ -76,8 +82,7 @@ def blast_table(name, slug, build, measure, exact, t_end, sides, keys, figures) 
         rows.append(errors)
         r = np.hypot(f["x"], f["y"])
         profiles.append((side, *radial_profile(r, f["rho"], config.spacing, 2.0 * exact.shock_radius(t_end))))
-        cells = " | ".join(f"{errors[k]:+.2%}" if k.endswith("error") else f"{errors[k]:.4g}"
-                           for k in keys)
+        cells = " | ".join(f"{errors[k]:+.2%}" if k.endswith("error") else f"{errors[k]:.4g}" for k in keys)
         print(f"| {side} | {f['x'].size} | {cells} | {steps} | {seconds:.1f} |", flush=True)
     for k in keys:
         if k.endswith("error") or k == "l1_rho":
@@ -88,8 +93,10 @@ def blast_table(name, slug, build, measure, exact, t_end, sides, keys, figures) 
 
 def plot_profiles(name, slug, profiles, exact, t_end, folder) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(7, 4.5))
     r = np.linspace(1e-4, 2.0 * exact.shock_radius(t_end), 800)
     ax.plot(r, exact.sample(r, t_end).rho, "k-", lw=1.2, label="exact")
@@ -116,29 +123,50 @@ def energy_table() -> None:
         start = solver.diagnostics()
         steps = solver.advance(0.6)
         end = solver.diagnostics()
-        print(f"| {cells} | {steps} | {end['total_energy'] / start['total_energy'] - 1:+.2e} | "
-              f"{end['mass'] - start['mass']:.1e} |", flush=True)
+        print(
+            f"| {cells} | {steps} | {end['total_energy'] / start['total_energy'] - 1:+.2e} | "
+            f"{end['mass'] - start['mass']:.1e} |",
+            flush=True,
+        )
 
 
 def reflection_table() -> None:
-    print("\n## The seed case's reflection at a held piston (channel 16 spacings high, periodic across): "
-          "piston pressure, mean over 1.1-1.3 ms, against the exact reflected shock")
+    print(
+        "\n## The seed case's reflection at a held piston (channel 16 spacings high, periodic across): "
+        "piston pressure, mean over 1.1-1.3 ms, against the exact reflected shock"
+    )
     loads = tuple(PLANAR_WALL_PRESSURES)
     columns = [f"planar, {name}" for name in loads] + ["planar gas within 5 cm", "1D, same spacing"]
     print("| 1/dx | " + " | ".join(columns) + " |")
     print("|---|" + "---|" * (len(loads) + 2))
     star = solve_riemann((1.0, 0.0, 1e5), (10.0, 0.0, 1e6), gamma=1.4)
-    exact = reflected_shock(GasState(1.0, 0.0, 1e5), GasState(star.rho_star_left, star.u_star, star.p_star),
-                            gamma=1.4).behind.p
+    exact = reflected_shock(
+        GasState(1.0, 0.0, 1e5), GasState(star.rho_star_left, star.u_star, star.p_star), gamma=1.4
+    ).behind.p
     for cells in (50, 100, 200):
         dx, regions = 1.0 / cells, ((0.0, 0.5, 1.0, 1e5), (0.5, 1.0, 10.0, 1e6))
         height = 16 * dx
         blocks = tuple(GasBlock(a, b, 0.0, height, rho, p) for a, b, rho, p in regions)
-        planar = {name: PlanarSolver(PlanarConfig(blocks=blocks, spacing=dx, periodic={"y": (0.0, height)},
-                                                  walls=end_walls(0.0, 1.0, moving_left=True), wall_pressure=name))
-                  for name in loads}
-        line = SPHSolver(FluidConfig(regions=tuple(GasRegion(a, b, rho, 0.0, p) for a, b, rho, p in regions),
-                                     n_particles=cells, spacing="equal_spacing", left_wall="moving"))
+        planar = {
+            name: PlanarSolver(
+                PlanarConfig(
+                    blocks=blocks,
+                    spacing=dx,
+                    periodic={"y": (0.0, height)},
+                    walls=end_walls(0.0, 1.0, moving_left=True),
+                    wall_pressure=name,
+                )
+            )
+            for name in loads
+        }
+        line = SPHSolver(
+            FluidConfig(
+                regions=tuple(GasRegion(a, b, rho, 0.0, p) for a, b, rho, p in regions),
+                n_particles=cells,
+                spacing="equal_spacing",
+                left_wall="moving",
+            )
+        )
         late = []
         for k in range(1, 131):
             t = k * 1e-5
@@ -161,13 +189,29 @@ def main() -> None:
     if args.part in ("sod", "all"):
         sod_table()
     if args.part in ("noh", "all"):
-        blast_table("Noh's implosion", "noh", noh, noh_errors, NohSolution(), NOH_TIME, (50, 100, 200),
-                    ("post_shock_error", "wall_heating_error", "shock_radius_error", "l1_rho"),
-                    args.figures)
+        blast_table(
+            "Noh's implosion",
+            "noh",
+            noh,
+            noh_errors,
+            NohSolution(),
+            NOH_TIME,
+            (50, 100, 200),
+            ("post_shock_error", "wall_heating_error", "shock_radius_error", "l1_rho"),
+            args.figures,
+        )
     if args.part in ("sedov", "all"):
-        blast_table("Sedov's blast", "sedov", sedov, sedov_errors, SedovSolution(5.0 / 3.0), SEDOV_TIME,
-                    (52, 104, 208), ("peak_density_error", "shock_radius_error", "l1_rho"),
-                    args.figures)
+        blast_table(
+            "Sedov's blast",
+            "sedov",
+            sedov,
+            sedov_errors,
+            SedovSolution(5.0 / 3.0),
+            SEDOV_TIME,
+            (52, 104, 208),
+            ("peak_density_error", "shock_radius_error", "l1_rho"),
+            args.figures,
+        )
     if args.part in ("energy", "all"):
         energy_table()
     if args.part in ("reflection", "all"):

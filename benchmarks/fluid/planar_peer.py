@@ -8,6 +8,7 @@ process's wall and CPU time, the step count and the last output's particle field
 
 Install PySPH as the docstring of ``benchmarks/fluid/bench_sph.py`` says.
 """
+
 from __future__ import annotations
 
 import json
@@ -19,8 +20,7 @@ import time
 from pathlib import Path
 
 #: the examples this benchmark compares with: name -> PySPH module
-EXAMPLES = {"noh": "pysph.examples.gas_dynamics.noh",
-            "sedov": "pysph.examples.gas_dynamics.sedov"}
+EXAMPLES = {"noh": "pysph.examples.gas_dynamics.noh", "sedov": "pysph.examples.gas_dynamics.sedov"}
 
 _LOADER = """
 import json, sys
@@ -44,16 +44,28 @@ def run_example(python: str, name: str, *extra: str) -> dict:
         raise ValueError(f"example {name!r}: allowed are {sorted(EXAMPLES)}")
     with tempfile.TemporaryDirectory() as out:
         cpu, start = _children_cpu_seconds(), time.perf_counter()
-        run = subprocess.run([python, "-m", EXAMPLES[name], "-d", out, "--pfreq", "1000000",
-                              *extra], capture_output=True, text=True, check=True)
+        run = subprocess.run(
+            [python, "-m", EXAMPLES[name], "-d", out, "--pfreq", "1000000", *extra],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         wall, cpu = time.perf_counter() - start, _children_cpu_seconds() - cpu
         solve = float(re.search(r"Run took: ([0-9.]+) secs", run.stdout).group(1))
         last = sorted(Path(out).glob("*.npz"), key=lambda p: int(p.stem.rsplit("_", 1)[1]))[-1]
-        loaded = json.loads(subprocess.run([python, "-c", _LOADER, str(last)], capture_output=True,
-                                           text=True, check=True).stdout)
-    return {"example": name, "module": EXAMPLES[name], "seconds": solve, "process_seconds": wall,
-            "cpu_seconds": cpu, "steps": loaded["count"], "t": loaded["t"],
-            "fields": loaded["fields"]}
+        loaded = json.loads(
+            subprocess.run([python, "-c", _LOADER, str(last)], capture_output=True, text=True, check=True).stdout
+        )
+    return {
+        "example": name,
+        "module": EXAMPLES[name],
+        "seconds": solve,
+        "process_seconds": wall,
+        "cpu_seconds": cpu,
+        "steps": loaded["count"],
+        "t": loaded["t"],
+        "fields": loaded["fields"],
+    }
 
 
 def record(results: dict, path: str) -> None:

@@ -14,6 +14,7 @@ the first rung that fails (diverges or loses accuracy), then two bisections betw
 good rung and that one.  PySPH lands its last step exactly on t = 0.15 whatever dt.  Errors are
 computed here by ``fluid.verification.l1_error`` against ``fluid.riemann``, as ours.
 """
+
 from __future__ import annotations
 
 import json
@@ -52,9 +53,22 @@ def children_cpu_seconds() -> float:
 def run_process(python: str, n: int, out: str, *extra: str):
     """One PySPH process: ``(completed process, wall s, CPU s)``."""
     cpu, start = children_cpu_seconds(), time.perf_counter()
-    run = subprocess.run([python, "-m", "pysph.examples.gas_dynamics.sod_shocktube",
-                          "--nl", str(PEER_SIZES[n]), "-d", out, "--pfreq", "100000", *extra],
-                         capture_output=True, text=True)
+    run = subprocess.run(
+        [
+            python,
+            "-m",
+            "pysph.examples.gas_dynamics.sod_shocktube",
+            "--nl",
+            str(PEER_SIZES[n]),
+            "-d",
+            out,
+            "--pfreq",
+            "100000",
+            *extra,
+        ],
+        capture_output=True,
+        text=True,
+    )
     return run, time.perf_counter() - start, children_cpu_seconds() - cpu
 
 
@@ -68,22 +82,28 @@ def peer_sod(python: str, n: int, step: float = DEFAULT_STEP, startup: bool = Tr
         if run.returncode != 0 or not outputs:
             return {"n": n, "step": step, "diverged": True, "l1_rho": math.inf}
         solve = float(re.search(r"Run took: ([0-9.]+) secs", run.stdout).group(1))
-        loaded = json.loads(subprocess.run([python, "-c", LOADER, str(outputs[-1])],
-                                           capture_output=True, text=True, check=True).stdout)
+        loaded = json.loads(
+            subprocess.run([python, "-c", LOADER, str(outputs[-1])], capture_output=True, text=True, check=True).stdout
+        )
     x, rho = np.array(loaded["x"]), np.array(loaded["rho"])
     if abs(loaded["t"] - SOD_TIME) > 1e-9 or not np.all(np.isfinite(rho)):
         return {"n": n, "step": step, "diverged": True, "l1_rho": math.inf}
     startup_cpu = 0.0
     if startup:
         with tempfile.TemporaryDirectory() as out:  # import and set-up alone: one step
-            _, _, startup_cpu = run_process(python, n, out, "--tf", repr(step),
-                                            "--timestep", repr(step))
-    return {"n": x.size, "step": step, "diverged": False, "seconds": solve,
-            "process_seconds": wall, "steps": loaded["count"], "cpu_seconds": cpu - startup_cpu,
-            "l1_rho": l1_error(rho, EXACT.sample(x, SOD_TIME).rho),
-            "h_over_dx_dense": float(np.median(np.array(loaded["h"])[x < -0.1])
-                                     / np.median(np.diff(np.sort(x[x < -0.1])))),
-            "particle_steps_per_s": x.size * loaded["count"] / solve}
+            _, _, startup_cpu = run_process(python, n, out, "--tf", repr(step), "--timestep", repr(step))
+    return {
+        "n": x.size,
+        "step": step,
+        "diverged": False,
+        "seconds": solve,
+        "process_seconds": wall,
+        "steps": loaded["count"],
+        "cpu_seconds": cpu - startup_cpu,
+        "l1_rho": l1_error(rho, EXACT.sample(x, SOD_TIME).rho),
+        "h_over_dx_dense": float(np.median(np.array(loaded["h"])[x < -0.1]) / np.median(np.diff(np.sort(x[x < -0.1])))),
+        "particle_steps_per_s": x.size * loaded["count"] / solve,
+    }
 
 
 def tuned_step(python: str, n: int, tolerance: float = 0.10, log=print) -> dict:
@@ -99,9 +119,15 @@ def tuned_step(python: str, n: int, tolerance: float = 0.10, log=print) -> dict:
         result = peer_sod(python, n, step, startup=False)
         good = not result["diverged"] and result["l1_rho"] <= limit
         tried.append([step, None if result["diverged"] else result["l1_rho"]])
-        log(f"  PySPH N = {n}: dt = {step:.4g}: "
-            + ("diverged" if result["diverged"] else f"L1(rho) = {result['l1_rho']:.4e} "
-               f"({result['l1_rho'] / base['l1_rho'] - 1:+.1%})") + ("" if good else ", rejected"))
+        log(
+            f"  PySPH N = {n}: dt = {step:.4g}: "
+            + (
+                "diverged"
+                if result["diverged"]
+                else f"L1(rho) = {result['l1_rho']:.4e} ({result['l1_rho'] / base['l1_rho'] - 1:+.1%})"
+            )
+            + ("" if good else ", rejected")
+        )
         return good, result["l1_rho"]
 
     good_step, good_l1 = DEFAULT_STEP, base["l1_rho"]
@@ -120,15 +146,23 @@ def tuned_step(python: str, n: int, tolerance: float = 0.10, log=print) -> dict:
             good_step, good_l1 = middle, l1
         else:
             bad_step = middle
-    return {"n": n, "default_step": DEFAULT_STEP, "default_l1": base["l1_rho"], "step": good_step,
-            "l1": good_l1, "tolerance": tolerance, "tried": tried}
+    return {
+        "n": n,
+        "default_step": DEFAULT_STEP,
+        "default_l1": base["l1_rho"],
+        "step": good_step,
+        "l1": good_l1,
+        "tolerance": tolerance,
+        "tried": tried,
+    }
 
 
 def tuned_steps(python: str, sizes, cache: str | None, log=print) -> dict:
     """:func:`tuned_step` per size; with ``cache`` (a JSON file), read from it when it holds every
     size for this PySPH, else searched and written to it."""
-    version = subprocess.run([python, "-c", "import pysph; print(pysph.__version__)"],
-                             capture_output=True, text=True, check=True).stdout.strip()
+    version = subprocess.run(
+        [python, "-c", "import pysph; print(pysph.__version__)"], capture_output=True, text=True, check=True
+    ).stdout.strip()
     recorded = {}
     if cache and Path(cache).is_file():
         recorded = json.loads(Path(cache).read_text())
@@ -137,7 +171,14 @@ def tuned_steps(python: str, sizes, cache: str | None, log=print) -> dict:
             return {n: recorded["steps"][str(n)] for n in sizes}
     steps = {n: tuned_step(python, n, log=log) for n in sizes}
     if cache:
-        Path(cache).write_text(json.dumps({"pysph": version, "recorded": time.strftime("%Y-%m-%d"),
-                                           "steps": {str(n): s for n, s in steps.items()}},
-                                          indent=1))
+        Path(cache).write_text(
+            json.dumps(
+                {
+                    "pysph": version,
+                    "recorded": time.strftime("%Y-%m-%d"),
+                    "steps": {str(n): s for n, s in steps.items()},
+                },
+                indent=1,
+            )
+        )
     return steps

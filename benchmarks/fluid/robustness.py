@@ -8,6 +8,7 @@ process) and records, for every SPH solver they create, the smallest time step a
 step of the initial state (``SPHSolver.diagnostics()["smallest_step"] / ["initial_step"]``): the
 margin of ``min_step_fraction``.  Every other part uses ``fluid.SPHSolver`` alone.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -19,8 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fluid import (ENERGY_EQUATIONS, WALL_PRESSURES, FluidConfig, GasRegion, SimulationError,
-                   SPHSolver, WallPath)
+from fluid import ENERGY_EQUATIONS, WALL_PRESSURES, FluidConfig, GasRegion, SimulationError, SPHSolver, WallPath
 from fluid.riemann import GasState, piston_shock, reflected_shock, solve_riemann
 from fluid.verification import l1_error
 
@@ -32,24 +32,27 @@ COLD, HOT = (1.0, 0.0, 1e2), (1.0, 0.0, 1e6)
 
 
 def fig7(n, **overrides):
-    return FluidConfig(regions=(GasRegion(0.0, 0.5, 1.0, 0.0, 1e5), GasRegion(0.5, 1.0, 10.0, 0.0, 1e6)),
-                       n_particles=n, **overrides)
+    return FluidConfig(
+        regions=(GasRegion(0.0, 0.5, 1.0, 0.0, 1e5), GasRegion(0.5, 1.0, 10.0, 0.0, 1e6)), n_particles=n, **overrides
+    )
 
 
 def sod(n, **overrides):
-    return FluidConfig(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)),
-                       n_particles=n, **overrides)
+    return FluidConfig(
+        regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)), n_particles=n, **overrides
+    )
 
 
 def strong(n=300, **overrides):
-    return FluidConfig(regions=(GasRegion(0.0, 0.5, *COLD), GasRegion(0.5, 1.0, *HOT)), n_particles=n,
-                       **overrides)
+    return FluidConfig(regions=(GasRegion(0.0, 0.5, *COLD), GasRegion(0.5, 1.0, *HOT)), n_particles=n, **overrides)
 
 
 def energy_forms() -> None:
     print("\n## Energy equation x time step: Fig. 7, Sod, and the 1e4 contact (300 particles, 0.6 ms)")
-    print("| energy equation | conservative step | Fig. 7 500: L1 rho / u / p | Fig. 7 4000: L1 rho / u / p "
-          "| Sod L1(rho) 400 / 1600 | strong contact |")
+    print(
+        "| energy equation | conservative step | Fig. 7 500: L1 rho / u / p | Fig. 7 4000: L1 rho / u / p "
+        "| Sod L1(rho) 400 / 1600 | strong contact |"
+    )
     print("|---|---|---|---|---|---|")
     for energy in ENERGY_EQUATIONS:
         for conservative in (False, True):
@@ -60,8 +63,10 @@ def energy_forms() -> None:
                 solver.advance(T_FIG7)
                 f = solver.fields()
                 exact = FIG7.sample(f["x"], T_FIG7, x0=0.5)
-                cells.append(f"{l1_error(f['rho'], exact.rho):.4e} / {l1_error(f['u'], exact.u):.4g} / "
-                             f"{l1_error(f['p'], exact.p):.4g}")
+                cells.append(
+                    f"{l1_error(f['rho'], exact.rho):.4e} / {l1_error(f['u'], exact.u):.4g} / "
+                    f"{l1_error(f['p'], exact.p):.4g}"
+                )
             sods = []
             for n in (400, 1600):
                 solver = SPHSolver(sod(n, **options))
@@ -76,16 +81,19 @@ def energy_forms() -> None:
                 outcome = f"finished, min e = {d['min_e']:.4g} J/kg, ordered {ordered}"
             except SimulationError as exc:
                 outcome = "stopped: " + str(exc).split(":")[0] + f" (t = {solver.t:.3g} s)"
-            print(f"| {energy} | {conservative} | {cells[0]} | {cells[1]} | {' / '.join(sods)} | {outcome} |",
-                  flush=True)
+            print(
+                f"| {energy} | {conservative} | {cells[0]} | {cells[1]} | {' / '.join(sods)} | {outcome} |", flush=True
+            )
 
 
 def energy_step() -> None:
     print("\n## Total energy of a closed tube: relative change")
     print("| case | steps | plain Runge-Kutta | conservative energy step |")
     print("|---|---|---|---|")
-    for label, config, t_end in (("1e4 contact, 300 particles, to 0.6 ms", strong, 6e-4),
-                                 ("Sod, 400 particles, to 0.6", lambda **o: sod(400, **o), 0.6)):
+    for label, config, t_end in (
+        ("1e4 contact, 300 particles, to 0.6 ms", strong, 6e-4),
+        ("Sod, 400 particles, to 0.6", lambda **o: sod(400, **o), 0.6),
+    ):
         changes, steps = [], 0
         for conservative in (False, True):
             solver = SPHSolver(config(conservative_energy_step=conservative))
@@ -122,19 +130,37 @@ def wall_pressures() -> None:
     at_rest = (GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),)
     rows = {
         "gas at rest (Fig. 7 tube, t = 0), left": (
-            1e5, lambda e: SPHSolver(fig7(500, wall_pressure=e)).wall_pressure("left")),
+            1e5,
+            lambda e: SPHSolver(fig7(500, wall_pressure=e)).wall_pressure("left"),
+        ),
         "Fig. 7, 500 particles, t = 0.743 ms, left": (
-            1e5, lambda e: _run_wall(e, lambda **o: fig7(500, **o), T_FIG7)[1]),
+            1e5,
+            lambda e: _run_wall(e, lambda **o: fig7(500, **o), T_FIG7)[1],
+        ),
         "Fig. 7, 1000 particles, t = 0.743 ms, left": (
-            1e5, lambda e: _run_wall(e, lambda **o: fig7(1000, **o), T_FIG7)[1]),
-        "piston at 0.5 into gas at rest (400 particles, t = 0.4)": (post.p, lambda e: _run_wall(
-            e, _tube(at_rest, 400), 0.4, WallPath.linear(0.0, 0.4, 0.0, 0.2, 0.5, 0.5))[1]),
-        "shock reflected from a fixed wall (600 particles), right": (reflected.behind.p, lambda e: _run_wall(
-            e, _tube((GasRegion(0.0, 0.5, post.rho, post.u, post.p), GasRegion(0.5, 1.0, 1.0, 0.0, 1.0)), 600),
-            t_reflect, WallPath.linear(0.0, t_reflect, 0.0, post.u * t_reflect, post.u, post.u),
-            side="right")[1]),
-        "1e4 shock reflected from a wall at rest (300 particles, 0.75 ms)": (strong_reflected, lambda e: _run_wall(
-            e, lambda **o: strong(left_wall="moving", **o), 7.5e-4, WallPath.at_rest(0.0, 7.5e-4, 0.0))[1]),
+            1e5,
+            lambda e: _run_wall(e, lambda **o: fig7(1000, **o), T_FIG7)[1],
+        ),
+        "piston at 0.5 into gas at rest (400 particles, t = 0.4)": (
+            post.p,
+            lambda e: _run_wall(e, _tube(at_rest, 400), 0.4, WallPath.linear(0.0, 0.4, 0.0, 0.2, 0.5, 0.5))[1],
+        ),
+        "shock reflected from a fixed wall (600 particles), right": (
+            reflected.behind.p,
+            lambda e: _run_wall(
+                e,
+                _tube((GasRegion(0.0, 0.5, post.rho, post.u, post.p), GasRegion(0.5, 1.0, 1.0, 0.0, 1.0)), 600),
+                t_reflect,
+                WallPath.linear(0.0, t_reflect, 0.0, post.u * t_reflect, post.u, post.u),
+                side="right",
+            )[1],
+        ),
+        "1e4 shock reflected from a wall at rest (300 particles, 0.75 ms)": (
+            strong_reflected,
+            lambda e: _run_wall(
+                e, lambda **o: strong(left_wall="moving", **o), 7.5e-4, WallPath.at_rest(0.0, 7.5e-4, 0.0)
+            )[1],
+        ),
     }
     for label, (exact, value) in rows.items():
         cells = []
@@ -146,8 +172,11 @@ def wall_pressures() -> None:
     exact_tail = 1e5 * (1 - 0.2 * 1e3 / math.sqrt(1.4e5)) ** 7
     cells = []
     for name in names:
-        solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=300,
-                                       left_wall="moving", wall_pressure=name))
+        solver = SPHSolver(
+            FluidConfig(
+                regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=300, left_wall="moving", wall_pressure=name
+            )
+        )
         values = []
         for k in range(60):
             t0, t1 = k * 1e-5, (k + 1) * 1e-5
@@ -158,8 +187,11 @@ def wall_pressures() -> None:
     # the response to the wall's motion within one 1e-5 s step (light piston: 200 particles)
     cells = []
     for name in names:
-        solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=200,
-                                       left_wall="moving", wall_pressure=name))
+        solver = SPHSolver(
+            FluidConfig(
+                regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=200, left_wall="moving", wall_pressure=name
+            )
+        )
         state = solver.save_state()
         slopes = []
         for v in (-13.37, 13.37):
@@ -168,8 +200,11 @@ def wall_pressures() -> None:
             solver.advance(1e-5, left=WallPath.hermite(0.0, 1e-5, 0.0, 0.5 * v * 1e-5, 0.0, v))
             slopes.append((solver.wall_pressure("left") - p0) / v / math.sqrt(1.4e5))
         cells.append(f"{slopes[0]:.2f} / {slopes[1]:.2f}")
-    print("| response to the wall velocity after one 1e-5 s step, in rho c (withdrawing / pushing) | 1 / 1 | "
-          + " | ".join(cells) + " |")
+    print(
+        "| response to the wall velocity after one 1e-5 s step, in rho c (withdrawing / pushing) | 1 / 1 | "
+        + " | ".join(cells)
+        + " |"
+    )
     # energy consistency on the piston: the reported pressure's work against the wall's work on the gas
     cells = []
     for name in names:
@@ -188,24 +223,35 @@ def repulsion() -> None:
         start = time.perf_counter()
         solver.advance(5e-3)
         steps[label] = solver.steps
-        print(f"- Fig. 7 tube, 500 particles, rigid walls, to 5 ms, {label}: {solver.steps} steps, "
-              f"{time.perf_counter() - start:.2f} s, particles outside {solver.diagnostics()['particles_outside']}")
-    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=200,
-                                   left_wall="moving", effects={**base, "wall_repulsion": {}}))
+        print(
+            f"- Fig. 7 tube, 500 particles, rigid walls, to 5 ms, {label}: {solver.steps} steps, "
+            f"{time.perf_counter() - start:.2f} s, particles outside {solver.diagnostics()['particles_outside']}"
+        )
+    solver = SPHSolver(
+        FluidConfig(
+            regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),),
+            n_particles=200,
+            left_wall="moving",
+            effects={**base, "wall_repulsion": {}},
+        )
+    )
     speed = 2.0 * math.sqrt(1.4)
     worst = 0.0
     for k in range(20):
         t0, t1 = 0.01 * k, 0.01 * (k + 1)
         solver.advance(t1, left=WallPath.linear(t0, t1, speed * t0, speed * t1, speed, speed))
         worst = max(worst, solver.diagnostics()["max_penetration"])
-    print(f"- piston driven in at Mach 2 with wall_repulsion (200 particles, to 0.2): {solver.steps} steps, "
-          f"min e {solver.diagnostics()['min_e']:.4g}, largest penetration {worst:g} m")
+    print(
+        f"- piston driven in at Mach 2 with wall_repulsion (200 particles, to 0.2): {solver.steps} steps, "
+        f"min e {solver.diagnostics()['min_e']:.4g}, largest penetration {worst:g} m"
+    )
 
 
 def hard_cases() -> None:
     import fluid.solver as solver_module
     from cosim.master import run
     from cosim.scenario import load_scenario
+
     print("\n## Hard cases (scenarios/hard, through the FMUs): smallest SPH step / initial CFL step")
     seen = []
     advance = solver_module.SPHSolver.advance
@@ -217,8 +263,7 @@ def hard_cases() -> None:
 
     solver_module.SPHSolver.advance = recording_advance
     try:
-        for case in ("light_piston", "strong_shock", "near_vacuum", "stiff_spring", "hard_compression",
-                     "long_run"):
+        for case in ("light_piston", "strong_shock", "near_vacuum", "stiff_spring", "hard_compression", "long_run"):
             seen.clear()
             scenario = load_scenario(ROOT / "scenarios" / "hard" / f"{case}.yaml", ["output.snapshot_times=[]"])
             with tempfile.TemporaryDirectory() as scratch:
@@ -233,8 +278,11 @@ def hard_cases() -> None:
 
 def cost(repeats: int = 7) -> None:
     import statistics
-    print(f"\n## Cost of the conservative energy step: Sod to t = 0.15, process CPU s, {repeats} interleaved "
-          "repeats, median (min)")
+
+    print(
+        f"\n## Cost of the conservative energy step: Sod to t = 0.15, process CPU s, {repeats} interleaved "
+        "repeats, median (min)"
+    )
     print("| N | conservative_energy_step=True | False | ratio of medians (of minima) |")
     print("|---|---|---|---|")
     SPHSolver(sod(50)).advance(0.01)
@@ -248,12 +296,21 @@ def cost(repeats: int = 7) -> None:
                 times[conservative].append(time.process_time() - start)
         med = {k: statistics.median(v) for k, v in times.items()}
         low = {k: min(v) for k, v in times.items()}
-        print(f"| {n} | {med[True]:.3f} ({low[True]:.3f}) | {med[False]:.3f} ({low[False]:.3f}) | "
-              f"{med[True] / med[False]:.3f} ({low[True] / low[False]:.3f}) |", flush=True)
+        print(
+            f"| {n} | {med[True]:.3f} ({low[True]:.3f}) | {med[False]:.3f} ({low[False]:.3f}) | "
+            f"{med[True] / med[False]:.3f} ({low[True] / low[False]:.3f}) |",
+            flush=True,
+        )
 
 
-PARTS = {"energy": energy_forms, "step": energy_step, "wall": wall_pressures, "repulsion": repulsion,
-         "hard": hard_cases, "cost": cost}
+PARTS = {
+    "energy": energy_forms,
+    "step": energy_step,
+    "wall": wall_pressures,
+    "repulsion": repulsion,
+    "hard": hard_cases,
+    "cost": cost,
+}
 
 
 def main() -> None:

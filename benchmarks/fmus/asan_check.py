@@ -15,6 +15,7 @@ number and the pytest summary, and exits non-zero unless the tests pass with zer
     .venv/bin/python benchmarks/fmus/asan_check.py        # tests/fmus, tests/cosim, tests/fmu_corpus
     .venv/bin/python benchmarks/fmus/asan_check.py tests/fmus -x   # any pytest arguments
 """
+
 from __future__ import annotations
 
 import os
@@ -28,8 +29,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def runtime_library(name: str) -> str:
-    path = subprocess.run([os.environ.get("CC", "gcc"), f"-print-file-name={name}"], capture_output=True,
-                          text=True, check=True).stdout.strip()
+    path = subprocess.run(
+        [os.environ.get("CC", "gcc"), f"-print-file-name={name}"], capture_output=True, text=True, check=True
+    ).stdout.strip()
     if not Path(path).is_file():
         sys.exit(f"the C compiler knows no {name} (got {path!r}): install gcc's AddressSanitizer runtime")
     return path
@@ -37,16 +39,27 @@ def runtime_library(name: str) -> str:
 
 def main(argv: list[str]) -> int:
     reports = Path(tempfile.mkdtemp(prefix="asan-reports-"))
-    env = dict(os.environ, FSI_FMI_SANITIZE="address", PYTHONMALLOC="malloc",
-               LD_PRELOAD=f"{runtime_library('libasan.so')} {runtime_library('libstdc++.so')}",
-               ASAN_OPTIONS=f"detect_leaks=0:log_path={reports}/asan")
+    env = dict(
+        os.environ,
+        FSI_FMI_SANITIZE="address",
+        PYTHONMALLOC="malloc",
+        LD_PRELOAD=f"{runtime_library('libasan.so')} {runtime_library('libstdc++.so')}",
+        ASAN_OPTIONS=f"detect_leaks=0:log_path={reports}/asan",
+    )
     subprocess.run([sys.executable, "-m", "cosim.cli", "build-fmus"], cwd=ROOT, env=env, check=True)
     args = argv or ["tests/fmus", "tests/cosim", "tests/fmu_corpus"]
-    tests = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args], cwd=ROOT,
-                           env=env, capture_output=True, text=True)
+    tests = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     found = sorted(reports.glob("asan.*"))
-    summary = next((line for line in reversed(tests.stdout.splitlines())
-                    if re.search(r"\d+ (passed|failed|error)", line)), "(no pytest summary)")
+    summary = next(
+        (line for line in reversed(tests.stdout.splitlines()) if re.search(r"\d+ (passed|failed|error)", line)),
+        "(no pytest summary)",
+    )
     print(f"pytest {' '.join(args)} under AddressSanitizer: {summary}")
     print(f"ASan reports: {len(found)} (in {reports})")
     for report in found[:5]:

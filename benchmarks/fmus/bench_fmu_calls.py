@@ -9,6 +9,7 @@ Reports, per FMU, the median over repeats of:
 The structure FMUs use one internal step per communication step (max_step = H), so the numbers
 are the adapter's and pythonfmu's overhead plus one HHT-α (or RK4) step.
 """
+
 from __future__ import annotations
 
 import argparse

@@ -4,6 +4,7 @@ categories on into a file; median and spread of 5 interleaved runs of 20 000 ste
 
     .venv/bin/python benchmarks/fmus/bench_fmu_logging.py
 """
+
 from __future__ import annotations
 
 import statistics
@@ -51,8 +52,7 @@ def main():
     log.close()
     for label, values in (("logging off (default)", off), ("all categories on", on)):
         print(f"{label:<24} {statistics.median(values):6.2f} us/step (min {min(values):.2f}, max {max(values):.2f})")
-    print(f"ratio on/off (medians): {statistics.median(on) / statistics.median(off):.1f}x; "
-          f"{log.lines} lines written")
+    print(f"ratio on/off (medians): {statistics.median(on) / statistics.median(off):.1f}x; {log.lines} lines written")
     fmu.close()
 
 

@@ -6,6 +6,7 @@ work of the gas on the piston, and the largest value of each term of the error.
 
     .venv/bin/python benchmarks/fmus/corpus_energy.py [OUT_DIR]
 """
+
 from __future__ import annotations
 
 import sys
@@ -29,14 +30,23 @@ FULL = ["output.snapshot_times=[]"]
 def main(out_dir):
     out_dir = Path(out_dir)
     corpus = build_corpus(out_dir / "corpus")
-    runs = [("builtin held", load_scenario(SEED, FULL + ["structure.input_hold=constant"])),
-            ("c_structure held", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=constant"]))]
+    runs = [
+        ("builtin held", load_scenario(SEED, FULL + ["structure.input_hold=constant"])),
+        ("c_structure held", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=constant"])),
+    ]
     runs += [(name, corpus_scenario(corpus[name], name, *FULL, short=False)) for name in sorted(MAPPINGS)]
-    short = {"fluid_time_integration": "fluid", "wall_pressure_mismatch": "wall pressure",
-             "interface_energy": "interface", "structure_time_integration": "structure",
-             "ambient_mismatch": "ambient"}
-    print("| structure | energies from | max balance error / G | G [J] | "
-          + " | ".join(f"max {short[c]} [J]" for c in CONTRIBUTORS) + " |")
+    short = {
+        "fluid_time_integration": "fluid",
+        "wall_pressure_mismatch": "wall pressure",
+        "interface_energy": "interface",
+        "structure_time_integration": "structure",
+        "ambient_mismatch": "ambient",
+    }
+    print(
+        "| structure | energies from | max balance error / G | G [J] | "
+        + " | ".join(f"max {short[c]} [J]" for c in CONTRIBUTORS)
+        + " |"
+    )
     print("|---|---|---|---|" + "---|" * len(CONTRIBUTORS))
     for i, (label, scenario) in enumerate(runs):
         summary = run(scenario, out_dir / f"run{i}.h5", progress=False)
@@ -46,8 +56,11 @@ def main(out_dir):
             continue
         reported = all(source.startswith("FMU output") for source in balance["structure_energy"].values())
         terms = " | ".join(f"{balance['contributors_max_abs_J'][c]:.3g}" for c in CONTRIBUTORS)
-        print(f"| {label} | {'its outputs' if reported else 'the master'} | {balance['relative_error']:.3g} | "
-              f"{balance['scale_J']:.4g} | {terms} |", flush=True)
+        print(
+            f"| {label} | {'its outputs' if reported else 'the master'} | {balance['relative_error']:.3g} | "
+            f"{balance['scale_J']:.4g} | {terms} |",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ displacement against the exact response to the very force it was given).
 
     .venv/bin/python benchmarks/fmus/corpus_seed.py [OUT_DIR]
 """
+
 from __future__ import annotations
 
 import sys
@@ -43,14 +44,22 @@ def _run(label, scenario, out_dir):
 def main(out_dir):
     out_dir = Path(out_dir)
     corpus = build_corpus(out_dir / "corpus")
-    runs = [("builtin (ramped, default)", load_scenario(SEED, FULL)),
-            ("builtin held", load_scenario(SEED, FULL + ["structure.input_hold=constant"])),
-            ("exact held", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=constant",
-                                                              "structure.parameters={m: 0.5, h_max: 1.0e-7}"])),
-            ("c_structure held", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=constant"])),
-            ("c_structure ramped", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=linear"])),
-            ("c_structure3 ramped", load_scenario(C_SCENARIO, FULL + ["structure.fmu=c_structure3",
-                                                                       "structure.input_hold=linear"]))]
+    runs = [
+        ("builtin (ramped, default)", load_scenario(SEED, FULL)),
+        ("builtin held", load_scenario(SEED, FULL + ["structure.input_hold=constant"])),
+        (
+            "exact held",
+            load_scenario(
+                C_SCENARIO, FULL + ["structure.input_hold=constant", "structure.parameters={m: 0.5, h_max: 1.0e-7}"]
+            ),
+        ),
+        ("c_structure held", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=constant"])),
+        ("c_structure ramped", load_scenario(C_SCENARIO, FULL + ["structure.input_hold=linear"])),
+        (
+            "c_structure3 ramped",
+            load_scenario(C_SCENARIO, FULL + ["structure.fmu=c_structure3", "structure.input_hold=linear"]),
+        ),
+    ]
     runs += [(name, corpus_scenario(corpus[name], name, *FULL, short=False)) for name in sorted(MAPPINGS)]
     results = {}
     for label, scenario in runs:
@@ -59,8 +68,10 @@ def main(out_dir):
         print(f"ran {label}: {'ok' if data else why}", flush=True)
     builtin, held, exact = (results[k][1] for k in ("builtin (ramped, default)", "builtin held", "exact held"))
     print(f"\nmax |q| builtin: {np.max(np.abs(builtin)):.4g} m\n")
-    print("| structure | max gap to builtin (ramped) [m] | to builtin held [m] | to exact held [m] | own integration "
-          "error [m] | wall [s] |")
+    print(
+        "| structure | max gap to builtin (ramped) [m] | to builtin held [m] | to exact held [m] | own integration "
+        "error [m] | wall [s] |"
+    )
     print("|---|---|---|---|---|---|")
     for label, data in results.items():
         t, y, force, wall = data

@@ -11,6 +11,7 @@ force each master gave the structure over the first step.
     .venv/bin/python benchmarks/ssp/masters_agreement.py                  # 1.2 ms, 120 steps
     .venv/bin/python benchmarks/ssp/masters_agreement.py --end-time 0.03  # the seed's 30 ms
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,8 +34,12 @@ from cosim.scenario import load_scenario  # noqa: E402
 from cosim.ssp import export_plan  # noqa: E402
 
 #: cosim's interface quantity -> the connector the other masters report
-CONNECTORS = {"displacement": "structure.displacement", "velocity": "structure.velocity",
-              "force": "structure.force", "pressure": "fluid.wall_pressure"}
+CONNECTORS = {
+    "displacement": "structure.displacement",
+    "velocity": "structure.velocity",
+    "force": "structure.force",
+    "pressure": "fluid.wall_pressure",
+}
 MASTERS = {"libcosim": run_ssp_with_libcosim.simulate, "FMPy master": run_ssp_with_fmpy.simulate}
 
 
@@ -42,8 +47,12 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--end-time", type=float, default=1.2e-3)
     args = parser.parse_args(argv)
-    overrides = ["coupling.strategy=parallel", "coupling.predictor=none", f"end_time={args.end_time!r}",
-                 "output.snapshot_times=[]"]
+    overrides = [
+        "coupling.strategy=parallel",
+        "coupling.predictor=none",
+        f"end_time={args.end_time!r}",
+        "output.snapshot_times=[]",
+    ]
     scenario = load_scenario(ROOT / "scenarios" / "seed_piston.yaml", overrides)
     with tempfile.TemporaryDirectory() as folder:
         plan = build_plan(scenario)
@@ -62,15 +71,23 @@ def main(argv=None):
             seconds[name] = time.perf_counter() - t
             histories[name] = {q: series[c] for q, c in CONNECTORS.items()}
     ours = histories["cosim run"]
-    print(f"seed scene, parallel (Jacobi), H = {scenario.timing.H:g} s, {scenario.timing.n_steps} steps to "
-          f"{scenario.timing.t1:g} s; largest |q| {np.max(np.abs(ours['displacement'])):.4g} m")
-    print("| master | first-step force [N] | " + " | ".join(f"max diff {q} / max {q}" for q in CONNECTORS)
-          + " | wall time [s] |")
+    print(
+        f"seed scene, parallel (Jacobi), H = {scenario.timing.H:g} s, {scenario.timing.n_steps} steps to "
+        f"{scenario.timing.t1:g} s; largest |q| {np.max(np.abs(ours['displacement'])):.4g} m"
+    )
+    print(
+        "| master | first-step force [N] | "
+        + " | ".join(f"max diff {q} / max {q}" for q in CONNECTORS)
+        + " | wall time [s] |"
+    )
     print("|---" * (len(CONNECTORS) + 3) + "|")
     for name, history in histories.items():
         diffs = [np.max(np.abs(history[q] - ours[q])) / np.max(np.abs(ours[q])) for q in CONNECTORS]
-        print(f"| {name} | {history['force'][0]:.6g} | " + " | ".join(f"{d:.1e}" for d in diffs)
-              + f" | {seconds[name]:.2f} |")
+        print(
+            f"| {name} | {history['force'][0]:.6g} | "
+            + " | ".join(f"{d:.1e}" for d in diffs)
+            + f" | {seconds[name]:.2f} |"
+        )
 
 
 if __name__ == "__main__":

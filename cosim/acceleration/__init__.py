@@ -20,6 +20,7 @@ Example
 >>> acc = ACCELERATIONS["iqn-ils"](layout, reuse=2)
 >>> criterion = ConvergenceCriterion(layout, {"displacement": Tolerance(atol=1e-9, rtol=1e-6)})
 """
+
 import difflib
 
 from .base import Acceleration, check_options
@@ -38,12 +39,32 @@ def create(name: str, layout: InterfaceLayout | None = None, **options) -> Accel
     if name not in ACCELERATIONS:
         near = difflib.get_close_matches(str(name), list(ACCELERATIONS), n=1)
         hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise AccelerationInputError(f"acceleration = {name!r} is not known; allowed: "
-                                     f"{', '.join(map(repr, ACCELERATIONS))}{hint}")
+        raise AccelerationInputError(
+            f"acceleration = {name!r} is not known; allowed: {', '.join(map(repr, ACCELERATIONS))}{hint}"
+        )
     return ACCELERATIONS[name](layout, **options)
 
 
-__all__ = ["ACCELERATIONS", "SCALINGS", "AITKEN_FIRST_ITERATION", "Acceleration", "AccelerationInputError",
-           "Aitken", "ConstantRelaxation", "ConvergenceCheck", "ConvergenceCriterion", "FixedPointResult",
-           "IQNILS", "InterfaceLayout", "PlainFixedPoint", "Quantity", "Scaling", "Tolerance", "check_options",
-           "create", "filtered_qr", "independent_columns", "solve_step"]
+__all__ = [
+    "ACCELERATIONS",
+    "SCALINGS",
+    "AITKEN_FIRST_ITERATION",
+    "Acceleration",
+    "AccelerationInputError",
+    "Aitken",
+    "ConstantRelaxation",
+    "ConvergenceCheck",
+    "ConvergenceCriterion",
+    "FixedPointResult",
+    "IQNILS",
+    "InterfaceLayout",
+    "PlainFixedPoint",
+    "Quantity",
+    "Scaling",
+    "Tolerance",
+    "check_options",
+    "create",
+    "filtered_qr",
+    "independent_columns",
+    "solve_step",
+]

@@ -25,6 +25,7 @@ arrays and lists, so ``copy.deepcopy`` is cheap and a replayed step gives bit-id
 Options are declared as :class:`cosim.spec.Scalar` (type, default, range, doc), the same
 language as the coupling strategies' options, so the scenario schema lists and validates them.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -37,8 +38,9 @@ from .layout import AccelerationInputError, InterfaceLayout
 from .scaling import SCALINGS
 
 #: the ``scaling`` option shared by the accelerators that take inner products
-SCALING = Scalar(str, "value", "per-quantity scaling of the inner products (registry SCALINGS)",
-                 choices=tuple(SCALINGS))
+SCALING = Scalar(
+    str, "value", "per-quantity scaling of the inner products (registry SCALINGS)", choices=tuple(SCALINGS)
+)
 
 
 def check_options(owner: str, specs: dict, given: dict) -> dict:
@@ -112,8 +114,10 @@ class Acceleration:
     def begin_step(self) -> None:
         """Start the iterations of a new coupling step."""
         if self._in_step:
-            raise RuntimeError(f"acceleration {self.name!r}: begin_step() called twice without end_step(); "
-                               "to repeat a step, restore a copy taken before its begin_step()")
+            raise RuntimeError(
+                f"acceleration {self.name!r}: begin_step() called twice without end_step(); "
+                "to repeat a step, restore a copy taken before its begin_step()"
+            )
         self._in_step = True
         self.updates_in_step = 0
         if self._scaling is not None:

@@ -8,6 +8,7 @@ Euclidean norms over the quantity's components. Per-quantity tolerances keep a f
 hiding a displacement error of 1e-6 m (and vice versa); ``atol`` is in the quantity's units,
 ``rtol`` is dimensionless.
 """
+
 from __future__ import annotations
 
 import math
@@ -31,8 +32,9 @@ class Tolerance:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
                 raise AccelerationInputError(f"tolerance {key} = {value!r}; allowed: a finite number >= 0")
         if self.atol == 0 and self.rtol == 0:
-            raise AccelerationInputError("tolerance atol = 0 and rtol = 0 can never be met; "
-                                         "allowed: atol > 0 or rtol > 0")
+            raise AccelerationInputError(
+                "tolerance atol = 0 and rtol = 0 can never be met; allowed: atol > 0 or rtol > 0"
+            )
 
 
 @dataclass(frozen=True)
@@ -68,8 +70,9 @@ class ConvergenceCriterion:
         tolerances = dict(tolerances or {})
         unknown = sorted(set(tolerances) - set(layout.names))
         if unknown:
-            raise AccelerationInputError(f"tolerances for unknown quantity {unknown}; "
-                                         f"allowed: {', '.join(layout.names)}")
+            raise AccelerationInputError(
+                f"tolerances for unknown quantity {unknown}; allowed: {', '.join(layout.names)}"
+            )
         self.tolerances = {}
         for name in layout.names:
             tol = tolerances.get(name, default)
@@ -79,8 +82,9 @@ class ConvergenceCriterion:
                 except TypeError as err:
                     raise AccelerationInputError(f"tolerances[{name!r}] = {tol!r}; allowed keys: atol, rtol") from err
             elif not isinstance(tol, Tolerance):
-                raise AccelerationInputError(f"tolerances[{name!r}] = {tol!r}; allowed: a Tolerance or "
-                                             "{'atol': .., 'rtol': ..}")
+                raise AccelerationInputError(
+                    f"tolerances[{name!r}] = {tol!r}; allowed: a Tolerance or {{'atol': .., 'rtol': ..}}"
+                )
             self.tolerances[name] = tol
         self._atol = np.array([self.tolerances[n].atol for n in layout.names])
         self._rtol = np.array([self.tolerances[n].rtol for n in layout.names])
@@ -94,8 +98,7 @@ class ConvergenceCriterion:
         names = self.layout.names
         # an overflowing norm (inf <= inf) must not pass for convergence
         converged = bool(np.all(np.isfinite(residual)) and np.all(residual <= limit))
-        return ConvergenceCheck(converged,
-                                dict(zip(names, residual.tolist())), dict(zip(names, limit.tolist())))
+        return ConvergenceCheck(converged, dict(zip(names, residual.tolist())), dict(zip(names, limit.tolist())))
 
 
 @dataclass

@@ -27,6 +27,7 @@ with ``converged=False`` leaves nothing for reuse: its columns may describe iter
 solution, the ones that failed. ``include_final_iterate`` also stores the difference made by the
 pair that met the convergence criterion (preCICE does; Kratos does not).
 """
+
 from __future__ import annotations
 
 import math
@@ -90,16 +91,29 @@ class IQNILS(Acceleration):
     name = "iqn-ils"
     summary = "interface quasi-Newton, inverse Jacobian from least squares (Degroote et al. 2009)"
     options = {
-        "initial_relaxation": Scalar(float, 0.1, "relaxation factor of an update that has no columns",
-                                     low=0.0, low_open=True, high=1.0),
+        "initial_relaxation": Scalar(
+            float, 0.1, "relaxation factor of an update that has no columns", low=0.0, low_open=True, high=1.0
+        ),
         "max_columns": Scalar(int, 20, "most columns in the least-squares problem (oldest dropped first)", low=1),
         "reuse": Scalar(int, 0, "number of previous converged steps whose columns are reused", low=0),
-        "filter": Scalar(str, "qr", "qr: relative QR filter of dependent columns; none: SVD least squares "
-                         "on all columns (Kratos)", choices=("qr", "none")),
-        "filter_tolerance": Scalar(float, 1e-4, "QR filter: drop a column whose new direction is below "
-                                   "this fraction of its norm", low=0.0, high=1.0, low_open=True, high_open=True),
-        "include_final_iterate": Scalar(bool, True, "store the difference made by the converged pair "
-                                        "given to end_step (preCICE) or not (Kratos)"),
+        "filter": Scalar(
+            str,
+            "qr",
+            "qr: relative QR filter of dependent columns; none: SVD least squares on all columns (Kratos)",
+            choices=("qr", "none"),
+        ),
+        "filter_tolerance": Scalar(
+            float,
+            1e-4,
+            "QR filter: drop a column whose new direction is below this fraction of its norm",
+            low=0.0,
+            high=1.0,
+            low_open=True,
+            high_open=True,
+        ),
+        "include_final_iterate": Scalar(
+            bool, True, "store the difference made by the converged pair given to end_step (preCICE) or not (Kratos)"
+        ),
         "scaling": SCALING,
     }
 
@@ -142,7 +156,7 @@ class IQNILS(Acceleration):
         if self._last is not None:
             r_last, x_tilde_last = self._last
             self._columns.insert(0, (r - r_last, x_tilde - x_tilde_last, self.steps_completed))
-            del self._columns[self.max_columns:]
+            del self._columns[self.max_columns :]
         self._last = (r, x_tilde)
 
     def _end_step(self, converged, x, x_tilde):
@@ -151,7 +165,7 @@ class IQNILS(Acceleration):
             self._push_difference(x_tilde - x, x_tilde)
         if not converged:
             self._columns = [c for c in self._columns if c[2] != step]
-        reused_steps = sorted({c[2] for c in self._columns}, reverse=True)[:self.reuse]
+        reused_steps = sorted({c[2] for c in self._columns}, reverse=True)[: self.reuse]
         self._columns = [c for c in self._columns if c[2] in reused_steps]
         self._last = None
 

@@ -4,6 +4,7 @@ The implicit strategy iterates on one flat vector ``x``; the accelerators, the p
 scalings and the convergence criterion need to know which slice of it is which physical quantity.
 An :class:`InterfaceLayout` says that once, immutably, and is shared by all of them.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,8 +46,10 @@ class Quantity:
             raise AccelerationInputError(f"Quantity {self.name!r}: size = {self.size!r}; allowed: an integer >= 1")
         ok_scale = isinstance(self.scale, (int, float, np.floating)) and not isinstance(self.scale, bool)
         if not ok_scale or not math.isfinite(self.scale) or self.scale <= 0:
-            raise AccelerationInputError(f"Quantity {self.name!r}: scale = {self.scale!r}; "
-                                         "allowed: a finite number > 0 (its nominal magnitude in its units)")
+            raise AccelerationInputError(
+                f"Quantity {self.name!r}: scale = {self.scale!r}; "
+                "allowed: a finite number > 0 (its nominal magnitude in its units)"
+            )
 
 
 @dataclass(frozen=True)
@@ -62,8 +65,9 @@ class InterfaceLayout:
         names = [q.name for q in items]
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
-            raise AccelerationInputError(f"InterfaceLayout: quantity name(s) {duplicates} appear more than once; "
-                                         "allowed: unique names")
+            raise AccelerationInputError(
+                f"InterfaceLayout: quantity name(s) {duplicates} appear more than once; allowed: unique names"
+            )
         object.__setattr__(self, "quantities", items)
         bounds, start = {}, 0
         for q in items:
@@ -127,12 +131,14 @@ class InterfaceLayout:
         v = np.array(vector, dtype=float).reshape(-1) if np.ndim(vector) <= 1 else None
         if v is None or v.size != self.size:
             shape = np.shape(vector)
-            raise AccelerationInputError(f"{argument} has shape {shape}; allowed: a 1-D vector of {self.size} "
-                                         f"components ({self.describe()})")
+            raise AccelerationInputError(
+                f"{argument} has shape {shape}; allowed: a 1-D vector of {self.size} components ({self.describe()})"
+            )
         if not np.all(np.isfinite(v)):
             bad = [n for n, s in self._slices.items() if not np.all(np.isfinite(v[s]))]
-            raise DivergenceError(f"{argument} is not finite in quantity {', '.join(bad)}: "
-                                  f"{np.array2string(v, precision=6)}")
+            raise DivergenceError(
+                f"{argument} is not finite in quantity {', '.join(bad)}: {np.array2string(v, precision=6)}"
+            )
         return v
 
     def describe(self) -> str:

@@ -8,6 +8,7 @@ iteration (spectral radius of ``A`` > 1, the added-mass instability) only when e
 enough for the eigenvalue farthest from 1. A relaxation never converges faster than the worst
 eigenvalue allows; IQN-ILS (:mod:`.iqn_ils`) removes that limit.
 """
+
 from __future__ import annotations
 
 import math
@@ -57,9 +58,9 @@ class ConstantRelaxation(Acceleration):
 AITKEN_FIRST_ITERATION = {
     "initial": "omega_1 = initial_relaxation in every step",
     "previous_limited": "omega_1 = sign(omega_prev) min(initial_relaxation, |omega_prev|), omega_prev the last "
-                        "factor of the previous step (preCICE's rule)",
+    "factor of the previous step (preCICE's rule)",
     "kratos": "omega_1 = min(omega_prev, first_iteration_max), and the second iteration's recurrence continues "
-              "from omega_prev, not from the omega_1 applied (KratosCoSimulation 10.4 aitken.py)",
+    "from omega_prev, not from the omega_1 applied (KratosCoSimulation 10.4 aitken.py)",
 }
 
 
@@ -86,16 +87,23 @@ class Aitken(Acceleration):
     name = "aitken"
     summary = "Aitken dynamic relaxation (Irons & Tuck; Kuettler & Wall 2008)"
     options = {
-        "initial_relaxation": Scalar(float, 0.1, "relaxation factor of the first update (see first_iteration)",
-                                     low=0.0, low_open=True, high=1.0),
-        "first_iteration": Scalar(str, "previous_limited", "rule for the first update of each step: "
-                                  + "; ".join(f"{k}: {v}" for k, v in AITKEN_FIRST_ITERATION.items()),
-                                  choices=tuple(AITKEN_FIRST_ITERATION)),
-        "first_iteration_max": Scalar(float, 0.45, "cap of the first update's factor with first_iteration: kratos",
-                                      low=0.0, low_open=True),
+        "initial_relaxation": Scalar(
+            float, 0.1, "relaxation factor of the first update (see first_iteration)", low=0.0, low_open=True, high=1.0
+        ),
+        "first_iteration": Scalar(
+            str,
+            "previous_limited",
+            "rule for the first update of each step: "
+            + "; ".join(f"{k}: {v}" for k, v in AITKEN_FIRST_ITERATION.items()),
+            choices=tuple(AITKEN_FIRST_ITERATION),
+        ),
+        "first_iteration_max": Scalar(
+            float, 0.45, "cap of the first update's factor with first_iteration: kratos", low=0.0, low_open=True
+        ),
         "relaxation_min": Scalar(float, -2.0, "lower bound of the dynamic factor (null: none)", nullable=True),
-        "relaxation_max": Scalar(float, 2.0, "upper bound of the dynamic factor (null: none)",
-                                 low=0.0, low_open=True, nullable=True),
+        "relaxation_max": Scalar(
+            float, 2.0, "upper bound of the dynamic factor (null: none)", low=0.0, low_open=True, nullable=True
+        ),
         "scaling": SCALING,
     }
 

@@ -18,6 +18,7 @@ or not finite (a piston at rest) keeps the previous scale, initially the quantit
 
 Registry: :data:`SCALINGS` maps a name to a class; each instance belongs to one accelerator.
 """
+
 from __future__ import annotations
 
 import numpy as np

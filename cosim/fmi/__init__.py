@@ -10,6 +10,7 @@
 - :mod:`cosim.fmi.inspect` — :func:`describe_fmu` for ``cosim inspect``;
 - :func:`ssp_schema_dir` — the SSP 1.0 XML schemas fmpy ships (``cosim.ssp`` validates with them).
 """
+
 from __future__ import annotations
 
 from pathlib import Path

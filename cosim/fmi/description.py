@@ -10,6 +10,7 @@ OK from a call their flags deny and fail later.
 An FMU the master cannot run is refused here, before anything is loaded, with what is missing:
 FMI 1.0, Model Exchange only (no ``<CoSimulation>``), or no binary for this platform.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -31,15 +32,19 @@ VERSIONS = ("2.0", "3.0")
 
 #: master's capability name -> {FMI version: attribute of <CoSimulation>, or None: not in that version}
 CAPABILITIES = {
-    "canHandleVariableCommunicationStepSize": {"2.0": "canHandleVariableCommunicationStepSize",
-                                               "3.0": "canHandleVariableCommunicationStepSize"},
+    "canHandleVariableCommunicationStepSize": {
+        "2.0": "canHandleVariableCommunicationStepSize",
+        "3.0": "canHandleVariableCommunicationStepSize",
+    },
     "canInterpolateInputs": {"2.0": "canInterpolateInputs", "3.0": None},
     "maxOutputDerivativeOrder": {"2.0": "maxOutputDerivativeOrder", "3.0": "maxOutputDerivativeOrder"},
     "canGetAndSetFMUstate": {"2.0": "canGetAndSetFMUstate", "3.0": "canGetAndSetFMUState"},
     "canSerializeFMUstate": {"2.0": "canSerializeFMUstate", "3.0": "canSerializeFMUState"},
     "providesDirectionalDerivative": {"2.0": "providesDirectionalDerivative", "3.0": "providesDirectionalDerivatives"},
-    "canBeInstantiatedOnlyOncePerProcess": {"2.0": "canBeInstantiatedOnlyOncePerProcess",
-                                            "3.0": "canBeInstantiatedOnlyOncePerProcess"},
+    "canBeInstantiatedOnlyOncePerProcess": {
+        "2.0": "canBeInstantiatedOnlyOncePerProcess",
+        "3.0": "canBeInstantiatedOnlyOncePerProcess",
+    },
     "needsExecutionTool": {"2.0": "needsExecutionTool", "3.0": "needsExecutionTool"},
     "providesIntermediateUpdate": {"2.0": None, "3.0": "providesIntermediateUpdate"},
     "mightReturnEarlyFromDoStep": {"2.0": None, "3.0": "mightReturnEarlyFromDoStep"},
@@ -92,8 +97,9 @@ class FMU:
         md = self.model_description
         self.fmi_version = md.fmiVersion
         if md.fmiVersion not in VERSIONS:
-            raise CosimError(f"{self.path.name}: an FMI {md.fmiVersion} FMU; allowed: FMI 2.0 or FMI 3.0 "
-                             "co-simulation FMUs")
+            raise CosimError(
+                f"{self.path.name}: an FMI {md.fmiVersion} FMU; allowed: FMI 2.0 or FMI 3.0 co-simulation FMUs"
+            )
         interface = md.coSimulation or md.modelExchange
         self.model_identifier = interface.modelIdentifier if interface is not None else ""
         self.declared, intermediate = _declared(self.path)
@@ -146,8 +152,9 @@ class FMU:
         """The ``binaries/<platform>`` folders the archive holds (``sources`` too when it carries C code)."""
         with zipfile.ZipFile(self.path) as archive:
             names = archive.namelist()
-        found = sorted({n.split("/")[1] for n in names if n.startswith("binaries/") and n.count("/") >= 2
-                        and n.split("/")[2]})
+        found = sorted(
+            {n.split("/")[1] for n in names if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]}
+        )
         if any(n.startswith("sources/") and n.endswith(".c") for n in names):
             found.append("sources")
         return found
@@ -155,16 +162,21 @@ class FMU:
     def interfaces(self) -> list[str]:
         """The interface types the FMU declares: ``co-simulation``, ``model exchange``."""
         md = self.model_description
-        return [name for name, element in (("co-simulation", md.coSimulation), ("model exchange", md.modelExchange))
-                if element is not None]
+        return [
+            name
+            for name, element in (("co-simulation", md.coSimulation), ("model exchange", md.modelExchange))
+            if element is not None
+        ]
 
     def _not_co_simulation(self) -> str | None:
         if self.model_description.coSimulation is not None:
             return None
         offered = "Model Exchange only" if self.model_description.modelExchange is not None else "no interface type"
-        return (f"{self.path.name}: {offered}: it declares no <CoSimulation> element, so it has no doStep and no "
-                "solver of its own. The master steps co-simulation FMUs; allowed: an FMI 2.0 or 3.0 co-simulation "
-                "FMU (export it as co-simulation)")
+        return (
+            f"{self.path.name}: {offered}: it declares no <CoSimulation> element, so it has no doStep and no "
+            "solver of its own. The master steps co-simulation FMUs; allowed: an FMI 2.0 or 3.0 co-simulation "
+            "FMU (export it as co-simulation)"
+        )
 
     def _missing_binary(self) -> str | None:
         library = f"binaries/{self.binary_dir}/{self.model_identifier}{fmpy.sharedLibraryExtension}"
@@ -173,8 +185,10 @@ class FMU:
                 return None
         present = [p for p in self.platforms() if p != "sources"]
         have = f"binaries for {', '.join(present)} only" if present else "no binaries"
-        return (f"{self.path.name}: {have}; this machine needs {library} (FMI {self.fmi_version}, "
-                f"{fmpy.platform_tuple}). Allowed: an FMU with a binary for this platform; ask its exporter for one")
+        return (
+            f"{self.path.name}: {have}; this machine needs {library} (FMI {self.fmi_version}, "
+            f"{fmpy.platform_tuple}). Allowed: an FMU with a binary for this platform; ask its exporter for one"
+        )
 
     def interpolation_support(self, input_name: str) -> str | None:
         """Why the master cannot give ``input_name`` a time derivative over a step (None: it can).
@@ -201,8 +215,10 @@ class FMU:
         except KeyError:
             near = difflib.get_close_matches(name, list(self.variables), n=3)
             hint = f"; did you mean {', '.join(map(repr, near))}?" if near else ""
-            raise CosimError(f"FMU '{self.name}' ({self.path.name}) has no variable {name!r}{hint} "
-                             f"variables: {', '.join(self.variables)}") from None
+            raise CosimError(
+                f"FMU '{self.name}' ({self.path.name}) has no variable {name!r}{hint} "
+                f"variables: {', '.join(self.variables)}"
+            ) from None
 
     # -- instances ------------------------------------------------------------------------------
 
@@ -231,8 +247,11 @@ def _declared(path: Path) -> tuple[dict, set]:
         root = ET.fromstring(archive.read("modelDescription.xml"))
     element = root.find("CoSimulation")
     variables = root.find("ModelVariables")
-    intermediate = {v.get("name") for v in (variables if variables is not None else [])
-                    if v.get("intermediateUpdate") in ("true", "1")}
+    intermediate = {
+        v.get("name")
+        for v in (variables if variables is not None else [])
+        if v.get("intermediateUpdate") in ("true", "1")
+    }
     return (dict(element.attrib) if element is not None else {}), intermediate
 
 
@@ -259,8 +278,17 @@ def _unit_of(variable) -> str:
 def _variable(v, intermediate_update: bool) -> Variable:
     derivative = getattr(v, "derivative", None)
     return Variable(
-        name=v.name, value_reference=v.valueReference, type="Real" if v.type in _REAL_TYPES else v.type,
-        causality=v.causality, variability=v.variability, unit=_unit_of(v), start=v.start,
-        description=v.description or "", fmi_type=v.type, minimum=getattr(v, "min", None),
-        maximum=getattr(v, "max", None), derivative_of=derivative.name if derivative is not None else None,
-        intermediate_update=intermediate_update)
+        name=v.name,
+        value_reference=v.valueReference,
+        type="Real" if v.type in _REAL_TYPES else v.type,
+        causality=v.causality,
+        variability=v.variability,
+        unit=_unit_of(v),
+        start=v.start,
+        description=v.description or "",
+        fmi_type=v.type,
+        minimum=getattr(v, "min", None),
+        maximum=getattr(v, "max", None),
+        derivative_of=derivative.name if derivative is not None else None,
+        intermediate_update=intermediate_update,
+    )

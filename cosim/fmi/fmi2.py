@@ -7,6 +7,7 @@ instance by instance name.
 Input interpolation: ``fmi2SetRealInputDerivatives`` with order 1 (FMI 2.0 §4.2.1: the input is
 ``u(t) = u(tc) + du (t - tc)`` over the step), only for FMUs declaring ``canInterpolateInputs``.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -33,9 +34,13 @@ def _dispatch_log(env, instance_name, status, category, message):
 
 _LOGGER = fmi2.fmi2CallbackLoggerTYPE(_dispatch_log)
 
-_SETTERS = {"Real": ("fmi2SetReal", fmi2.fmi2Real), "Integer": ("fmi2SetInteger", fmi2.fmi2Integer),
-            "Enumeration": ("fmi2SetInteger", fmi2.fmi2Integer), "Boolean": ("fmi2SetBoolean", fmi2.fmi2Boolean),
-            "String": ("fmi2SetString", fmi2.fmi2String)}
+_SETTERS = {
+    "Real": ("fmi2SetReal", fmi2.fmi2Real),
+    "Integer": ("fmi2SetInteger", fmi2.fmi2Integer),
+    "Enumeration": ("fmi2SetInteger", fmi2.fmi2Integer),
+    "Boolean": ("fmi2SetBoolean", fmi2.fmi2Boolean),
+    "String": ("fmi2SetString", fmi2.fmi2String),
+}
 
 
 class Instance2(Instance):
@@ -44,8 +49,12 @@ class Instance2(Instance):
     def __init__(self, fmu, instance_name, unzip_dir, log):
         super().__init__(fmu, instance_name, log)
         self._key = ("2.0", self.name)
-        self._slave = fmi2.FMU2Slave(guid=fmu.model_description.guid, unzipDirectory=unzip_dir,
-                                     modelIdentifier=fmu.model_identifier, instanceName=self.name)
+        self._slave = fmi2.FMU2Slave(
+            guid=fmu.model_description.guid,
+            unzipDirectory=unzip_dir,
+            modelIdentifier=fmu.model_identifier,
+            instanceName=self.name,
+        )
         self._fn = self._slave._functions
         self._callbacks = fmi2.fmi2CallbackFunctions()
         self._callbacks.logger = _LOGGER
@@ -58,10 +67,15 @@ class Instance2(Instance):
         logging_on, categories = debug_logging(log, fmu.log_categories)
         self._counts["fmi2Instantiate"] += 1
         try:
-            component = self._fn["fmi2Instantiate"](self.name.encode(), fmi2.fmi2CoSimulation,
-                                                    fmu.model_description.guid.encode(), resources,
-                                                    ctypes.byref(self._callbacks), fmi2.fmi2False,
-                                                    fmi2.fmi2True if logging_on else fmi2.fmi2False)
+            component = self._fn["fmi2Instantiate"](
+                self.name.encode(),
+                fmi2.fmi2CoSimulation,
+                fmu.model_description.guid.encode(),
+                resources,
+                ctypes.byref(self._callbacks),
+                fmi2.fmi2False,
+                fmi2.fmi2True if logging_on else fmi2.fmi2False,
+            )
         except Exception as exc:  # noqa: BLE001
             LIVE.pop(self._key, None)
             raise self._error("fmi2Instantiate", "exception", str(exc)) from exc
@@ -78,8 +92,15 @@ class Instance2(Instance):
 
     def setup(self, start_time, stop_time=None, tolerance=None):
         super().setup(start_time, stop_time, tolerance)
-        self._call("fmi2SetupExperiment", self._c, tolerance is not None, tolerance or 0.0, start_time,
-                   stop_time is not None, stop_time if stop_time is not None else 0.0)
+        self._call(
+            "fmi2SetupExperiment",
+            self._c,
+            tolerance is not None,
+            tolerance or 0.0,
+            start_time,
+            stop_time is not None,
+            stop_time if stop_time is not None else 0.0,
+        )
 
     def enter_initialization(self):
         self._call("fmi2EnterInitializationMode", self._c)

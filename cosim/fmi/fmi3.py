@@ -10,6 +10,7 @@ back inside ``doStep``; when it asks for inputs (``intermediateVariableSetReques
 sets the input ramped linearly over the step, ``u(t) = u(tc) + du (t - tc)`` — what an FMI 2.0
 FMU computes from ``fmi2SetRealInputDerivatives``.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -42,13 +43,24 @@ _LOGGER = fmi3.fmi3LogMessageCallback(_dispatch_log)
 _UPDATE = fmi3.fmi3IntermediateUpdateCallback(_dispatch_update)
 _NO_UPDATE = fmi3.fmi3IntermediateUpdateCallback()
 
-_INTEGERS = {"Int8": fmi3.fmi3Int8, "UInt8": fmi3.fmi3UInt8, "Int16": fmi3.fmi3Int16, "UInt16": fmi3.fmi3UInt16,
-             "Int32": fmi3.fmi3Int32, "UInt32": fmi3.fmi3UInt32, "Int64": fmi3.fmi3Int64, "UInt64": fmi3.fmi3UInt64,
-             "Enumeration": fmi3.fmi3Int64}
-_SETTERS = {"Float64": ("fmi3SetFloat64", fmi3.fmi3Float64), "Float32": ("fmi3SetFloat32", fmi3.fmi3Float32),
-            "Boolean": ("fmi3SetBoolean", fmi3.fmi3Boolean), "String": ("fmi3SetString", fmi3.fmi3String),
-            **{name: (f"fmi3Set{'Int64' if name == 'Enumeration' else name}", ctype)
-               for name, ctype in _INTEGERS.items()}}
+_INTEGERS = {
+    "Int8": fmi3.fmi3Int8,
+    "UInt8": fmi3.fmi3UInt8,
+    "Int16": fmi3.fmi3Int16,
+    "UInt16": fmi3.fmi3UInt16,
+    "Int32": fmi3.fmi3Int32,
+    "UInt32": fmi3.fmi3UInt32,
+    "Int64": fmi3.fmi3Int64,
+    "UInt64": fmi3.fmi3UInt64,
+    "Enumeration": fmi3.fmi3Int64,
+}
+_SETTERS = {
+    "Float64": ("fmi3SetFloat64", fmi3.fmi3Float64),
+    "Float32": ("fmi3SetFloat32", fmi3.fmi3Float32),
+    "Boolean": ("fmi3SetBoolean", fmi3.fmi3Boolean),
+    "String": ("fmi3SetString", fmi3.fmi3String),
+    **{name: (f"fmi3Set{'Int64' if name == 'Enumeration' else name}", ctype) for name, ctype in _INTEGERS.items()},
+}
 
 
 class Instance3(Instance):
@@ -58,8 +70,12 @@ class Instance3(Instance):
         super().__init__(fmu, instance_name, log)
         self._key = ("3.0", next(_KEYS))
         self._ramp = None  #: while an interpolating step runs: sets the inputs at an intermediate time
-        self._slave = fmi3.FMU3Slave(guid=fmu.model_description.guid, unzipDirectory=unzip_dir,
-                                     modelIdentifier=fmu.model_identifier, instanceName=self.name)
+        self._slave = fmi3.FMU3Slave(
+            guid=fmu.model_description.guid,
+            unzipDirectory=unzip_dir,
+            modelIdentifier=fmu.model_identifier,
+            instanceName=self.name,
+        )
         self._fn = self._slave._functions
         LIVE[self._key] = self
         required = self._vrs(interpolated_inputs)
@@ -68,9 +84,19 @@ class Instance3(Instance):
         self._counts["fmi3InstantiateCoSimulation"] += 1
         try:
             instance = self._fn["fmi3InstantiateCoSimulation"](
-                self.name.encode(), fmu.model_description.guid.encode(), resources, False, logging_on,
-                False, False, (fmi3.fmi3ValueReference * len(required))(*required), len(required),
-                self._key[1], _LOGGER, _UPDATE if required else _NO_UPDATE)
+                self.name.encode(),
+                fmu.model_description.guid.encode(),
+                resources,
+                False,
+                logging_on,
+                False,
+                False,
+                (fmi3.fmi3ValueReference * len(required))(*required),
+                len(required),
+                self._key[1],
+                _LOGGER,
+                _UPDATE if required else _NO_UPDATE,
+            )
         except Exception as exc:  # noqa: BLE001
             LIVE.pop(self._key, None)
             raise self._error("fmi3InstantiateCoSimulation", "exception", str(exc)) from exc
@@ -89,8 +115,15 @@ class Instance3(Instance):
 
     def enter_initialization(self):
         start, stop, tolerance = self._experiment
-        self._call("fmi3EnterInitializationMode", self._c, tolerance is not None, tolerance or 0.0, start,
-                   stop is not None, stop if stop is not None else 0.0)
+        self._call(
+            "fmi3EnterInitializationMode",
+            self._c,
+            tolerance is not None,
+            tolerance or 0.0,
+            start,
+            stop is not None,
+            stop if stop is not None else 0.0,
+        )
 
     def exit_initialization(self):
         self._call("fmi3ExitInitializationMode", self._c)
@@ -143,9 +176,16 @@ class Instance3(Instance):
     def do_step(self, t: float, h: float):
         self.time = t
         self._counts["fmi3DoStep"] += 1
-        status = self._fn["fmi3DoStep"](self._c, t, h, True, ctypes.byref(self._event),
-                                        ctypes.byref(self._terminate), ctypes.byref(self._early),
-                                        ctypes.byref(self._last_time))
+        status = self._fn["fmi3DoStep"](
+            self._c,
+            t,
+            h,
+            True,
+            ctypes.byref(self._event),
+            ctypes.byref(self._terminate),
+            ctypes.byref(self._early),
+            ctypes.byref(self._last_time),
+        )
         failure = self._step_outcome(status, t, h)
         if failure is not None:
             raise failure

@@ -14,6 +14,7 @@ the instance may not be terminated (only freed); after Fatal nothing may be call
 The version subclasses (:mod:`cosim.fmi.fmi2`, :mod:`cosim.fmi.fmi3`) supply the calls; the hot
 path is their ``stepper``: set the inputs, ``doStep``, get the outputs, in one Python call.
 """
+
 from __future__ import annotations
 
 import collections
@@ -58,9 +59,16 @@ class Instance:
     def _error(self, call, status, detail=""):
         if isinstance(status, int):
             self.worst_status = max(self.worst_status, status)
-        return FMUCallError(self.name, call, self.time, status_name(self.fmu.fmi_version, status),
-                            self.log.recent_lines(), detail, omitted=self.log.omitted(),
-                            logging_on=self.log_settings.on)
+        return FMUCallError(
+            self.name,
+            call,
+            self.time,
+            status_name(self.fmu.fmi_version, status),
+            self.log.recent_lines(),
+            detail,
+            omitted=self.log.omitted(),
+            logging_on=self.log_settings.on,
+        )
 
     def _check(self, name, status):
         if status > 1:  # worse than Warning
@@ -79,9 +87,11 @@ class Instance:
 
     def _call(self, name, *args):
         if self.fatal:
-            raise CosimError(f"FMU '{self.name}': {name} not called: the FMU returned "
-                             f"{status_name(self.fmu.fmi_version, FATAL)} earlier, after which FMI "
-                             f"{self.fmu.fmi_version} allows no further call")
+            raise CosimError(
+                f"FMU '{self.name}': {name} not called: the FMU returned "
+                f"{status_name(self.fmu.fmi_version, FATAL)} earlier, after which FMI "
+                f"{self.fmu.fmi_version} allows no further call"
+            )
         self._counts[name] += 1
         try:
             status = self._fn[name](*args)
@@ -169,8 +179,10 @@ class Instance:
     def get_state(self):
         """Save the complete FMU state into a fresh state object (never reuse one: it leaks)."""
         if not self.fmu.capabilities["canGetAndSetFMUstate"]:
-            raise CosimError(f"FMU '{self.name}' does not declare {self.fmu.flag_name('canGetAndSetFMUstate')}; "
-                             "its state cannot be saved")
+            raise CosimError(
+                f"FMU '{self.name}' does not declare {self.fmu.flag_name('canGetAndSetFMUstate')}; "
+                "its state cannot be saved"
+            )
         state = self._get_state()
         self._states.append(state)
         return state

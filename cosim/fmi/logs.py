@@ -14,6 +14,7 @@ With :class:`LogSettings` ``on``, the FMU is instantiated with ``loggingOn = tru
 categories) or, when ``categories`` are given, has them enabled by ``fmi2SetDebugLogging`` /
 ``fmi3SetDebugLogging``; every message then also goes to ``sink`` (a callable taking one line).
 """
+
 from __future__ import annotations
 
 import collections

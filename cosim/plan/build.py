@@ -14,6 +14,7 @@ stops with all its problems listed and nothing started.  With ``build=False`` (`
 nothing is built either: a project FMU that is not built yet is checked against its interface
 table (:mod:`fmus.specs`), which is what its build will write.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -24,12 +25,12 @@ from fmus import build as fmu_build
 from fmus.model_description import LOG_CATEGORIES
 from fmus.specs import SPECS
 
+from ..coupling_error import why_not_estimated
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import CAPABILITIES, FMU
 from ..scenario.auto_strategy import AUTO
 from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
 from ..strategies import STRATEGIES, Requirements
-from ..coupling_error import why_not_estimated
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
 from .energy import mass_of, structure_energy
@@ -159,8 +160,15 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     }
     _wall_motion(fluid, coupling.wall_motion, fluid_params, notes)
     fluid_params.update(extra.get("fluid", {}))
-    fluid_plan = _side(fluid, "fluid", list(FLUID_INPUTS), list(FLUID_OUTPUTS), fluid_params, problems,
-                       lambda name: f"fluid FMU {fluid.path.name}")
+    fluid_plan = _side(
+        fluid,
+        "fluid",
+        list(FLUID_INPUTS),
+        list(FLUID_OUTPUTS),
+        fluid_params,
+        problems,
+        lambda name: f"fluid FMU {fluid.path.name}",
+    )
     fluid_plan.origin = fluid_origin
     fluid_plan.tolerance = fluid.default_tolerance
 
@@ -168,13 +176,17 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     if scenario.uses_structure:
         structure_plan, energy = _structure_side(scenario, extra, problems, notes, build)
     elif scenario.has_structure:
-        notes.append("the structure section is not used: coupling.mode is 'none' (rigid walls), so no structure "
-                     "FMU is built, loaded or instantiated")
+        notes.append(
+            "the structure section is not used: coupling.mode is 'none' (rigid walls), so no structure "
+            "FMU is built, loaded or instantiated"
+        )
     if problems:
         raise ScenarioError(problems, f"{scenario.source} against its FMUs")
     if coupling.strategy != coupling.requested_strategy:
-        notes.append(f"coupling.strategy {coupling.requested_strategy!r} is not used: coupling.mode 'none' runs "
-                     "the fluid alone (fluid_only)")
+        notes.append(
+            f"coupling.strategy {coupling.requested_strategy!r} is not used: coupling.mode 'none' runs "
+            "the fluid alone (fluid_only)"
+        )
     sides = [p for p in (fluid_plan, structure_plan) if p is not None]
     mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0] if structure_plan else None
     choice = None
@@ -185,18 +197,24 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     strategy = coupling.make_strategy()
     if coupling.step_control is not None:
         control = coupling.step_control
-        notes.append(f"coupling.step_control: the step adapts from {scenario.timing.H:g} s within "
-                     f"[{control['min_step']:g}, {control['max_step']:g}] s to a displacement error of "
-                     f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m (a step over its share "
-                     "is redone from the FMUs' saved state when both can save it, else kept); the step counts and "
-                     "costs planned are those of the first step")
+        notes.append(
+            f"coupling.step_control: the step adapts from {scenario.timing.H:g} s within "
+            f"[{control['min_step']:g}, {control['max_step']:g}] s to a displacement error of "
+            f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m (a step over its share "
+            "is redone from the FMUs' saved state when both can save it, else kept); the step counts and "
+            "costs planned are those of the first step"
+        )
     _check_capabilities(strategy, sides, coupling.step_control is not None)
     fmu_settings.log_categories(scenario.output.fmu_log, sides, notes)
     unestimated = why_not_estimated(scenario, mass) if coupling.step_control is not None else ""
     if unestimated:
-        raise ScenarioError([f"coupling.step_control: needs the coupling error estimate, which this run cannot make: "
-                             f"{unestimated}; allowed: no coupling.step_control (a fixed step)"],
-                            f"{scenario.source} against its FMUs")
+        raise ScenarioError(
+            [
+                f"coupling.step_control: needs the coupling error estimate, which this run cannot make: "
+                f"{unestimated}; allowed: no coupling.step_control (a fixed step)"
+            ],
+            f"{scenario.source} against its FMUs",
+        )
     return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy, choice)
 
 
@@ -205,8 +223,10 @@ def _wall_motion(fluid, motion, fluid_params, notes):
     if "wall_motion" in fluid.variables:
         fluid_params["wall_motion"] = motion
     else:
-        notes.append(f"coupling.wall_motion {motion!r} is not applied: the fluid FMU '{fluid.name}' has no "
-                     "wall_motion parameter (its own wall path between communication points applies)")
+        notes.append(
+            f"coupling.wall_motion {motion!r} is not applied: the fluid FMU '{fluid.name}' has no "
+            "wall_motion parameter (its own wall path between communication points applies)"
+        )
 
 
 def _structure_side(scenario, extra, problems, notes, build) -> SidePlan:
@@ -226,28 +246,45 @@ def _structure_side(scenario, extra, problems, notes, build) -> SidePlan:
     settable = _settable(fmu)
     unmapped = [row for row in st.parameter_roles if row.fmu_name is None and row.named]
     if unmapped:
-        notes.append(f"structure.effects on the foreign FMU '{fmu.name}': "
-                     f"{', '.join(f'{r.role} = {r.value:g}' for r in unmapped)} not set (no structure.parameter_names "
-                     "for them): the FMU's own parameters apply")
+        notes.append(
+            f"structure.effects on the foreign FMU '{fmu.name}': "
+            f"{', '.join(f'{r.role} = {r.value:g}' for r in unmapped)} not set (no structure.parameter_names "
+            "for them): the FMU's own parameters apply"
+        )
     for row in st.parameter_roles:
         if row.fmu_name is None:
             continue
         if row.fmu_name not in settable:
-            problems.append(f"structure.parameter_names.{row.role}: FMU '{fmu.name}' has no parameter "
-                            f"{row.fmu_name!r}{_near(row.fmu_name, settable)}; its parameters: {', '.join(settable)}")
+            problems.append(
+                f"structure.parameter_names.{row.role}: FMU '{fmu.name}' has no parameter "
+                f"{row.fmu_name!r}{_near(row.fmu_name, settable)}; its parameters: {', '.join(settable)}"
+            )
             continue
         params[row.fmu_name] = row.value
     params.update(extra.get("structure", {}))
     if st.builtin and scenario.coupling.mode.moves_wall:
         _check_initial_wall(scenario, params, fmu, problems)
     if st.mass_parameter is not None and st.mass_parameter not in settable:
-        problems.append(f"structure.parameter_names.mass: FMU '{fmu.name}' has no parameter {st.mass_parameter!r}"
-                        f"{_near(st.mass_parameter, settable)}; its parameters: {', '.join(settable)}")
+        problems.append(
+            f"structure.parameter_names.mass: FMU '{fmu.name}' has no parameter {st.mass_parameter!r}"
+            f"{_near(st.mass_parameter, settable)}; its parameters: {', '.join(settable)}"
+        )
     role_of = {name: role for role, name in roles.items() if name}
-    set_by = {row.fmu_name: f"structure.effects.{row.effect} (FMU parameter {row.fmu_name})"
-              for row in st.parameter_roles if row.fmu_name is not None and row.fmu_name not in st.parameters}
-    side = _side(fmu, "structure", [roles["force"]], outputs, params, problems,
-                 lambda name: f"structure.variables.{role_of[name]}", set_by)
+    set_by = {
+        row.fmu_name: f"structure.effects.{row.effect} (FMU parameter {row.fmu_name})"
+        for row in st.parameter_roles
+        if row.fmu_name is not None and row.fmu_name not in st.parameters
+    }
+    side = _side(
+        fmu,
+        "structure",
+        [roles["force"]],
+        outputs,
+        params,
+        problems,
+        lambda name: f"structure.variables.{role_of[name]}",
+        set_by,
+    )
     side.origin = origin
     side.tolerance = st.tolerance if st.tolerance is not None else fmu.default_tolerance
     if roles["force"] in fmu.variables:
@@ -276,15 +313,20 @@ def initial_wall_problem(scenario, q0: float, where: str) -> str | None:
     x_end = fluid.x_left if end == "left" else fluid.x_right
     region = "fluid.regions[0].x_start" if end == "left" else f"fluid.regions[{len(fluid.regions) - 1}].x_end"
     moved = x_end + wall
-    absolute = ("" if scenario.structure.builtin else
-                f"if {q0!r} is where the FMU puts the piston at rest at its tube end (an FMU that outputs an absolute "
-                f"position), say so: structure.rest_position = {q0!r}; ")
-    return (f"{where}: {q0!r} m would start the gas's wall {wall:g} m from its configured position ({tube_key} = "
-            f"{x_end!r}) while the gas starts at that tube end: the wall would jump over the first step. "
-            f"Allowed: an initial wall displacement of 0 (factor * displacement + offset of the "
-            f"fluid.wall_displacement connection); {absolute}to start the piston displaced, put the tube end where the "
-            f"piston starts ({tube_key} = {moved!r} and {region} = {moved!r}) and give the fluid.wall_displacement "
-            f"connection the offset {conn.offset - wall!r}")
+    absolute = (
+        ""
+        if scenario.structure.builtin
+        else f"if {q0!r} is where the FMU puts the piston at rest at its tube end (an FMU that outputs an absolute "
+        f"position), say so: structure.rest_position = {q0!r}; "
+    )
+    return (
+        f"{where}: {q0!r} m would start the gas's wall {wall:g} m from its configured position ({tube_key} = "
+        f"{x_end!r}) while the gas starts at that tube end: the wall would jump over the first step. "
+        f"Allowed: an initial wall displacement of 0 (factor * displacement + offset of the "
+        f"fluid.wall_displacement connection); {absolute}to start the piston displaced, put the tube end where the "
+        f"piston starts ({tube_key} = {moved!r} and {region} = {moved!r}) and give the fluid.wall_displacement "
+        f"connection the offset {conn.offset - wall!r}"
+    )
 
 
 def _check_initial_wall(scenario, params, fmu, problems):
@@ -298,8 +340,11 @@ def _check_initial_wall(scenario, params, fmu, problems):
 
 
 def _settable(fmu) -> list:
-    return [n for n, v in fmu.variables.items() if v.causality in ("parameter", "input")
-            or (v.causality == "local" and v.variability in ("fixed", "tunable"))]
+    return [
+        n
+        for n, v in fmu.variables.items()
+        if v.causality in ("parameter", "input") or (v.causality == "local" and v.variability in ("fixed", "tunable"))
+    ]
 
 
 def _near(name, names) -> str:
@@ -316,23 +361,34 @@ def _side(fmu, label, inputs, outputs, parameters, problems, where, set_by=None)
             if var is None:
                 near = difflib.get_close_matches(name, fmu.names(causality), n=1)
                 hint = f"did you mean {near[0]!r}? " if near else ""
-                problems.append(f"{where(name)}: FMU '{fmu.name}' has no variable {name!r}; {hint}its {causality}s: "
-                                f"{', '.join(fmu.names(causality)) or 'none'}")
+                problems.append(
+                    f"{where(name)}: FMU '{fmu.name}' has no variable {name!r}; {hint}its {causality}s: "
+                    f"{', '.join(fmu.names(causality)) or 'none'}"
+                )
             elif var.causality != causality or var.type != "Real":
-                problems.append(f"{where(name)}: {fmu.name}.{name} is a {var.causality} {var.type}; "
-                                f"allowed: a Real {causality}")
+                problems.append(
+                    f"{where(name)}: {fmu.name}.{name} is a {var.causality} {var.type}; allowed: a Real {causality}"
+                )
     settable = _settable(fmu)
     for name in parameters:
         if name not in settable:
             near = difflib.get_close_matches(name, settable, n=1)
             hint = f"did you mean {near[0]!r}? " if near else ""
-            problems.append(f"{label}.parameters.{name}: FMU '{fmu.name}' has no parameter {name!r}; {hint}"
-                            f"its parameters: {', '.join(n for n in settable if n not in inputs) or 'none'}")
-    check_parameter_values(fmu, label, {n: v for n, v in parameters.items() if n in settable}, problems,
-                           lambda name: (set_by or {}).get(name, f"{label}.parameters.{name}"))
+            problems.append(
+                f"{label}.parameters.{name}: FMU '{fmu.name}' has no parameter {name!r}; {hint}"
+                f"its parameters: {', '.join(n for n in settable if n not in inputs) or 'none'}"
+            )
+    check_parameter_values(
+        fmu,
+        label,
+        {n: v for n, v in parameters.items() if n in settable},
+        problems,
+        lambda name: (set_by or {}).get(name, f"{label}.parameters.{name}"),
+    )
     interface = set(inputs) | set(outputs)
-    diagnostics = [n for n, v in fmu.variables.items()
-                   if v.causality == "output" and v.type == "Real" and n not in interface]
+    diagnostics = [
+        n for n, v in fmu.variables.items() if v.causality == "output" and v.type == "Real" and n not in interface
+    ]
     return SidePlan(label, fmu, inputs, outputs, parameters, diagnostics)
 
 
@@ -341,19 +397,25 @@ def _check_capabilities(strategy, sides, step_control=False):
     for side in sides:
         missing = strategy.requirements(side.label).missing(side.fmu.capabilities)
         for flag in missing:
-            lines.append(f"strategy '{strategy.name}' needs {side.fmu.flag_name(flag)}=\"true\" but the {side.label} "
-                         f"FMU '{side.fmu.name}' ({side.fmu.path.name}) declares it false")
+            lines.append(
+                f"strategy '{strategy.name}' needs {side.fmu.flag_name(flag)}=\"true\" but the {side.label} "
+                f"FMU '{side.fmu.name}' ({side.fmu.path.name}) declares it false"
+            )
     variable = Requirements(variable_steps=True)
     refusing = [side for side in sides if step_control and variable.missing(side.fmu.capabilities)]
     if refusing:
         flag = refusing[0].fmu.flag_name(variable.missing(refusing[0].fmu.capabilities)[0])
         names = ", ".join(f"the {side.label} FMU '{side.fmu.name}' ({side.fmu.path.name})" for side in refusing)
         verb = "declares" if len(refusing) == 1 else "declare"
-        raise CapabilityError(f"cannot start the run: coupling.step_control needs {flag}=\"true\" but {names} "
-                              f"{verb} it false; allowed: no coupling.step_control (a fixed step)")
+        raise CapabilityError(
+            f'cannot start the run: coupling.step_control needs {flag}="true" but {names} '
+            f"{verb} it false; allowed: no coupling.step_control (a fixed step)"
+        )
     if lines:
-        ok = [name for name, cls in STRATEGIES.items()
-              if all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides)
-              and name != "fluid_only"]
+        ok = [
+            name
+            for name, cls in STRATEGIES.items()
+            if all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides) and name != "fluid_only"
+        ]
         lines.append(f"strategies these FMUs support: {', '.join(ok) or 'none'}")
         raise CapabilityError("cannot start the run:\n  - " + "\n  - ".join(lines))

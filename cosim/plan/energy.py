@@ -7,14 +7,18 @@ give the FMU through ``structure.parameter_names``. A role the FMU's parameters 
 to is unknown to the master (the FMU's own value applies), so a term needing it is missing, and
 the summary says which key would provide it.
 """
+
 from __future__ import annotations
 
 from ..structure_energy import TERMS, StructureEnergy
 
 #: the structure-effect role each computed term needs, and the effect that sets it
 _MODEL_ROLES = {"potential": ("stiffness", "spring"), "dissipated": ("damping", "damping")}
-_FORMULAS = {"kinetic": "m v^2 / 2", "potential": "k (q - r)^2 / 2 + k3 (q - r)^4 / 4",
-             "dissipated": "the sum of c v^2 h over the steps (trapezoidal rule)"}
+_FORMULAS = {
+    "kinetic": "m v^2 / 2",
+    "potential": "k (q - r)^2 / 2 + k3 (q - r)^4 / 4",
+    "dissipated": "the sum of c v^2 h over the steps (trapezoidal rule)",
+}
 
 
 def mass_of(structure, fmu, parameters: dict) -> tuple[float | None, str]:
@@ -45,8 +49,10 @@ def structure_energy(structure, fmu, parameters: dict, problems: list) -> Struct
         var = fmu.variables.get(name)
         if var is None or var.type != "Real" or var.causality not in ("output", "local"):
             what = "no such variable" if var is None else f"a {var.causality} {var.type}"
-            problems.append(f"structure.energies.{term}: FMU '{fmu.name}' has {what} {name!r}; allowed: a Real output "
-                            f"(or local) of the FMU; its outputs: {', '.join(fmu.names('output')) or 'none'}")
+            problems.append(
+                f"structure.energies.{term}: FMU '{fmu.name}' has {what} {name!r}; allowed: a Real output "
+                f"(or local) of the FMU; its outputs: {', '.join(fmu.names('output')) or 'none'}"
+            )
             continue
         outputs[term] = name
         sources[term] = f"FMU output {name}"
@@ -58,9 +64,11 @@ def structure_energy(structure, fmu, parameters: dict, problems: list) -> Struct
         if term in outputs:
             continue
         if row.fmu_name is None:
-            missing.append(f"the {term} energy: the FMU reports none (structure.energies.{term}) and its {role} is "
-                           f"not mapped to a parameter (structure.parameter_names.{role}), so the master does not "
-                           f"know the FMU's own value")
+            missing.append(
+                f"the {term} energy: the FMU reports none (structure.energies.{term}) and its {role} is "
+                f"not mapped to a parameter (structure.parameter_names.{role}), so the master does not "
+                f"know the FMU's own value"
+            )
             continue
         values[role] = row.value
         symbol = {"stiffness": "k", "damping": "c"}[role]
@@ -71,10 +79,12 @@ def structure_energy(structure, fmu, parameters: dict, problems: list) -> Struct
             sources["potential"] += f", k3 = {cubic.value:g} (-> {cubic.fmu_name})"
         elif cubic.value != 0.0:
             del values["stiffness"], sources["potential"]
-            missing.append(f"the potential energy: the FMU reports none (structure.energies.potential) and the "
-                           f"scene's spring is nonlinear (stiffness_cubic = {cubic.value:g}) while no FMU parameter is "
-                           "mapped to stiffness_cubic (structure.parameter_names.stiffness_cubic): the FMU's spring "
-                           "law is unknown")
+            missing.append(
+                f"the potential energy: the FMU reports none (structure.energies.potential) and the "
+                f"scene's spring is nonlinear (stiffness_cubic = {cubic.value:g}) while no FMU parameter is "
+                "mapped to stiffness_cubic (structure.parameter_names.stiffness_cubic): the FMU's spring "
+                "law is unknown"
+            )
         else:
             sources["potential"] += ", k3 = 0 (structure.effects; no FMU parameter is mapped to stiffness_cubic)"
         if "potential" in sources:
@@ -84,7 +94,13 @@ def structure_energy(structure, fmu, parameters: dict, problems: list) -> Struct
             missing.append(f"the kinetic energy: the FMU reports none (structure.energies.kinetic) and {mass_source}")
         else:
             sources["kinetic"] = f"{_FORMULAS['kinetic']}, m = {mass:g} ({mass_source})"
-    return StructureEnergy(outputs=outputs, mass=mass, stiffness=values.get("stiffness"),
-                           stiffness_cubic=cubic.value if cubic.fmu_name is not None else 0.0,
-                           damping=values.get("damping"), rest_position=structure.rest_position,
-                           sources={term: sources[term] for term in TERMS if term in sources}, missing=tuple(missing))
+    return StructureEnergy(
+        outputs=outputs,
+        mass=mass,
+        stiffness=values.get("stiffness"),
+        stiffness_cubic=cubic.value if cubic.fmu_name is not None else 0.0,
+        damping=values.get("damping"),
+        rest_position=structure.rest_position,
+        sources={term: sources[term] for term in TERMS if term in sources},
+        missing=tuple(missing),
+    )

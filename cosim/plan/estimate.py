@@ -27,6 +27,7 @@ stops after :data:`COARSE_BUDGET_SECONDS` and extrapolates its sub-steps to the 
 collapses, a structure parameter out of range, too little memory) raises
 :class:`EstimateUnavailable` naming why: the plan is still printed, with that reason.
 """
+
 from __future__ import annotations
 
 import math
@@ -67,8 +68,14 @@ COARSE_BUDGET_SECONDS = 5.0
 #: the most CFL sub-steps of one advance of the cost probe (a coupling step is cut into slices)
 SLICE_SUBSTEPS = 200
 #: what the solvers raise when a probe cannot go on; each becomes EstimateUnavailable
-PROBE_FAILURES = (fluid.ConfigError, fluid.SimulationError, StructureInputError, NewtonConvergenceError,
-                  MemoryError, ArithmeticError)
+PROBE_FAILURES = (
+    fluid.ConfigError,
+    fluid.SimulationError,
+    StructureInputError,
+    NewtonConvergenceError,
+    MemoryError,
+    ArithmeticError,
+)
 
 
 class EstimateUnavailable(CosimError):
@@ -99,8 +106,12 @@ class Estimate:
     @property
     def seconds_per_step(self) -> float:
         structure = 0.0 if math.isnan(self.structure_seconds) else self.structure_seconds
-        return (self.substeps_per_step * self.seconds_per_substep + self.fluid_outputs_seconds + structure
-                + self.master_seconds)
+        return (
+            self.substeps_per_step * self.seconds_per_substep
+            + self.fluid_outputs_seconds
+            + structure
+            + self.master_seconds
+        )
 
     @property
     def total_seconds(self) -> float:
@@ -120,8 +131,10 @@ def _estimate(plan) -> Estimate:
     tic = time.perf_counter()
     scenario = plan.scenario
     if scenario.fluid.dimension != 1:
-        raise EstimateUnavailable("the cost probe runs the 1D fluid only (fluid.dimension 1); this scene's fluid "
-                                  f"is {scenario.fluid.dimension}D")
+        raise EstimateUnavailable(
+            "the cost probe runs the 1D fluid only (fluid.dimension 1); this scene's fluid "
+            f"is {scenario.fluid.dimension}D"
+        )
     H, n_steps = scenario.timing.H, scenario.timing.n_steps
     mapping = scenario.fluid.config()
     cost = _cost_probe(fluid.FluidConfig.from_mapping(mapping), H, max(2, round(PROBE_FRACTION * n_steps)))
@@ -133,15 +146,24 @@ def _estimate(plan) -> Estimate:
     structure = 0.0
     if plan.structure is not None:
         structure = _probe_structure(plan.structure.parameters, H) if scenario.structure.builtin else math.nan
-    return Estimate(coupling_steps=n_steps, fluid_substeps=substeps, structure_seconds=structure,
-                    master_seconds=MASTER_STEP_SECONDS, coarse_particles=coarse,
-                    probe_wall_seconds=time.perf_counter() - tic, extrapolated_from=0 if ran == n_steps else ran,
-                    **cost)
+    return Estimate(
+        coupling_steps=n_steps,
+        fluid_substeps=substeps,
+        structure_seconds=structure,
+        master_seconds=MASTER_STEP_SECONDS,
+        coarse_particles=coarse,
+        probe_wall_seconds=time.perf_counter() - tic,
+        extrapolated_from=0 if ran == n_steps else ran,
+        **cost,
+    )
 
 
 def _walls(solver, config, t0, t1) -> dict:
-    return {side: fluid.WallPath.at_rest(t0, t1, solver.wall_position(side)[0])
-            for side in ("left", "right") if getattr(config, f"{side}_wall") == "moving"}
+    return {
+        side: fluid.WallPath.at_rest(t0, t1, solver.wall_position(side)[0])
+        for side in ("left", "right")
+        if getattr(config, f"{side}_wall") == "moving"
+    }
 
 
 def _cost_probe(config, H: float, max_steps: int) -> dict:
@@ -166,8 +188,13 @@ def _cost_probe(config, H: float, max_steps: int) -> dict:
         done += 1
         if time.perf_counter() - start > PROBE_SECONDS and done >= min(2, max_steps * slices):
             break
-    return {"first_cfl_step": first_dt, "seconds_per_substep": in_steps / max(substeps, 1),
-            "fluid_outputs_seconds": in_outputs / done, "probe_steps": done / slices, "probe_substeps": substeps}
+    return {
+        "first_cfl_step": first_dt,
+        "seconds_per_substep": in_steps / max(substeps, 1),
+        "fluid_outputs_seconds": in_outputs / done,
+        "probe_steps": done / slices,
+        "probe_substeps": substeps,
+    }
 
 
 def _coarse_substeps(mapping: dict, particles: int, H: float, n_steps: int) -> tuple[int, int]:
@@ -209,8 +236,7 @@ def _probe_structure(parameters: dict, H: float) -> float:
         model = piston_model(p["mass"], p["damping"], p["stiffness"])
     else:
         model = CubicSpringModel(p["mass"], p["damping"], p["stiffness"], p["stiffness_cubic"])
-    stepper = HHTStepper(model, alpha=p["alpha"], newton_tol=p["newton_tol"],
-                                   newton_max_iter=p["newton_max_iter"])
+    stepper = HHTStepper(model, alpha=p["alpha"], newton_tol=p["newton_tol"], newton_max_iter=p["newton_max_iter"])
     state = stepper.initial_state(0.0, p["x0"], p["v0"], 0.0)
     load = -1e3  # a load that moves the piston by millimetres: the Newton path of a cubic spring works
     n = 200

@@ -8,6 +8,7 @@
 - FMU debug logging (``output.fmu_log``): off unless asked; ``all`` turns every category on, named
   categories go to the FMUs that declare them, and a category no FMU declares is refused.
 """
+
 from __future__ import annotations
 
 from ..errors import ScenarioError
@@ -25,10 +26,12 @@ def input_hold(side, structure, fmu, force: str, notes: list) -> None:
     if side.input_hold == "linear" and why_not is None:
         side.interpolated_inputs = [force]
     elif side.input_hold == "linear":
-        notes.append(f"structure.input_hold 'linear' with FMU '{fmu.name}', which declares {why_not}: the master "
-                     f"gives {force} its value at the end of each step and assumes the FMU ramps to it from the "
-                     "previous value itself (the builtin FMU's convention); an FMU that follows FMI holds it over the "
-                     "step: 'constant'")
+        notes.append(
+            f"structure.input_hold 'linear' with FMU '{fmu.name}', which declares {why_not}: the master "
+            f"gives {force} its value at the end of each step and assumes the FMU ramps to it from the "
+            "previous value itself (the builtin FMU's convention); an FMU that follows FMI holds it over the "
+            "step: 'constant'"
+        )
 
 
 def log_categories(requested, sides, notes: list) -> None:
@@ -41,14 +44,21 @@ def log_categories(requested, sides, notes: list) -> None:
         return
     unknown = [c for c in requested if not any(c in side.fmu.log_categories for side in sides)]
     if unknown:
-        declared = "; ".join(f"the {s.label} FMU '{s.fmu.name}': {', '.join(s.fmu.log_categories) or 'none'}"
-                             for s in sides)
-        raise ScenarioError([f"output.fmu_log: {', '.join(map(repr, unknown))} is no log category of the FMUs; "
-                             f"allowed: 'all' or categories they declare ({declared})"])
+        declared = "; ".join(
+            f"the {s.label} FMU '{s.fmu.name}': {', '.join(s.fmu.log_categories) or 'none'}" for s in sides
+        )
+        raise ScenarioError(
+            [
+                f"output.fmu_log: {', '.join(map(repr, unknown))} is no log category of the FMUs; "
+                f"allowed: 'all' or categories they declare ({declared})"
+            ]
+        )
     for side in sides:
         mine = tuple(c for c in requested if c in side.fmu.log_categories)
         if mine:
             side.log_categories = mine
         else:
-            notes.append(f"output.fmu_log: the {side.label} FMU '{side.fmu.name}' declares none of "
-                         f"{', '.join(requested)}; its debug logging stays off")
+            notes.append(
+                f"output.fmu_log: the {side.label} FMU '{side.fmu.name}' declares none of "
+                f"{', '.join(requested)}; its debug logging stays off"
+            )

@@ -6,6 +6,7 @@ The bounds are the model description's ``min``/``max`` (inclusive, as FMI define
 FMU's interface table (:mod:`fmus.specs`) also says which lower bounds are exclusive (``mass > 0``),
 which the model description cannot express.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,14 +14,24 @@ import math
 from fmus.specs import SPECS
 
 #: the integer types of FMI 2.0 (Integer is 32-bit) and FMI 3.0, with their ranges
-_INTEGER_RANGES = {"Integer": 32, "Enumeration": 32, "Int8": 8, "Int16": 16, "Int32": 32, "Int64": 64,
-                   "UInt8": -8, "UInt16": -16, "UInt32": -32, "UInt64": -64}
+_INTEGER_RANGES = {
+    "Integer": 32,
+    "Enumeration": 32,
+    "Int8": 8,
+    "Int16": 16,
+    "Int32": 32,
+    "Int64": 64,
+    "UInt8": -8,
+    "UInt16": -16,
+    "UInt32": -32,
+    "UInt64": -64,
+}
 _REAL_TYPES = ("Real", "Float64", "Float32")
 
 
 def _integer_range(fmi_type: str) -> tuple[int, int]:
     bits = _INTEGER_RANGES[fmi_type]
-    return (0, 2 ** -bits - 1) if bits < 0 else (-(2 ** (bits - 1)), 2 ** (bits - 1) - 1)
+    return (0, 2**-bits - 1) if bits < 0 else (-(2 ** (bits - 1)), 2 ** (bits - 1) - 1)
 
 
 def _number(text):
@@ -47,11 +58,17 @@ def value_problem(fmu, name: str, value) -> str | None:
             return f"{value!r} is out of the {fmi_type} range; allowed: {low} .. {high}"
         number = float(value)
     elif fmi_type == "Boolean":
-        return None if isinstance(value, bool) else f"{value!r} is {type(value).__name__}; allowed: true or false " \
-                                                    "(Boolean parameter)"
+        return (
+            None
+            if isinstance(value, bool)
+            else f"{value!r} is {type(value).__name__}; allowed: true or false (Boolean parameter)"
+        )
     elif fmi_type == "String":
-        return None if isinstance(value, str) else f"{value!r} is {type(value).__name__}; allowed: a string " \
-                                                   "(String parameter)"
+        return (
+            None
+            if isinstance(value, str)
+            else f"{value!r} is {type(value).__name__}; allowed: a string (String parameter)"
+        )
     else:
         return None
     low, high = _number(var.minimum), _number(var.maximum)
@@ -64,10 +81,14 @@ def value_problem(fmu, name: str, value) -> str | None:
     too_low = low is not None and (number <= low if exclusive else number < low)
     too_high = high is not None and number > high
     if too_low or too_high or not math.isfinite(number):
-        bounds = [f"{'>' if exclusive else '>='} {low:g}" if low is not None else "",
-                  f"<= {high:g}" if high is not None else ""]
-        return (f"{value!r} is outside what FMU '{fmu.name}' declares for {name}; allowed: "
-                f"{' and '.join(b for b in bounds if b) or 'a finite number'}")
+        bounds = [
+            f"{'>' if exclusive else '>='} {low:g}" if low is not None else "",
+            f"<= {high:g}" if high is not None else "",
+        ]
+        return (
+            f"{value!r} is outside what FMU '{fmu.name}' declares for {name}; allowed: "
+            f"{' and '.join(b for b in bounds if b) or 'a finite number'}"
+        )
     return None
 
 

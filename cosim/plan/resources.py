@@ -7,6 +7,7 @@ results. :data:`BYTES_PER_PARTICLE` was measured as the growth of the peak resid
 solver with one saved state from 0.4 to 0.8 and to 1.6 million particles (626 B and 635 B:
 ``python benchmarks/fluid/bench_memory.py --sizes 400000 800000 1600000 --steps 6``), rounded up.
 """
+
 from __future__ import annotations
 
 import os
@@ -19,7 +20,7 @@ BYTES_PER_PARTICLE = 700
 #: bytes per particle and snapshot: the five recorded fields, float64
 BYTES_PER_SNAPSHOT_PARTICLE = 5 * 8
 #: the process without particles: Python, numpy, numba's compiled kernels, h5py, the FMUs loaded
-BASE_BYTES = 300 * 2 ** 20
+BASE_BYTES = 300 * 2**20
 
 
 def memory_estimate(scenario) -> int:
@@ -54,10 +55,15 @@ def check_memory(scenario, available: int | None = None) -> None:
     snapshots = len(scenario.output.snapshot_times)
     per_particle = BYTES_PER_PARTICLE + BYTES_PER_SNAPSHOT_PARTICLE * snapshots
     most = max(0, (available - BASE_BYTES) // per_particle)
-    raise ScenarioError([f"fluid.n_particles: {scenario.fluid.particles} particles need about {_size(need)} of "
-                         f"memory ({per_particle} B per particle with {snapshots} snapshot(s), plus "
-                         f"{_size(BASE_BYTES)}), but this machine has {_size(available)} available; allowed: at most "
-                         f"about {most} particles here"], f"{scenario.source} on this machine")
+    raise ScenarioError(
+        [
+            f"fluid.n_particles: {scenario.fluid.particles} particles need about {_size(need)} of "
+            f"memory ({per_particle} B per particle with {snapshots} snapshot(s), plus "
+            f"{_size(BASE_BYTES)}), but this machine has {_size(available)} available; allowed: at most "
+            f"about {most} particles here"
+        ],
+        f"{scenario.source} on this machine",
+    )
 
 
 def results_size(plan) -> int:

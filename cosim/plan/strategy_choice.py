@@ -13,6 +13,7 @@ does not move (``coupling.mode: one_way``) there is no added mass and the cheape
 FMUs run is taken. When nothing qualifies the run is refused before anything starts, with what is
 allowed.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -50,20 +51,31 @@ class StrategyChoice:
         chosen = next(c.limit for c in self.candidates if not c.why_not and c.limit.label == self.label)
         ratio = self.figures.ratio
         if not self.moves_wall:
-            return (f"the gas's wall does not move (coupling.mode one_way), so no added mass limits explicit "
-                    f"coupling: {chosen.label}, the cheapest strategy these FMUs run")
+            return (
+                f"the gas's wall does not move (coupling.mode one_way), so no added mass limits explicit "
+                f"coupling: {chosen.label}, the cheapest strategy these FMUs run"
+            )
         if ratio is None:
-            return (f"{self.figures.describe()}: with the ratio unknown only implicit coupling, stable at every "
-                    "measured ratio, qualifies")
+            return (
+                f"{self.figures.describe()}: with the ratio unknown only implicit coupling, stable at every "
+                "measured ratio, qualifies"
+            )
         if chosen.strategy == "implicit":
             # a ratio equal to the limit in the digits shown is not beyond it
-            beyond = ("" if float(f"{ratio:.3g}") <= chosen.high else
-                      f"; {ratio:.3g} is beyond the largest ratio measured stable ({chosen.high:g})")
-            return (f"{self.figures.describe()}: no explicit strategy qualifies with the stability margin "
-                    f"{self.margin:g}, so implicit coupling (measured stable from {chosen.low:g} to {chosen.high:g}, "
-                    f"at up to {chosen.iterations_per_step:g} iterations per step){beyond}")
-        return (f"{self.figures.describe()} <= {self.margin:g} x {chosen.high:g} (the stability margin times the "
-                f"measured limit of {chosen.label}): the cheapest qualifying strategy, one iteration per step")
+            beyond = (
+                ""
+                if float(f"{ratio:.3g}") <= chosen.high
+                else f"; {ratio:.3g} is beyond the largest ratio measured stable ({chosen.high:g})"
+            )
+            return (
+                f"{self.figures.describe()}: no explicit strategy qualifies with the stability margin "
+                f"{self.margin:g}, so implicit coupling (measured stable from {chosen.low:g} to {chosen.high:g}, "
+                f"at up to {chosen.iterations_per_step:g} iterations per step){beyond}"
+            )
+        return (
+            f"{self.figures.describe()} <= {self.margin:g} x {chosen.high:g} (the stability margin times the "
+            f"measured limit of {chosen.label}): the cheapest qualifying strategy, one iteration per step"
+        )
 
     def text(self) -> str:
         """The choice, why, and why the cheaper candidates were passed over."""
@@ -77,10 +89,17 @@ class StrategyChoice:
 
     def data(self) -> dict:
         """Plain data for ``cosim plan --json``, the run summary and the results attributes."""
-        return {"requested": "auto", "strategy": self.strategy, "options": thawed(self.options), "label": self.label,
-                "added_mass_ratio": self.figures.ratio, "added_mass_kg": self.figures.added_mass,
-                "stability_margin": self.margin, "reason": self.reason,
-                "passed_over": {c.limit.label: c.why_not for c in self.candidates if c.why_not}}
+        return {
+            "requested": "auto",
+            "strategy": self.strategy,
+            "options": thawed(self.options),
+            "label": self.label,
+            "added_mass_ratio": self.figures.ratio,
+            "added_mass_kg": self.figures.added_mass,
+            "stability_margin": self.margin,
+            "reason": self.reason,
+            "passed_over": {c.limit.label: c.why_not for c in self.candidates if c.why_not},
+        }
 
     def applied_to(self, scenario):
         """``scenario`` with the chosen strategy and options in its coupling (its record still says auto)."""
@@ -92,8 +111,9 @@ def _options(limit: StabilityLimit) -> dict:
     return {key: dict(value) if isinstance(value, tuple) else value for key, value in limit.options}
 
 
-def _judge(limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_acceleration: bool,
-           moves_wall: bool) -> str:
+def _judge(
+    limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_acceleration: bool, moves_wall: bool
+) -> str:
     """Why ``limit``'s strategy cannot run this scene ('' when it can); with a wall that does not
     move there is no added mass to limit it."""
     strategy = STRATEGIES[limit.strategy](**_options(limit))
@@ -103,8 +123,10 @@ def _judge(limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_
             flags = ", ".join(f'{side.fmu.flag_name(flag)}="false"' for flag in missing)
             return f"the {side.label} FMU '{side.fmu.name}' declares {flags}"
     if limit.uses_acceleration and not has_acceleration:
-        return ("its predictor needs the structure's acceleration output (structure.variables.acceleration is "
-                "null) and its limit was measured with one")
+        return (
+            "its predictor needs the structure's acceleration output (structure.variables.acceleration is "
+            "null) and its limit was measured with one"
+        )
     if not limit.limit_is_measured_edge or not moves_wall:
         return ""
     ratio = figures.ratio
@@ -123,16 +145,22 @@ def choose_strategy(scenario, mass: float | None, sides) -> StrategyChoice:
     has_acceleration = scenario.structure.has_acceleration
     ranked = sorted(STABILITY_LIMITS, key=lambda limit: (limit.iterations_per_step, -limit.high))
     moves_wall = scenario.coupling.mode.moves_wall
-    candidates = tuple(Candidate(limit, _judge(limit, figures, margin, sides, has_acceleration, moves_wall))
-                       for limit in ranked)
+    candidates = tuple(
+        Candidate(limit, _judge(limit, figures, margin, sides, has_acceleration, moves_wall)) for limit in ranked
+    )
     chosen = next((c.limit for c in candidates if not c.why_not), None)
     if chosen is None:
         lines = [f"{c.limit.label}: {c.why_not}" for c in candidates]
-        ok = [name for name, cls in STRATEGIES.items() if name != "fluid_only"
-              and all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides)]
+        ok = [
+            name
+            for name, cls in STRATEGIES.items()
+            if name != "fluid_only" and all(not cls().requirements(s.label).missing(s.fmu.capabilities) for s in sides)
+        ]
         raise CapabilityError(
             f"coupling.strategy 'auto': no strategy is known to be stable for this scene ({figures.describe()}):\n  - "
-            + "\n  - ".join(lines) + f"\nallowed: name a strategy these FMUs support ({', '.join(ok) or 'none'}), "
+            + "\n  - ".join(lines)
+            + f"\nallowed: name a strategy these FMUs support ({', '.join(ok) or 'none'}), "
             "map the structure's mass (structure.parameter_names.mass), or use a smaller coupling.step "
-            "(the ratio is proportional to it)")
+            "(the ratio is proportional to it)"
+        )
     return StrategyChoice(chosen.strategy, _options(chosen), chosen.label, figures, margin, candidates, moves_wall)

@@ -32,6 +32,7 @@ failed or interrupted. An I/O fault (disk full, the file or its folder removed, 
 stops the writer: the rows of the flushes before it stay in the file, the rows after it are
 dropped, and the file records the fault as the reason the run ended (:class:`ResultsIOError`).
 """
+
 from .reading import EXPORTED, ResultsFileError, export_csv, open_results, read_results, units_of
 from .target import ResultsIOError, ResultsLocked, ResultsPathError, ResultsTarget
 from .writer import (
@@ -45,6 +46,23 @@ from .writer import (
     Series,
 )
 
-__all__ = ["ENERGY", "ENERGY_DERIVED", "EXPORTED", "INTERFACE", "SNAPSHOT_FIELDS", "STRUCTURE_ENERGY", "UNITS",
-           "ResultsFileError", "ResultsIOError", "ResultsLocked", "ResultsPathError", "ResultsTarget", "ResultsWriter",
-           "Series", "export_csv", "open_results", "read_results", "units_of"]
+__all__ = [
+    "ENERGY",
+    "ENERGY_DERIVED",
+    "EXPORTED",
+    "INTERFACE",
+    "SNAPSHOT_FIELDS",
+    "STRUCTURE_ENERGY",
+    "UNITS",
+    "ResultsFileError",
+    "ResultsIOError",
+    "ResultsLocked",
+    "ResultsPathError",
+    "ResultsTarget",
+    "ResultsWriter",
+    "Series",
+    "export_csv",
+    "open_results",
+    "read_results",
+    "units_of",
+]

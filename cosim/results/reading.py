@@ -1,4 +1,5 @@
 """Reading results files back: plots, studies, the API, ``cosim export``."""
+
 from __future__ import annotations
 
 import csv
@@ -36,8 +37,7 @@ def open_results(path) -> h5py.File:
     if "scenario_yaml" not in f.attrs:
         kind = "a study's table (cosim study)" if "runs" in f else "an HDF5 file without a scenario_yaml attribute"
         f.close()
-        raise ResultsFileError(f"{path}: not the results of a cosim run: {kind}; allowed: a file written by "
-                               "cosim run")
+        raise ResultsFileError(f"{path}: not the results of a cosim run: {kind}; allowed: a file written by cosim run")
     return f
 
 
@@ -51,6 +51,7 @@ def read_results(path) -> dict:
         def visit(name, obj):
             if isinstance(obj, h5py.Dataset):
                 out[name] = obj[()]
+
         f.visititems(visit)
     return out
 

@@ -13,6 +13,7 @@ the file a killed run leaves is recognised as stale and taken over. Disk space i
 failed write, and a ballast file reserved at the start is given back when a write fails
 regardless, so the file can still record how the run ended.
 """
+
 from __future__ import annotations
 
 import datetime
@@ -34,7 +35,7 @@ BALLAST_SUFFIX = ".reserve"
 log = logging.getLogger(__name__)
 #: space kept free for the end of a run (attributes, the summary, HDF5 metadata), held as a
 #: ballast file beside the results while the run writes
-RESERVE_BYTES = 4 * 2 ** 20
+RESERVE_BYTES = 4 * 2**20
 
 
 class ResultsPathError(CosimError):
@@ -82,12 +83,14 @@ def check_output_path(path) -> Path:
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
     if not folder.is_dir():
-        raise ResultsPathError(f"results path {path}: {folder} is a file, not a folder; allowed: a path whose "
-                               "parents are folders")
+        raise ResultsPathError(
+            f"results path {path}: {folder} is a file, not a folder; allowed: a path whose parents are folders"
+        )
     if not os.access(folder, os.W_OK | os.X_OK, effective_ids=os.access in os.supports_effective_ids):
         denied = _os_error_text(os_error(errno.EACCES))
-        raise ResultsPathError(f"results path {path}: cannot write in {folder} ({denied}); allowed: a folder this "
-                               "user can write")
+        raise ResultsPathError(
+            f"results path {path}: cannot write in {folder} ({denied}); allowed: a folder this user can write"
+        )
     return path
 
 
@@ -97,8 +100,10 @@ def refuse_overwrite(path: Path, overwrite: bool):
         stem, n = path.stem, 2
         while path.with_name(f"{stem}-{n}{path.suffix}").exists():
             n += 1
-        raise ResultsFileExists(f"results file {path} exists; not overwriting it. Pass --overwrite to replace it, "
-                                f"or -o {path.with_name(f'{stem}-{n}{path.suffix}')} to write another file")
+        raise ResultsFileExists(
+            f"results file {path} exists; not overwriting it. Pass --overwrite to replace it, "
+            f"or -o {path.with_name(f'{stem}-{n}{path.suffix}')} to write another file"
+        )
 
 
 def _process_start() -> str:
@@ -133,15 +138,18 @@ class OutputLock:
             try:
                 fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
             except OSError as exc:
-                raise ResultsPathError(f"results path {results}: cannot create the lock {self.path} "
-                                       f"({_os_error_text(exc)})") from None
+                raise ResultsPathError(
+                    f"results path {results}: cannot create the lock {self.path} ({_os_error_text(exc)})"
+                ) from None
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
                 holder = _read_holder(fd)
                 os.close(fd)
-                raise ResultsLocked(f"results file {results} is being written by another run ({holder}); "
-                                    f"wait for it to end, or write elsewhere with -o") from None
+                raise ResultsLocked(
+                    f"results file {results} is being written by another run ({holder}); "
+                    f"wait for it to end, or write elsewhere with -o"
+                ) from None
             try:
                 same = os.fstat(fd).st_ino == os.stat(self.path).st_ino
             except FileNotFoundError:
@@ -168,8 +176,12 @@ class OutputLock:
 
 
 def holder_record() -> dict:
-    return {"pid": os.getpid(), "host": socket.gethostname(), "started": _process_start(),
-            "command": " ".join(sys.argv)[:300]}
+    return {
+        "pid": os.getpid(),
+        "host": socket.gethostname(),
+        "started": _process_start(),
+        "command": " ".join(sys.argv)[:300],
+    }
 
 
 def _read_holder(fd: int, default="holder unknown"):
@@ -203,20 +215,25 @@ class SpaceGuard:
                 os.close(fd)
         except OSError as exc:
             self.ballast.unlink(missing_ok=True)
-            raise ResultsIOError(self.path, exc, f"reserving {RESERVE_BYTES // 2 ** 20} MiB for the end of the "
-                                                    "run") from None
+            raise ResultsIOError(
+                self.path, exc, f"reserving {RESERVE_BYTES // 2**20} MiB for the end of the run"
+            ) from None
 
     def check(self, nbytes: int, size_now: int):
         """Raise :class:`ResultsIOError` (ENOSPC or EFBIG) when ``nbytes`` more would not fit."""
         stat = os.statvfs(self.partial.parent)
         free = stat.f_bavail * stat.f_frsize
         if nbytes > free:
-            raise ResultsIOError(self.path, os_error(errno.ENOSPC),
-                                 f"{free} bytes free, the next write needs about {nbytes}")
+            raise ResultsIOError(
+                self.path, os_error(errno.ENOSPC), f"{free} bytes free, the next write needs about {nbytes}"
+            )
         limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
         if limit != resource.RLIM_INFINITY and size_now + nbytes + RESERVE_BYTES > limit:
-            raise ResultsIOError(self.path, os_error(errno.EFBIG),
-                                 f"the file size limit is {limit} bytes, the file would reach {size_now + nbytes}")
+            raise ResultsIOError(
+                self.path,
+                os_error(errno.EFBIG),
+                f"the file size limit is {limit} bytes, the file would reach {size_now + nbytes}",
+            )
 
     def give_back(self):
         """Free the reserve: the end of the run writes into it."""
@@ -234,8 +251,9 @@ class ResultsTarget:
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            raise ResultsPathError(f"results path {self.path}: cannot create {self.path.parent} "
-                                   f"({_os_error_text(exc)})") from None
+            raise ResultsPathError(
+                f"results path {self.path}: cannot create {self.path.parent} ({_os_error_text(exc)})"
+            ) from None
         try:
             self.lock = OutputLock.acquire(self.path)
         except CosimError:
@@ -243,8 +261,13 @@ class ResultsTarget:
             raise
         if self.lock.took_over is not None:
             held = self.lock.took_over
-            log.warning("took over the lock %s left by pid %s on %s (started %s): that run no longer holds it",
-                        self.lock.path, held.get("pid"), held.get("host"), held.get("started"))
+            log.warning(
+                "took over the lock %s left by pid %s on %s (started %s): that run no longer holds it",
+                self.lock.path,
+                held.get("pid"),
+                held.get("host"),
+                held.get("started"),
+            )
         self.partial = self.path.with_name(self.path.name + PARTIAL_SUFFIX)
         self.committed = False
 
@@ -253,16 +276,20 @@ class ResultsTarget:
         stat = os.statvfs(self.path.parent)
         free = stat.f_bavail * stat.f_frsize
         if nbytes + RESERVE_BYTES > free:
-            raise ResultsIOError(self.path, os_error(errno.ENOSPC), f"the results need about {nbytes} bytes and "
-                                                                    f"{RESERVE_BYTES} to spare, {free} are free")
+            raise ResultsIOError(
+                self.path,
+                os_error(errno.ENOSPC),
+                f"the results need about {nbytes} bytes and {RESERVE_BYTES} to spare, {free} are free",
+            )
 
     def commit(self):
         """Move the temporary file onto the target (the end of every run that created one)."""
         if self.committed:
             return
         if not self.overwrite and self.path.exists():
-            raise ResultsIOError(self.path, os_error(errno.EEXIST), f"appeared during the run; the results are in "
-                                                                    f"{self.partial}")
+            raise ResultsIOError(
+                self.path, os_error(errno.EEXIST), f"appeared during the run; the results are in {self.partial}"
+            )
         try:
             os.replace(self.partial, self.path)
         except OSError as exc:

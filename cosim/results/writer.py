@@ -1,5 +1,6 @@
 """Writing a run's results file: series appended row by row, the outcome recorded by
 :meth:`ResultsWriter.finish` (the layout and the conventions: :mod:`cosim.results`)."""
+
 from __future__ import annotations
 
 import datetime
@@ -16,8 +17,16 @@ import numpy as np
 
 from .target import ResultsIOError, ResultsTarget, SpaceGuard, os_error
 
-INTERFACE = ("time", "displacement", "velocity", "acceleration", "pressure", "force",
-             "fluid_displacement", "fluid_velocity")
+INTERFACE = (
+    "time",
+    "displacement",
+    "velocity",
+    "acceleration",
+    "pressure",
+    "force",
+    "fluid_displacement",
+    "fluid_velocity",
+)
 ENERGY = ("time", "fluid_work", "structure_work")
 #: the interface energy (Piperno & Farhat): the energy the coupling created, W_S − W_F
 ENERGY_DERIVED = {"interface_energy": lambda c: c["structure_work"] - c["fluid_work"]}
@@ -25,14 +34,44 @@ ENERGY_DERIVED = {"interface_energy": lambda c: c["structure_work"] - c["fluid_w
 STRUCTURE_ENERGY = ("time", "kinetic", "potential", "dissipated")
 #: the recorded fields of a fluid snapshot (y and v: a planar gas only)
 SNAPSHOT_FIELDS = ("x", "y", "rho", "u", "v", "p", "e")
-UNITS = {"time": "s", "displacement": "m", "velocity": "m/s", "acceleration": "m/s2", "pressure": "Pa",
-         "force": "N", "fluid_displacement": "m", "fluid_velocity": "m/s", "fluid_work": "J",
-         "structure_work": "J", "interface_energy": "J", "kinetic": "J", "potential": "J", "dissipated": "J",
-         "x": "m", "y": "m", "rho": "kg/m3", "u": "m/s", "v": "m/s", "p": "Pa",
-         "e": "J/kg", "system_energy": "J", "balance_error": "J", "fluid_time_integration": "J",
-         "wall_pressure_mismatch": "J", "structure_time_integration": "J", "ambient_mismatch": "J",
-         "particle": "1", "iterations": "1", "converged": "1", "step": "1", "iteration": "1", "relaxation": "1",
-         "residual_displacement": "m", "residual_velocity": "m/s", "residual_force": "N"}
+UNITS = {
+    "time": "s",
+    "displacement": "m",
+    "velocity": "m/s",
+    "acceleration": "m/s2",
+    "pressure": "Pa",
+    "force": "N",
+    "fluid_displacement": "m",
+    "fluid_velocity": "m/s",
+    "fluid_work": "J",
+    "structure_work": "J",
+    "interface_energy": "J",
+    "kinetic": "J",
+    "potential": "J",
+    "dissipated": "J",
+    "x": "m",
+    "y": "m",
+    "rho": "kg/m3",
+    "u": "m/s",
+    "v": "m/s",
+    "p": "Pa",
+    "e": "J/kg",
+    "system_energy": "J",
+    "balance_error": "J",
+    "fluid_time_integration": "J",
+    "wall_pressure_mismatch": "J",
+    "structure_time_integration": "J",
+    "ambient_mismatch": "J",
+    "particle": "1",
+    "iterations": "1",
+    "converged": "1",
+    "step": "1",
+    "iteration": "1",
+    "relaxation": "1",
+    "residual_displacement": "m",
+    "residual_velocity": "m/s",
+    "residual_force": "N",
+}
 
 
 #: bytes HDF5 writes per dataset at most beyond its rows when a block is flushed (one new chunk)
@@ -61,8 +100,9 @@ class Series:
         # (a dataset closed as its Python object goes writes them then, and only prints a failure)
         self.datasets = {}
         for name in self.names + tuple(self.derived):
-            ds = self.datasets[name] = group.create_dataset(name, shape=(0,), maxshape=(None,), dtype="f8",
-                                                            chunks=(CHUNK_BYTES // 8,))
+            ds = self.datasets[name] = group.create_dataset(
+                name, shape=(0,), maxshape=(None,), dtype="f8", chunks=(CHUNK_BYTES // 8,)
+            )
             ds.attrs["units"] = units.get(name, "")
         if "time" in self.names:
             group["time"].make_scale("time")
@@ -97,8 +137,9 @@ class Series:
             return
         # fromiter over the flattened rows converts about twice as fast as np.asarray(list of tuples)
         n_rows, width = len(self._rows), len(self.names)
-        block = np.fromiter(itertools.chain.from_iterable(self._rows), dtype="f8",
-                            count=n_rows * width).reshape(n_rows, width)
+        block = np.fromiter(itertools.chain.from_iterable(self._rows), dtype="f8", count=n_rows * width).reshape(
+            n_rows, width
+        )
         self._rows.clear()  # in place: the master holds the bound append
         columns = dict(zip(self.names, np.ascontiguousarray(block.T)))  # contiguous: h5py writes 2x faster
         for name, derive in self.derived.items():
@@ -258,8 +299,9 @@ class ResultsWriter:
         except FileNotFoundError:
             here = None
         if here != self._inode:
-            raise ResultsIOError(self.path, os_error(errno.ENOENT),
-                                 f"{self.target.partial} was removed during the run, or its folder")
+            raise ResultsIOError(
+                self.path, os_error(errno.ENOENT), f"{self.target.partial} was removed during the run, or its folder"
+            )
         self.space.check(nbytes, os.fstat(self._fd).st_size)
 
     def _stop(self, fault: ResultsIOError) -> ResultsIOError:

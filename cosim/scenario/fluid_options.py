@@ -8,6 +8,7 @@ schema, ``cosim schema`` and ``cosim plan`` without an edit here. Only the *decl
 the run itself talks to the fluid FMU, which validates its ``config`` again with
 ``FluidConfig.from_mapping``.
 """
+
 from __future__ import annotations
 
 import fluid
@@ -27,8 +28,16 @@ def _first_line(cls) -> str:
 
 def scalar(param, default=None) -> Scalar:
     """A ``fluid.Param`` as a schema :class:`Scalar`: the same kind, default, range, choices and doc."""
-    return Scalar(param.kind, param.default if default is None else default, param.doc, low=param.low,
-                  high=param.high, low_open=param.low_open, high_open=param.high_open, choices=param.choices)
+    return Scalar(
+        param.kind,
+        param.default if default is None else default,
+        param.doc,
+        low=param.low,
+        high=param.high,
+        low_open=param.low_open,
+        high_open=param.high_open,
+        choices=param.choices,
+    )
 
 
 #: ``n_particles`` has no default in a scenario: a run names its resolution
@@ -42,11 +51,14 @@ DEFAULT_EFFECTS = {name: dict(params) for name, params in fluid_config.DEFAULT_E
 
 def effects_section() -> Section:
     """Schema of ``fluid.effects``: one :class:`Toggle` per effect of ``fluid.EFFECTS``."""
-    return Section({name: Toggle(Section({p.name: scalar(p) for p in cls.PARAMS}, doc=_first_line(cls)),
-                                 doc=_first_line(cls))
-                    for name, cls in fluid.EFFECTS.items()},
-                   default=DEFAULT_EFFECTS,
-                   doc="effects to compute (fluid.EFFECTS); one left out is not computed")
+    return Section(
+        {
+            name: Toggle(Section({p.name: scalar(p) for p in cls.PARAMS}, doc=_first_line(cls)), doc=_first_line(cls))
+            for name, cls in fluid.EFFECTS.items()
+        },
+        default=DEFAULT_EFFECTS,
+        doc="effects to compute (fluid.EFFECTS); one left out is not computed",
+    )
 
 
 def fluid_config_mapping(fluid_section: dict) -> dict:
@@ -56,8 +68,9 @@ def fluid_config_mapping(fluid_section: dict) -> dict:
     ``0.1 + 0.2`` meets ``0.3``); ``FluidConfig`` needs them exact, so each region starts where the
     previous one ends, the first at ``tube.x_left``, and the last ends at ``tube.x_right``.
     """
-    regions = [dict(x_start=r["x_start"], x_end=r["x_end"], rho=r["rho"], u=r["u"], p=r["p"])
-               for r in fluid_section["regions"]]
+    regions = [
+        dict(x_start=r["x_start"], x_end=r["x_end"], rho=r["rho"], u=r["u"], p=r["p"]) for r in fluid_section["regions"]
+    ]
     regions[0]["x_start"] = fluid_section["tube"]["x_left"]
     for previous, region in zip(regions, regions[1:]):
         region["x_start"] = previous["x_end"]
@@ -96,12 +109,16 @@ def fluid_section_of_config(config: dict) -> tuple[dict, list[str]]:
     fluid package's set, as ``FluidConfig.from_mapping`` takes them; an option a scenario does not
     set (``fluid.config.OPTIONS`` beyond :data:`SCENARIO_OPTIONS`) cannot be stated by one.
     """
-    problems = [f"key {key!r}: a scenario's fluid section cannot state it; allowed keys: {', '.join(CONFIG_KEYS)}"
-                for key in config if key not in CONFIG_KEYS]
+    problems = [
+        f"key {key!r}: a scenario's fluid section cannot state it; allowed keys: {', '.join(CONFIG_KEYS)}"
+        for key in config
+        if key not in CONFIG_KEYS
+    ]
     regions = config.get("regions")
     if not isinstance(regions, list) or not regions or not all(isinstance(r, dict) for r in regions):
-        return {}, problems + [f"regions = {regions!r}: allowed is a list of gas regions "
-                               "{x_start, x_end, rho, u, p} from left to right"]
+        return {}, problems + [
+            f"regions = {regions!r}: allowed is a list of gas regions {{x_start, x_end, rho, u, p}} from left to right"
+        ]
     walls = {end: config.get(f"{end}_wall", "fixed") for end in ("left", "right")}
     for end, wall in walls.items():
         if wall not in ("moving", "fixed"):

@@ -2,6 +2,7 @@
 
 I/O stays here, at the edge: :mod:`.schema`, :mod:`.rules` and :mod:`.setup` only see plain data.
 """
+
 from __future__ import annotations
 
 import copy
@@ -97,8 +98,13 @@ def _parse_value(text: str, source: str):
     if loader.problems:
         raise ScenarioError(loader.problems, source)
     if loader.duplicates:
-        raise ScenarioError([f"{key}: duplicate key (lines {a} and {b}); the later value would silently win"
-                             for key, a, b in loader.duplicates], source)
+        raise ScenarioError(
+            [
+                f"{key}: duplicate key (lines {a} and {b}); the later value would silently win"
+                for key, a, b in loader.duplicates
+            ],
+            source,
+        )
     check_size(data, source)
     return data
 
@@ -116,8 +122,9 @@ def _check_nesting(text: str, source: str) -> None:
             depth += 1
             if depth > MAX_NESTING:
                 line = event.start_mark.line + 1
-                raise ScenarioError([f"line {line}: nested {depth} levels deep; allowed: at most {MAX_NESTING}"],
-                                    source)
+                raise ScenarioError(
+                    [f"line {line}: nested {depth} levels deep; allowed: at most {MAX_NESTING}"], source
+                )
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
 
@@ -132,12 +139,22 @@ def check_size(data, source: str = "scenario") -> None:
         value, depth = stack.pop()
         count += 1
         if count > MAX_VALUES:
-            raise ScenarioError([f"<top level>: more than {MAX_VALUES} values once its aliases are expanded; "
-                                 "allowed: at most that many (an alias bomb?)"], source)
+            raise ScenarioError(
+                [
+                    f"<top level>: more than {MAX_VALUES} values once its aliases are expanded; "
+                    "allowed: at most that many (an alias bomb?)"
+                ],
+                source,
+            )
         if isinstance(value, (Mapping, list, tuple)):
             if depth > MAX_NESTING:
-                raise ScenarioError([f"<top level>: nested more than {MAX_NESTING} levels deep (or recursive: "
-                                     f"an alias inside itself); allowed: at most {MAX_NESTING}"], source)
+                raise ScenarioError(
+                    [
+                        f"<top level>: nested more than {MAX_NESTING} levels deep (or recursive: "
+                        f"an alias inside itself); allowed: at most {MAX_NESTING}"
+                    ],
+                    source,
+                )
             items = value.values() if isinstance(value, Mapping) else value
             stack.extend((item, depth + 1) for item in items)
 
@@ -160,15 +177,24 @@ def apply_override(data: dict, parts, value):
     for i, part in enumerate(parts):
         where = _dotted(parts[:i]) or "<top level>"
         if isinstance(part, int) and not isinstance(node, list):
-            raise ScenarioError([f"--set {_dotted(parts)}: {where} is not a list; allowed: a key name after "
-                                 f"{where}"], "--set")
+            raise ScenarioError(
+                [f"--set {_dotted(parts)}: {where} is not a list; allowed: a key name after {where}"], "--set"
+            )
         if isinstance(part, int) and part >= len(node):
-            raise ScenarioError([f"--set {_dotted(parts)}: no item [{part}] at {where} (a list of {len(node)}); "
-                                 f"allowed: [0] .. [{len(node) - 1}]" if node else
-                                 f"--set {_dotted(parts)}: no item [{part}] at {where} (an empty list)"], "--set")
+            raise ScenarioError(
+                [
+                    f"--set {_dotted(parts)}: no item [{part}] at {where} (a list of {len(node)}); "
+                    f"allowed: [0] .. [{len(node) - 1}]"
+                    if node
+                    else f"--set {_dotted(parts)}: no item [{part}] at {where} (an empty list)"
+                ],
+                "--set",
+            )
         if not isinstance(part, int) and not isinstance(node, dict):
-            raise ScenarioError([f"--set {_dotted(parts)}: {where} is a list; allowed: one of its items, e.g. "
-                                 f"{where}[0].{part}"], "--set")
+            raise ScenarioError(
+                [f"--set {_dotted(parts)}: {where} is a list; allowed: one of its items, e.g. {where}[0].{part}"],
+                "--set",
+            )
         if i == len(parts) - 1:
             node[part] = value
             return
@@ -233,14 +259,21 @@ def read_text(path: Path) -> str:
     except OSError as exc:
         raise ScenarioError([f"cannot read {path}: {exc.strerror or exc}"], str(path)) from None
     if len(raw) > MAX_DOCUMENT_BYTES:
-        raise ScenarioError([f"a file of more than {MAX_DOCUMENT_BYTES} bytes; allowed: at most that (a scenario "
-                             "is a few kilobytes)"], str(path))
+        raise ScenarioError(
+            [f"a file of more than {MAX_DOCUMENT_BYTES} bytes; allowed: at most that (a scenario is a few kilobytes)"],
+            str(path),
+        )
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        raise ScenarioError([f"line {line}: the byte {raw[exc.start:exc.start + 1]!r} is not UTF-8 (a Latin-1 file?); "
-                             "allowed: UTF-8 text (save the file as UTF-8)"], str(path)) from None
+        line = raw[: exc.start].count(b"\n") + 1
+        raise ScenarioError(
+            [
+                f"line {line}: the byte {raw[exc.start : exc.start + 1]!r} is not UTF-8 (a Latin-1 file?); "
+                "allowed: UTF-8 text (save the file as UTF-8)"
+            ],
+            str(path),
+        ) from None
 
 
 def load_scenario(path, overrides=()) -> Scenario:

@@ -22,6 +22,7 @@ scenario's other keys; ``--set`` overrides then apply to the merged mapping as t
 Everything else (a strategy, the output) comes from the scenario or the defaults. A package the
 project exported reads back as the scene it was exported from (the same resolved scenario).
 """
+
 from __future__ import annotations
 
 import copy
@@ -73,16 +74,26 @@ def _system_key(value, base_dir: Path):
     if isinstance(value, str):
         value = {"package": value}
     if not isinstance(value, dict) or not isinstance(value.get("package"), str):
-        raise ScenarioError([f"{where} = {value!r}: allowed: the path of an SSP package (.ssp, .ssd or a folder), "
-                             "or {package: <path>, fluid: <component>, structure: <component>}"], where)
+        raise ScenarioError(
+            [
+                f"{where} = {value!r}: allowed: the path of an SSP package (.ssp, .ssd or a folder), "
+                "or {package: <path>, fluid: <component>, structure: <component>}"
+            ],
+            where,
+        )
     unknown = [key for key in value if key not in _SYSTEM_KEYS]
     if unknown:
         raise ScenarioError([f"{where}.{unknown[0]}: unknown key; allowed: {', '.join(_SYSTEM_KEYS)}"], where)
     path = Path(value["package"]).expanduser()
     path = path if path.is_absolute() else (base_dir / path)
     if not is_package_path(path):
-        raise ScenarioError([f"{where}.package = {value['package']!r}: not an SSP package; allowed: an .ssp archive, "
-                             "an .ssd file or a folder holding SystemStructure.ssd"], where)
+        raise ScenarioError(
+            [
+                f"{where}.package = {value['package']!r}: not an SSP package; allowed: an .ssp archive, "
+                "an .ssd file or a folder holding SystemStructure.ssd"
+            ],
+            where,
+        )
     return path, {key: value.get(key) for key in ("fluid", "structure")}
 
 
@@ -99,16 +110,22 @@ def _merged(base, top):
 def _conflicts(stated, given, origins, path) -> list[str]:
     """A key of the scenario that contradicts what the package states (a toggle naming an effect does not)."""
     if isinstance(stated, Mapping) and isinstance(given, Mapping):
-        return [problem for key in stated if key in given
-                for problem in _conflicts(stated[key], given[key], origins, path + (key,))]
+        return [
+            problem
+            for key in stated
+            if key in given
+            for problem in _conflicts(stated[key], given[key], origins, path + (key,))
+        ]
     if isinstance(stated, Mapping) and given in (True, {}):
         return []
     if given == stated:
         return []
     dotted = key_path.format_path(path)
     where = next((origins[path[:n]] for n in range(len(path), 0, -1) if path[:n] in origins), "the package")
-    return [f"{dotted}: the scenario gives {given!r}, the package states {stated!r} ({where}); allowed: the package's "
-            f"value or no such key (--set {dotted}=... changes it for a run)"]
+    return [
+        f"{dotted}: the scenario gives {given!r}, the package states {stated!r} ({where}); allowed: the package's "
+        f"value or no such key (--set {dotted}=... changes it for a run)"
+    ]
 
 
 def _project_fmu(fmu, component) -> str | None:
@@ -121,9 +138,13 @@ def _project_fmu(fmu, component) -> str | None:
     if fmu.name not in SPECS or not tool.startswith(GENERATION_TOOL):
         return None
     if fmu.guid != guid_for(content_hash(fmu.name)):
-        log.warning("%s: its FMU %s was built from other sources than this checkout's (GUID %s); the run uses the "
-                    "project's build of the current sources with the package's parameters", component.origin,
-                    fmu.name, fmu.guid)
+        log.warning(
+            "%s: its FMU %s was built from other sources than this checkout's (GUID %s); the run uses the "
+            "project's build of the current sources with the package's parameters",
+            component.origin,
+            fmu.name,
+            fmu.guid,
+        )
     return fmu.name
 
 
@@ -169,35 +190,48 @@ class _Scene:
     def parts(self):
         components = {c.name: c for c in self.system.components}
         annotation = self.scene or SceneAnnotation()
-        fluid = self.chosen["fluid"] or annotation.fluid or next(
-            (name for name, fmu in self.fmus.items() if fmu.name == FLUID_FMU), None)
+        fluid = (
+            self.chosen["fluid"]
+            or annotation.fluid
+            or next((name for name, fmu in self.fmus.items() if fmu.name == FLUID_FMU), None)
+        )
         others = [name for name in components if name != fluid]
         structure = self.chosen["structure"] or annotation.structure or (others[0] if len(others) == 1 else None)
         for part, name in (("fluid", fluid), ("structure", structure)):
             if name is not None and name not in components:
-                self.problems.append(f"{self.system.source}: the {part} component {name!r} does not exist; its "
-                                     f"components: {', '.join(components)}")
+                self.problems.append(
+                    f"{self.system.source}: the {part} component {name!r} does not exist; its "
+                    f"components: {', '.join(components)}"
+                )
                 return None, None
         if fluid is None:
-            self.problems.append(f"{self.system.source}: no fluid component: no component's FMU is the project's "
-                                 f"{FLUID_FMU}; allowed: name it (system.fluid)")
+            self.problems.append(
+                f"{self.system.source}: no fluid component: no component's FMU is the project's "
+                f"{FLUID_FMU}; allowed: name it (system.fluid)"
+            )
         extra = [name for name in components if name not in (fluid, structure)]
         if extra:
-            self.problems.append(f"{self.system.source}: components {', '.join(extra)} have no part in the scene; "
-                                 "allowed: one fluid and at most one structure (name them: system.fluid, "
-                                 "system.structure)")
+            self.problems.append(
+                f"{self.system.source}: components {', '.join(extra)} have no part in the scene; "
+                "allowed: one fluid and at most one structure (name them: system.fluid, "
+                "system.structure)"
+            )
         return (components.get(fluid) if fluid else None), (components.get(structure) if structure else None)
 
     def fluid(self, stated, component):
         fmu = self.fmus[component.name]
         if _project_fmu(fmu, component) != FLUID_FMU:
-            self.problems.append(f"{component.origin}: its FMU is '{fmu.name}'; allowed as the fluid: the project's "
-                                 f"{FLUID_FMU} (its config parameter is the scene's fluid section)")
+            self.problems.append(
+                f"{component.origin}: its FMU is '{fmu.name}'; allowed as the fluid: the project's "
+                f"{FLUID_FMU} (its config parameter is the scene's fluid section)"
+            )
             return
         for parameter in component.parameters:
             if parameter.name not in FLUID_PARAMETERS:
-                self.problems.append(f"{parameter.origin}: set by the master running the package (cosim run sets it "
-                                     f"from output.snapshot_times); allowed: {', '.join(FLUID_PARAMETERS)}")
+                self.problems.append(
+                    f"{parameter.origin}: set by the master running the package (cosim run sets it "
+                    f"from output.snapshot_times); allowed: {', '.join(FLUID_PARAMETERS)}"
+                )
             elif parameter.name == "wall_motion":
                 self.state(stated, ("coupling", "wall_motion"), parameter.value, parameter.origin)
             else:
@@ -207,8 +241,9 @@ class _Scene:
         try:
             config = json.loads(parameter.value)
         except json.JSONDecodeError as exc:
-            self.problems.append(f"{parameter.origin}: not JSON ({exc}); allowed: the JSON object "
-                                 "fluid.FluidConfig.from_mapping reads")
+            self.problems.append(
+                f"{parameter.origin}: not JSON ({exc}); allowed: the JSON object fluid.FluidConfig.from_mapping reads"
+            )
             return
         section, problems = fluid_section_of_config(config if isinstance(config, dict) else {})
         self.problems += [f"{parameter.origin}: {p}" for p in problems]
@@ -226,8 +261,11 @@ class _Scene:
         roles.update(self.scene.roles if self.scene is not None else {})
         roles.update(given.get("variables") or {})
         settings["variables"] = {**settings.get("variables", {}), **roles}
-        names = ({role: role for role in PARAMETER_ROLES} if name == BUILTIN_STRUCTURE
-                 else {**settings.get("parameter_names", {}), **(given.get("parameter_names") or {})})
+        names = (
+            {role: role for role in PARAMETER_ROLES}
+            if name == BUILTIN_STRUCTURE
+            else {**settings.get("parameter_names", {}), **(given.get("parameter_names") or {})}
+        )
         self.effects(stated, component, names, {**settings.get("effects", {}), **(given.get("effects") or {})})
         return roles
 
@@ -236,19 +274,21 @@ class _Scene:
         origins = {p.name: p.origin for p in component.parameters}
         used = set()
         for effect, cls in STRUCTURE_EFFECTS.items():
-            found = {option: values[names[role]] for option, role in cls.roles.items()
-                     if names.get(role) in values}
+            found = {option: values[names[role]] for option, role in cls.roles.items() if names.get(role) in values}
             used |= {names[role] for role in cls.roles.values() if names.get(role) in values}
             nonzero = any(value != 0 for value in found.values())
             off = effect in named and named[effect] in (None, False)
             if off and nonzero:
-                self.problems.append(f"structure.effects.{effect}: off in the scenario, but the package sets "
-                                     f"{', '.join(f'{k} = {v!r}' for k, v in found.items())} "
-                                     f"({origins[names[cls.roles[next(iter(found))]]]}); allowed: name the effect")
+                self.problems.append(
+                    f"structure.effects.{effect}: off in the scenario, but the package sets "
+                    f"{', '.join(f'{k} = {v!r}' for k, v in found.items())} "
+                    f"({origins[names[cls.roles[next(iter(found))]]]}); allowed: name the effect"
+                )
             if (effect in named and not off) or nonzero:
                 for option, value in found.items():
-                    self.state(stated, ("structure", "effects", effect, option), value,
-                               origins[names[cls.roles[option]]])
+                    self.state(
+                        stated, ("structure", "effects", effect, option), value, origins[names[cls.roles[option]]]
+                    )
                 stated.setdefault("structure", {}).setdefault("effects", {}).setdefault(effect, {})
         stated.setdefault("structure", {}).setdefault("effects", {})
         rest = {p.name: p.value for p in component.parameters if p.name not in used}
@@ -264,8 +304,10 @@ class _Scene:
         rows = {}
         for connection in self.system.connections:
             ends = []
-            for element, connector in ((connection.start_element, connection.start_connector),
-                                       (connection.end_element, connection.end_connector)):
+            for element, connector in (
+                (connection.start_element, connection.start_connector),
+                (connection.end_element, connection.end_connector),
+            ):
                 part = side.get(element)
                 role = connector if part == "fluid" else role_of.get((part, connector))
                 ends.append(f"{part}.{role}" if part and role else None)
@@ -273,12 +315,16 @@ class _Scene:
             fluid_roles = FLUID_INPUTS + FLUID_OUTPUTS
             if target not in CONNECTION_TARGETS or source not in CONNECTION_TARGETS[target]:
                 allowed = "; ".join(f"{s} -> {t}" for t, sources in CONNECTION_TARGETS.items() for s in sources)
-                self.problems.append(f"{connection.origin}: is not one of the piston's connections (the fluid's "
-                                     f"{', '.join(fluid_roles)}; the structure's roles {roles or 'none'}); "
-                                     f"allowed: {allowed}")
+                self.problems.append(
+                    f"{connection.origin}: is not one of the piston's connections (the fluid's "
+                    f"{', '.join(fluid_roles)}; the structure's roles {roles or 'none'}); "
+                    f"allowed: {allowed}"
+                )
                 continue
-            rows[target] = ({"from": source, "to": target, "factor": connection.factor,
-                             "offset": connection.offset}, connection.origin)
+            rows[target] = (
+                {"from": source, "to": target, "factor": connection.factor, "offset": connection.offset},
+                connection.origin,
+            )
         if rows:
             ordered = [rows[target] for target in CONNECTION_TARGETS if target in rows]
             self.state(stated, ("connections",), [row for row, _ in ordered], ordered[0][1])
@@ -292,5 +338,7 @@ class _Scene:
         fluid = stated["fluid"]
         sign = -1.0 if fluid["left"] == "piston" else 1.0
         axis = connections.get("fluid.wall_displacement", {"factor": 1.0})["factor"] or 1.0
-        suggested["piston"] = {"area": force["factor"] / (sign * axis),
-                               "ambient_pressure": -force["offset"] / force["factor"]}
+        suggested["piston"] = {
+            "area": force["factor"] / (sign * axis),
+            "ambient_pressure": -force["offset"] / force["factor"],
+        }

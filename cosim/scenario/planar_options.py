@@ -11,6 +11,7 @@ then the face (the channel height times a depth) as in 1D.
 Only the declarations of :mod:`fluid.planar` are read here; the run's FMU validates its
 ``config`` again with ``PlanarConfig.from_mapping``.
 """
+
 from __future__ import annotations
 
 from fluid import ConfigError
@@ -26,14 +27,24 @@ SHARED_OPTIONS = ("kernel", "integrator", "pair_h", "courant", "h_factor", "max_
 #: 1D options whose values the planar solver cannot honour: key -> the value it computes with
 FIXED_OPTIONS = {"density": "summation", "spacing": "equal_spacing"}
 
-DIMENSION = Scalar(int, 1, "1: the tube as a line (fluid.SPHSolver, FMU fsi_fluid); 2: the tube as a straight "
-                           "channel in the plane, periodic across (fluid.planar.PlanarSolver, FMU "
-                           "fsi_planar_fluid): n_particles particles along the tube in each of channel_rows rows "
-                           "at the equal spacing (x_right - x_left) / n_particles, the piston at x_left, its "
-                           "load the pressure integrated over its face", choices=tuple(FLUID_FMUS))
-CHANNEL_ROWS = Scalar(int, 24, "dimension 2: rows of particles across the channel (its height: channel_rows "
-                              "spacings, periodic); the period must hold twice the kernel support of the most "
-                              "expanded gas (2 x 3 h with the Gaussian)", low=1)
+DIMENSION = Scalar(
+    int,
+    1,
+    "1: the tube as a line (fluid.SPHSolver, FMU fsi_fluid); 2: the tube as a straight "
+    "channel in the plane, periodic across (fluid.planar.PlanarSolver, FMU "
+    "fsi_planar_fluid): n_particles particles along the tube in each of channel_rows rows "
+    "at the equal spacing (x_right - x_left) / n_particles, the piston at x_left, its "
+    "load the pressure integrated over its face",
+    choices=tuple(FLUID_FMUS),
+)
+CHANNEL_ROWS = Scalar(
+    int,
+    24,
+    "dimension 2: rows of particles across the channel (its height: channel_rows "
+    "spacings, periodic); the period must hold twice the kernel support of the most "
+    "expanded gas (2 x 3 h with the Gaussian)",
+    low=1,
+)
 
 
 def planar_config_mapping(fluid: dict) -> dict:
@@ -42,16 +53,38 @@ def planar_config_mapping(fluid: dict) -> dict:
     spacing = (x_right - x_left) / fluid["n_particles"]
     height = fluid["channel_rows"] * spacing
     line = fluid_options.fluid_config_mapping(fluid)  # region edges made exact
-    blocks = [{"x_start": r["x_start"], "x_end": r["x_end"], "y_start": 0.0, "y_end": height,
-               "rho": r["rho"], "p": r["p"], "u": r["u"]} for r in line["regions"]]
-    walls = [{"name": "left", "point": [x_left, 0.0], "normal": [1.0, 0.0],
-              "motion": "moving" if fluid["left"] == "piston" else "fixed"},
-             {"name": "right", "point": [x_right, 0.0], "normal": [-1.0, 0.0], "motion": "fixed"}]
+    blocks = [
+        {
+            "x_start": r["x_start"],
+            "x_end": r["x_end"],
+            "y_start": 0.0,
+            "y_end": height,
+            "rho": r["rho"],
+            "p": r["p"],
+            "u": r["u"],
+        }
+        for r in line["regions"]
+    ]
+    walls = [
+        {
+            "name": "left",
+            "point": [x_left, 0.0],
+            "normal": [1.0, 0.0],
+            "motion": "moving" if fluid["left"] == "piston" else "fixed",
+        },
+        {"name": "right", "point": [x_right, 0.0], "normal": [-1.0, 0.0], "motion": "fixed"},
+    ]
     effects = {name: dict(params) for name, params in fluid["effects"].items()}
     if "body_force" in effects:  # the tube's g is along x
         effects["body_force"] = {"gx": effects["body_force"].get("g", 0.0), "gy": 0.0}
-    config = {"blocks": blocks, "spacing": spacing, "walls": walls, "periodic": {"y": [0.0, height]},
-              "gamma": fluid["gamma"], "effects": effects}
+    config = {
+        "blocks": blocks,
+        "spacing": spacing,
+        "walls": walls,
+        "periodic": {"y": [0.0, height]},
+        "gamma": fluid["gamma"],
+        "effects": effects,
+    }
     config.update({key: fluid[key] for key in SHARED_OPTIONS})
     return config
 
@@ -59,17 +92,25 @@ def planar_config_mapping(fluid: dict) -> dict:
 def check_planar(fluid: dict, path: str, problems) -> None:
     """What a 2D scene may not state: a piston other than at x_left, a 1D-only effect or option."""
     if fluid["left"] != "piston" or fluid["right"] != "fixed":
-        problems.add(f"{path}.left", f"left = {fluid['left']!r}, right = {fluid['right']!r} with dimension 2; allowed: "
-                                     "left 'piston', right 'fixed' (the planar fluid FMU drives one wall, the "
-                                     "piston at x_left, along +x)")
+        problems.add(
+            f"{path}.left",
+            f"left = {fluid['left']!r}, right = {fluid['right']!r} with dimension 2; allowed: "
+            "left 'piston', right 'fixed' (the planar fluid FMU drives one wall, the "
+            "piston at x_left, along +x)",
+        )
     for name in fluid["effects"]:
         if name not in PLANAR_EFFECTS:
-            problems.add(f"{path}.effects.{name}", f"not available with dimension 2; allowed: "
-                                                   f"{', '.join(PLANAR_EFFECTS)} (fluid.planar.PLANAR_EFFECTS)")
+            problems.add(
+                f"{path}.effects.{name}",
+                f"not available with dimension 2; allowed: {', '.join(PLANAR_EFFECTS)} (fluid.planar.PLANAR_EFFECTS)",
+            )
     for key, value in FIXED_OPTIONS.items():
         if fluid[key] != value:
-            problems.add(f"{path}.{key}", f"{fluid[key]!r} with dimension 2; allowed: {value!r} (the planar gas is a "
-                                          "square lattice of summation density)")
+            problems.add(
+                f"{path}.{key}",
+                f"{fluid[key]!r} with dimension 2; allowed: {value!r} (the planar gas is a "
+                "square lattice of summation density)",
+            )
 
 
 def check_planar_config(mapping: dict) -> str | None:

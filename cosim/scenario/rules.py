@@ -7,6 +7,7 @@ adds one line per problem (key path, value, what is allowed) and fills the defau
 on other keys (``coupling.mode``, the connections, the structure's variables, the builtin FMU's
 input hold, the guard's largest displacement). :func:`check_scenario` runs them all.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -35,7 +36,7 @@ _BUILTIN_HOLD = {"linear": "linear", "constant": "hold"}
 _AGREE = 1e-12
 #: the most coupling steps a run may take: at the master's ~13 us per step alone, a run of more
 #: than a billion steps takes days, and its interface history tens of gigabytes
-MAX_COUPLING_STEPS = 10 ** 9
+MAX_COUPLING_STEPS = 10**9
 #: a coupling step is at least this many times the spacing of the floating-point times of the run
 #: (t_n = t0 + n H must be exact to ~1e-6 of H, or FMUs see steps that do not meet)
 _TIME_RESOLUTION = 1e-6
@@ -51,13 +52,17 @@ def check_scenario(scenario: dict, problems) -> None:
     if end is None:
         for key in ("structure", "piston", "connections"):
             if key in scenario:
-                problems.add(key, f"given but neither fluid.left nor fluid.right is 'piston'; "
-                                  f"allowed: no {key} section for a rigid tube")
+                problems.add(
+                    key,
+                    f"given but neither fluid.left nor fluid.right is 'piston'; "
+                    f"allowed: no {key} section for a rigid tube",
+                )
     elif mode != "none":  # with mode none the piston's sections may stay, unused
         for key in ("structure", "piston"):
             if key not in scenario:
-                problems.add(key, f"missing; fluid.{end} is 'piston', so a {key} section is needed "
-                                  f"(or make fluid.{end} 'fixed')")
+                problems.add(
+                    key, f"missing; fluid.{end} is 'piston', so a {key} section is needed (or make fluid.{end} 'fixed')"
+                )
     structure = scenario.get("structure")
     if structure is not None:
         check_structure(structure, problems)
@@ -90,8 +95,10 @@ def resolve_mode(scenario: dict, end: str | None, problems) -> str:
     if mode is None:
         mode = coupling["mode"] = "two_way" if end else "none"
     elif end is None and COUPLING_MODES[mode].needs_structure:
-        problems.add("coupling.mode", f"{mode!r} couples a structure but no tube end is a piston; allowed: 'none' "
-                                      "(or make an end 'piston')")
+        problems.add(
+            "coupling.mode",
+            f"{mode!r} couples a structure but no tube end is a piston; allowed: 'none' (or make an end 'piston')",
+        )
     return mode
 
 
@@ -100,15 +107,21 @@ def check_strategy(scenario: dict, end: str | None, problems) -> None:
     strategy = scenario["coupling"]["strategy"]
     coupled = COUPLED + (AUTO,)
     if end is None and strategy in coupled:
-        problems.add("coupling.strategy", f"{strategy!r} couples a structure but no tube end is a piston; "
-                                          "allowed: 'fluid_only' (or make an end 'piston')")
+        problems.add(
+            "coupling.strategy",
+            f"{strategy!r} couples a structure but no tube end is a piston; "
+            "allowed: 'fluid_only' (or make an end 'piston')",
+        )
     if end is not None and strategy not in coupled:
         problems.add("coupling.strategy", f"{strategy!r} ignores the piston; allowed: {', '.join(coupled)}")
     mode = scenario["coupling"].get("mode")
     if scenario["coupling"].get("step_control") and (end is None or mode not in (None, "two_way")):
-        problems.add("coupling.step_control", f"adapts the step to the coupling error of a moving piston, but "
-                                              f"{'no tube end is a piston' if end is None else f'coupling.mode is {mode!r}'}"
-                                              "; allowed: no coupling.step_control (a fixed step), or a piston with coupling.mode two_way")
+        problems.add(
+            "coupling.step_control",
+            f"adapts the step to the coupling error of a moving piston, but "
+            f"{'no tube end is a piston' if end is None else f'coupling.mode is {mode!r}'}"
+            "; allowed: no coupling.step_control (a fixed step), or a piston with coupling.mode two_way",
+        )
 
 
 def check_structure(structure: dict, problems) -> None:
@@ -119,8 +132,10 @@ def check_structure(structure: dict, problems) -> None:
     variables = {role: structure["variables"].get(role, defaults.get(role)) for role in STRUCTURE_ROLES}
     for role in ("force", "displacement", "velocity"):
         if variables[role] is None:
-            problems.add(f"structure.variables.{role}",
-                         f"missing; a foreign FMU needs the name of its variable for the role '{role}'")
+            problems.add(
+                f"structure.variables.{role}",
+                f"missing; a foreign FMU needs the name of its variable for the role '{role}'",
+            )
     structure["variables"] = variables
     check_distinct_variables(variables, problems)
     if builtin:
@@ -139,8 +154,10 @@ def check_distinct_variables(variables: dict, problems) -> None:
     for name, roles in roles_of.items():
         for role in roles if len(roles) > 1 else ():
             others = " and ".join(f"structure.variables.{r}" for r in roles if r != role)
-            problems.add(f"structure.variables.{role}", f"{name!r} is also the variable of {others}; allowed: a "
-                                                        "different variable for each role")
+            problems.add(
+                f"structure.variables.{role}",
+                f"{name!r} is also the variable of {others}; allowed: a different variable for each role",
+            )
 
 
 def check_fmu_name(structure: dict, problems) -> None:
@@ -150,8 +167,11 @@ def check_fmu_name(structure: dict, problems) -> None:
     names = (BUILTIN_STRUCTURE,) + project_structure_fmus()
     near = difflib.get_close_matches(value, names, n=1)
     hint = f"did you mean {near[0]!r}? " if near else ""
-    problems.add("structure.fmu", f"{value!r} is neither a project FMU nor an FMU file; {hint}allowed: "
-                                  f"{', '.join(map(repr, names))} or the path of a .fmu file")
+    problems.add(
+        "structure.fmu",
+        f"{value!r} is neither a project FMU nor an FMU file; {hint}allowed: "
+        f"{', '.join(map(repr, names))} or the path of a .fmu file",
+    )
 
 
 def check_input_hold(structure: dict, builtin: bool, problems) -> None:
@@ -163,12 +183,16 @@ def check_input_hold(structure: dict, builtin: bool, problems) -> None:
     if given is not None:
         by_param = {v: k for k, v in _BUILTIN_HOLD.items()}.get(given)
         if by_param is None:
-            problems.add("structure.parameters.force_interpolation",
-                         f"{given!r} is not allowed; allowed: {', '.join(map(repr, _BUILTIN_HOLD.values()))}")
+            problems.add(
+                "structure.parameters.force_interpolation",
+                f"{given!r} is not allowed; allowed: {', '.join(map(repr, _BUILTIN_HOLD.values()))}",
+            )
             return
         if structure.get("input_hold", by_param) != by_param:
-            problems.add("structure.input_hold", f"{structure['input_hold']!r} contradicts "
-                                                 f"parameters.force_interpolation = {given!r}")
+            problems.add(
+                "structure.input_hold",
+                f"{structure['input_hold']!r} contradicts parameters.force_interpolation = {given!r}",
+            )
             return
         structure["input_hold"] = by_param
     structure.setdefault("input_hold", "linear")
@@ -181,19 +205,25 @@ def check_structure_effects(structure: dict, builtin: bool, problems) -> None:
     ``structure.parameter_names`` maps to its parameters)."""
     effects, names, params = structure["effects"], structure["parameter_names"], structure["parameters"]
     if builtin and names:
-        problems.add("structure.parameter_names", f"{names!r} given for the builtin FMU, whose parameter names are "
-                                                  "fixed; allowed: only with a foreign structure.fmu")
+        problems.add(
+            "structure.parameter_names",
+            f"{names!r} given for the builtin FMU, whose parameter names are "
+            "fixed; allowed: only with a foreign structure.fmu",
+        )
     for effect, cls in STRUCTURE_EFFECTS.items():
         for role, value in cls.fmu_parameters(effects.get(effect)).items():
             if not builtin and role not in names:
                 continue  # a foreign FMU's own parameters stand unless a role is mapped to one of them
             fmu_name = names.get(role, role)
             if fmu_name in params and params[fmu_name] != value:
-                source = (f"structure.effects.{effect}" if effect in effects
-                          else f"{effect} not named in structure.effects")
-                problems.add(f"structure.parameters.{fmu_name}",
-                             f"{params[fmu_name]!r} contradicts {source} ({role} = {value!r}); name it once, in "
-                             f"structure.effects.{effect}")
+                source = (
+                    f"structure.effects.{effect}" if effect in effects else f"{effect} not named in structure.effects"
+                )
+                problems.add(
+                    f"structure.parameters.{fmu_name}",
+                    f"{params[fmu_name]!r} contradicts {source} ({role} = {value!r}); name it once, in "
+                    f"structure.effects.{effect}",
+                )
 
 
 def end_sign(end: str) -> float:
@@ -232,14 +262,20 @@ def check_axis(structure: dict, connections: list, problems) -> None:
     implied = "along_x" if a > 0 else "against_x"
     given = structure.setdefault("orientation", implied)
     if given != implied:
-        problems.add("structure.orientation", f"{given!r} contradicts the fluid.wall_displacement connection's factor "
-                                              f"{a!r} ({implied}); allowed: {implied!r}, or connections with the "
-                                              "factor's sign flipped (state the axis once: leave one out)")
+        problems.add(
+            "structure.orientation",
+            f"{given!r} contradicts the fluid.wall_displacement connection's factor "
+            f"{a!r} ({implied}); allowed: {implied!r}, or connections with the "
+            "factor's sign flipped (state the axis once: leave one out)",
+        )
     builtin = structure["fmu"] == BUILTIN_STRUCTURE
     rest = structure.setdefault("rest_position", 0.0 if builtin else -wall["offset"] / a + 0.0)
     if builtin and rest != 0.0:
-        problems.add("structure.rest_position", f"{rest!r}; allowed: 0.0 (the builtin FMU's spring is relaxed at "
-                                                "displacement 0; to start it displaced, see structure.parameters.x0)")
+        problems.add(
+            "structure.rest_position",
+            f"{rest!r}; allowed: 0.0 (the builtin FMU's spring is relaxed at "
+            "displacement 0; to start it displaced, see structure.parameters.x0)",
+        )
 
 
 def check_connections(connections: list, problems) -> None:
@@ -248,16 +284,21 @@ def check_connections(connections: list, problems) -> None:
     for i, conn in enumerate(connections):
         allowed = CONNECTION_TARGETS[conn["to"]]
         if conn["from"] not in allowed:
-            problems.add(f"connections[{i}].from", f"{conn['from']!r} cannot feed {conn['to']!r}; "
-                                                   f"allowed: {', '.join(allowed)}")
+            problems.add(
+                f"connections[{i}].from", f"{conn['from']!r} cannot feed {conn['to']!r}; allowed: {', '.join(allowed)}"
+            )
         if conn["to"] in seen:
-            problems.add(f"connections[{i}].to", f"{conn['to']!r} is already fed by connections[{seen[conn['to']]}]; "
-                                                 "allowed: one connection per input")
+            problems.add(
+                f"connections[{i}].to",
+                f"{conn['to']!r} is already fed by connections[{seen[conn['to']]}]; allowed: one connection per input",
+            )
         seen.setdefault(conn["to"], i)
     for target in CONNECTION_TARGETS:
         if target not in seen:
-            problems.add("connections", f"nothing feeds {target!r}; allowed: a list connecting all of "
-                                        f"{', '.join(CONNECTION_TARGETS)}")
+            problems.add(
+                "connections",
+                f"nothing feeds {target!r}; allowed: a list connecting all of {', '.join(CONNECTION_TARGETS)}",
+            )
 
 
 def check_interface(connections: list, end: str, piston: dict, problems) -> None:
@@ -270,39 +311,56 @@ def check_interface(connections: list, end: str, piston: dict, problems) -> None
     the work the structure receives.
     """
     index = {conn["to"]: i for i, conn in enumerate(connections)}
-    wall, velocity, force = (connections[index[t]] for t in
-                             ("fluid.wall_displacement", "fluid.wall_velocity", "structure.force"))
+    wall, velocity, force = (
+        connections[index[t]] for t in ("fluid.wall_displacement", "fluid.wall_velocity", "structure.force")
+    )
     a = wall["factor"]
     if a == 0.0:
-        problems.add(f"connections[{index['fluid.wall_displacement']}].factor",
-                     "0.0 leaves the gas's wall fixed; allowed: a non-zero factor (coupling.mode: one_way holds the "
-                     "wall without it)")
+        problems.add(
+            f"connections[{index['fluid.wall_displacement']}].factor",
+            "0.0 leaves the gas's wall fixed; allowed: a non-zero factor (coupling.mode: one_way holds the "
+            "wall without it)",
+        )
         return
     where_v = f"connections[{index['fluid.wall_velocity']}]"
     if not _agree(velocity["factor"], a):
-        problems.add(f"{where_v}.factor", f"{velocity['factor']!r} contradicts the fluid.wall_displacement factor "
-                                          f"{a!r}; allowed: {a!r} (the wall's velocity is the rate of its "
-                                          "displacement)")
+        problems.add(
+            f"{where_v}.factor",
+            f"{velocity['factor']!r} contradicts the fluid.wall_displacement factor "
+            f"{a!r}; allowed: {a!r} (the wall's velocity is the rate of its "
+            "displacement)",
+        )
     if velocity["offset"] != 0.0:
-        problems.add(f"{where_v}.offset", f"{velocity['offset']!r}; allowed: 0.0 (the wall's velocity is the rate "
-                                          "of its displacement)")
+        problems.add(
+            f"{where_v}.offset",
+            f"{velocity['offset']!r}; allowed: 0.0 (the wall's velocity is the rate of its displacement)",
+        )
     area, p_amb = piston["area"], piston["ambient_pressure"]
     factor = end_sign(end) * a * area
     if not math.isfinite(factor * p_amb) or not math.isfinite(factor):
-        problems.add("piston.area", f"{area!r} x piston.ambient_pressure {p_amb!r} (x the wall displacement factor "
-                                    f"{a!r}) overflows: the ambient force is not a finite number; allowed: a finite "
-                                    "force")
+        problems.add(
+            "piston.area",
+            f"{area!r} x piston.ambient_pressure {p_amb!r} (x the wall displacement factor "
+            f"{a!r}) overflows: the ambient force is not a finite number; allowed: a finite "
+            "force",
+        )
         return
     where_f = f"connections[{index['structure.force']}]"
     axis = f" x fluid.wall_displacement factor {a!r}" if a != 1.0 else ""
     if not _agree(force["factor"], factor):
-        problems.add(f"{where_f}.factor", f"{force['factor']!r} contradicts piston.area = {area!r}; allowed: "
-                                          f"{factor!r} ({end_sign(end):+g}{axis} x piston.area: the gas at the {end} "
-                                          "end pushes the piston away from itself); give the area once, in piston.area")
+        problems.add(
+            f"{where_f}.factor",
+            f"{force['factor']!r} contradicts piston.area = {area!r}; allowed: "
+            f"{factor!r} ({end_sign(end):+g}{axis} x piston.area: the gas at the {end} "
+            "end pushes the piston away from itself); give the area once, in piston.area",
+        )
     elif not _agree(force["offset"], -factor * p_amb):
-        problems.add(f"{where_f}.offset", f"{force['offset']!r} contradicts piston.ambient_pressure = {p_amb!r}; "
-                                          f"allowed: {-factor * p_amb!r} (-factor x piston.ambient_pressure); give "
-                                          "the ambient pressure once, in piston.ambient_pressure")
+        problems.add(
+            f"{where_f}.offset",
+            f"{force['offset']!r} contradicts piston.ambient_pressure = {p_amb!r}; "
+            f"allowed: {-factor * p_amb!r} (-factor x piston.ambient_pressure); give "
+            "the ambient pressure once, in piston.ambient_pressure",
+        )
 
 
 def _agree(value: float, expected: float) -> bool:
@@ -314,20 +372,29 @@ def check_step(t0: float, t1: float, step: float, problems) -> None:
     floating-point times of the run."""
     n = (t1 - t0) / step
     if n > MAX_COUPLING_STEPS:
-        problems.add("coupling.step", f"{step!r} makes {n:.3g} coupling steps of end_time - start_time = "
-                                      f"{t1 - t0!r}; allowed: at most {MAX_COUPLING_STEPS:.0e} steps, i.e. a step "
-                                      f">= {(t1 - t0) / MAX_COUPLING_STEPS:.3g} s")
+        problems.add(
+            "coupling.step",
+            f"{step!r} makes {n:.3g} coupling steps of end_time - start_time = "
+            f"{t1 - t0!r}; allowed: at most {MAX_COUPLING_STEPS:.0e} steps, i.e. a step "
+            f">= {(t1 - t0) / MAX_COUPLING_STEPS:.3g} s",
+        )
         return
     resolution = math.ulp(max(abs(t0), abs(t1))) / _TIME_RESOLUTION
     if step < resolution:
-        problems.add("coupling.step", f"{step!r} is below what the times of the run resolve (their precision near "
-                                      f"{max(abs(t0), abs(t1))!r} s is {math.ulp(max(abs(t0), abs(t1))):.3g} s); "
-                                      f"allowed: a step >= {resolution:.3g} s, or times nearer to 0")
+        problems.add(
+            "coupling.step",
+            f"{step!r} is below what the times of the run resolve (their precision near "
+            f"{max(abs(t0), abs(t1))!r} s is {math.ulp(max(abs(t0), abs(t1))):.3g} s); "
+            f"allowed: a step >= {resolution:.3g} s, or times nearer to 0",
+        )
         return
     if whole_steps(t0, t1, step) is None:
         near = max(1, round(n))
-        problems.add("coupling.step", f"{step!r} does not divide end_time - start_time = {t1 - t0!r} into whole "
-                                      f"steps ({n:.6g}); allowed: e.g. {(t1 - t0) / near!r} ({near} steps)")
+        problems.add(
+            "coupling.step",
+            f"{step!r} does not divide end_time - start_time = {t1 - t0!r} into whole "
+            f"steps ({n:.6g}); allowed: e.g. {(t1 - t0) / near!r} ({near} steps)",
+        )
 
 
 def check_step_control(coupling: dict, problems) -> None:
@@ -337,8 +404,11 @@ def check_step_control(coupling: dict, problems) -> None:
         return
     step = coupling["step"]
     if not control["min_step"] <= step <= control["max_step"]:
-        problems.add("coupling.step", f"{step!r} is outside coupling.step_control's bounds; allowed: "
-                                      f"{control['min_step']!r} ... {control['max_step']!r} (min_step ... max_step)")
+        problems.add(
+            "coupling.step",
+            f"{step!r} is outside coupling.step_control's bounds; allowed: "
+            f"{control['min_step']!r} ... {control['max_step']!r} (min_step ... max_step)",
+        )
 
 
 def check_times(scenario: dict, problems) -> None:
@@ -351,8 +421,10 @@ def check_times(scenario: dict, problems) -> None:
         problems.add("end_time", f"{t1!r} must be > start_time = {t0!r}")
         return
     if not math.isfinite(t1 - t0):
-        problems.add("end_time", f"{t1!r}: end_time - start_time ({t0!r}) is not a finite number; allowed: a run of "
-                                 "finite length")
+        problems.add(
+            "end_time",
+            f"{t1!r}: end_time - start_time ({t0!r}) is not a finite number; allowed: a run of finite length",
+        )
         return
     if coupling is not None and "step" in coupling:
         check_step(t0, t1, coupling["step"], problems)

@@ -12,6 +12,7 @@ contradiction before anything was built.
 Every check that needs no FMU is made before a :class:`Scenario` exists, so a run that has one
 fails only on what its FMUs say (:mod:`cosim.plan`) or on what happens while it runs.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -133,8 +134,7 @@ class FluidSetup:
 
     def energy_per_area(self) -> float:
         """``sum (p / (gamma - 1) + rho u^2 / 2) (x_end - x_start)`` [J/m2] of the initial regions."""
-        return sum((r.p / (self.gamma - 1.0) + 0.5 * r.rho * r.u * r.u) * (r.x_end - r.x_start)
-                   for r in self.regions)
+        return sum((r.p / (self.gamma - 1.0) + 0.5 * r.rho * r.u * r.u) * (r.x_end - r.x_start) for r in self.regions)
 
 
 @dataclass(frozen=True)
@@ -162,8 +162,11 @@ class Interface:
 
     def connections(self) -> dict[str, Transform]:
         """Target -> transform, as the coupled system takes them."""
-        return {"structure.force": self.force, "fluid.wall_displacement": self.wall_displacement,
-                "fluid.wall_velocity": self.wall_velocity}
+        return {
+            "structure.force": self.force,
+            "fluid.wall_displacement": self.wall_displacement,
+            "fluid.wall_velocity": self.wall_velocity,
+        }
 
 
 @dataclass(frozen=True)
@@ -239,8 +242,9 @@ class CouplingSetup:
 
     def make_strategy(self) -> Strategy:
         if self.strategy == AUTO:
-            raise ValueError(f"coupling.strategy {AUTO!r} is chosen by the plan (cosim.plan.build_plan), "
-                             "not made from the scenario")
+            raise ValueError(
+                f"coupling.strategy {AUTO!r} is chosen by the plan (cosim.plan.build_plan), not made from the scenario"
+            )
         return STRATEGIES[self.strategy](**thawed(self.options))
 
 
@@ -306,8 +310,9 @@ def scenario_hash(data) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def build_scenario(data: dict, source: str = "scenario", base_dir: Path | None = None,
-                   path: Path | None = None) -> Scenario:
+def build_scenario(
+    data: dict, source: str = "scenario", base_dir: Path | None = None, path: Path | None = None
+) -> Scenario:
     """The typed :class:`Scenario` of a mapping the schema and the rules have accepted."""
     base_dir = Path(base_dir) if base_dir is not None else Path.cwd()
     mode = COUPLING_MODES[data["coupling"]["mode"]]
@@ -315,10 +320,19 @@ def build_scenario(data: dict, source: str = "scenario", base_dir: Path | None =
     structure = _structure(data["structure"], base_dir) if "structure" in data else None
     interface = _interface(end, data) if end is not None and "piston" in data else None
     name = data.get("name") or (Path(path).stem if path is not None else "run")
-    return Scenario(data=frozen(data), source=source, base_dir=base_dir, path=path, name=name,
-                    timing=_timing(data), fluid=_fluid(data["fluid"], end, mode), interface=interface,
-                    structure=structure, coupling=_coupling(data["coupling"], mode),
-                    output=_output(data["output"]))
+    return Scenario(
+        data=frozen(data),
+        source=source,
+        base_dir=base_dir,
+        path=path,
+        name=name,
+        timing=_timing(data),
+        fluid=_fluid(data["fluid"], end, mode),
+        interface=interface,
+        structure=structure,
+        coupling=_coupling(data["coupling"], mode),
+        output=_output(data["output"]),
+    )
 
 
 def _timing(data) -> Timing:
@@ -335,11 +349,19 @@ def _fluid(fluid: dict, end: str | None, mode: type[CouplingMode]) -> FluidSetup
     if end is not None and not mode.needs_structure and not planar:
         config[f"{end}_wall"] = "fixed"  # a piston the coupling does not use is a fixed wall
     tube = fluid["tube"]
-    return FluidSetup(x_left=tube["x_left"], x_right=tube["x_right"], left=fluid["left"], right=fluid["right"],
-                      regions=tuple(Region(**r) for r in fluid["regions"]), gamma=fluid["gamma"],
-                      n_particles=fluid["n_particles"], effects=frozen(fluid["effects"]),
-                      config_json=json.dumps(config, sort_keys=True), dimension=fluid["dimension"],
-                      channel_rows=fluid["channel_rows"] if planar else 1)
+    return FluidSetup(
+        x_left=tube["x_left"],
+        x_right=tube["x_right"],
+        left=fluid["left"],
+        right=fluid["right"],
+        regions=tuple(Region(**r) for r in fluid["regions"]),
+        gamma=fluid["gamma"],
+        n_particles=fluid["n_particles"],
+        effects=frozen(fluid["effects"]),
+        config_json=json.dumps(config, sort_keys=True),
+        dimension=fluid["dimension"],
+        channel_rows=fluid["channel_rows"] if planar else 1,
+    )
 
 
 def _connection(data: dict, target: str) -> Transform:
@@ -350,10 +372,14 @@ def _connection(data: dict, target: str) -> Transform:
 
 def _interface(end: str, data: dict) -> Interface:
     piston = data["piston"]
-    return Interface(end=end, area=piston["area"], ambient_pressure=piston["ambient_pressure"],
-                     force=_connection(data, "structure.force"),
-                     wall_displacement=_connection(data, "fluid.wall_displacement"),
-                     wall_velocity=_connection(data, "fluid.wall_velocity"))
+    return Interface(
+        end=end,
+        area=piston["area"],
+        ambient_pressure=piston["ambient_pressure"],
+        force=_connection(data, "structure.force"),
+        wall_displacement=_connection(data, "fluid.wall_displacement"),
+        wall_velocity=_connection(data, "fluid.wall_velocity"),
+    )
 
 
 def _structure(structure: dict, base_dir: Path) -> StructureSetup:
@@ -363,13 +389,21 @@ def _structure(structure: dict, base_dir: Path) -> StructureSetup:
     if is_fmu_path(fmu):
         path = Path(fmu).expanduser()
         path = path if path.is_absolute() else (base_dir / path).resolve()
-    return StructureSetup(fmu=fmu, project_fmu=project, path=path, variables=frozen(structure["variables"]),
-                          parameters=frozen(structure["parameters"]), effects=frozen(structure["effects"]),
-                          parameter_roles=parameter_roles(structure), input_hold=structure.get("input_hold"),
-                          tolerance=structure["tolerance"], energies=frozen(structure["energies"]),
-                          mass_parameter=_mass_parameter(structure),
-                          orientation=structure.get("orientation", "along_x"),
-                          rest_position=structure.get("rest_position", 0.0))
+    return StructureSetup(
+        fmu=fmu,
+        project_fmu=project,
+        path=path,
+        variables=frozen(structure["variables"]),
+        parameters=frozen(structure["parameters"]),
+        effects=frozen(structure["effects"]),
+        parameter_roles=parameter_roles(structure),
+        input_hold=structure.get("input_hold"),
+        tolerance=structure["tolerance"],
+        energies=frozen(structure["energies"]),
+        mass_parameter=_mass_parameter(structure),
+        orientation=structure.get("orientation", "along_x"),
+        rest_position=structure.get("rest_position", 0.0),
+    )
 
 
 def _mass_parameter(structure: dict) -> str | None:
@@ -402,13 +436,22 @@ def _coupling(coupling: dict, mode: type[CouplingMode]) -> CouplingSetup:
     options = {key: coupling[key] for key in declared}
     guard = GuardSetup(**{f.name: coupling["guard"][f.name] for f in fields(GuardSetup)})
     control = coupling.get("step_control")
-    return CouplingSetup(mode=mode, strategy=strategy, options=frozen(options), requested_strategy=requested,
-                         wall_motion=coupling["wall_motion"], guard=guard,
-                         step_control=frozen(control) if control is not None else None)
+    return CouplingSetup(
+        mode=mode,
+        strategy=strategy,
+        options=frozen(options),
+        requested_strategy=requested,
+        wall_motion=coupling["wall_motion"],
+        guard=guard,
+        step_control=frozen(control) if control is not None else None,
+    )
 
 
 def _output(output: dict) -> OutputSetup:
-    return OutputSetup(file=output.get("file"), snapshot_times=tuple(float(t) for t in output["snapshot_times"]),
-                       record_every=output["record_every"], flush_seconds=output["flush_seconds"],
-                        fmu_log=tuple(output["fmu_log"]))
-
+    return OutputSetup(
+        file=output.get("file"),
+        snapshot_times=tuple(float(t) for t in output["snapshot_times"]),
+        record_every=output["record_every"],
+        flush_seconds=output["flush_seconds"],
+        fmu_log=tuple(output["fmu_log"]),
+    )

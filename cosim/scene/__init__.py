@@ -6,8 +6,8 @@ effects (:data:`STRUCTURE_EFFECTS`: spring, damping) and the coupling mode
 not loaded and not paid for.  The scenario schema lists these registries; a resolved scenario
 holds the scene's choices as typed values (:mod:`cosim.scenario.setup`).
 """
+
 from .coupling_modes import COUPLING_MODES, CouplingMode, OneWaySystem
 from .structure_effects import PARAMETER_ROLES, STRUCTURE_EFFECTS, StructureEffect
 
-__all__ = ["COUPLING_MODES", "CouplingMode", "OneWaySystem", "PARAMETER_ROLES", "STRUCTURE_EFFECTS",
-           "StructureEffect"]
+__all__ = ["COUPLING_MODES", "CouplingMode", "OneWaySystem", "PARAMETER_ROLES", "STRUCTURE_EFFECTS", "StructureEffect"]

@@ -8,6 +8,7 @@
   one-way coupling does not take from the gas;
 - ``none``: rigid walls, the fluid alone: no structure FMU is built, loaded or instantiated.
 """
+
 from __future__ import annotations
 
 from typing import ClassVar

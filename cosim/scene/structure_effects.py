@@ -18,6 +18,7 @@ parameters reach an FMU through *parameter roles*: the builtin FMU's names ``sti
 foreign FMU does not map is not set: the FMU's own parameters (``structure.parameters``) stand,
 and ``cosim plan`` and the run say so.
 """
+
 from __future__ import annotations
 
 from typing import ClassVar

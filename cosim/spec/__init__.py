@@ -12,6 +12,7 @@ to the extra keys, as data, so the reference lists them too.
 key path, the value and what is allowed, fills defaults, and returns a plain ``dict``. It never
 stops at the first problem, following the shape of ``fmpy.validation.validate_fmu``.
 """
+
 from .nodes import (
     ABSENT,
     MAX_INTEGER,
@@ -33,6 +34,25 @@ from .nodes import (
 )
 from .reference import KIND_WORDS, reference_table, walk_docs
 
-__all__ = ["ABSENT", "KIND_WORDS", "MAX_INTEGER", "REQUIRED", "Any_", "ListOf", "MapOf", "ParameterValue", "Problems",
-           "Scalar", "Section", "Toggle", "check_node", "describe", "join_path", "number_problem", "reference_table",
-           "resolve", "text_problem", "walk_docs"]
+__all__ = [
+    "ABSENT",
+    "KIND_WORDS",
+    "MAX_INTEGER",
+    "REQUIRED",
+    "Any_",
+    "ListOf",
+    "MapOf",
+    "ParameterValue",
+    "Problems",
+    "Scalar",
+    "Section",
+    "Toggle",
+    "check_node",
+    "describe",
+    "join_path",
+    "number_problem",
+    "reference_table",
+    "resolve",
+    "text_problem",
+    "walk_docs",
+]

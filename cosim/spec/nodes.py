@@ -1,4 +1,5 @@
 """The schema nodes and the validator (:mod:`cosim.spec`)."""
+
 from __future__ import annotations
 
 import difflib
@@ -25,7 +26,7 @@ ABSENT = _Absent()  #: no default: the key is left out of the resolved dict when
 _TYPE_NAMES = {float: "a number", int: "an integer", str: "a string", bool: "true or false"}
 #: the largest integer a scenario may give: every integer up to it is exact as a float (JSON, YAML's
 #: 1e5, the FMI Real parameters), and a count beyond it cannot be meant
-MAX_INTEGER = 2 ** 53
+MAX_INTEGER = 2**53
 
 
 def describe(value) -> str:
@@ -223,8 +224,10 @@ class Section:
             if key not in fields:
                 near = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.6)
                 hint = f"did you mean {near[0]!r}? " if near else ""
-                problems.add(join_path(path, key),
-                             f"unknown key (value {describe(value[key])}); {hint}allowed keys: {', '.join(valid)}")
+                problems.add(
+                    join_path(path, key),
+                    f"unknown key (value {describe(value[key])}); {hint}allowed keys: {', '.join(valid)}",
+                )
         if self.post is not None and len(problems) == problems_before:
             self.post(out, path, problems)
         return out
@@ -262,7 +265,7 @@ class MapOf:
             return ABSENT
         out = {}
         for key, item in value.items():
-            trouble = (f"is {type(key).__name__}" if not isinstance(key, str) else text_problem(key))
+            trouble = f"is {type(key).__name__}" if not isinstance(key, str) else text_problem(key)
             if trouble:
                 problems.add(join_path(path, describe(key)), f"the key {trouble}; allowed: a name (printable text)")
                 continue

@@ -1,4 +1,5 @@
 """A schema's reference: every key, its default, what it allows and its meaning, as markdown."""
+
 from __future__ import annotations
 
 from .nodes import ABSENT, REQUIRED, Any_, ListOf, MapOf, ParameterValue, Scalar, Section, Toggle, join_path

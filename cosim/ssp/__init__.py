@@ -11,6 +11,7 @@
 The scene a package describes is built by :mod:`cosim.scenario.package` (``cosim run x.ssp``).
 The how-to is ``docs/howto/ssp.md``.
 """
+
 from .annotation import SceneAnnotation
 from .check import read_fmus
 from .export import export_plan, system_of_plan
@@ -18,5 +19,18 @@ from .model import Component, Connection, Connector, Experiment, Parameter, Syst
 from .read import is_package_path, read_package
 from .write import write_package
 
-__all__ = ["Component", "Connection", "Connector", "Experiment", "Parameter", "SceneAnnotation", "SystemStructure",
-           "export_plan", "is_package_path", "read_fmus", "read_package", "system_of_plan", "write_package"]
+__all__ = [
+    "Component",
+    "Connection",
+    "Connector",
+    "Experiment",
+    "Parameter",
+    "SceneAnnotation",
+    "SystemStructure",
+    "export_plan",
+    "is_package_path",
+    "read_fmus",
+    "read_package",
+    "system_of_plan",
+    "write_package",
+]

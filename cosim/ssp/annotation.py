@@ -15,6 +15,7 @@ tool ignore annotations of types it does not know):
   scenario file holds: ``coupling`` without ``step`` and ``wall_motion``, ``output``, ``piston``,
   the structure's ``parameter_names``, ``energies``, the names of its effects, ...).
 """
+
 from __future__ import annotations
 
 import json
@@ -54,14 +55,18 @@ class SceneAnnotation:
         """From an ``fsi:Scene`` element; ``where`` names it in messages."""
         q = f"{{{NAMESPACE}}}"
         if element.tag != f"{q}Scene":
-            raise AnnotationError(f"{where}: <{element.tag}> is not allowed in an annotation of type {SCENE_TYPE!r}: "
-                                  f"allowed is one <Scene> of the namespace {NAMESPACE}")
+            raise AnnotationError(
+                f"{where}: <{element.tag}> is not allowed in an annotation of type {SCENE_TYPE!r}: "
+                f"allowed is one <Scene> of the namespace {NAMESPACE}"
+            )
         roles = {}
         for role in element.iterfind(f"{q}Role"):
             name, connector = role.get("name"), role.get("connector")
             if not name or not connector:
-                raise AnnotationError(f"{where}: <Role> line {role.sourceline} needs both attributes name (a "
-                                      "structure role: force, displacement, velocity, acceleration) and connector")
+                raise AnnotationError(
+                    f"{where}: <Role> line {role.sourceline} needs both attributes name (a "
+                    "structure role: force, displacement, velocity, acceleration) and connector"
+                )
             roles[name] = connector
         settings_elements = list(element.iterfind(f"{q}Settings"))
         settings = {}
@@ -70,11 +75,15 @@ class SceneAnnotation:
             try:
                 settings = json.loads(text)
             except json.JSONDecodeError as exc:
-                raise AnnotationError(f"{where}: <Settings> line {settings_elements[0].sourceline} is not JSON "
-                                      f"({exc}); allowed: a JSON object of scenario keys") from None
+                raise AnnotationError(
+                    f"{where}: <Settings> line {settings_elements[0].sourceline} is not JSON "
+                    f"({exc}); allowed: a JSON object of scenario keys"
+                ) from None
             if not isinstance(settings, dict):
-                raise AnnotationError(f"{where}: <Settings> holds a JSON {type(settings).__name__}; allowed: a JSON "
-                                      "object of scenario keys")
+                raise AnnotationError(
+                    f"{where}: <Settings> holds a JSON {type(settings).__name__}; allowed: a JSON "
+                    "object of scenario keys"
+                )
         return cls(element.get("fluid"), element.get("structure"), roles, settings)
 
 
@@ -85,15 +94,20 @@ def coupling_step(element, where: str) -> float:
     except (TypeError, ValueError):
         value = None
     if element.tag != f"{{{NAMESPACE}}}CouplingStep" or value is None or not value > 0.0:
-        raise AnnotationError(f"{where}: allowed in an annotation of type {STEP_TYPE!r} is <CouplingStep value=\"H\"/> "
-                              f"of the namespace {NAMESPACE}, H > 0 in seconds")
+        raise AnnotationError(
+            f'{where}: allowed in an annotation of type {STEP_TYPE!r} is <CouplingStep value="H"/> '
+            f"of the namespace {NAMESPACE}, H > 0 in seconds"
+        )
     return value
 
 
 def osp_base_step(element) -> float | None:
     """``baseStepSize`` of libcosim's ``osp:Algorithm/osp:FixedStepAlgorithm`` (None: none given)."""
-    found = element.find(f"{{{OSP_NAMESPACE}}}FixedStepAlgorithm") if element.tag == f"{{{OSP_NAMESPACE}}}Algorithm" \
+    found = (
+        element.find(f"{{{OSP_NAMESPACE}}}FixedStepAlgorithm")
+        if element.tag == f"{{{OSP_NAMESPACE}}}Algorithm"
         else None
+    )
     try:
         return float(found.get("baseStepSize")) if found is not None else None
     except (TypeError, ValueError):

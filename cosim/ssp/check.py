@@ -12,6 +12,7 @@ the element that states it and what is allowed:
   says ``suppressUnitConversion="true"``: its linear transformation then states the conversion
   (the piston's force ``F = -A (p - p_ambient)`` maps Pa to N that way). Units are never converted.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -48,8 +49,9 @@ def _variable(fmu, name, origin, what, problems):
     if var is None:
         near = difflib.get_close_matches(name, list(fmu.variables), n=1)
         hint = f" (did you mean {near[0]!r}?)" if near else ""
-        problems.append(f"{origin}: FMU '{fmu.name}' ({fmu.path.name}) has no variable {name!r}{hint}; allowed: its "
-                        f"{what}")
+        problems.append(
+            f"{origin}: FMU '{fmu.name}' ({fmu.path.name}) has no variable {name!r}{hint}; allowed: its {what}"
+        )
     return var
 
 
@@ -57,11 +59,15 @@ def _typed_problems(item, var, fmu, what) -> list[str]:
     """A connector's or a parameter value's type and unit against the FMU variable it names."""
     declared = master_type(var.fmi_type or var.type)
     if item.type is not None and item.type != declared:
-        return [f"{item.origin}: {what} {item.type} but {fmu.name}.{var.name} is {var.fmi_type or var.type}; "
-                f"allowed: {declared}"]
+        return [
+            f"{item.origin}: {what} {item.type} but {fmu.name}.{var.name} is {var.fmi_type or var.type}; "
+            f"allowed: {declared}"
+        ]
     if item.unit and var.unit and item.unit != var.unit:
-        return [f"{item.origin}: unit = {item.unit!r} but {fmu.name}.{var.name} is in {var.unit!r}; allowed: unit "
-                f"{var.unit!r} (the FMU's)"]
+        return [
+            f"{item.origin}: unit = {item.unit!r} but {fmu.name}.{var.name} is in {var.unit!r}; allowed: unit "
+            f"{var.unit!r} (the FMU's)"
+        ]
     return []
 
 
@@ -73,8 +79,10 @@ def _connector_problems(component, fmu) -> list[str]:
         if var is None:
             continue
         if var.causality != connector.kind:
-            problems.append(f"{connector.origin}: kind = {connector.kind!r} but {fmu.name}.{var.name} is a "
-                            f"{var.causality}; allowed: kind {var.causality!r}")
+            problems.append(
+                f"{connector.origin}: kind = {connector.kind!r} but {fmu.name}.{var.name} is a "
+                f"{var.causality}; allowed: kind {var.causality!r}"
+            )
         problems += _typed_problems(connector, var, fmu, "type")
     return problems
 
@@ -83,13 +91,16 @@ def _parameter_problems(component, fmu) -> list[str]:
     problems = []
     settable = [n for n, v in fmu.variables.items() if v.causality in _SETTABLE]
     for parameter in component.parameters:
-        var = _variable(fmu, parameter.name, parameter.origin, f"parameters and inputs: {', '.join(settable)}",
-                        problems)
+        var = _variable(
+            fmu, parameter.name, parameter.origin, f"parameters and inputs: {', '.join(settable)}", problems
+        )
         if var is None:
             continue
         if var.causality not in _SETTABLE:
-            problems.append(f"{parameter.origin}: {fmu.name}.{var.name} is a {var.causality}, which a master cannot "
-                            f"set; allowed: {', '.join(settable)}")
+            problems.append(
+                f"{parameter.origin}: {fmu.name}.{var.name} is a {var.causality}, which a master cannot "
+                f"set; allowed: {', '.join(settable)}"
+            )
         else:
             problems += _typed_problems(parameter, var, fmu, "a value of type")
     return problems
@@ -116,21 +127,27 @@ def _same_unit(system, fmus, start, end) -> bool:
 
 def _in_si(definition) -> tuple:
     """A unit definition as (SI exponents..., factor, offset), the defaults filled in."""
-    return (tuple(float(definition.get(k, 0.0)) for k in BASE_UNIT_EXPONENTS)
-            + (float(definition.get("factor", 1.0)), float(definition.get("offset", 0.0))))
+    return tuple(float(definition.get(k, 0.0)) for k in BASE_UNIT_EXPONENTS) + (
+        float(definition.get("factor", 1.0)),
+        float(definition.get("offset", 0.0)),
+    )
 
 
 def _connection_problems(system, fmus) -> list[str]:
     problems, fed = [], {}
     for connection in system.connections:
         if connection.end in fed:
-            problems.append(f"{connection.origin}: {connection.end} is already fed by {fed[connection.end]}; allowed: "
-                            "one connection into an input")
+            problems.append(
+                f"{connection.origin}: {connection.end} is already fed by {fed[connection.end]}; allowed: "
+                "one connection into an input"
+            )
         fed[connection.end] = connection.start
         start = (connection.start_element, _unit(system, fmus, connection.start_element, connection.start_connector))
         end = (connection.end_element, _unit(system, fmus, connection.end_element, connection.end_connector))
         if not connection.suppress_unit_conversion and not _same_unit(system, fmus, start, end):
-            problems.append(f"{connection.origin}: connects {start[1]!r} to {end[1]!r}; units are not converted: "
-                            "allowed: the same unit at both ends, or suppressUnitConversion=\"true\" with the "
-                            "conversion stated by the LinearTransformation")
+            problems.append(
+                f"{connection.origin}: connects {start[1]!r} to {end[1]!r}; units are not converted: "
+                'allowed: the same unit at both ends, or suppressUnitConversion="true" with the '
+                "conversion stated by the LinearTransformation"
+            )
     return problems

@@ -20,6 +20,7 @@ the master that runs the package (``cosim run`` sets them from ``output.snapshot
 Coupling modes other than ``two_way`` change what the FMUs are given outside the FMUs and their
 connections, so a piston scene is exported in ``two_way`` only; a rigid tube is the fluid alone.
 """
+
 from __future__ import annotations
 
 from ..errors import CosimError
@@ -47,39 +48,55 @@ def system_of_plan(plan) -> SystemStructure:
     scenario = plan.scenario
     mode = scenario.coupling.mode
     if scenario.interface is not None and (not mode.needs_structure or not mode.moves_wall):
-        raise CosimError(f"cannot export {scenario.source}: coupling.mode {mode.name!r} is not expressed by FMUs and "
-                         "connections (the master holds the wall or leaves the structure out); allowed: two_way, or "
-                         "a tube with fixed ends (the fluid alone)")
+        raise CosimError(
+            f"cannot export {scenario.source}: coupling.mode {mode.name!r} is not expressed by FMUs and "
+            "connections (the master holds the wall or leaves the structure out); allowed: two_way, or "
+            "a tube with fixed ends (the fluid alone)"
+        )
     if scenario.fluid.dimension != 1:
-        raise CosimError(f"cannot export {scenario.source}: fluid.dimension {scenario.fluid.dimension} is not read "
-                         "back from a package (its fluid component must be the project's fsi_fluid, whose config "
-                         "is the scene's fluid section); allowed: fluid.dimension 1")
+        raise CosimError(
+            f"cannot export {scenario.source}: fluid.dimension {scenario.fluid.dimension} is not read "
+            "back from a package (its fluid component must be the project's fsi_fluid, whose config "
+            "is the scene's fluid section); allowed: fluid.dimension 1"
+        )
     sides = [(FLUID, plan.fluid)] + ([(STRUCTURE, plan.structure)] if plan.structure is not None else [])
     sources = _sources(sides)
     components, units = [], {}
     for name, side in sides:
         fmu = side.fmu
-        connectors = tuple(Connector(v.name, v.causality, master_type(v.fmi_type or v.type), v.unit or None)
-                           for v in fmu.variables.values()
-                           if v.causality in ("input", "output") and master_type(v.fmi_type or v.type) in TYPES)
-        parameters = tuple(_parameter(fmu, key, value) for key, value in side.parameters.items()
-                           if not (name == FLUID and key in MASTER_PARAMETERS))
+        connectors = tuple(
+            Connector(v.name, v.causality, master_type(v.fmi_type or v.type), v.unit or None)
+            for v in fmu.variables.values()
+            if v.causality in ("input", "output") and master_type(v.fmi_type or v.type) in TYPES
+        )
+        parameters = tuple(
+            _parameter(fmu, key, value)
+            for key, value in side.parameters.items()
+            if not (name == FLUID and key in MASTER_PARAMETERS)
+        )
         for item in connectors + parameters:
             if item.unit and item.unit in fmu.unit_definitions:
                 units[item.unit] = fmu.unit_definitions[item.unit]
         components.append(Component(name, sources[name], connectors, parameters, fmu.path))
     timing = scenario.timing
     return SystemStructure(
-        name=scenario.name, description=scenario.mapping().get("description", ""), components=tuple(components),
-        connections=_connections(scenario, sides), experiment=Experiment(timing.t0, timing.t1, timing.H),
-        units=units, scene=_scene(scenario))
+        name=scenario.name,
+        description=scenario.mapping().get("description", ""),
+        components=tuple(components),
+        connections=_connections(scenario, sides),
+        experiment=Experiment(timing.t0, timing.t1, timing.H),
+        units=units,
+        scene=_scene(scenario),
+    )
 
 
 def _sources(sides) -> dict:
     """``resources/<FMU file>`` per component (prefixed by the component when two files share a name)."""
     names = [side.fmu.path.name for _, side in sides]
-    return {label: f"{RESOURCES}/{name if names.count(name) == 1 else f'{label}_{name}'}"
-            for (label, _), name in zip(sides, names)}
+    return {
+        label: f"{RESOURCES}/{name if names.count(name) == 1 else f'{label}_{name}'}"
+        for (label, _), name in zip(sides, names)
+    }
 
 
 def _parameter(fmu, name, value) -> Parameter:
@@ -93,15 +110,26 @@ def _connections(scenario, sides) -> tuple:
         return ()
     fluid, structure = dict(sides)[FLUID].fmu, dict(sides)[STRUCTURE].fmu
     roles = scenario.structure.variables
-    links = [((FLUID, "wall_pressure"), (STRUCTURE, roles["force"]), interface.force),
-             ((STRUCTURE, roles["displacement"]), (FLUID, "wall_displacement"), interface.wall_displacement),
-             ((STRUCTURE, roles["velocity"]), (FLUID, "wall_velocity"), interface.wall_velocity)]
+    links = [
+        ((FLUID, "wall_pressure"), (STRUCTURE, roles["force"]), interface.force),
+        ((STRUCTURE, roles["displacement"]), (FLUID, "wall_displacement"), interface.wall_displacement),
+        ((STRUCTURE, roles["velocity"]), (FLUID, "wall_velocity"), interface.wall_velocity),
+    ]
     fmus = {FLUID: fluid, STRUCTURE: structure}
     out = []
     for (a, a_var), (b, b_var), transform in links:
         ua, ub = fmus[a].variables[a_var].unit, fmus[b].variables[b_var].unit
-        out.append(Connection(a, a_var, b, b_var, float(transform.factor), float(transform.offset),
-                              suppress_unit_conversion=bool(ua and ub and ua != ub)))
+        out.append(
+            Connection(
+                a,
+                a_var,
+                b,
+                b_var,
+                float(transform.factor),
+                float(transform.offset),
+                suppress_unit_conversion=bool(ua and ub and ua != ub),
+            )
+        )
     return tuple(out)
 
 
@@ -118,11 +146,15 @@ def _scene(scenario) -> SceneAnnotation:
         for key in STATED_STRUCTURE:
             structure.pop(key, None)
         written = {(row.effect, row.role) for row in scenario.structure.parameter_roles if row.fmu_name is not None}
-        structure["effects"] = {effect: {option: value for option, value in params.items()
-                                         if (effect, _role(effect, option)) not in written}
-                                for effect, params in structure["effects"].items()}
-    return SceneAnnotation(fluid=FLUID, structure=STRUCTURE if structure is not None else None, roles=roles,
-                           settings=settings)
+        structure["effects"] = {
+            effect: {
+                option: value for option, value in params.items() if (effect, _role(effect, option)) not in written
+            }
+            for effect, params in structure["effects"].items()
+        }
+    return SceneAnnotation(
+        fluid=FLUID, structure=STRUCTURE if structure is not None else None, roles=roles, settings=settings
+    )
 
 
 def _role(effect, option):

@@ -6,6 +6,7 @@ transformations, the default experiment, the units used, and the scene annotatio
 (:mod:`.annotation`). Every value knows where it was written (:attr:`Origin`), so a problem names
 the file and the element.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field

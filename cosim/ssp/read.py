@@ -13,6 +13,7 @@ FMUs inside an ``.ssp`` archive are extracted once into a folder named by their 
 project's build folder (:func:`fmus.build.default_build_dir`), so a package read twice names the
 same files and a run's scenario records where its FMUs are.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -54,8 +55,10 @@ class _Archive:
             try:
                 self.zip = zipfile.ZipFile(path)
             except (zipfile.BadZipFile, OSError) as exc:
-                raise ScenarioError([f"{path}: not an SSP package ({exc}); allowed: a zip archive with "
-                                     f"{SSD_FILE} at its root"], str(path)) from None
+                raise ScenarioError(
+                    [f"{path}: not an SSP package ({exc}); allowed: a zip archive with {SSD_FILE} at its root"],
+                    str(path),
+                ) from None
             self.root, self.ssd = None, SSD_FILE
 
     def names(self) -> list[str]:
@@ -147,18 +150,30 @@ class _Reader:
             raise ScenarioError(self.problems, archive.label)
         system = root.find("ssd:System", NSMAP)
         elements = system.find("ssd:Elements", NSMAP)
-        components = tuple(c for c in (self.component(e) for e in (elements if elements is not None else []))
-                           if c is not None)
+        components = tuple(
+            c for c in (self.component(e) for e in (elements if elements is not None else [])) if c is not None
+        )
         names = {c.name: c for c in components}
-        connections = tuple(c for c in (self.connection(e, names)
-                                        for e in system.iterfind("ssd:Connections/ssd:Connection", NSMAP))
-                            if c is not None)
+        connections = tuple(
+            c
+            for c in (self.connection(e, names) for e in system.iterfind("ssd:Connections/ssd:Connection", NSMAP))
+            if c is not None
+        )
         for element in system.iterfind("ssd:SignalDictionaries", NSMAP):
-            self.problem(self.origin(archive.ssd, element, "<SignalDictionaries>"),
-                         "signal dictionaries are not supported; allowed: connections between component connectors")
-        result = SystemStructure(name=root.get("name"), components=components, connections=connections,
-                                 experiment=self.experiment(root), units=self.units(root), scene=self.scene(root),
-                                 description=system.get("description") or "", source=archive.label)
+            self.problem(
+                self.origin(archive.ssd, element, "<SignalDictionaries>"),
+                "signal dictionaries are not supported; allowed: connections between component connectors",
+            )
+        result = SystemStructure(
+            name=root.get("name"),
+            components=components,
+            connections=connections,
+            experiment=self.experiment(root),
+            units=self.units(root),
+            scene=self.scene(root),
+            description=system.get("description") or "",
+            source=archive.label,
+        )
         if self.problems:
             raise ScenarioError(self.problems, archive.label)
         return result
@@ -198,27 +213,33 @@ class _Reader:
         name = element.get("name")
         origin = self.origin(self.archive.ssd, element, f"<Connector name={name!r}> of component {component!r}")
         kind, unit = element.get("kind"), None
-        typed = next((child for child in element if etree.QName(child).localname in TYPES + ("Enumeration",
-                                                                                            "Binary")), None)
+        typed = next(
+            (child for child in element if etree.QName(child).localname in TYPES + ("Enumeration", "Binary")), None
+        )
         type_name = etree.QName(typed).localname if typed is not None else None
         if type_name is not None and type_name not in TYPES:
             self.problem(origin, f"type {type_name} is not supported; allowed: {', '.join(TYPES)}")
         if typed is not None:
             unit = typed.get("unit")
         if kind not in ("input", "output", "parameter", "calculatedParameter"):
-            self.problem(origin, f"kind = {kind!r} is not supported; allowed: input, output, parameter, "
-                                 "calculatedParameter")
+            self.problem(
+                origin, f"kind = {kind!r} is not supported; allowed: input, output, parameter, calculatedParameter"
+            )
         return Connector(name, kind, type_name, unit, origin)
 
     def binding(self, element, component) -> list[Parameter]:
         ssd = self.archive.ssd
         origin = self.origin(ssd, element, f"<ParameterBinding> of component {component!r}")
         if element.get("prefix"):
-            self.problem(origin, f"prefix = {element.get('prefix')!r} is not supported; allowed: parameter names as "
-                                 "the FMU's variables (no prefix)")
+            self.problem(
+                origin,
+                f"prefix = {element.get('prefix')!r} is not supported; allowed: parameter names as "
+                "the FMU's variables (no prefix)",
+            )
         if element.find("ssd:ParameterMapping", NSMAP) is not None:
-            self.problem(origin, "parameter mappings are not supported; allowed: parameter sets naming the FMU's "
-                                 "variables")
+            self.problem(
+                origin, "parameter mappings are not supported; allowed: parameter sets naming the FMU's variables"
+            )
         source = element.get("source")
         if source is not None:
             member = _member(source)
@@ -250,28 +271,42 @@ class _Reader:
         origin = self.origin(ssd, element, f"<Connection {text}>")
         for (comp, conn), end in zip(ends, ("start", "end")):
             if comp is None:
-                self.problem(origin, f"{end}Element is missing: connections to the system's own connectors are "
-                                     "not supported; allowed: connections between component connectors")
+                self.problem(
+                    origin,
+                    f"{end}Element is missing: connections to the system's own connectors are "
+                    "not supported; allowed: connections between component connectors",
+                )
                 return None
             if comp not in components:
-                self.problem(origin, f"{end}Element = {comp!r}: no such component; allowed: "
-                                     f"{', '.join(components) or 'none'}")
+                self.problem(
+                    origin, f"{end}Element = {comp!r}: no such component; allowed: {', '.join(components) or 'none'}"
+                )
                 return None
             connector = components[comp].connector(conn)
             if connector is None:
                 names = [c.name for c in components[comp].connectors]
-                self.problem(origin, f"{end}Connector = {conn!r}: component {comp!r} has no such connector; allowed: "
-                                     f"{', '.join(names) or 'none'}")
+                self.problem(
+                    origin,
+                    f"{end}Connector = {conn!r}: component {comp!r} has no such connector; allowed: "
+                    f"{', '.join(names) or 'none'}",
+                )
                 return None
             wanted = ("output", "calculatedParameter") if end == "start" else ("input", "parameter")
             if connector.kind not in wanted:
-                self.problem(origin, f"the {end} connector {comp}.{conn} has kind {connector.kind!r}; allowed: the "
-                                     "start an output, the end an input (the data flows from start to end)")
+                self.problem(
+                    origin,
+                    f"the {end} connector {comp}.{conn} has kind {connector.kind!r}; allowed: the "
+                    "start an output, the end an input (the data flows from start to end)",
+                )
                 return None
         factor, offset = 1.0, 0.0
         transformation = element.find("ssc:LinearTransformation", NSMAP)
-        other = [etree.QName(c).localname for c in element if etree.QName(c).localname.endswith("Transformation")
-                 and etree.QName(c).localname != "LinearTransformation"]
+        other = [
+            etree.QName(c).localname
+            for c in element
+            if etree.QName(c).localname.endswith("Transformation")
+            and etree.QName(c).localname != "LinearTransformation"
+        ]
         if other:
             self.problem(origin, f"{other[0]} is not supported; allowed: a LinearTransformation or none")
         if transformation is not None:
@@ -304,8 +339,12 @@ class _Reader:
             elif content is not None:
                 osp_step = osp_step or osp_base_step(content)
         start, stop = element.get("startTime"), element.get("stopTime")
-        return Experiment(float(start) if start is not None else None, float(stop) if stop is not None else None,
-                          step if step is not None else osp_step, origin)
+        return Experiment(
+            float(start) if start is not None else None,
+            float(stop) if stop is not None else None,
+            step if step is not None else osp_step,
+            origin,
+        )
 
     def scene(self, root) -> SceneAnnotation | None:
         for annotation in root.iterfind("ssd:Annotations/ssc:Annotation", NSMAP):

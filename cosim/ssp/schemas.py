@@ -3,6 +3,7 @@
 Every document the project writes is validated before it is written, and every document it reads
 before it is read: a problem names the file, the line and what the schema allows.
 """
+
 from __future__ import annotations
 
 from functools import lru_cache
@@ -39,8 +40,10 @@ def schema_problems(root, kind: str, where: str) -> list[str]:
     tag, file_name = DOCUMENTS[kind]
     if root.tag != tag:
         local = etree.QName(root).localname
-        return [f"{where}: the root element is <{local}> of namespace {etree.QName(root).namespace}; allowed: "
-                f"<{etree.QName(tag).localname}> of {etree.QName(tag).namespace} (SSP 1.0)"]
+        return [
+            f"{where}: the root element is <{local}> of namespace {etree.QName(root).namespace}; allowed: "
+            f"<{etree.QName(tag).localname}> of {etree.QName(tag).namespace} (SSP 1.0)"
+        ]
     schema = _schema(file_name)
     if schema.validate(root):
         return []

@@ -6,6 +6,7 @@ bound to it by ``ssd:ParameterBinding``). Each document is validated against the
 before anything is written; the archive is written next to its destination and renamed into place,
 and an existing file is replaced only when asked.
 """
+
 from __future__ import annotations
 
 import os
@@ -43,11 +44,13 @@ def write_package(system: SystemStructure, out, overwrite: bool = False) -> Path
     for component in system.components:
         if component.parameters:
             documents[parameter_file(component)] = _ssv(component)
-    problems = [p for name, root in documents.items()
-                for p in schema_problems(root, "ssd" if name == SSD_FILE else "ssv", name)]
+    problems = [
+        p for name, root in documents.items() for p in schema_problems(root, "ssd" if name == SSD_FILE else "ssv", name)
+    ]
     if problems:  # a bug of the writer, never the user's: say so with what the schema says
-        raise CosimError("the SSP documents written do not validate against the SSP 1.0 schemas:\n  - "
-                         + "\n  - ".join(problems))
+        raise CosimError(
+            "the SSP documents written do not validate against the SSP 1.0 schemas:\n  - " + "\n  - ".join(problems)
+        )
     missing = [f"{c.name}: {c.path}" for c in system.components if c.path is None or not Path(c.path).is_file()]
     if missing:
         raise CosimError(f"cannot write {out}: FMU file(s) not found: {', '.join(missing)}")
@@ -57,8 +60,7 @@ def write_package(system: SystemStructure, out, overwrite: bool = False) -> Path
     try:
         with zipfile.ZipFile(temporary, "w", zipfile.ZIP_DEFLATED) as archive:
             for name, root in documents.items():
-                archive.writestr(name, etree.tostring(root, xml_declaration=True, encoding="UTF-8",
-                                                      pretty_print=True))
+                archive.writestr(name, etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True))
             for component in system.components:
                 archive.write(component.path, component.source, compress_type=zipfile.ZIP_STORED)
         os.replace(temporary, out)
@@ -82,8 +84,7 @@ def _ssd(system: SystemStructure):
     root.append(_experiment(system.experiment))
     if system.scene is not None:
         root.append(_SSD.Annotations(_SSC.Annotation(system.scene.write(_FSI), type=SCENE_TYPE)))
-    document = _SSD.SystemStructureDescription(*root, version=VERSION, name=system.name,
-                                               generationTool=GENERATION_TOOL)
+    document = _SSD.SystemStructureDescription(*root, version=VERSION, name=system.name, generationTool=GENERATION_TOOL)
     # every prefix declared once, on the root: libcosim reads the annotations' elements by their literal
     # prefixed names and takes a namespace declaration on its osp:Algorithm for an algorithm it does not know
     etree.cleanup_namespaces(document, top_nsmap={**NSMAP, "fsi": NAMESPACE, "osp": OSP_NAMESPACE})
@@ -103,14 +104,19 @@ def _connector(connector: Connector):
 
 
 def _connection(connection):
-    attrs = {"startElement": connection.start_element, "startConnector": connection.start_connector,
-             "endElement": connection.end_element, "endConnector": connection.end_connector}
+    attrs = {
+        "startElement": connection.start_element,
+        "startConnector": connection.start_connector,
+        "endElement": connection.end_element,
+        "endConnector": connection.end_connector,
+    }
     if connection.suppress_unit_conversion:
         attrs["suppressUnitConversion"] = "true"
     children = []
     if (connection.factor, connection.offset) != (1.0, 0.0):
-        children.append(_SSC.LinearTransformation(factor=repr(float(connection.factor)),
-                                                  offset=repr(float(connection.offset))))
+        children.append(
+            _SSC.LinearTransformation(factor=repr(float(connection.factor)), offset=repr(float(connection.offset)))
+        )
     return _SSD.Connection(*children, **attrs)
 
 
@@ -123,19 +129,25 @@ def _unit(name, base):
 
 
 def _experiment(experiment):
-    attrs = {key: repr(float(value)) for key, value in (("startTime", experiment.start), ("stopTime", experiment.stop))
-             if value is not None}
+    attrs = {
+        key: repr(float(value))
+        for key, value in (("startTime", experiment.start), ("stopTime", experiment.stop))
+        if value is not None
+    }
     annotations = []
     if experiment.step is not None:
         step = repr(float(experiment.step))
-        annotations = [_SSC.Annotation(_FSI.CouplingStep(value=step), type=STEP_TYPE),
-                       _SSC.Annotation(_OSP.Algorithm(_OSP.FixedStepAlgorithm(baseStepSize=step)), type=OSP_TYPE)]
+        annotations = [
+            _SSC.Annotation(_FSI.CouplingStep(value=step), type=STEP_TYPE),
+            _SSC.Annotation(_OSP.Algorithm(_OSP.FixedStepAlgorithm(baseStepSize=step)), type=OSP_TYPE),
+        ]
     return _SSD.DefaultExperiment(*([_SSD.Annotations(*annotations)] if annotations else []), **attrs)
 
 
 def _ssv(component: Component):
-    return _SSV.ParameterSet(_SSV.Parameters(*(_parameter(p) for p in component.parameters)),
-                             version=VERSION, name=component.name)
+    return _SSV.ParameterSet(
+        _SSV.Parameters(*(_parameter(p) for p in component.parameters)), version=VERSION, name=component.name
+    )
 
 
 def _parameter(parameter: Parameter):

@@ -5,6 +5,7 @@
 :class:`cosim.coupled.CoupledSystem`, and its options (declared on its class) reach the scenario
 schema and ``cosim schema`` by themselves.
 """
+
 from .base import InterfaceDefect, Requirements, Strategy
 from .fluid_only import FluidOnly
 from .implicit import Implicit

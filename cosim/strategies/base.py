@@ -6,6 +6,7 @@ advance the structure with a force, save/restore both). It never touches FMI or 
 implicit strategy that iterates with rollback is one more class in the registry and the
 master does not change.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -33,8 +34,12 @@ class Requirements:
         return [flag for need, flag in self.FLAGS.items() if getattr(self, need) and not capabilities.get(flag)]
 
 
-PREDICTOR = Scalar(str, "none", "structural predictor of the wall motion given to the fluid",
-                   choices=("none", "first_order", "second_order"))
+PREDICTOR = Scalar(
+    str,
+    "none",
+    "structural predictor of the wall motion given to the fluid",
+    choices=("none", "first_order", "second_order"),
+)
 
 
 @dataclass(frozen=True)

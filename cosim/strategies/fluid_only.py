@@ -1,4 +1,5 @@
 """No coupling: a rigid tube, the fluid FMU alone (no structure FMU is loaded at all)."""
+
 from __future__ import annotations
 
 from .base import Strategy

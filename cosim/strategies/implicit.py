@@ -40,6 +40,7 @@ the structure's own motion, so the interface energy vanishes with the residuals.
 the run summary. Every evaluation's residuals are logged (``/strategy/history/``), and
 :meth:`Implicit.report` gives the mean and largest iterations per step and the flagged steps.
 """
+
 from __future__ import annotations
 
 import math
@@ -61,12 +62,21 @@ class Implicit(Strategy):
     """Sub-iterations per step with save/restore rollback and an interface accelerator."""
 
     name = "implicit"
-    summary = ("implicit Gauss-Seidel sub-iterations with FMU state rollback; acceleration none, constant, "
-               "aitken or iqn-ils; per-quantity tolerances on displacement, velocity and force")
+    summary = (
+        "implicit Gauss-Seidel sub-iterations with FMU state rollback; acceleration none, constant, "
+        "aitken or iqn-ils; per-quantity tolerances on displacement, velocity and force"
+    )
     options = {"predictor": PREDICTOR, **OPTIONS}
     #: columns of ``/strategy/history``: one row per evaluation of fluid and structure
-    history_names = ("time", "step", "iteration", "residual_displacement", "residual_velocity", "residual_force",
-                     "relaxation")
+    history_names = (
+        "time",
+        "step",
+        "iteration",
+        "residual_displacement",
+        "residual_velocity",
+        "residual_force",
+        "relaxation",
+    )
 
     def requirements(self, side):
         return Requirements(state_saving=True)
@@ -103,8 +113,9 @@ class Implicit(Strategy):
                 outcome = check((q_before, v_before, force), (q, v, force_tilde))
                 norms, converged = outcome.residual_norms, outcome.converged
                 relaxation = accelerator.diagnostics().get("relaxation", math.nan) if k > 1 else math.nan
-                log.append((t1, float(n + 1), float(k), norms["displacement"], norms["velocity"], norms["force"],
-                            relaxation))
+                log.append(
+                    (t1, float(n + 1), float(k), norms["displacement"], norms["velocity"], norms["force"], relaxation)
+                )
                 if converged or k == self.max_iterations:
                     break
                 q_before, v_before = q, v
@@ -116,9 +127,13 @@ class Implicit(Strategy):
         self._last_correction = v - v_before
         if not converged:
             self._max_iterations_reached(n, t1, norms)
-        return {"iterations": float(k), "converged": float(converged),
-                "residual_displacement": norms["displacement"], "residual_velocity": norms["velocity"],
-                "residual_force": norms["force"]}
+        return {
+            "iterations": float(k),
+            "converged": float(converged),
+            "residual_displacement": norms["displacement"],
+            "residual_velocity": norms["velocity"],
+            "residual_force": norms["force"],
+        }
 
     def interface_defect(self, system):
         """The last correction: the structure's velocity change over the last evaluation (the
@@ -128,13 +143,17 @@ class Implicit(Strategy):
 
     def _max_iterations_reached(self, n, t1, norms):
         limits = self.tolerance_table
-        detail = ", ".join(f"{q} {norms[q]:.3e} {unit} (allowed {limits[q]['atol']:.1e} + "
-                           f"{limits[q]['rtol']:.1e} x |{q}|)" for q, (unit, _) in QUANTITIES.items())
+        detail = ", ".join(
+            f"{q} {norms[q]:.3e} {unit} (allowed {limits[q]['atol']:.1e} + {limits[q]['rtol']:.1e} x |{q}|)"
+            for q, (unit, _) in QUANTITIES.items()
+        )
         if self.on_max_iterations == "error":
-            raise CosimError(f"implicit coupling did not converge in {self.max_iterations} iterations in step "
-                             f"{n + 1} (to t = {t1:.9g} s): residuals {detail}; raise coupling.max_iterations, "
-                             "choose another coupling.acceleration (iqn-ils converges where relaxation stalls), "
-                             "loosen coupling.tolerances, or set coupling.on_max_iterations: accept")
+            raise CosimError(
+                f"implicit coupling did not converge in {self.max_iterations} iterations in step "
+                f"{n + 1} (to t = {t1:.9g} s): residuals {detail}; raise coupling.max_iterations, "
+                "choose another coupling.acceleration (iqn-ils converges where relaxation stalls), "
+                "loosen coupling.tolerances, or set coupling.on_max_iterations: accept"
+            )
         self._flagged += 1
         if len(self._flagged_times) < FLAGGED_TIMES_KEPT:
             self._flagged_times.append(t1)
@@ -142,10 +161,12 @@ class Implicit(Strategy):
     def report(self) -> dict:
         """Iterations per step and flagged steps, for the run summary."""
         its = self._iterations
-        return {"acceleration": dict(self._accelerator.settings(), name=self._accelerator.name),
-                "tolerances": self.tolerance_table,
-                "iterations_mean": sum(its) / len(its) if its else 0.0,
-                "iterations_max": max(its) if its else 0,
-                "evaluations": sum(its),
-                "flagged_steps": self._flagged,
-                "flagged_times": list(self._flagged_times)}
+        return {
+            "acceleration": dict(self._accelerator.settings(), name=self._accelerator.name),
+            "tolerances": self.tolerance_table,
+            "iterations_mean": sum(its) / len(its) if its else 0.0,
+            "iterations_max": max(its) if its else 0,
+            "evaluations": sum(its),
+            "flagged_steps": self._flagged,
+            "flagged_times": list(self._flagged_times),
+        }

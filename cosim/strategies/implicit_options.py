@@ -21,6 +21,7 @@ no edit here.
       max_iterations: 50
       on_max_iterations: error         # or accept (the step is kept and flagged)
 """
+
 from __future__ import annotations
 
 from ..acceleration import ACCELERATIONS
@@ -37,36 +38,64 @@ DEFAULT_ACCELERATION = "iqn-ils"
 
 
 ACCELERATION = Section(
-    {"name": Scalar(str, DEFAULT_ACCELERATION, "interface accelerator (registry cosim.acceleration.ACCELERATIONS): "
-                    + "; ".join(f"{k}: {c.summary}" for k, c in ACCELERATIONS.items()),
-                    choices=tuple(ACCELERATIONS))},
-    default={}, doc="how each next force guess is made from the iterates of the step; the other keys are the "
-                    "options of the accelerator it names",
-    chooser="name", variants={name: dict(cls.options) for name, cls in ACCELERATIONS.items()})
+    {
+        "name": Scalar(
+            str,
+            DEFAULT_ACCELERATION,
+            "interface accelerator (registry cosim.acceleration.ACCELERATIONS): "
+            + "; ".join(f"{k}: {c.summary}" for k, c in ACCELERATIONS.items()),
+            choices=tuple(ACCELERATIONS),
+        )
+    },
+    default={},
+    doc="how each next force guess is made from the iterates of the step; the other keys are the "
+    "options of the accelerator it names",
+    chooser="name",
+    variants={name: dict(cls.options) for name, cls in ACCELERATIONS.items()},
+)
 
 
 def _tolerance(quantity: str, unit: str, atol: float) -> Section:
-    return Section({
-        "atol": Scalar(float, atol, f"absolute tolerance on the {quantity} residual", low=0.0, unit=unit),
-        "rtol": Scalar(float, None, f"relative tolerance on the {quantity} residual (null: coupling.rtol)",
-                       low=0.0, nullable=True),
-    }, default={}, doc=f"convergence of the {quantity}: |r| <= atol + rtol |{quantity}|")
+    return Section(
+        {
+            "atol": Scalar(float, atol, f"absolute tolerance on the {quantity} residual", low=0.0, unit=unit),
+            "rtol": Scalar(
+                float,
+                None,
+                f"relative tolerance on the {quantity} residual (null: coupling.rtol)",
+                low=0.0,
+                nullable=True,
+            ),
+        },
+        default={},
+        doc=f"convergence of the {quantity}: |r| <= atol + rtol |{quantity}|",
+    )
 
 
-TOLERANCES = Section({name: _tolerance(name, unit, atol) for name, (unit, atol) in QUANTITIES.items()},
-                     default={}, doc="per-quantity tolerances; the step has converged when every one is met")
+TOLERANCES = Section(
+    {name: _tolerance(name, unit, atol) for name, (unit, atol) in QUANTITIES.items()},
+    default={},
+    doc="per-quantity tolerances; the step has converged when every one is met",
+)
 
 OPTIONS = {
     "acceleration": ACCELERATION,
-    "max_iterations": Scalar(int, 50, "evaluations of the structure and the fluid per step (after the "
-                                      "prediction) before on_max_iterations applies", low=1),
-    "rtol": Scalar(float, 1e-8, "relative tolerance of every quantity not given its own tolerances.<q>.rtol",
-                   low=0.0),
+    "max_iterations": Scalar(
+        int,
+        50,
+        "evaluations of the structure and the fluid per step (after the prediction) before on_max_iterations applies",
+        low=1,
+    ),
+    "rtol": Scalar(float, 1e-8, "relative tolerance of every quantity not given its own tolerances.<q>.rtol", low=0.0),
     "tolerances": TOLERANCES,
-    "on_max_iterations": Scalar(str, "error", "error: stop the run naming the step, the time and the residuals; "
-                                              "accept: keep the last iterate and flag the step "
-                                              "(/strategy/converged = 0, the summary's flagged steps)",
-                                choices=("error", "accept")),
+    "on_max_iterations": Scalar(
+        str,
+        "error",
+        "error: stop the run naming the step, the time and the residuals; "
+        "accept: keep the last iterate and flag the step "
+        "(/strategy/converged = 0, the summary's flagged steps)",
+        choices=("error", "accept"),
+    ),
 }
 
 

@@ -6,6 +6,7 @@ masters call it Jacobi): the fluid with the predicted wall motion, the structure
 held at ``F_n``. The structure does not see the pressure of the step it takes: one order less
 accurate in the force than the serial procedure, which the interface energy shows.
 """
+
 from __future__ import annotations
 
 from .base import PREDICTOR, Strategy

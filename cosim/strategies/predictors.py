@@ -23,8 +23,7 @@ def predict_second_order(system, tau):
     """q = q_n + tau v_n + tau^2 a_n / 2, v = v_n + tau a_n + tau^2 j_n / 2, j_n = (a_n - a_{n-1}) / H_{n-1}."""
     a = system.a
     jerk = (a - system.a_prev) / system.H_prev
-    return (system.q + tau * (system.v + 0.5 * tau * a),
-            system.v + tau * (a + 0.5 * tau * jerk))
+    return (system.q + tau * (system.v + 0.5 * tau * a), system.v + tau * (a + 0.5 * tau * jerk))
 
 
 #: predictor name -> predict(system, tau)

@@ -17,6 +17,7 @@ takes its CFL steps inside each), then the structure takes ``structure_substeps`
 the force interpolated linearly in time between the fluid's pressure samples — interface data
 interpolated over the step, not held. With one sub-step each it is CSS.
 """
+
 from __future__ import annotations
 
 from ..spec import Scalar

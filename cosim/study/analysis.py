@@ -6,6 +6,7 @@
   a sequence enters its asymptotic range).
 - :func:`pareto_front`: the runs no other run beats in both cost and error (non-dominated).
 """
+
 from __future__ import annotations
 
 import math
@@ -52,8 +53,7 @@ def local_orders(h, e) -> list[float]:
     h, e = _usable(h, e)
     order = np.argsort(h)[::-1]
     h, e = h[order], e[order]
-    return [float(math.log(e[k + 1] / e[k]) / math.log(h[k + 1] / h[k])) for k in range(h.size - 1)
-            if h[k + 1] != h[k]]
+    return [float(math.log(e[k + 1] / e[k]) / math.log(h[k + 1] / h[k])) for k in range(h.size - 1) if h[k + 1] != h[k]]
 
 
 def pareto_front(cost, error) -> np.ndarray:
@@ -107,8 +107,13 @@ def asymptotic_range(h, e) -> AsymptoticRange:
     order = np.argsort(h)[::-1]
     h, e = h[order], e[order]
     if h.size < 3:
-        return AsymptoticRange((), (), None, None, f"{h.size} resolution(s) with a finite, positive error: "
-                                                   "three show whether the local orders agree")
+        return AsymptoticRange(
+            (),
+            (),
+            None,
+            None,
+            f"{h.size} resolution(s) with a finite, positive error: three show whether the local orders agree",
+        )
     local = local_orders(h, e)
     end, floor_below = h.size, None
     while end >= 2 and local[end - 2] < FLOOR_ORDER:
@@ -116,7 +121,7 @@ def asymptotic_range(h, e) -> AsymptoticRange:
         floor_below = float(h[end - 1])
     start = end - 1
     while start >= 1 and local[start - 1] > 0.0:
-        window = local[start - 1:end - 1]
+        window = local[start - 1 : end - 1]
         if max(window) - min(window) > ORDER_SPREAD:
             break
         start -= 1
@@ -124,7 +129,7 @@ def asymptotic_range(h, e) -> AsymptoticRange:
         if end < 2:
             why = "the error does not fall with h at any resolution"
         else:
-            shown = ", ".join(f"{p:.2f}" for p in local[:end - 1])
+            shown = ", ".join(f"{p:.2f}" for p in local[: end - 1])
             why = f"local orders {shown} (coarsest first) disagree: not asymptotic"
         return AsymptoticRange((), (), None, floor_below, why)
     hs, es = h[start:end], e[start:end]

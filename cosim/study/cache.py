@@ -12,6 +12,7 @@ Each entry records the fingerprint of the solver sources it ran with (:func:`cod
 a hit made with other sources is *stale*: reported, and rerun only with ``rerun_stale`` (the key
 itself is the scenario and the FMUs, so a change elsewhere does not silently discard a long study).
 """
+
 from __future__ import annotations
 
 import hashlib

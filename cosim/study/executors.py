@@ -15,6 +15,7 @@ distort each other's wall time).
   (:func:`cosim.study.worker.execute_isolated`). The workers need the project installed and the
   FMUs' sources; results come back as bytes, so no shared folder is needed.
 """
+
 from __future__ import annotations
 
 import concurrent.futures as cf
@@ -46,12 +47,15 @@ class LocalExecutor:
         self.concurrency = jobs
         self.where = f"{jobs} local process{'es' if jobs > 1 else ''} at a time"
         from .worker import hold_signals
-        self._pool = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=_fresh_process_context(),
-                                            max_tasks_per_child=1, initializer=hold_signals)
+
+        self._pool = cf.ProcessPoolExecutor(
+            max_workers=jobs, mp_context=_fresh_process_context(), max_tasks_per_child=1, initializer=hold_signals
+        )
         self._futures = {}
 
     def submit(self, payload):
         from .worker import execute_job
+
         self._futures[self._pool.submit(execute_job, payload)] = payload
 
     def completed(self):
@@ -91,8 +95,10 @@ class DaskExecutor:
         try:
             self.client = Client(address, timeout=timeout, set_as_default=False)
         except (OSError, TimeoutError) as exc:
-            raise CosimError(f"--scheduler {address!r}: cannot connect to a Dask scheduler there ({exc}); "
-                             "allowed: the address of a running scheduler, e.g. tcp://host:8786") from exc
+            raise CosimError(
+                f"--scheduler {address!r}: cannot connect to a Dask scheduler there ({exc}); "
+                "allowed: the address of a running scheduler, e.g. tcp://host:8786"
+            ) from exc
         threads = self.client.nthreads()
         self.concurrency = max(1, sum(threads.values()))
         self.where = f"the Dask cluster at {address} ({len(threads)} workers, {self.concurrency} threads)"
@@ -100,12 +106,15 @@ class DaskExecutor:
 
     def submit(self, payload):
         from .worker import execute_isolated
-        future = self.client.submit(execute_isolated, payload, key=f"cosim-study-{payload['key'][:16]}-{os.getpid()}",
-                                    pure=False)
+
+        future = self.client.submit(
+            execute_isolated, payload, key=f"cosim-study-{payload['key'][:16]}-{os.getpid()}", pure=False
+        )
         self._futures[future] = payload
 
     def completed(self):
         from distributed import as_completed
+
         for future in as_completed(list(self._futures), loop=self.client.loop):
             payload = self._futures.pop(future)
             if future.status == "error":

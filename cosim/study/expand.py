@@ -5,6 +5,7 @@ study file's own keys, then every run's scenario, each problem naming where in t
 offending key was set (``axes[1].values[2]``, ``set``, ``reference.run.set``, ...). A problem shared
 by many runs is reported once with the number of runs it affects.
 """
+
 from __future__ import annotations
 
 import copy
@@ -114,8 +115,9 @@ def axis_points(axis: dict) -> list[tuple[str, object, list[Override]]]:
     """``(label, value, overrides)`` for every point of one axis."""
     where = f"axes[{axis['_index']}]"
     if "key" in axis:
-        return [(_label(v), v, [Override(axis["key"], v, f"{where}.values[{i}]")])
-                for i, v in enumerate(axis["values"])]
+        return [
+            (_label(v), v, [Override(axis["key"], v, f"{where}.values[{i}]")]) for i, v in enumerate(axis["values"])
+        ]
     if "zip" in axis:
         keys = list(axis["zip"])
         count = len(axis["zip"][keys[0]])
@@ -125,9 +127,10 @@ def axis_points(axis: dict) -> list[tuple[str, object, list[Override]]]:
             label = ", ".join(_label(v) for v in values)
             points.append((label, label, [Override(k, axis["zip"][k][i], f"{where}.zip.{k}[{i}]") for k in keys]))
         return points
-    return [(case["label"], case["label"],
-             [Override(k, v, f"{where}.cases[{i}].set") for k, v in case["set"].items()])
-            for i, case in enumerate(axis["cases"])]
+    return [
+        (case["label"], case["label"], [Override(k, v, f"{where}.cases[{i}].set") for k, v in case["set"].items()])
+        for i, case in enumerate(axis["cases"])
+    ]
 
 
 def _label(value) -> str:
@@ -156,7 +159,7 @@ def _expand(study, problems) -> list[RunSpec]:
 
 def _resolve_run(study, labels, values, overrides, problems, role="run") -> RunSpec | None:
     data = copy.deepcopy(study.base)
-    title = ", ".join(f"{n}={l}" for n, l in labels.items()) or role
+    title = ", ".join(f"{name}={label}" for name, label in labels.items()) or role
     local = []
     for override in overrides:
         try:
@@ -214,8 +217,11 @@ def fmu_identity(scenario) -> dict:
     identity = {"fluid": _cached_content_hash(scenario.fluid.fmu_name, content_hash)}
     structure = scenario.structure
     if structure is not None:
-        identity["structure"] = (_file_hash(structure.path) if structure.path is not None
-                                 else _cached_content_hash(structure.project_fmu or "fsi_structure", content_hash))
+        identity["structure"] = (
+            _file_hash(structure.path)
+            if structure.path is not None
+            else _cached_content_hash(structure.project_fmu or "fsi_structure", content_hash)
+        )
     return identity
 
 

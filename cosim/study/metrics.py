@@ -18,6 +18,7 @@ Definitions (the study's README section states the same):
   so its reference value is 0 whatever the study's reference; ``interface_energy_rel`` divides it
   by the fluid's work on the piston.
 """
+
 from __future__ import annotations
 
 import math
@@ -59,7 +60,7 @@ def run_errors(data: dict, reference, t_grid) -> dict:
         if inside.any() and t[-1] >= t_grid[-1] - 1e-15:
             e = np.interp(t_grid[inside], t, q) - q_ref[inside]
             out["piston_max_m"] = float(np.max(np.abs(e)))
-            out["piston_l2_m"] = float(math.sqrt(np.mean(e ** 2)))
+            out["piston_l2_m"] = float(math.sqrt(np.mean(e**2)))
             scale = float(np.max(np.abs(q_ref[inside])))
             out["piston_max_rel"] = out["piston_max_m"] / scale if scale > 0 else math.nan
     if "fluid/time" in data:

@@ -9,6 +9,7 @@
   (:func:`cosim.study.analysis.asymptotic_range`), else the legend says why there is none.
 Titles say in words what is plotted; the axis labels give units.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,11 +39,11 @@ def cost_label(column: str, concurrency) -> str:
     """The cost axis' label: what it measures, and whether the runs shared the cores."""
     shared = max((c for c in concurrency if isinstance(c, (int, float)) and c == c), default=1) > 1
     if column == "cpu_time_s":
-        return "CPU time per run [s]" + (" (runs shared cores: their wall times distort each other)" if shared
-                                         else "")
+        return "CPU time per run [s]" + (" (runs shared cores: their wall times distort each other)" if shared else "")
     if column == "wall_time_s":
         return "wall time per run [s], median of the repeats" + (
-            " (runs shared cores: distorted)" if shared else " (one run at a time)")
+            " (runs shared cores: distorted)" if shared else " (one run at a time)"
+        )
     return "FMU calls per run"
 
 
@@ -56,8 +57,10 @@ def point_labels(members, refine, varying) -> list[str]:
 
 def _pyplot():
     import matplotlib  # noqa: PLC0415 - heavy; the Agg backend must be chosen before pyplot loads
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt  # noqa: PLC0415
+
     return plt
 
 
@@ -70,8 +73,11 @@ def plot_study(study, report, out_dir) -> list[Path]:
     runs = [(run, row) for run, row in zip(study.runs, report.rows) if row["role"] == "run" and row["status"] == "ok"]
     for error in cfg["errors"]:
         column = ERROR_COLUMNS[error]
-        points = [(run, row) for run, row in runs if _finite_positive(row.get(column))
-                  and _finite_positive(row.get(report.cost))]
+        points = [
+            (run, row)
+            for run, row in runs
+            if _finite_positive(row.get(column)) and _finite_positive(row.get(report.cost))
+        ]
         if not points:
             report.notes.append(f"no plot of {error}: no run has a finite, positive {column}")
             continue
@@ -106,11 +112,12 @@ def _pareto(study, report, points, error, column, cfg, group_by, refine, out_dir
     for label, members in _groups(points, group_by, refine).items():
         x = [float(row[cost_key]) for _, row in members]
         y = [float(row[column]) for _, row in members]
-        line, = ax.loglog(x, y, "o-", ms=4, label=label or "runs")
+        (line,) = ax.loglog(x, y, "o-", ms=4, label=label or "runs")
         for xi, yi, text in zip(x, y, point_labels(members, refine, varying)):
             if text:
-                ax.annotate(text, (xi, yi), textcoords="offset points", xytext=(4, 3), fontsize=6,
-                            color=line.get_color())
+                ax.annotate(
+                    text, (xi, yi), textcoords="offset points", xytext=(4, 3), fontsize=6, color=line.get_color()
+                )
     front = sorted((float(row[cost_key]), float(row[column])) for _, row in points if row.get(f"pareto_{error}"))
     if front:
         fx, fy = zip(*front)
@@ -125,14 +132,15 @@ def _pareto(study, report, points, error, column, cfg, group_by, refine, out_dir
 def pareto_title(study, report, error) -> str:
     """What accuracy costs, in words: the error, the study, the reference."""
     what = study.data.get("description") or study.name
-    return (f"What {words.ERROR_WORDS[error]} costs\n{_short(what)}\n"
-            f"against {_short(report.reference)}")
+    return f"What {words.ERROR_WORDS[error]} costs\n{_short(what)}\nagainst {_short(report.reference)}"
 
 
 def order_title(study, report, error, refine) -> str:
     what = study.data.get("description") or study.name
-    return (f"How {words.ERROR_WORDS[error]} falls with the {words.axis_words(refine)[0]}\n{_short(what)}\n"
-            f"against {_short(report.reference)}\nthe order is fitted over the asymptotic range only (dashed)")
+    return (
+        f"How {words.ERROR_WORDS[error]} falls with the {words.axis_words(refine)[0]}\n{_short(what)}\n"
+        f"against {_short(report.reference)}\nthe order is fitted over the asymptotic range only (dashed)"
+    )
 
 
 def order_legend(label: str, asymptotic: dict, refine: str, resolution: str) -> str:
@@ -155,14 +163,20 @@ def _orders(study, report, error, group_by, refine, out_dir):
         if not keep.any():
             continue
         asymptotic = fit["asymptotic"]
-        line, = ax.loglog(h[keep], e[keep], "o-", ms=4, label=order_legend(label, asymptotic, refine, resolution))
+        (line,) = ax.loglog(h[keep], e[keep], "o-", ms=4, label=order_legend(label, asymptotic, refine, resolution))
         if asymptotic["h"]:
             hh = np.array([min(asymptotic["h"]), max(asymptotic["h"])])
-            ax.loglog(hh, np.exp(asymptotic["log_constant"]) * hh ** asymptotic["order"], "--",
-                      color=line.get_color(), lw=1.2)
+            ax.loglog(
+                hh, np.exp(asymptotic["log_constant"]) * hh ** asymptotic["order"], "--", color=line.get_color(), lw=1.2
+            )
     axis, symbol, unit = words.axis_words(refine)
-    ax.set_xlabel(f"{axis} {symbol} [{unit}]" if resolution == "step" and unit else
-                  f"{axis} {symbol}" if resolution == "step" else f"1 / {symbol} ({axis})")
+    ax.set_xlabel(
+        f"{axis} {symbol} [{unit}]"
+        if resolution == "step" and unit
+        else f"{axis} {symbol}"
+        if resolution == "step"
+        else f"1 / {symbol} ({axis})"
+    )
     ax.set_ylabel(ERROR_LABELS[error])
     ax.set_title(order_title(study, report, error, refine), fontsize=8)
     return _save(plt, fig, ax, out_dir / f"{study.name}_order_{error}.png")
@@ -174,12 +188,19 @@ def _save(plt, fig, ax, path):
     the data."""
     ax.grid(True, which="both", alpha=0.3)
     handles, labels = ax.get_legend_handles_labels()
-    ax.legend(handles, [textwrap.fill(label, LEGEND_WIDTH) for label in labels], fontsize=7, loc="upper center",
-              bbox_to_anchor=(0.5, -0.12), ncol=1, frameon=False)
+    ax.legend(
+        handles,
+        [textwrap.fill(label, LEGEND_WIDTH) for label in labels],
+        fontsize=7,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.12),
+        ncol=1,
+        frameon=False,
+    )
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
 
 
 def _short(text: str, width: int = 100) -> str:
-    return text if len(text) <= width else text[:width - 3] + "..."
+    return text if len(text) <= width else text[: width - 3] + "..."

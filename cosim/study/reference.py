@@ -15,6 +15,7 @@ and two resolutions ``h < r h``, ``f ~ f_h + (f_h - f_rh) / (r^p - 1)``. The ord
 assumed (``reference.richardson.order``) or estimated from three resolutions
 (:func:`estimate_order`).
 """
+
 from __future__ import annotations
 
 import math
@@ -32,8 +33,10 @@ class ExactReference:
 
     def __init__(self, solution, x0: float, t_valid: float):
         self.solution, self.x0, self.t_valid = solution, x0, t_valid
-        self.description = (f"exact Riemann solution (fluid.riemann; membrane at x = {x0:g} m), valid until "
-                            f"the first wave reaches a tube end at t = {t_valid * 1e3:.4g} ms")
+        self.description = (
+            f"exact Riemann solution (fluid.riemann; membrane at x = {x0:g} m), valid until "
+            f"the first wave reaches a tube end at t = {t_valid * 1e3:.4g} ms"
+        )
 
     def displacement(self, t):
         return None
@@ -60,8 +63,10 @@ def exact_reference_for(scenario, where: str = "the study") -> ExactReference:
         region = fluid.region_at(scenario.interface.end)
         p_amb = scenario.interface.ambient_pressure
         if not math.isclose(region.p, p_amb, rel_tol=1e-12):
-            why.append(f"the piston is not in equilibrium at the start (gas p = {region.p!r} Pa, ambient "
-                       f"{p_amb!r} Pa): it moves at once")
+            why.append(
+                f"the piston is not in equilibrium at the start (gas p = {region.p!r} Pa, ambient "
+                f"{p_amb!r} Pa): it moves at once"
+            )
         params = scenario.structure.parameters if scenario.structure is not None else {}
         for name in ("x0", "v0"):
             if params.get(name, 0.0) not in (0, 0.0):
@@ -75,15 +80,20 @@ def exact_reference_for(scenario, where: str = "the study") -> ExactReference:
     t_valid = reference.t_valid
     late = [t for t in times if not t < t_valid]
     if late:
-        raise _refuse(where, f"its snapshot(s) at {', '.join(f'{t * 1e3:.4g} ms' for t in late)} come after the "
-                             f"first wave reaches the tube end x = {reference.x_first:g} m at t = {t_valid * 1e3:.4g} "
-                             f"ms; allowed: snapshots before {t_valid * 1e3:.4g} ms")
+        raise _refuse(
+            where,
+            f"its snapshot(s) at {', '.join(f'{t * 1e3:.4g} ms' for t in late)} come after the "
+            f"first wave reaches the tube end x = {reference.x_first:g} m at t = {t_valid * 1e3:.4g} "
+            f"ms; allowed: snapshots before {t_valid * 1e3:.4g} ms",
+        )
     return ExactReference(reference.solution, reference.x0, t_valid)
 
 
 def _refuse(where, reason):
-    return ScenarioError([f"reference.exact: does not apply to {where}: {reason}; otherwise use a `run` or "
-                          "`richardson` reference"], "study")
+    return ScenarioError(
+        [f"reference.exact: does not apply to {where}: {reason}; otherwise use a `run` or `richardson` reference"],
+        "study",
+    )
 
 
 class TabulatedReference:
@@ -132,8 +142,10 @@ def snapshots_of(data: dict) -> dict:
     for k, ts in enumerate(np.atleast_1d(data["fluid/time"])):
         x = np.asarray(data["fluid/x"][k], dtype=float)
         order = np.argsort(x, kind="stable")
-        out[float(ts)] = (x[order], {f: np.asarray(data[f"fluid/{f}"][k], dtype=float)[order]
-                                     for f in ("rho", "u", "p")})
+        out[float(ts)] = (
+            x[order],
+            {f: np.asarray(data[f"fluid/{f}"][k], dtype=float)[order] for f in ("rho", "u", "p")},
+        )
     return out
 
 
@@ -151,7 +163,7 @@ def extrapolate(fine, coarse, ratio: float, order: float):
     if not order > 0.0:
         raise ValueError(f"order = {order!r}: allowed: > 0")
     fine, coarse = np.asarray(fine, dtype=float), np.asarray(coarse, dtype=float)
-    return fine + (fine - coarse) / (ratio ** order - 1.0)
+    return fine + (fine - coarse) / (ratio**order - 1.0)
 
 
 def estimate_order(h, differences) -> float:
@@ -168,11 +180,14 @@ def estimate_order(h, differences) -> float:
     target = d32 / d21
 
     def ratio(p):
-        return (h3 ** p - h2 ** p) / (h2 ** p - h1 ** p)
+        return (h3**p - h2**p) / (h2**p - h1**p)
+
     low, high = 1e-6, 30.0
     if not ratio(low) <= target <= ratio(high):
-        raise ValueError(f"the differences {d21:.3e}, {d32:.3e} do not shrink like a power of h between "
-                         f"order {low:g} and {high:g}; the runs are not in the asymptotic range")
+        raise ValueError(
+            f"the differences {d21:.3e}, {d32:.3e} do not shrink like a power of h between "
+            f"order {low:g} and {high:g}; the runs are not in the asymptotic range"
+        )
     for _ in range(200):  # bisection: the ratio grows monotonically with p
         mid = 0.5 * (low + high)
         if ratio(mid) < target:
@@ -211,8 +226,10 @@ def richardson(runs, t_grid, order: float | None, description: str):
             skipped.append(f"{name}: {exc}")
             return None
         if order is None and not ESTIMATED_ORDERS[0] <= p <= ESTIMATED_ORDERS[1]:
-            skipped.append(f"{name}: its estimated order {p:.3g} is outside {ESTIMATED_ORDERS[0]:g} ... "
-                           f"{ESTIMATED_ORDERS[1]:g}: not a converging sequence")
+            skipped.append(
+                f"{name}: its estimated order {p:.3g} is outside {ESTIMATED_ORDERS[0]:g} ... "
+                f"{ESTIMATED_ORDERS[1]:g}: not a converging sequence"
+            )
             return None
         orders[name] = p
         return extrapolate(fine, coarse, h[1] / h[0], p)

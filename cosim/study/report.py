@@ -3,6 +3,7 @@
 Everything here reads the cached results files; nothing runs a simulation, so changing the
 analysis (errors to plot, grouping) costs seconds, not a rerun.
 """
+
 from __future__ import annotations
 
 import math
@@ -17,10 +18,33 @@ from .schema import ERROR_COLUMNS
 
 #: columns in the order the table shows them; axis columns go after "run"
 LEADING = ("run", "role")
-TRAILING = ("status", "error", "warning", "cached", "concurrency", "load_average_1min", "repeats", "wall_time_s", "wall_time_min_s", "cpu_time_s",
-            "fmu_calls_total", "fluid_do_steps", "structure_do_steps", "steps", "iterations_mean", "iterations_max",
-            "interface_energy_J", "interface_energy_error_J", "interface_energy_rel", "piston_max_m", "piston_l2_m",
-            "piston_max_rel", "rho_l1", "u_l1", "p_l1")
+TRAILING = (
+    "status",
+    "error",
+    "warning",
+    "cached",
+    "concurrency",
+    "load_average_1min",
+    "repeats",
+    "wall_time_s",
+    "wall_time_min_s",
+    "cpu_time_s",
+    "fmu_calls_total",
+    "fluid_do_steps",
+    "structure_do_steps",
+    "steps",
+    "iterations_mean",
+    "iterations_max",
+    "interface_energy_J",
+    "interface_energy_error_J",
+    "interface_energy_rel",
+    "piston_max_m",
+    "piston_l2_m",
+    "piston_max_rel",
+    "rho_l1",
+    "u_l1",
+    "p_l1",
+)
 
 
 @dataclass
@@ -44,17 +68,25 @@ class StudyReport:
     files: list = field(default_factory=list)
 
     def text(self) -> str:
-        lines = [f"study {self.name}: {len(self.rows)} rows; {self.executed} run(s) executed, {self.cached} from "
-                 f"the cache, {self.failed} failed", f"  reference: {self.reference}"]
+        lines = [
+            f"study {self.name}: {len(self.rows)} rows; {self.executed} run(s) executed, {self.cached} from "
+            f"the cache, {self.failed} failed",
+            f"  reference: {self.reference}",
+        ]
         for error, groups in self.orders.items():
             for group, fit in groups.items():
                 local = ", ".join(f"{p:.2f}" for p in fit["local"])
                 asymptotic = fit["asymptotic"]
-                over = (f"{asymptotic['order']:.2f} over the {len(asymptotic['h'])} finest points, the asymptotic "
-                        "range" if asymptotic["h"] else f"none in an asymptotic range ({asymptotic['why_none']})")
-                lines.append(f"  observed order of {error}: {group or 'all runs'}: {over}; {fit['order']:.2f} "
-                             f"by least squares over all {fit['points']} points; successive, coarsest first: "
-                             f"{local or '-'}")
+                over = (
+                    f"{asymptotic['order']:.2f} over the {len(asymptotic['h'])} finest points, the asymptotic range"
+                    if asymptotic["h"]
+                    else f"none in an asymptotic range ({asymptotic['why_none']})"
+                )
+                lines.append(
+                    f"  observed order of {error}: {group or 'all runs'}: {over}; {fit['order']:.2f} "
+                    f"by least squares over all {fit['points']} points; successive, coarsest first: "
+                    f"{local or '-'}"
+                )
         for group, orders in self.richardson_orders.items():
             text = ", ".join(f"{k} {v:.2f}" for k, v in orders.items())
             lines.append(f"  Richardson orders used ({group or 'all runs'}): {text}")
@@ -99,16 +131,25 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         if refine:
             row["h"] = h_of(run.values[refine], analysis_cfg["resolution"]) if refine in run.values else math.nan
         walls = m.get("wall_times_s") or []
-        row.update(status=m.get("status", "missing"), error=_one_line(m.get("error", "")),
-                   warning=_one_line(" | ".join(m.get("warnings", []))),
-                   cached=bool(m.get("from_cache", False)), concurrency=m.get("concurrency", math.nan),
-                   load_average_1min=m.get("load_average_1min", math.nan),
-                   repeats=len(walls), wall_time_s=m.get("wall_time_s", math.nan),
-                   wall_time_min_s=min(walls) if walls else math.nan, cpu_time_s=m.get("cpu_time_s", math.nan),
-                   fmu_calls_total=m.get("fmu_calls_total", math.nan), fluid_do_steps=m.get("fluid_do_steps", math.nan),
-                   structure_do_steps=m.get("structure_do_steps", math.nan), steps=m.get("steps_done", math.nan),
-                   iterations_mean=m.get("iterations_mean", math.nan), iterations_max=m.get("iterations_max", math.nan),
-                   interface_energy_J=m.get("interface_energy_J", math.nan))
+        row.update(
+            status=m.get("status", "missing"),
+            error=_one_line(m.get("error", "")),
+            warning=_one_line(" | ".join(m.get("warnings", []))),
+            cached=bool(m.get("from_cache", False)),
+            concurrency=m.get("concurrency", math.nan),
+            load_average_1min=m.get("load_average_1min", math.nan),
+            repeats=len(walls),
+            wall_time_s=m.get("wall_time_s", math.nan),
+            wall_time_min_s=min(walls) if walls else math.nan,
+            cpu_time_s=m.get("cpu_time_s", math.nan),
+            fmu_calls_total=m.get("fmu_calls_total", math.nan),
+            fluid_do_steps=m.get("fluid_do_steps", math.nan),
+            structure_do_steps=m.get("structure_do_steps", math.nan),
+            steps=m.get("steps_done", math.nan),
+            iterations_mean=m.get("iterations_mean", math.nan),
+            iterations_max=m.get("iterations_max", math.nan),
+            interface_energy_J=m.get("interface_energy_J", math.nan),
+        )
         if m.get("status") == "ok":
             row.update(errors.get(run.key, {}))
         row["key"] = run.key
@@ -125,9 +166,15 @@ def analyse_rows(study, compared, rows, reference_text, rich_orders=None, notes=
     refine = analysis_cfg.get("refine")
     group_by = analysis_cfg.get("group_by") or [n for n in study.axis_names if n != refine]
     run_rows = [(run, row) for run, row in zip(compared, rows) if run.role == "run"]
-    report = StudyReport(study.name, rows, _columns(rows, study, refine), reference_text,
-                         richardson_orders=rich_orders or {}, notes=notes or [],
-                         cost=cost_column(analysis_cfg["cost"], [row for _, row in run_rows]))
+    report = StudyReport(
+        study.name,
+        rows,
+        _columns(rows, study, refine),
+        reference_text,
+        richardson_orders=rich_orders or {},
+        notes=notes or [],
+        cost=cost_column(analysis_cfg["cost"], [row for _, row in run_rows]),
+    )
     floor = _floor_cause(study.data["reference"])
     for error in analysis_cfg["errors"]:
         column = ERROR_COLUMNS[error]
@@ -155,8 +202,10 @@ def reference_text(study) -> str:
         return f"the run {ref_cfg['run']['name']!r} ({overrides})"
     if "richardson" in ref_cfg:
         order = ref_cfg["richardson"]["order"]
-        return (f"Richardson extrapolation along {ref_cfg['richardson']['axis']} from the two finest runs of each "
-                "group, order " + (f"{order:g} (assumed)" if order is not None else "estimated from the three finest"))
+        return (
+            f"Richardson extrapolation along {ref_cfg['richardson']['axis']} from the two finest runs of each "
+            "group, order " + (f"{order:g} (assumed)" if order is not None else "estimated from the three finest")
+        )
     return "none (only the interface energy, whose exact value is 0)"
 
 
@@ -193,8 +242,9 @@ def _errors(study, outcomes, results, t_grid, group_by):
         for label, members in groups.items():
             members.sort(key=lambda r: float(r.values[axis]))
             try:
-                reference, used, skipped = richardson([(float(r.values[axis]), results(r)) for r in members],
-                                                      t_grid, order, f"Richardson ({label})")
+                reference, used, skipped = richardson(
+                    [(float(r.values[axis]), results(r)) for r in members], t_grid, order, f"Richardson ({label})"
+                )
             except ValueError as exc:
                 notes.append(f"no Richardson reference for {label or 'the runs'}: {exc}")
                 reference = None
@@ -226,8 +276,11 @@ def _floor_cause(ref_cfg) -> str:
     resolution it stops at)."""
     if "run" in ref_cfg or "richardson" in ref_cfg:
         return "at the reference's floor finer than {at}"
-    return ("at another error's floor finer than {at} (the reference is exact)" if ref_cfg.get("exact")
-            else "at another error's floor finer than {at}")
+    return (
+        "at another error's floor finer than {at} (the reference is exact)"
+        if ref_cfg.get("exact")
+        else "at another error's floor finer than {at}"
+    )
 
 
 def _asymptotic(h, e, floor_cause, at) -> dict:
@@ -239,25 +292,37 @@ def _asymptotic(h, e, floor_cause, at) -> dict:
     if why and floor:
         why = floor if why.startswith("the error does not fall") else f"{floor}; above it {why}"
     fit = found.fit
-    return {"h": list(found.h), "e": list(found.e), "order": fit.order if fit else math.nan,
-            "log_constant": fit.log_constant if fit else math.nan, "floor": floor, "why_none": why}
+    return {
+        "h": list(found.h),
+        "e": list(found.e),
+        "order": fit.order if fit else math.nan,
+        "log_constant": fit.log_constant if fit else math.nan,
+        "floor": floor,
+        "why_none": why,
+    }
 
 
 def _orders(ok, column, group_by, refine, resolution, floor_cause):
     groups = {}
     for run, row in ok:
-        groups.setdefault(group_label(run, group_by), []).append((h_of(run.values[refine], resolution),
-                                                                  _num(row.get(column))))
+        groups.setdefault(group_label(run, group_by), []).append(
+            (h_of(run.values[refine], resolution), _num(row.get(column)))
+        )
     out = {}
     for label, points in groups.items():
         points.sort()
         h = [p[0] for p in points]
         e = [p[1] for p in points]
         fit = analysis.observed_order(h, e)
-        out[label] = {"order": fit.order, "log_constant": fit.log_constant, "points": fit.points,
-                      "local": analysis.local_orders(h, e), "h": h, "e": e,
-                      "asymptotic": _asymptotic(h, e, floor_cause,
-                                                lambda x: words.resolution_text(refine, x, resolution))}
+        out[label] = {
+            "order": fit.order,
+            "log_constant": fit.log_constant,
+            "points": fit.points,
+            "local": analysis.local_orders(h, e),
+            "h": h,
+            "e": e,
+            "asymptotic": _asymptotic(h, e, floor_cause, lambda x: words.resolution_text(refine, x, resolution)),
+        }
     return out
 
 

@@ -8,6 +8,7 @@ Timing: by default runs execute one at a time (``jobs=1``), so wall times are no
 each other. With more at a time on this kind of machine (2 cores) they are: a warning says so and
 the table records, for every run, how many runs the executor ran at once (``concurrency``).
 """
+
 from __future__ import annotations
 
 import math
@@ -61,7 +62,8 @@ def plan_runs(study, cache: RunCache, retry_failed=False, rerun_stale=False, fin
         needed = 1 if run.role == "reference" else repeats
         usable = metrics is not None and (
             (metrics.get("status") == "ok" and len(metrics.get("wall_times_s", [])) >= needed)
-            or (metrics.get("status") == "failed" and not retry_failed))
+            or (metrics.get("status") == "failed" and not retry_failed)
+        )
         if usable and metrics.get("code") != fingerprint:
             if rerun_stale:
                 usable = False
@@ -74,8 +76,18 @@ def plan_runs(study, cache: RunCache, retry_failed=False, rerun_stale=False, fin
     return todo, cached, stale
 
 
-def run_study(study, jobs: int = 1, scheduler: str | None = None, out_dir=None, cache_dir=None,
-              retry_failed: bool = False, rerun_stale: bool = False, log=None, on_outcome=None, plots: bool = True):
+def run_study(
+    study,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    out_dir=None,
+    cache_dir=None,
+    retry_failed: bool = False,
+    rerun_stale: bool = False,
+    log=None,
+    on_outcome=None,
+    plots: bool = True,
+):
     """Execute what is not cached, then write ``<name>.csv``, ``<name>.h5``, ``<name>_orders.csv``,
     ``<name>.md`` and the PNGs into ``out_dir``; return the :class:`~cosim.study.report.StudyReport`.
 
@@ -99,9 +111,11 @@ def run_study(study, jobs: int = 1, scheduler: str | None = None, out_dir=None, 
         executor = make_executor(jobs, scheduler)
         concurrency = executor.concurrency
         if concurrency > 1:
-            log(f"warning: {concurrency} runs at a time on {os.cpu_count()} cores: their wall and CPU times "
+            log(
+                f"warning: {concurrency} runs at a time on {os.cpu_count()} cores: their wall and CPU times "
                 f"distort each other; the table records concurrency = {concurrency} with each run "
-                "(use -j 1 for timings)")
+                "(use -j 1 for timings)"
+            )
         log(f"  executing on {executor.where}")
         try:
             for run in todo.values():
@@ -109,9 +123,14 @@ def run_study(study, jobs: int = 1, scheduler: str | None = None, out_dir=None, 
             for payload, outcome, exc in executor.completed():
                 executed += 1
                 if exc is not None:
-                    outcome = {"key": payload["key"], "title": payload["title"], "status": "crashed",
-                               "error": f"{type(exc).__name__}: {exc}", "error_type": type(exc).__name__,
-                               "has_results": False}
+                    outcome = {
+                        "key": payload["key"],
+                        "title": payload["title"],
+                        "status": "crashed",
+                        "error": f"{type(exc).__name__}: {exc}",
+                        "error_type": type(exc).__name__,
+                        "has_results": False,
+                    }
                 else:
                     outcome.update(code=fingerprint, concurrency=concurrency)
                     outcome = cache.store(outcome)
@@ -131,12 +150,14 @@ def run_study(study, jobs: int = 1, scheduler: str | None = None, out_dir=None, 
     report.failed = sum(1 for o in outcomes.values() if o.get("status") != "ok")
     if plots:
         from .plots import plot_study
+
         report.files += plot_study(study, report, out_dir)
-    report.files = [output.write_csv(report, out_dir / f"{study.name}.csv"),
-                    output.write_orders_csv(report, out_dir / f"{study.name}_orders.csv"),
-                    output.write_hdf5(report, out_dir / f"{study.name}.h5", study.to_yaml()),
-                    output.write_markdown(report, out_dir / f"{study.name}.md", study.axis_names,
-                                          study.data["analysis"]["errors"])] + report.files
+    report.files = [
+        output.write_csv(report, out_dir / f"{study.name}.csv"),
+        output.write_orders_csv(report, out_dir / f"{study.name}_orders.csv"),
+        output.write_hdf5(report, out_dir / f"{study.name}.h5", study.to_yaml()),
+        output.write_markdown(report, out_dir / f"{study.name}.md", study.axis_names, study.data["analysis"]["errors"]),
+    ] + report.files
     return report
 
 
@@ -157,8 +178,10 @@ def describe_plan(study, out_dir=None, cache_dir=None) -> str:
     if cache_dir is None:
         cache_dir = default_cache_dir(study, out_dir)
     todo, cached, stale = plan_runs(study, RunCache(cache_dir))
-    lines = [f"study {study.name}: {len(study.runs)} run(s) + {1 if study.reference_run else 0} reference; "
-             f"{len(todo)} to execute, {len(cached)} cached ({len(stale)} stale); cache {cache_dir}"]
+    lines = [
+        f"study {study.name}: {len(study.runs)} run(s) + {1 if study.reference_run else 0} reference; "
+        f"{len(todo)} to execute, {len(cached)} cached ({len(stale)} stale); cache {cache_dir}"
+    ]
     for run in study.runs + ([study.reference_run] if study.reference_run else []):
         state = "to execute" if run.key in todo else f"cached ({cached[run.key].get('status')})"
         lines.append(f"  {run.key[:12]}  {run.role:9}  {run.title}: {state}")

@@ -23,6 +23,7 @@ Runs are the Cartesian product of the axes. Rules across keys (one axis form per
 names, the analysis naming real axes, ...) are in :func:`check_study`; the override keys and
 values themselves are checked by resolving every run's scenario (:mod:`cosim.study.expand`).
 """
+
 from __future__ import annotations
 
 import difflib
@@ -45,65 +46,127 @@ RESOLUTIONS = ("step", "count")
 
 OVERRIDES = MapOf(Any_(), default={}, doc="key path -> value, as `--set key.path=value` takes (any scenario key)")
 
-CASE = Section({
-    "label": Scalar(str, REQUIRED, "the case's name in tables and plots"),
-    "set": MapOf(Any_(), REQUIRED, "key path -> value for this case"),
-}, doc="one named combination of overrides")
+CASE = Section(
+    {
+        "label": Scalar(str, REQUIRED, "the case's name in tables and plots"),
+        "set": MapOf(Any_(), REQUIRED, "key path -> value for this case"),
+    },
+    doc="one named combination of overrides",
+)
 
 AXIS_FIELDS = {
-    "name": Scalar(str, ABSENT, "the axis' name in tables and plots (default: its key, the zipped keys "
-                                "joined by '+', or 'case')"),
+    "name": Scalar(
+        str, ABSENT, "the axis' name in tables and plots (default: its key, the zipped keys joined by '+', or 'case')"
+    ),
     "key": Scalar(str, ABSENT, "one key path varied over `values`"),
     "values": ListOf(Any_(), ABSENT, "the values of `key`", min_items=1),
-    "zip": MapOf(ListOf(Any_(), REQUIRED, "", min_items=1), ABSENT,
-                 "key path -> values: the keys vary together (the i-th run of the axis takes the i-th value "
-                 "of every key; the lists have equal lengths)"),
-    "cases": ListOf(CASE, ABSENT, "named cases, each a set of overrides (e.g. a strategy with its own options)",
-                    min_items=1),
+    "zip": MapOf(
+        ListOf(Any_(), REQUIRED, "", min_items=1),
+        ABSENT,
+        "key path -> values: the keys vary together (the i-th run of the axis takes the i-th value "
+        "of every key; the lists have equal lengths)",
+    ),
+    "cases": ListOf(
+        CASE, ABSENT, "named cases, each a set of overrides (e.g. a strategy with its own options)", min_items=1
+    ),
 }
 
-REFERENCE = Section({
-    "exact": Scalar(bool, False, "the exact Riemann solution (fluid fields at snapshots before any wave "
-                                 "reaches a tube end)"),
-    "run": Toggle(Section({
-        "name": Scalar(str, "reference", "the reference run's name in tables"),
-        "set": MapOf(Any_(), REQUIRED, "overrides making the finer reference run (on top of the study's `set`)"),
-    }, doc="a named finer run"), doc="a named finer run as the reference"),
-    "richardson": Toggle(Section({
-        "axis": Scalar(str, REQUIRED, "the refinement axis (a one-key axis with numeric values)"),
-        "order": Scalar(float, None, "the assumed order p of the leading error term; null: estimated from the "
-                                     "three finest runs", low=0.0, low_open=True, nullable=True),
-    }, doc="Richardson extrapolation from the two finest runs of each group"),
-        doc="Richardson extrapolation along an axis"),
-}, default={}, doc="what the errors are measured against; none given: only the interface energy error")
+REFERENCE = Section(
+    {
+        "exact": Scalar(
+            bool, False, "the exact Riemann solution (fluid fields at snapshots before any wave reaches a tube end)"
+        ),
+        "run": Toggle(
+            Section(
+                {
+                    "name": Scalar(str, "reference", "the reference run's name in tables"),
+                    "set": MapOf(
+                        Any_(), REQUIRED, "overrides making the finer reference run (on top of the study's `set`)"
+                    ),
+                },
+                doc="a named finer run",
+            ),
+            doc="a named finer run as the reference",
+        ),
+        "richardson": Toggle(
+            Section(
+                {
+                    "axis": Scalar(str, REQUIRED, "the refinement axis (a one-key axis with numeric values)"),
+                    "order": Scalar(
+                        float,
+                        None,
+                        "the assumed order p of the leading error term; null: estimated from the three finest runs",
+                        low=0.0,
+                        low_open=True,
+                        nullable=True,
+                    ),
+                },
+                doc="Richardson extrapolation from the two finest runs of each group",
+            ),
+            doc="Richardson extrapolation along an axis",
+        ),
+    },
+    default={},
+    doc="what the errors are measured against; none given: only the interface energy error",
+)
 
-ANALYSIS = Section({
-    "refine": Scalar(str, ABSENT, "the axis of the error-against-resolution plots and the observed-order fit"),
-    "resolution": Scalar(str, "step", "'step': the refine axis' value is the resolution h (e.g. coupling.step); "
-                                      "'count': h = 1 / value (e.g. fluid.n_particles)", choices=RESOLUTIONS),
-    "group_by": ListOf(Scalar(str, REQUIRED, ""), ABSENT, "axes whose combinations make one curve each "
-                                                          "(default: every axis but refine)", scalar_ok=True),
-    "errors": ListOf(Scalar(str, REQUIRED, "", choices=tuple(ERROR_COLUMNS)), ABSENT,
-                     "error measures to plot (default: piston_max against a run or Richardson reference, "
-                     "rho_l1 against the exact one)", scalar_ok=True),
-    "cost": Scalar(str, "time", "the cost axis of the Pareto plots and fronts: 'time' is the CPU time per run "
-                                "when runs shared cores (more than one at a time), else the wall time",
-                   choices=("time", "wall_time_s", "cpu_time_s", "fmu_calls_total")),
-}, default={}, doc="tables are always written; this chooses the plots and fits")
+ANALYSIS = Section(
+    {
+        "refine": Scalar(str, ABSENT, "the axis of the error-against-resolution plots and the observed-order fit"),
+        "resolution": Scalar(
+            str,
+            "step",
+            "'step': the refine axis' value is the resolution h (e.g. coupling.step); "
+            "'count': h = 1 / value (e.g. fluid.n_particles)",
+            choices=RESOLUTIONS,
+        ),
+        "group_by": ListOf(
+            Scalar(str, REQUIRED, ""),
+            ABSENT,
+            "axes whose combinations make one curve each (default: every axis but refine)",
+            scalar_ok=True,
+        ),
+        "errors": ListOf(
+            Scalar(str, REQUIRED, "", choices=tuple(ERROR_COLUMNS)),
+            ABSENT,
+            "error measures to plot (default: piston_max against a run or Richardson reference, "
+            "rho_l1 against the exact one)",
+            scalar_ok=True,
+        ),
+        "cost": Scalar(
+            str,
+            "time",
+            "the cost axis of the Pareto plots and fronts: 'time' is the CPU time per run "
+            "when runs shared cores (more than one at a time), else the wall time",
+            choices=("time", "wall_time_s", "cpu_time_s", "fmu_calls_total"),
+        ),
+    },
+    default={},
+    doc="tables are always written; this chooses the plots and fits",
+)
 
-STUDY = Section({
-    "name": Scalar(str, ABSENT, "the study's name (default: the file's stem); names the output folder"),
-    "description": Scalar(str, "", "free text"),
-    "scenario": Scalar(str, REQUIRED, "the base scenario file (relative to the study file)"),
-    "set": OVERRIDES,
-    "axes": ListOf(Section(AXIS_FIELDS, doc="one axis of the study: `key` + `values`, or `zip`, or `cases`",
-                           post=lambda axis, path, problems: _axis_form(axis, path, problems)),  # defined below
-                   [], "axes to vary; runs are their Cartesian product"),
-    "repeats": Scalar(int, 1, "timed repeats per run (the table reports the median wall and CPU time)", low=1),
-    "warmup": Scalar(bool, True, "one untimed one-step run per process first (imports, numba cache loads)"),
-    "reference": REFERENCE,
-    "analysis": ANALYSIS,
-}, doc="an accuracy-cost study")
+STUDY = Section(
+    {
+        "name": Scalar(str, ABSENT, "the study's name (default: the file's stem); names the output folder"),
+        "description": Scalar(str, "", "free text"),
+        "scenario": Scalar(str, REQUIRED, "the base scenario file (relative to the study file)"),
+        "set": OVERRIDES,
+        "axes": ListOf(
+            Section(
+                AXIS_FIELDS,
+                doc="one axis of the study: `key` + `values`, or `zip`, or `cases`",
+                post=lambda axis, path, problems: _axis_form(axis, path, problems),
+            ),  # defined below
+            [],
+            "axes to vary; runs are their Cartesian product",
+        ),
+        "repeats": Scalar(int, 1, "timed repeats per run (the table reports the median wall and CPU time)", low=1),
+        "warmup": Scalar(bool, True, "one untimed one-step run per process first (imports, numba cache loads)"),
+        "reference": REFERENCE,
+        "analysis": ANALYSIS,
+    },
+    doc="an accuracy-cost study",
+)
 
 
 def axis_keys(axis: dict) -> list[str]:
@@ -134,8 +197,12 @@ def _axis_form(axis, path, problems) -> bool:
             problems.add(f"{path}.zip", "is empty; allowed: at least one key path -> values")
             return False
         if len(set(lengths.values())) > 1:
-            problems.add(f"{path}.zip", "lists of unequal lengths ("
-                         + ", ".join(f"{k}: {n}" for k, n in lengths.items()) + "); allowed: equal lengths")
+            problems.add(
+                f"{path}.zip",
+                "lists of unequal lengths ("
+                + ", ".join(f"{k}: {n}" for k, n in lengths.items())
+                + "); allowed: equal lengths",
+            )
             return False
     if "cases" in axis:
         labels = [case["label"] for case in axis["cases"]]
@@ -189,7 +256,9 @@ def _check_axis_name(path, name, names, problems):
     if name not in names:
         near = difflib.get_close_matches(name, names, n=1)
         hint = f"; did you mean {near[0]!r}?" if near else ""
-        problems.add(path, f"{name!r} is not an axis of this study{hint}; allowed: {', '.join(map(repr, names)) or 'none'}")
+        problems.add(
+            path, f"{name!r} is not an axis of this study{hint}; allowed: {', '.join(map(repr, names)) or 'none'}"
+        )
 
 
 def _check_refinement(axis, path, at_least, problems):

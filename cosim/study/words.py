@@ -1,4 +1,5 @@
 """The words a study's tables and plots use for its axes and errors, instead of column names."""
+
 from __future__ import annotations
 
 #: error measure -> what it is, for titles

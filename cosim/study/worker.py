@@ -20,6 +20,7 @@ job starts in milliseconds instead of the ~1.5 s of a new interpreter. (Dask's w
 daemonic processes, which Python's multiprocessing may not give children: hence a server of our
 own, as the local executor's forkserver.)
 """
+
 from __future__ import annotations
 
 import importlib
@@ -47,9 +48,15 @@ from ..errors import CosimError
 def job_payload(run, repeats: int, warmup: bool) -> dict:
     """What a worker needs (JSON-serialisable): the resolved scenario, where it came from, timing."""
     scenario = run.scenario
-    return {"key": run.key, "title": run.title, "scenario": scenario.mapping(), "source": scenario.source,
-            "base_dir": str(scenario.base_dir), "repeats": 1 if run.role == "reference" else repeats,
-            "warmup": warmup and run.role != "reference"}
+    return {
+        "key": run.key,
+        "title": run.title,
+        "scenario": scenario.mapping(),
+        "source": scenario.source,
+        "base_dir": str(scenario.base_dir),
+        "repeats": 1 if run.role == "reference" else repeats,
+        "warmup": warmup and run.role != "reference",
+    }
 
 
 #: a worker process's signals outside :func:`execute_job` (see :func:`hold_signals`)
@@ -87,18 +94,27 @@ def _execute_job(payload: dict) -> dict:
     # the resolved mapping resolves to itself: the worker checks and types it again, as any scenario
     scenario = resolve_data(payload["scenario"], (), payload["source"], Path(payload["base_dir"]))
     work = Path(tempfile.mkdtemp(prefix="cosim-study-run-"))
-    outcome = {"key": payload["key"], "title": payload["title"], "status": "ok", "error": "",
-               "error_type": "", "wall_times_s": [], "cpu_times_s": [], "host": socket.gethostname(),
-               "pid": os.getpid(), "python": platform.python_version(),
-               # what else ran on the machine: a run timed under load is slower than the same run alone
-               "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")}
+    outcome = {
+        "key": payload["key"],
+        "title": payload["title"],
+        "status": "ok",
+        "error": "",
+        "error_type": "",
+        "wall_times_s": [],
+        "cpu_times_s": [],
+        "host": socket.gethostname(),
+        "pid": os.getpid(),
+        "python": platform.python_version(),
+        # what else ran on the machine: a run timed under load is slower than the same run alone
+        "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan"),
+    }
     try:
         if payload["warmup"]:
             start = time.perf_counter()
             outcome["warmup_error"] = _warm_up(scenario, work)
             outcome["warmup_s"] = time.perf_counter() - start
         out = work / "results.h5"
-        for repeat in range(payload["repeats"]):
+        for _ in range(payload["repeats"]):
             if out.exists():
                 out.unlink()
             wall, cpu = time.perf_counter(), time.process_time()
@@ -126,10 +142,15 @@ def _warm_up(scenario, work: Path) -> str:
     (the timed run then reports its own; the warm-up's is kept to show the timing paid the start-up)."""
     from ..master import run as master_run
     from ..scenario import resolve_data
+
     one_step = scenario.timing.time(1)
     try:
-        short = resolve_data(scenario.mapping(), [f"end_time={one_step!r}", "output.snapshot_times=[]"],
-                             scenario.source, scenario.base_dir)
+        short = resolve_data(
+            scenario.mapping(),
+            [f"end_time={one_step!r}", "output.snapshot_times=[]"],
+            scenario.source,
+            scenario.base_dir,
+        )
         master_run(short, output=work / "warmup.h5", overwrite=True, progress=False)
     except CosimError as exc:
         return f"{type(exc).__name__}: {exc}"
@@ -141,6 +162,7 @@ def _warm_up(scenario, work: Path) -> str:
 def run_measurements(path) -> dict:
     """A run's own measurements from its results file: completion, FMU calls, iterations, energy."""
     from ..results import read_results
+
     data = read_results(path)
     attrs = data["attrs"]
     calls = json.loads(attrs.get("fmu_calls", "{}") or "{}")
@@ -176,8 +198,12 @@ class RunServer:
     """A run server process (:func:`serve`): it forks a child per job."""
 
     def __init__(self):  # -c, not -m: the package imports this module first (runpy would warn)
-        self.process = subprocess.Popen([sys.executable, "-c", "from cosim.study.worker import serve; serve()"],
-                                        stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", "from cosim.study.worker import serve; serve()"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
 
     def run(self, job_file: Path, out_dir: Path) -> int:
         """The exit status of the job's process; the job's output is in ``out_dir/stderr.txt``."""
@@ -198,8 +224,11 @@ def _run_in_own_process(job_file: Path, work: Path) -> int:
     none is idle), or, without ``os.fork``, a new interpreter."""
     if not hasattr(os, "fork"):
         with open(work / "stderr.txt", "w") as log:
-            return subprocess.run([sys.executable, "-m", "cosim.study.worker", str(job_file), str(work)],
-                                  stdout=log, stderr=subprocess.STDOUT).returncode
+            return subprocess.run(
+                [sys.executable, "-m", "cosim.study.worker", str(job_file), str(work)],
+                stdout=log,
+                stderr=subprocess.STDOUT,
+            ).returncode
     with _servers_lock:
         server = _idle_servers.pop() if _idle_servers else None
     server = server or RunServer()
@@ -219,6 +248,7 @@ def serve() -> int:
     """The run server: for each line ``JOB.json<TAB>OUT_DIR`` on stdin, fork a child that runs the job
     (:func:`main`, its output in ``OUT_DIR/stderr.txt``) and answer its exit status on stdout."""
     from .executors import PRELOAD
+
     for name in PRELOAD:  # inherited by every child; no FMU is loaded here
         importlib.import_module(name)
     for line in sys.stdin:
@@ -257,8 +287,10 @@ def execute_isolated(payload: dict) -> dict:
         if status != 0 or not outcome_file.is_file():
             log = work / "stderr.txt"
             tail = "\n".join(log.read_text().strip().splitlines()[-15:]) if log.is_file() else ""
-            raise RuntimeError(f"the run process for {payload['title']!r} exited with status {status} "
-                               f"on {socket.gethostname()}:\n{tail}")
+            raise RuntimeError(
+                f"the run process for {payload['title']!r} exited with status {status} "
+                f"on {socket.gethostname()}:\n{tail}"
+            )
         outcome = json.loads(outcome_file.read_text())
         results = work / "results.h5"
         if results.is_file():

@@ -20,6 +20,7 @@ Usage::
     python studies/stability/auto_pareto.py [--workers 2]     # runs, writes results/auto_pareto.json
     python studies/stability/auto_pareto.py --tables           # the table from the JSON file
 """
+
 from __future__ import annotations
 
 import argparse
@@ -40,8 +41,13 @@ import sweep  # noqa: E402 - the sibling script's strategies, ratios and verdict
 AUTO = "auto"
 AUTO_OVERRIDES = ("coupling={mode: two_way, strategy: auto, step: 1.0e-5}",)
 REFERENCE = "reference"
-REFERENCE_OVERRIDES = ("coupling.strategy=implicit", "coupling.acceleration.name=iqn-ils", "coupling.rtol=1e-10",
-                       "coupling.max_iterations=100", "coupling.on_max_iterations=accept")
+REFERENCE_OVERRIDES = (
+    "coupling.strategy=implicit",
+    "coupling.acceleration.name=iqn-ils",
+    "coupling.rtol=1e-10",
+    "coupling.max_iterations=100",
+    "coupling.on_max_iterations=accept",
+)
 RESULTS = sweep.RESULTS / "auto_pareto.json"
 
 
@@ -51,16 +57,21 @@ def run_one(label: str, ratio: float) -> dict:
     from cosim.master import run
     from cosim.results import read_results
     from cosim.scenario import load_scenario
+
     strategy = {AUTO: AUTO_OVERRIDES, REFERENCE: REFERENCE_OVERRIDES}.get(label) or sweep.STRATEGIES[label]
-    overrides = list(strategy) + [f"structure.parameters.mass={sweep.RHO_C_A_H / ratio!r}", "output.snapshot_times=[]",
-                                  f"fluid.max_substeps={sweep.MAX_SUBSTEPS}"]
+    overrides = list(strategy) + [
+        f"structure.parameters.mass={sweep.RHO_C_A_H / ratio!r}",
+        "output.snapshot_times=[]",
+        f"fluid.max_substeps={sweep.MAX_SUBSTEPS}",
+    ]
     row = {"strategy": label, "ratio": ratio, "overrides": overrides}
     cpu, wall = time.process_time(), time.perf_counter()
     with tempfile.TemporaryDirectory() as scratch:
         out = Path(scratch) / "run.h5"
         try:
-            summary = run(load_scenario(sweep.HARD / "light_piston.yaml", overrides), out, overwrite=True,
-                          progress=False)
+            summary = run(
+                load_scenario(sweep.HARD / "light_piston.yaml", overrides), out, overwrite=True, progress=False
+            )
             row["outcome"] = "finished"
         except DivergenceError as exc:
             summary, row["outcome"], row["reason"] = None, "stopped", str(exc)[:200]
@@ -89,9 +100,13 @@ def warm_up():
     """A two-step run in each worker first: its imports and compiled kernels load outside the timings."""
     from cosim.master import run
     from cosim.scenario import load_scenario
+
     with tempfile.TemporaryDirectory() as scratch:
-        run(load_scenario(sweep.HARD / "light_piston.yaml", ["end_time=2e-5", "output.snapshot_times=[]"]),
-            Path(scratch) / "warm.h5", progress=False)
+        run(
+            load_scenario(sweep.HARD / "light_piston.yaml", ["end_time=2e-5", "output.snapshot_times=[]"]),
+            Path(scratch) / "warm.h5",
+            progress=False,
+        )
 
 
 def run_all(workers: int) -> list[dict]:
@@ -110,10 +125,15 @@ ERROR_FLOOR = 1e-8
 def dominated_by(row: dict, others: list[dict], cost: str) -> list[str]:
     """The runs among ``others`` with cost <= and error <= than ``row``'s, one of them strictly
     (errors compared above :data:`ERROR_FLOOR`)."""
+
     def error(r):
         return max(r["error"], ERROR_FLOOR)
-    return [o["strategy"] for o in others if o[cost] <= row[cost] and error(o) <= error(row)
-            and (o[cost] < row[cost] or error(o) < error(row))]
+
+    return [
+        o["strategy"]
+        for o in others
+        if o[cost] <= row[cost] and error(o) <= error(row) and (o[cost] < row[cost] or error(o) < error(row))
+    ]
 
 
 def analyse(rows: list[dict]) -> list[dict]:
@@ -131,31 +151,47 @@ def analyse(rows: list[dict]) -> list[dict]:
         others = [r for label, r in mine.items() if label not in (AUTO, REFERENCE) and math.isfinite(r["error"])]
         # the run of the configuration auto chose is auto's twin: same error, its CPU time differs by noise only
         different = [r for r in others if r["strategy"] != auto.get("chose")]
-        out.append({"ratio": ratio, "auto": auto, "others": others,
-                    "dominated_by_calls": dominated_by(auto, others, "fluid_do_steps"),
-                    "dominated_by_cpu": dominated_by(auto, different, "cpu_time_s")})
+        out.append(
+            {
+                "ratio": ratio,
+                "auto": auto,
+                "others": others,
+                "dominated_by_calls": dominated_by(auto, others, "fluid_do_steps"),
+                "dominated_by_cpu": dominated_by(auto, different, "cpu_time_s"),
+            }
+        )
     return out
 
 
 def _dominators(labels, mine) -> str:
-    return ", ".join(f"{label} ({mine[label]['cpu_time_s']:.2f} s, {mine[label]['fluid_do_steps']} doSteps, error "
-                     f"{mine[label]['error']:.1e})" for label in labels) or "none"
+    return (
+        ", ".join(
+            f"{label} ({mine[label]['cpu_time_s']:.2f} s, {mine[label]['fluid_do_steps']} doSteps, error "
+            f"{mine[label]['error']:.1e})"
+            for label in labels
+        )
+        or "none"
+    )
 
 
 def table(rows: list[dict]) -> str:
-    lines = ["| rho c A H / m | auto chose | verdict | error | fluid doSteps | CPU [s] | dominated by (doSteps) "
-             "| dominated by another configuration (CPU time) | most accurate explicit run (error) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| rho c A H / m | auto chose | verdict | error | fluid doSteps | CPU [s] | dominated by (doSteps) "
+        "| dominated by another configuration (CPU time) | most accurate explicit run (error) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for item in analyse(rows):
         auto = item["auto"]
         mine = {r["strategy"]: r for r in item["others"]}
         explicit = [r for r in item["others"] if r["strategy"] in sweep.EXPLICIT]
         best = min(explicit, key=lambda r: r["error"], default=None)
         best_text = f"{best['strategy']} ({best['error']:.2e})" if best else "none finished"
-        lines.append(f"| {item['ratio']:g} | {auto.get('chose', '?')} | {auto['verdict']} | {auto['error']:.2e} | "
-                     f"{auto['fluid_do_steps']} | {auto['cpu_time_s']:.2f} | "
-                     f"{_dominators(item['dominated_by_calls'], mine)} | {_dominators(item['dominated_by_cpu'], mine)} "
-                     f"| {best_text} |")
+        lines.append(
+            f"| {item['ratio']:g} | {auto.get('chose', '?')} | {auto['verdict']} | {auto['error']:.2e} | "
+            f"{auto['fluid_do_steps']} | {auto['cpu_time_s']:.2f} | "
+            f"{_dominators(item['dominated_by_calls'], mine)} | {_dominators(item['dominated_by_cpu'], mine)} "
+            f"| {best_text} |"
+        )
     return "\n".join(lines)
 
 
@@ -174,8 +210,10 @@ def main(argv=None) -> int:
     print(table(rows))
     items = analyse(rows)
     bad = [i["ratio"] for i in items if i["auto"]["verdict"] != "stable" or i["dominated_by_calls"]]
-    print(f"\nauto stable and not dominated (by doSteps) at {len(items) - len(bad)} of {len(items)} ratios"
-          + (f"; not at {bad}" if bad else ""))
+    print(
+        f"\nauto stable and not dominated (by doSteps) at {len(items) - len(bad)} of {len(items)} ratios"
+        + (f"; not at {bad}" if bad else "")
+    )
     return 1 if bad else 0
 
 

@@ -21,6 +21,7 @@ Usage::
     python studies/stability/sweep.py cases [--workers 2]
     python studies/stability/sweep.py tables          # print the tables from the JSON files
 """
+
 from __future__ import annotations
 
 import argparse
@@ -73,9 +74,11 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
     from cosim.master import run
     from cosim.results import read_results
     from cosim.scenario import load_scenario
+
     # a CFL step collapsing below 1e-3 H is a failure to record, not hours of SPH steps
-    scenario = load_scenario(HARD / f"{case}.yaml", list(overrides) + ["output.snapshot_times=[]",
-                                                                        f"fluid.max_substeps={MAX_SUBSTEPS}"])
+    scenario = load_scenario(
+        HARD / f"{case}.yaml", list(overrides) + ["output.snapshot_times=[]", f"fluid.max_substeps={MAX_SUBSTEPS}"]
+    )
     row = {"case": case, "strategy": label, "overrides": list(overrides)}
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as scratch:
@@ -92,8 +95,8 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
         attrs = res["attrs"]
         row["steps_done"], row["steps_planned"] = int(attrs["steps_done"]), int(attrs["steps_planned"])
         from cosim.stability import initial_gas_energy
-        row["interface_energy_of_E0"] = float(abs(res["energy/interface_energy"]).max()) / initial_gas_energy(
-            scenario)
+
+        row["interface_energy_of_E0"] = float(abs(res["energy/interface_energy"]).max()) / initial_gas_energy(scenario)
         if "strategy/iterations" in res:
             its = res["strategy/iterations"]
             row["iterations_mean"], row["iterations_max"] = float(its.mean()), int(its.max())
@@ -109,8 +112,11 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
             row["structure_integration"] = terms["structure_time_integration"] / scale
             row["gross_wall_work_J"] = scale
     row["verdict"] = verdict(row)
-    print(f"{case:17s} {label:30s} {row.get('ratio_label', '')}{row['verdict']:24s} {row['wall_time_s']:6.1f} s",
-          file=sys.stderr, flush=True)
+    print(
+        f"{case:17s} {label:30s} {row.get('ratio_label', '')}{row['verdict']:24s} {row['wall_time_s']:6.1f} s",
+        file=sys.stderr,
+        flush=True,
+    )
     return row
 
 
@@ -129,8 +135,14 @@ def light_overrides(label: str, ratio: float) -> tuple:
 def sweep_light(workers: int) -> list[dict]:
     jobs = [(label, ratio) for label in STRATEGIES for ratio in RATIOS]
     with _pool(workers) as pool:
-        rows = list(pool.map(run_one, ["light_piston"] * len(jobs), [label for label, _ in jobs],
-                             [light_overrides(label, ratio) for label, ratio in jobs]))
+        rows = list(
+            pool.map(
+                run_one,
+                ["light_piston"] * len(jobs),
+                [label for label, _ in jobs],
+                [light_overrides(label, ratio) for label, ratio in jobs],
+            )
+        )
     for row, (_, ratio) in zip(rows, jobs):
         row["ratio"] = ratio
     rows += bisect_limits(rows, workers)
@@ -151,8 +163,12 @@ def bisect_limits(rows: list[dict], workers: int) -> list[dict]:
         for _ in range(BISECTION_STEPS):
             labels = list(brackets)
             mids = [math.sqrt(brackets[label][0] * brackets[label][1]) for label in labels]
-            found = pool.map(run_one, ["light_piston"] * len(labels), labels,
-                             [light_overrides(label, mid) for label, mid in zip(labels, mids)])
+            found = pool.map(
+                run_one,
+                ["light_piston"] * len(labels),
+                labels,
+                [light_overrides(label, mid) for label, mid in zip(labels, mids)],
+            )
             for label, mid, row in zip(labels, mids, found):
                 row["ratio"], row["bisection"] = mid, True
                 refined.append(row)
@@ -179,8 +195,7 @@ def _cell(row: dict) -> str:
 
 def light_tables(rows: list[dict]) -> str:
     grid = {(r["strategy"], r["ratio"]): r for r in rows if "ratio" in r and not r.get("bisection")}
-    lines = ["| strategy | " + " | ".join(f"{x:g}" for x in RATIOS) + " |",
-             "|---|" + "---|" * len(RATIOS)]
+    lines = ["| strategy | " + " | ".join(f"{x:g}" for x in RATIOS) + " |", "|---|" + "---|" * len(RATIOS)]
     for label in STRATEGIES:
         cells = []
         for ratio in RATIOS:
@@ -205,13 +220,18 @@ def case_tables(rows: list[dict]) -> str:
 
 def term_table(rows: list[dict]) -> str:
     """The energy balance of every finished hard-case run, term by term, over the gross wall work."""
-    lines = ["| case | strategy | gross wall work [J] | balance error | fluid time integration | wall-work mismatch "
-             "| coupling (interface + ambient) | structure time integration |", "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| case | strategy | gross wall work [J] | balance error | fluid time integration | wall-work mismatch "
+        "| coupling (interface + ambient) | structure time integration |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         if r["outcome"] == "finished" and "balance_error" in r:
-            lines.append(f"| {r['case']} | {r['strategy']} | {r['gross_wall_work_J']:.4g} | {r['balance_error']:.1e} | "
-                         f"{r['fluid_integration']:.1e} | {r['wall_work_mismatch']:.1e} | {r['coupling_error']:.1e} | "
-                         f"{r['structure_integration']:.1e} |")
+            lines.append(
+                f"| {r['case']} | {r['strategy']} | {r['gross_wall_work_J']:.4g} | {r['balance_error']:.1e} | "
+                f"{r['fluid_integration']:.1e} | {r['wall_work_mismatch']:.1e} | {r['coupling_error']:.1e} | "
+                f"{r['structure_integration']:.1e} |"
+            )
     return "\n".join(lines)
 
 

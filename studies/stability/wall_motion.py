@@ -21,6 +21,7 @@ Usage::
 
 Each sweep writes ``studies/stability/results/wall_motion_<what>.json`` and prints its table.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -51,6 +52,7 @@ def run_one(path: str, overrides: list) -> dict:
     from cosim.master import run
     from cosim.results import read_results
     from cosim.scenario import load_scenario
+
     scenario = load_scenario(path, overrides + ["output.snapshot_times=[]"])
     with tempfile.TemporaryDirectory() as scratch:
         out = Path(scratch) / "run.h5"
@@ -58,10 +60,15 @@ def run_one(path: str, overrides: list) -> dict:
         summary = run(scenario, out, overwrite=True, progress=False)
         data = read_results(out)
     balance = summary.extras["energy_balance"]
-    return {"overrides": overrides, "wall_time_s": time.perf_counter() - start,
-            "time": data["interface/time"].tolist(), "displacement": data["interface/displacement"].tolist(),
-            "balance_error": balance["relative_error"], "interface_energy_J": summary.interface_energy_J,
-            "gross_wall_work_J": balance["scale_J"]}
+    return {
+        "overrides": overrides,
+        "wall_time_s": time.perf_counter() - start,
+        "time": data["interface/time"].tolist(),
+        "displacement": data["interface/displacement"].tolist(),
+        "balance_error": balance["relative_error"],
+        "interface_energy_J": summary.interface_energy_J,
+        "gross_wall_work_J": balance["scale_J"],
+    }
 
 
 def _pool(workers):
@@ -70,24 +77,44 @@ def _pool(workers):
 
 def sweep_seed(workers: int) -> dict:
     jobs = [(m, p, h) for m in MOTIONS for p in PREDICTORS for h in STEPS]
-    overrides = [[f"coupling.wall_motion={m}", "coupling.strategy=serial_staggered", f"coupling.predictor={p}",
-                  f"coupling.step={h!r}"] for m, p, h in jobs]
-    reference = ["coupling.wall_motion=hermite", "coupling.strategy=serial_staggered",
-                 "coupling.predictor=second_order", f"coupling.step={REFERENCE_STEP!r}"]
+    overrides = [
+        [
+            f"coupling.wall_motion={m}",
+            "coupling.strategy=serial_staggered",
+            f"coupling.predictor={p}",
+            f"coupling.step={h!r}",
+        ]
+        for m, p, h in jobs
+    ]
+    reference = [
+        "coupling.wall_motion=hermite",
+        "coupling.strategy=serial_staggered",
+        "coupling.predictor=second_order",
+        f"coupling.step={REFERENCE_STEP!r}",
+    ]
     with _pool(workers) as pool:
         ref = pool.submit(run_one, str(SEED), reference)
         runs = list(pool.map(run_one, [str(SEED)] * len(jobs), overrides))
         ref = ref.result()
     from cosim.study.metrics import common_time_grid
+
     grid = common_time_grid(0.0, 0.03, GRID_STEP)
     q_ref = np.interp(grid, ref["time"], ref["displacement"])
     rows = []
     for (motion, predictor, step), r in zip(jobs, runs):
         e = np.interp(grid, r["time"], r["displacement"]) - q_ref
-        rows.append({"wall_motion": motion, "predictor": predictor, "step": step,
-                     "max_error_m": float(np.max(np.abs(e))), "rms_error_m": float(np.sqrt(np.mean(e ** 2))),
-                     "balance_error": r["balance_error"], "interface_energy_J": r["interface_energy_J"],
-                     "wall_time_s": r["wall_time_s"]})
+        rows.append(
+            {
+                "wall_motion": motion,
+                "predictor": predictor,
+                "step": step,
+                "max_error_m": float(np.max(np.abs(e))),
+                "rms_error_m": float(np.sqrt(np.mean(e**2))),
+                "balance_error": r["balance_error"],
+                "interface_energy_J": r["interface_energy_J"],
+                "wall_time_s": r["wall_time_s"],
+            }
+        )
     return {"reference": {k: ref[k] for k in ("overrides", "balance_error", "wall_time_s")}, "rows": rows}
 
 
@@ -96,33 +123,52 @@ def sweep_stiff(workers: int) -> dict:
     overrides = [[f"coupling.wall_motion={m}", f"fluid.n_particles={n}"] for m, n in jobs]
     with _pool(workers) as pool:
         runs = list(pool.map(run_one, [str(STIFF)] * len(jobs), overrides))
-    return {"rows": [{"wall_motion": m, "n_particles": n, "balance_error": r["balance_error"],
-                      "gross_wall_work_J": r["gross_wall_work_J"], "wall_time_s": r["wall_time_s"]}
-                     for (m, n), r in zip(jobs, runs)]}
+    return {
+        "rows": [
+            {
+                "wall_motion": m,
+                "n_particles": n,
+                "balance_error": r["balance_error"],
+                "gross_wall_work_J": r["gross_wall_work_J"],
+                "wall_time_s": r["wall_time_s"],
+            }
+            for (m, n), r in zip(jobs, runs)
+        ]
+    }
 
 
 def seed_table(result: dict) -> str:
     rows = result["rows"]
-    lines = ["| predictor | wall_motion | " + " | ".join(f"H = {h:g} s" for h in STEPS)
-             + " | observed orders (successive pairs) | energy balance error at each H |",
-             "|---|---|" + "---|" * len(STEPS) + "---|---|"]
+    lines = [
+        "| predictor | wall_motion | "
+        + " | ".join(f"H = {h:g} s" for h in STEPS)
+        + " | observed orders (successive pairs) | energy balance error at each H |",
+        "|---|---|" + "---|" * len(STEPS) + "---|---|",
+    ]
     for predictor in PREDICTORS:
         for motion in MOTIONS:
-            mine = sorted((r for r in rows if r["predictor"] == predictor and r["wall_motion"] == motion),
-                          key=lambda r: -r["step"])
+            mine = sorted(
+                (r for r in rows if r["predictor"] == predictor and r["wall_motion"] == motion),
+                key=lambda r: -r["step"],
+            )
             errors = [r["rms_error_m"] for r in mine]
-            orders = ", ".join(f"{math.log(errors[k] / errors[k + 1]) / math.log(mine[k]['step'] / mine[k + 1]['step']):.2f}"
-                               for k in range(len(mine) - 1))
+            orders = ", ".join(
+                f"{math.log(errors[k] / errors[k + 1]) / math.log(mine[k]['step'] / mine[k + 1]['step']):.2f}"
+                for k in range(len(mine) - 1)
+            )
             balance = ", ".join(f"{r['balance_error']:.1e}" for r in mine)
-            lines.append(f"| {predictor} | {motion} | " + " | ".join(f"{e:.2e}" for e in errors)
-                         + f" | {orders} | {balance} |")
+            lines.append(
+                f"| {predictor} | {motion} | " + " | ".join(f"{e:.2e}" for e in errors) + f" | {orders} | {balance} |"
+            )
     return "\n".join(lines)
 
 
 def stiff_table(result: dict) -> str:
     lines = ["| wall_motion | particles | energy balance error | gross wall work [J] |", "|---|---|---|---|"]
-    lines += [f"| {r['wall_motion']} | {r['n_particles']} | {r['balance_error']:.2e} | {r['gross_wall_work_J']:.4g} |"
-              for r in result["rows"]]
+    lines += [
+        f"| {r['wall_motion']} | {r['n_particles']} | {r['balance_error']:.2e} | {r['gross_wall_work_J']:.4g} |"
+        for r in result["rows"]
+    ]
     return "\n".join(lines)
 
 

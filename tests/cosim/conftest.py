@@ -1,13 +1,14 @@
 """Fixtures: stand-in FMUs built with pythonfmu once per session, the project's FMUs, scenarios."""
+
 from pathlib import Path
 
 import pytest
-
 from cosim_testing import SOURCES
 
 
 def _build(script, out_dir, **options):
     from pythonfmu.builder import FmuBuilder
+
     return Path(FmuBuilder.build_FMU(SOURCES / script, dest=out_dir, **options))
 
 
@@ -27,5 +28,5 @@ def standins(tmp_path_factory):
 def project_fmus():
     """The project's FMUs (built on first use by fmus.build.ensure_fmu)."""
     from fmus.build import ensure_fmu
-    return {name: Path(ensure_fmu(name)) for name in ("fsi_fluid", "fsi_structure", "c_structure")}
 
+    return {name: Path(ensure_fmu(name)) for name in ("fsi_fluid", "fsi_structure", "c_structure")}

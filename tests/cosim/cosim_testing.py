@@ -1,4 +1,5 @@
 """Helpers shared by the cosim tests (a uniquely named module: the test folders are not packages)."""
+
 from pathlib import Path
 
 from cosim.scenario import load_scenario

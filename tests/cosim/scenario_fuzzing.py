@@ -11,6 +11,7 @@ it: accepted, or refused with a :class:`cosim.errors.ScenarioError` (or another 
 The test suite draws ~200 cases (``tests/cosim/test_scenario_fuzz.py``), the benchmark
 ``benchmarks/cosim/fuzz_scenarios.py`` 5000.
 """
+
 from __future__ import annotations
 
 import copy
@@ -24,30 +25,137 @@ from hypothesis import strategies as st
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml"))
 
-NUMBERS = [0, -1, 1, 2, 7, 1e5, 1.5, -0.0, 1e-320, 1e-12, 1e12, 1e200, 1e308, -1e308, 1.7e308, -1.7e308,
-           math.nan, math.inf, -math.inf, 2 ** 31, 2 ** 53 + 1, 2 ** 63, 10 ** 400, -(10 ** 30)]
-TEXTS = ["", "x", "piston", "fixed", "builtin", "c_structure", "none", "s", "F", "force", "a\x00b", "\x1b[2J",
-         "\ud800", "ü€𝄞", "../../etc/passwd", "nope.fmu", "/", "x" * 5000, "1e5", "null", "~", "true"]
-OTHERS = [None, True, False, [], {}, [1, 2], {"a": 1}, [{"x": 1}], {"a": {"b": {"c": None}}},
-          datetime.date(2001, 12, 14), b"\xff\xfe"]
+NUMBERS = [
+    0,
+    -1,
+    1,
+    2,
+    7,
+    1e5,
+    1.5,
+    -0.0,
+    1e-320,
+    1e-12,
+    1e12,
+    1e200,
+    1e308,
+    -1e308,
+    1.7e308,
+    -1.7e308,
+    math.nan,
+    math.inf,
+    -math.inf,
+    2**31,
+    2**53 + 1,
+    2**63,
+    10**400,
+    -(10**30),
+]
+TEXTS = [
+    "",
+    "x",
+    "piston",
+    "fixed",
+    "builtin",
+    "c_structure",
+    "none",
+    "s",
+    "F",
+    "force",
+    "a\x00b",
+    "\x1b[2J",
+    "\ud800",
+    "ü€𝄞",
+    "../../etc/passwd",
+    "nope.fmu",
+    "/",
+    "x" * 5000,
+    "1e5",
+    "null",
+    "~",
+    "true",
+]
+OTHERS = [
+    None,
+    True,
+    False,
+    [],
+    {},
+    [1, 2],
+    {"a": 1},
+    [{"x": 1}],
+    {"a": {"b": {"c": None}}},
+    datetime.date(2001, 12, 14),
+    b"\xff\xfe",
+]
 VALUES = NUMBERS + TEXTS + OTHERS
 
 #: YAML text put in place of a value: tags, anchors, complex and merge keys, deep nesting, bombs
 YAML_SNIPPETS = [
-    "!!binary aGVsbG8=", "!!python/object:os.system ls", "!!set {a, b}", "!custom 3", "!!timestamp 2001-02-30",
-    "!!float nan", "!!int 0x1F", "!!str 12", "2001-12-14", "0o17", "0x1F", "1_000", ".inf", "-.inf", ".NaN",
-    "{? [a, b] : 1}", "{<<: {x: 1}, y: 2}", "[&a x, *a, *a]", "*undefined", "&a [*a]", "'\\x00'",
-    "\"\\u0000\"", "\"\\ud800\"", "[" * 40 + "]" * 40, "{a: " * 40 + "1" + "}" * 40, "9" * 5000,
-    "{a: 1, a: 2}", "|\n  multi\n  line", "[1, 2", "{: 1}", "? a\n: b",
+    "!!binary aGVsbG8=",
+    "!!python/object:os.system ls",
+    "!!set {a, b}",
+    "!custom 3",
+    "!!timestamp 2001-02-30",
+    "!!float nan",
+    "!!int 0x1F",
+    "!!str 12",
+    "2001-12-14",
+    "0o17",
+    "0x1F",
+    "1_000",
+    ".inf",
+    "-.inf",
+    ".NaN",
+    "{? [a, b] : 1}",
+    "{<<: {x: 1}, y: 2}",
+    "[&a x, *a, *a]",
+    "*undefined",
+    "&a [*a]",
+    "'\\x00'",
+    '"\\u0000"',
+    '"\\ud800"',
+    "[" * 40 + "]" * 40,
+    "{a: " * 40 + "1" + "}" * 40,
+    "9" * 5000,
+    "{a: 1, a: 2}",
+    "|\n  multi\n  line",
+    "[1, 2",
+    "{: 1}",
+    "? a\n: b",
 ]
 BOMB = "l0: &l0 [x, x, x, x, x, x, x, x, x]\n" + "".join(
-    f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9) + "]\n" for i in range(1, 9))
+    f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9) + "]\n" for i in range(1, 9)
+)
 
-SET_KEYS = ["fluid.n_particles", "fluid.regions[0].rho", "fluid.regions.rho", "fluid.regions[9].p", "coupling.step",
-            "structure.parameters.mass", "structure.variables.force", "structure.variables.displacement",
-            "end_time", "start_time", "fluid.effects", "fluid.effects.artificial_viscosity.a", "output.file",
-            "piston.area", "fluid[0]", "a..b", "[0]", "", "name.x", "coupling.guard.max_force", "fluid.tube.x_right",
-            "structure.fmu", "coupling.strategy", "output.snapshot_times[0]", "²", "fluid.regions[0].x_end"]
+SET_KEYS = [
+    "fluid.n_particles",
+    "fluid.regions[0].rho",
+    "fluid.regions.rho",
+    "fluid.regions[9].p",
+    "coupling.step",
+    "structure.parameters.mass",
+    "structure.variables.force",
+    "structure.variables.displacement",
+    "end_time",
+    "start_time",
+    "fluid.effects",
+    "fluid.effects.artificial_viscosity.a",
+    "output.file",
+    "piston.area",
+    "fluid[0]",
+    "a..b",
+    "[0]",
+    "",
+    "name.x",
+    "coupling.guard.max_force",
+    "fluid.tube.x_right",
+    "structure.fmu",
+    "coupling.strategy",
+    "output.snapshot_times[0]",
+    "²",
+    "fluid.regions[0].x_end",
+]
 
 
 def load_shipped(path: Path) -> dict:
@@ -140,8 +248,11 @@ def hostile_case(draw):
     sets = []
     for _ in range(draw(st.integers(0, 3))):
         key = draw(st.sampled_from(SET_KEYS))
-        value = draw(st.sampled_from(YAML_SNIPPETS + [str(v) for v in NUMBERS] + TEXTS[:12] + ["", "null", "{}",
-                                                                                              "[]", "=", "a=b"]))
+        value = draw(
+            st.sampled_from(
+                YAML_SNIPPETS + [str(v) for v in NUMBERS] + TEXTS[:12] + ["", "null", "{}", "[]", "=", "a=b"]
+            )
+        )
         sets.append(f"{key}={value}" if draw(st.integers(0, 9)) else key)
     return raw, data, sets
 

@@ -5,15 +5,26 @@ same iterates as KratosCoSimulation's accelerators on the same fixed-point probl
 Run as a script (``python tests/cosim/test_acceleration.py``) it prints the iteration-count table
 of the README (ours vs Kratos).
 """
+
 import copy
 import json
 
 import numpy as np
 import pytest
 
-from cosim.acceleration import (ACCELERATIONS, SCALINGS, AccelerationInputError, ConvergenceCriterion, InterfaceLayout,
-                                Quantity, Tolerance, create, filtered_qr, independent_columns,
-                                solve_step)
+from cosim.acceleration import (
+    ACCELERATIONS,
+    SCALINGS,
+    AccelerationInputError,
+    ConvergenceCriterion,
+    InterfaceLayout,
+    Quantity,
+    Tolerance,
+    create,
+    filtered_qr,
+    independent_columns,
+    solve_step,
+)
 from cosim.errors import DivergenceError
 from cosim.scenario import reference_table
 from cosim.spec import Problems, Scalar
@@ -47,8 +58,7 @@ class GasSpringPiston:
     iteration diverges. ``unit`` multiplies the displacement (1e3: millimetres).
     """
 
-    def __init__(self, m=0.05, k=1e5, A=0.4, L0=0.2, p_gas=1.1e5, p_amb=1e5, gamma=1.4, rho_c=374.0, dt=1e-3,
-                 unit=1.0):
+    def __init__(self, m=0.05, k=1e5, A=0.4, L0=0.2, p_gas=1.1e5, p_amb=1e5, gamma=1.4, rho_c=374.0, dt=1e-3, unit=1.0):
         self.m, self.k, self.A, self.L0, self.p_gas, self.p_amb = m, k, A, L0, p_gas, p_amb
         self.gamma, self.rho_c, self.dt, self.unit = gamma, rho_c, dt, unit
         self.q, self.v = 0.0, 0.0
@@ -59,8 +69,8 @@ class GasSpringPiston:
         return -self.A * (self.p_gas * (self.L0 / (self.L0 - q)) ** self.gamma - self.p_amb + self.rho_c * v)
 
     def _structure(self, force):
-        c = self.dt ** 2 / (4 * self.m)
-        q = (self.q + self.dt * self.v + self.dt ** 2 / 4 * self.a + c * force) / (1 + self.k * c)
+        c = self.dt**2 / (4 * self.m)
+        q = (self.q + self.dt * self.v + self.dt**2 / 4 * self.a + c * force) / (1 + self.k * c)
         a = (force - self.k * q) / self.m
         return q, self.v + self.dt / 2 * (self.a + a), a
 
@@ -82,9 +92,11 @@ def run_piston(acceleration, steps=8, rtol=1e-10, unit=1.0, max_evaluations=200,
     inputs, counts = [], []
     x = piston.start()
     for _ in range(steps):
+
         def operator(y):
             inputs.append(y.copy())
             return piston(y)
+
         result = solve_step(operator, x, acceleration, criterion, max_evaluations)
         assert result.converged or not require_convergence
         x = result.x_tilde
@@ -214,8 +226,9 @@ def test_iqn_ils_reuse_needs_fewer_iterations_over_slowly_changing_problems():
     assert slowly_changing_evaluations(4) < 0.5 * slowly_changing_evaluations(0)
 
 
-@pytest.mark.parametrize("include_final_iterate, converged, stored", [(True, True, 3), (False, True, 2),
-                                                                         (True, False, 0)])
+@pytest.mark.parametrize(
+    "include_final_iterate, converged, stored", [(True, True, 3), (False, True, 2), (True, False, 0)]
+)
 def test_what_a_step_leaves_for_reuse(include_final_iterate, converged, stored):
     A, b = symmetric_map(6, -3.0, 0.5, seed=9)
     acc = create("iqn-ils", reuse=1, include_final_iterate=include_final_iterate)
@@ -280,8 +293,9 @@ def test_value_scaling_keeps_the_largest_magnitude_and_ignores_zero():
 # --- convergence criterion ----------------------------------------------------------------------
 def test_criterion_is_per_quantity_with_absolute_and_relative_parts():
     layout = InterfaceLayout((Quantity("displacement", 2), Quantity("force", 1)))
-    criterion = ConvergenceCriterion(layout, {"displacement": Tolerance(atol=1e-9, rtol=0.0),
-                                              "force": {"atol": 0.0, "rtol": 1e-6}})
+    criterion = ConvergenceCriterion(
+        layout, {"displacement": Tolerance(atol=1e-9, rtol=0.0), "force": {"atol": 0.0, "rtol": 1e-6}}
+    )
     x_tilde = np.array([3e-3, 4e-3, 1000.0])
     converged, norms = criterion.check(x_tilde - [3e-10, 4e-10, 9.9e-4], x_tilde)
     assert converged and norms["displacement"] == pytest.approx(5e-10) and norms["force"] == pytest.approx(9.9e-4)
@@ -296,12 +310,15 @@ def test_criterion_does_not_overflow_on_huge_values():
     assert not outcome.converged and outcome.residual_norms["x"] == pytest.approx(np.sqrt(2) * 1e300)
 
 
-@pytest.mark.parametrize("make, fragments", [
-    (lambda L: ConvergenceCriterion(L, {"forse": Tolerance()}), ["forse", "force"]),
-    (lambda L: ConvergenceCriterion(L, {"force": {"atol": 1.0, "reltol": 1.0}}), ["force", "atol, rtol"]),
-    (lambda L: Tolerance(atol=0.0, rtol=0.0), ["can never be met"]),
-    (lambda L: Tolerance(atol=-1.0), ["atol = -1.0", ">= 0"]),
-])
+@pytest.mark.parametrize(
+    "make, fragments",
+    [
+        (lambda L: ConvergenceCriterion(L, {"forse": Tolerance()}), ["forse", "force"]),
+        (lambda L: ConvergenceCriterion(L, {"force": {"atol": 1.0, "reltol": 1.0}}), ["force", "atol, rtol"]),
+        (lambda L: Tolerance(atol=0.0, rtol=0.0), ["can never be met"]),
+        (lambda L: Tolerance(atol=-1.0), ["atol = -1.0", ">= 0"]),
+    ],
+)
 def test_bad_tolerances_name_the_problem(make, fragments):
     layout = InterfaceLayout((Quantity("displacement"), Quantity("force")))
     with pytest.raises(AccelerationInputError) as info:
@@ -338,19 +355,22 @@ def test_a_copy_taken_before_a_step_replays_it_bit_identically(name):
 
 
 # --- bad input ----------------------------------------------------------------------------------
-@pytest.mark.parametrize("name, options, fragments", [
-    ("constant", {"omega": 1.5}, ["omega", "1.5", "> 0 and <= 1"]),
-    ("constant", {"omega": 0.0}, ["omega", "0.0", "> 0"]),
-    ("aitken", {"initial_relaxation": -0.1}, ["initial_relaxation", "-0.1", "> 0 and <= 1"]),
-    ("aitken", {"relaxation_min": 1.0, "relaxation_max": 0.5}, ["relaxation_min = 1.0", "relaxation_max = 0.5"]),
-    ("aitken", {"first_iteration": "kratoss"}, ["first_iteration", "'kratoss'", "did you mean 'kratos'"]),
-    ("iqn-ils", {"max_columns": 0}, ["max_columns", "0", ">= 1"]),
-    ("iqn-ils", {"reuse": 1.5}, ["reuse", "1.5", "an integer"]),
-    ("iqn-ils", {"filter_tolerance": 1.0}, ["filter_tolerance", "1.0", "< 1"]),
-    ("iqn-ils", {"scaling": "units"}, ["scaling", "'units'", "'value'"]),
-    ("iqn-ils", {"max_colums": 5}, ["max_colums", "did you mean 'max_columns'"]),
-    ("none", {"omega": 0.5}, ["omega", "unknown option"]),
-])
+@pytest.mark.parametrize(
+    "name, options, fragments",
+    [
+        ("constant", {"omega": 1.5}, ["omega", "1.5", "> 0 and <= 1"]),
+        ("constant", {"omega": 0.0}, ["omega", "0.0", "> 0"]),
+        ("aitken", {"initial_relaxation": -0.1}, ["initial_relaxation", "-0.1", "> 0 and <= 1"]),
+        ("aitken", {"relaxation_min": 1.0, "relaxation_max": 0.5}, ["relaxation_min = 1.0", "relaxation_max = 0.5"]),
+        ("aitken", {"first_iteration": "kratoss"}, ["first_iteration", "'kratoss'", "did you mean 'kratos'"]),
+        ("iqn-ils", {"max_columns": 0}, ["max_columns", "0", ">= 1"]),
+        ("iqn-ils", {"reuse": 1.5}, ["reuse", "1.5", "an integer"]),
+        ("iqn-ils", {"filter_tolerance": 1.0}, ["filter_tolerance", "1.0", "< 1"]),
+        ("iqn-ils", {"scaling": "units"}, ["scaling", "'units'", "'value'"]),
+        ("iqn-ils", {"max_colums": 5}, ["max_colums", "did you mean 'max_columns'"]),
+        ("none", {"omega": 0.5}, ["omega", "unknown option"]),
+    ],
+)
 def test_bad_options_name_option_value_and_allowed_range(name, options, fragments):
     with pytest.raises(AccelerationInputError) as info:
         create(name, **options)
@@ -364,11 +384,14 @@ def test_unknown_acceleration_suggests_the_nearest_name():
         create("iqn_ils")
 
 
-@pytest.mark.parametrize("make, fragments", [
-    (lambda: Quantity("force", 0), ["size = 0", ">= 1"]),
-    (lambda: Quantity("force", 1, -1.0), ["scale = -1.0", "> 0"]),
-    (lambda: InterfaceLayout((Quantity("q"), Quantity("q"))), ["['q']", "unique"]),
-])
+@pytest.mark.parametrize(
+    "make, fragments",
+    [
+        (lambda: Quantity("force", 0), ["size = 0", ">= 1"]),
+        (lambda: Quantity("force", 1, -1.0), ["scale = -1.0", "> 0"]),
+        (lambda: InterfaceLayout((Quantity("q"), Quantity("q"))), ["['q']", "unique"]),
+    ],
+)
 def test_bad_layouts_name_the_problem(make, fragments):
     with pytest.raises(AccelerationInputError) as info:
         make()
@@ -395,6 +418,7 @@ def kratos_accelerator(kind, settings=None):
     KM = pytest.importorskip("KratosMultiphysics")
     pytest.importorskip("KratosMultiphysics.CoSimulationApplication")
     import importlib
+
     module = importlib.import_module(f"KratosMultiphysics.CoSimulationApplication.convergence_accelerators.{kind}")
     acc = module.Create(KM.Parameters(json.dumps({"type": kind, **(settings or {})})))
     acc.Initialize()
@@ -424,16 +448,53 @@ class KratosProtocol:
 #: 1e-16 up to the first reused step, 2e-7 apart one update later, 39 vs 16 evaluations that step.
 SAME_ALGORITHM = [
     ("constant", ("constant", {"omega": 0.25}), ("constant_relaxation", {"alpha": 0.25}), ("linear", "piston")),
-    ("aitken", ("aitken", {"first_iteration": "kratos", "initial_relaxation": 0.1, "first_iteration_max": 0.45,
-                           "relaxation_min": -2.0, "relaxation_max": 2.0, "scaling": "none"}),
-     ("aitken", {"init_alpha": 0.1, "init_alpha_max": 0.45, "alpha_min": -2.0, "alpha_max": 2.0}),
-     ("linear", "piston")),
-    ("iqn-ils", ("iqn-ils", {"initial_relaxation": 0.1, "max_columns": 19, "filter": "none", "scaling": "none",
-                             "include_final_iterate": False}),
-     ("iqnils", {"alpha": 0.1, "iteration_horizon": 20}), ("linear", "piston")),
-    ("iqn-ils reuse 2", ("iqn-ils", {"initial_relaxation": 0.1, "max_columns": 100, "reuse": 2, "filter": "none",
-                                     "scaling": "none", "include_final_iterate": False}),
-     ("iqnils", {"alpha": 0.1, "iteration_horizon": 20, "timestep_horizon": 3}), ("piston",)),
+    (
+        "aitken",
+        (
+            "aitken",
+            {
+                "first_iteration": "kratos",
+                "initial_relaxation": 0.1,
+                "first_iteration_max": 0.45,
+                "relaxation_min": -2.0,
+                "relaxation_max": 2.0,
+                "scaling": "none",
+            },
+        ),
+        ("aitken", {"init_alpha": 0.1, "init_alpha_max": 0.45, "alpha_min": -2.0, "alpha_max": 2.0}),
+        ("linear", "piston"),
+    ),
+    (
+        "iqn-ils",
+        (
+            "iqn-ils",
+            {
+                "initial_relaxation": 0.1,
+                "max_columns": 19,
+                "filter": "none",
+                "scaling": "none",
+                "include_final_iterate": False,
+            },
+        ),
+        ("iqnils", {"alpha": 0.1, "iteration_horizon": 20}),
+        ("linear", "piston"),
+    ),
+    (
+        "iqn-ils reuse 2",
+        (
+            "iqn-ils",
+            {
+                "initial_relaxation": 0.1,
+                "max_columns": 100,
+                "reuse": 2,
+                "filter": "none",
+                "scaling": "none",
+                "include_final_iterate": False,
+            },
+        ),
+        ("iqnils", {"alpha": 0.1, "iteration_horizon": 20, "timestep_horizon": 3}),
+        ("piston",),
+    ),
 ]
 
 #: relaxations repeat Kratos's arithmetic; the least squares amplify round-off by cond(V) (~1e4..1e6
@@ -456,9 +517,10 @@ def linear_sequence(acceleration, steps=6):
     for t in range(steps):
         A, b = A0 + 0.02 * t * B, b0 * (1 + 0.05 * t)
 
-        def operator(y):
+        def operator(y, A=A, b=b):  # this step's system
             inputs.append(y.copy())
             return A @ y + b
+
         result = solve_step(operator, x, acceleration, criterion, 300)
         assert result.converged
         x = result.x_tilde
@@ -490,9 +552,10 @@ def test_kratos_aitken_first_iteration_rule_is_reproduced_where_its_cap_acts():
         for t in range(4):
             b = np.array([1.0 + 0.3 * t])
 
-            def operator(y):
+            def operator(y, b=b):  # this step's right-hand side
                 inputs.append(y.copy())
                 return -0.5 * y + b
+
             acceleration.begin_step()
             y = x
             for _ in range(50):
@@ -535,16 +598,20 @@ DEFAULTS = [
 
 def iteration_table():
     """Evaluations of H summed over the steps of both problems, ours vs Kratos, as markdown rows."""
-    rows = ["| ours | Kratos | problem | evaluations, ours | evaluations, Kratos | max iterate difference |",
-            "|---|---|---|---|---|---|"]
+    rows = [
+        "| ours | Kratos | problem | evaluations, ours | evaluations, Kratos | max iterate difference |",
+        "|---|---|---|---|---|---|",
+    ]
     cases = [(ours, theirs, problem) for _, ours, theirs, problems in SAME_ALGORITHM for problem in problems]
     cases += [(ours, theirs, problem) for ours, theirs in DEFAULTS for problem in ("linear", "piston")]
     for (name, options), theirs, problem in cases:
         mine, mine_counts = PROBLEMS[problem](create(name, LAYOUTS[problem](), **options))
         peer, peer_counts = PROBLEMS[problem](KratosProtocol(kratos_accelerator(*theirs)))
         same = f"{max_relative_difference(mine, peer):.1e}" if mine_counts == peer_counts else "—"
-        rows.append(f"| {name} {json.dumps(options)} | {theirs[0]} {json.dumps(theirs[1])} | {problem} "
-                    f"| {sum(mine_counts)} | {sum(peer_counts)} | {same} |")
+        rows.append(
+            f"| {name} {json.dumps(options)} | {theirs[0]} {json.dumps(theirs[1])} | {problem} "
+            f"| {sum(mine_counts)} | {sum(peer_counts)} | {same} |"
+        )
     return rows
 
 

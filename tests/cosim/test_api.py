@@ -1,13 +1,13 @@
 """The documented Python API: its example in docs/reference/python_api.md runs as written."""
+
 import os
 import re
 
 import pytest
+from cosim_testing import ROOT, SEED
 
 from cosim.api import load_results, simulate
 from cosim.errors import ScenarioError
-
-from cosim_testing import ROOT, SEED
 
 
 def test_the_documented_example_runs(project_fmus, monkeypatch):

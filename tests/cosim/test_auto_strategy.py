@@ -7,6 +7,7 @@ predictor stable up to 1.86, implicit IQN-ILS reusing two steps up to 10, IQN-IL
 the fallback beyond) and the default margin 0.5: explicit up to 0.93, IQN-ILS with reuse up to 5,
 without reuse above.
 """
+
 import json
 import math
 from types import SimpleNamespace
@@ -28,29 +29,34 @@ STATE = {"canGetAndSetFMUstate": True}
 
 
 def light(ratio, *overrides):
-    return load_scenario(LIGHT, [AUTO, f"structure.parameters.mass={RHO_C_A_H / ratio!r}", "output.snapshot_times=[]",
-                                 *overrides])
+    return load_scenario(
+        LIGHT, [AUTO, f"structure.parameters.mass={RHO_C_A_H / ratio!r}", "output.snapshot_times=[]", *overrides]
+    )
 
 
 def sides(fluid=STATE, structure=STATE):
     def side(label, capabilities):
         fmu = SimpleNamespace(name=f"{label}_fmu", capabilities=capabilities, flag_name=lambda flag: flag)
         return SimpleNamespace(label=label, fmu=fmu)
+
     return [side("fluid", fluid), side("structure", structure)]
 
 
-@pytest.mark.parametrize("ratio,margin,strategy,predictor", [
-    (1e-3, 0.5, "serial_staggered", "second_order"),
-    (0.1, 0.5, "serial_staggered", "second_order"),
-    (0.92, 0.5, "serial_staggered", "second_order"),
-    (0.94, 0.5, "implicit", "first_order"),
-    (1.0, 0.5, "implicit", "first_order"),
-    (10.0, 0.5, "implicit", "first_order"),
-    (30.0, 0.5, "implicit", "first_order"),
-    (1.6, 0.9, "serial_staggered", "second_order"),
-    (1.7, 0.9, "implicit", "first_order"),
-    (1.85, 1.0, "serial_staggered", "second_order"),
-])
+@pytest.mark.parametrize(
+    "ratio,margin,strategy,predictor",
+    [
+        (1e-3, 0.5, "serial_staggered", "second_order"),
+        (0.1, 0.5, "serial_staggered", "second_order"),
+        (0.92, 0.5, "serial_staggered", "second_order"),
+        (0.94, 0.5, "implicit", "first_order"),
+        (1.0, 0.5, "implicit", "first_order"),
+        (10.0, 0.5, "implicit", "first_order"),
+        (30.0, 0.5, "implicit", "first_order"),
+        (1.6, 0.9, "serial_staggered", "second_order"),
+        (1.7, 0.9, "implicit", "first_order"),
+        (1.85, 1.0, "serial_staggered", "second_order"),
+    ],
+)
 def test_auto_picks_explicit_below_the_margin_times_the_limit_else_implicit(ratio, margin, strategy, predictor):
     scenario = light(ratio, f"coupling.stability_margin={margin}")
     choice = choose_strategy(scenario, RHO_C_A_H / ratio, sides())
@@ -80,8 +86,7 @@ def test_auto_is_refused_when_no_strategy_the_fmus_support_is_stable():
         choose_strategy(light(5.0), RHO_C_A_H / 5.0, sides(structure={}))
     text = str(info.value)
     assert "coupling.strategy 'auto': no strategy is known to be stable for this scene (rho c A H / m = 5" in text
-    assert ("implicit, iqn-ils: the structure FMU 'structure_fmu' declares "
-            "canGetAndSetFMUstate=\"false\"") in text
+    assert ("implicit, iqn-ils: the structure FMU 'structure_fmu' declares canGetAndSetFMUstate=\"false\"") in text
     assert "CSS, 2nd-order predictor: rho c A H / m = 5 > 0.5 x its measured limit 1.86" in text
     assert "allowed: name a strategy these FMUs support (serial_staggered, subcycled, parallel)" in text
 
@@ -138,18 +143,29 @@ def test_the_run_records_the_choice_in_its_summary_and_results(tmp_path):
     assert recorded["options"] == {"predictor": "second_order"}
 
 
-C_MAP = ("structure.variables={force: F, displacement: s, velocity: v, acceleration: a}",
-         "structure.parameter_names={mass: m}", "structure.input_hold=constant")
+C_MAP = (
+    "structure.variables={force: F, displacement: s, velocity: v, acceleration: a}",
+    "structure.parameter_names={mass: m}",
+    "structure.input_hold=constant",
+)
 
 
 @pytest.mark.parametrize("mass,outcome", [(0.5, "serial_staggered"), (1e-6, "refused")])
 def test_a_foreign_fmus_mass_comes_from_its_mapped_parameter(project_fmus, tmp_path, mass, outcome):
     """The C structure FMU (no state saving) with its mass mapped: 0.5 kg gives rho c A H / m = 7.5e-5
     (explicit), 1e-6 kg gives 37 and no strategy it supports is stable there."""
-    scenario = load_scenario(ROOT / "scenarios" / "seed_piston.yaml", [
-        AUTO, "end_time=1e-4", "fluid.n_particles=50", "output.snapshot_times=[]",
-        f"structure.fmu={project_fmus['c_structure']}", *C_MAP,
-        f"structure.parameters={{m: {mass}, d: 0.01, k: 1.0e5}}"])
+    scenario = load_scenario(
+        ROOT / "scenarios" / "seed_piston.yaml",
+        [
+            AUTO,
+            "end_time=1e-4",
+            "fluid.n_particles=50",
+            "output.snapshot_times=[]",
+            f"structure.fmu={project_fmus['c_structure']}",
+            *C_MAP,
+            f"structure.parameters={{m: {mass}, d: 0.01, k: 1.0e5}}",
+        ],
+    )
     if outcome == "refused":
         out = tmp_path / "never.h5"
         with pytest.raises(CapabilityError, match="rho c A H / m = 37.4") as info:

@@ -1,13 +1,13 @@
 """The command line: a version, and -q/-v on every subcommand."""
+
 import argparse
 import logging
 
 import pytest
+from cosim_testing import SEED
 
 import cosim
 from cosim.cli import build_parser, main
-
-from cosim_testing import SEED
 
 
 def subcommands():

@@ -5,24 +5,25 @@ coupling's, and the exact solution of the monolithic problem is known
 (:mod:`test_master_exact`): the estimate can be compared with the true coupling error directly.
 The scene's gas next to the piston is given the stand-in's impedance, rho c = 400 kg/(m2 s).
 """
+
 import h5py
 import numpy as np
 import pytest
+from test_master_exact import END, P0, Z, exact_displacement, standin_run
 
 from cosim.coupling_error import CouplingErrorEstimator, ErrorModel
 from cosim.strategies import COUPLED, STRATEGIES
 from cosim.strategies.staggered import chord_bias
 
-from test_master_exact import END, P0, Z, exact_displacement, standin_run
-
-GAS = f"fluid.regions=[{{x_start: 0.0, x_end: 1.0, rho: {Z ** 2 / (1.4 * P0)!r}, u: 0.0, p: {P0!r}}}]"
+GAS = f"fluid.regions=[{{x_start: 0.0, x_end: 1.0, rho: {Z**2 / (1.4 * P0)!r}, u: 0.0, p: {P0!r}}}]"
 KNOWN = "structure.parameter_names={mass: mass, stiffness: stiffness, damping: damping}"
 #: one small case per strategy: its options besides the strategy's name
-OPTIONS = {"serial_staggered": ("coupling.predictor=first_order",),
-           "parallel": ("coupling.predictor=second_order",),
-           "subcycled": ("coupling.predictor=second_order", "coupling.fluid_substeps=3",
-                         "coupling.structure_substeps=2"),
-           "implicit": ("coupling.predictor=none",)}
+OPTIONS = {
+    "serial_staggered": ("coupling.predictor=first_order",),
+    "parallel": ("coupling.predictor=second_order",),
+    "subcycled": ("coupling.predictor=second_order", "coupling.fluid_substeps=3", "coupling.structure_substeps=2"),
+    "implicit": ("coupling.predictor=none",),
+}
 
 
 def test_every_coupled_strategy_has_a_case():
@@ -34,8 +35,9 @@ def test_estimate_is_within_a_factor_3_of_the_true_coupling_error(standins, tmp_
     if name not in COUPLED:
         assert STRATEGIES[name]().interface_defect(None) is None
         return
-    summary, res = standin_run(standins, tmp_path, f"coupling.strategy={name}", "coupling.step=2e-5", GAS, KNOWN,
-                               *OPTIONS[name])
+    summary, res = standin_run(
+        standins, tmp_path, f"coupling.strategy={name}", "coupling.step=2e-5", GAS, KNOWN, *OPTIONS[name]
+    )
     t = res["interface/time"]
     true_error = res["interface/displacement"] - exact_displacement(t)
     estimate = summary.extras["coupling_error"]
@@ -104,7 +106,6 @@ def test_error_equation_against_the_exact_step_response():
     t = np.array([r[0] for r in rows])
     e = np.array([r[2] for r in rows])
     w0, zeta = np.sqrt(k / m), c / (2 * np.sqrt(k * m))
-    wd = w0 * np.sqrt(1 - zeta ** 2)
+    wd = w0 * np.sqrt(1 - zeta**2)
     exact = D / k * (1 - np.exp(-zeta * w0 * t) * (np.cos(wd * t) + zeta * w0 / wd * np.sin(wd * t)))
     assert np.max(np.abs(e - exact)) < 1e-3 * D / k
-

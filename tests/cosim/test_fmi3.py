@@ -4,9 +4,11 @@ Held, both builds compute the same numbers bit for bit; ramped (FMI 2.0: the for
 by fmi2SetRealInputDerivatives; FMI 3.0: the force set by the master at every intermediate update
 the FMU asks for) they agree to round-off. State saving is judged from FMI 3.0's own flag.
 """
+
 import fmpy
 import numpy as np
 import pytest
+from cosim_testing import ROOT
 
 from cosim.errors import CapabilityError
 from cosim.fmi import FMU, describe_fmu
@@ -14,8 +16,6 @@ from cosim.master import run
 from cosim.results import read_results
 from cosim.scenario import load_scenario
 from fmus.build import ensure_fmu
-
-from cosim_testing import ROOT
 
 C_SCENARIO = ROOT / "scenarios" / "seed_piston_c_structure.yaml"
 SHORT = ["end_time=2.0e-3", "fluid.n_particles=200", "output.snapshot_times=[]"]
@@ -26,8 +26,11 @@ def test_fmi3_build_gives_the_fmi2_builds_piston_history(project_fmus, tmp_path,
     histories, calls = {}, {}
     for name in ("c_structure", "c_structure3"):
         out = tmp_path / f"{name}.h5"
-        summary = run(load_scenario(C_SCENARIO, SHORT + [f"structure.fmu={name}", f"structure.input_hold={hold}"]), out,
-                      progress=False)
+        summary = run(
+            load_scenario(C_SCENARIO, SHORT + [f"structure.fmu={name}", f"structure.input_hold={hold}"]),
+            out,
+            progress=False,
+        )
         assert summary.complete, summary.reason
         histories[name] = read_results(out)["interface/displacement"]
         calls[name] = summary.fmu_calls["structure"]
@@ -48,8 +51,9 @@ def test_fmi3_build_gives_the_fmi2_builds_piston_history(project_fmus, tmp_path,
 def test_fmi3_build_runs_under_fmpy_and_declares_its_flags_in_fmi3_terms():
     path = ensure_fmu("c_structure3")
     result = fmpy.simulate_fmu(str(path), stop_time=0.01, output_interval=1e-3, start_values={"F": 100.0})
-    reference = fmpy.simulate_fmu(str(ensure_fmu("c_structure")), stop_time=0.01, output_interval=1e-3,
-                                  start_values={"F": 100.0})
+    reference = fmpy.simulate_fmu(
+        str(ensure_fmu("c_structure")), stop_time=0.01, output_interval=1e-3, start_values={"F": 100.0}
+    )
     assert np.array_equal(result["s"], reference["s"]) and abs(result["s"][-1]) > 1e-4
     fmu = FMU(path)
     assert fmu.fmi_version == "3.0" and fmu.flag_name("canGetAndSetFMUstate") == "canGetAndSetFMUState"
@@ -62,7 +66,11 @@ def test_fmi3_build_runs_under_fmpy_and_declares_its_flags_in_fmi3_terms():
 
 def test_state_saving_strategy_names_the_fmi3_flag(project_fmus, tmp_path):
     with pytest.raises(CapabilityError) as info:
-        run(load_scenario(C_SCENARIO, SHORT + ["structure.fmu=c_structure3", "coupling.strategy=implicit"]),
-            tmp_path / "never.h5", progress=False)
-    assert "needs canGetAndSetFMUState=\"true\" but the structure FMU 'c_structure3' (c_structure3.fmu)" \
-        in str(info.value)
+        run(
+            load_scenario(C_SCENARIO, SHORT + ["structure.fmu=c_structure3", "coupling.strategy=implicit"]),
+            tmp_path / "never.h5",
+            progress=False,
+        )
+    assert "needs canGetAndSetFMUState=\"true\" but the structure FMU 'c_structure3' (c_structure3.fmu)" in str(
+        info.value
+    )

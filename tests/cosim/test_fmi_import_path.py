@@ -1,4 +1,5 @@
 """cosim.fmi leaves the host's import path as it found it."""
+
 import sys
 
 from cosim.fmi import FMU

@@ -6,6 +6,7 @@ terminated and freed. The C structure FMU returns Error of itself (a solution th
 non-finite); no project FMU returns Fatal, so one of its doStep functions is wrapped to return
 Fatal once it has computed the step (the status an FMU whose computation broke down sends).
 """
+
 import json
 
 import pytest
@@ -62,14 +63,18 @@ class FatalAfterStep:
     def __getitem__(self, name):
         real = self._functions[name]
         if name == self._do_step:
+
             def fatal_step(*args):
                 real(*args)
                 return self.FATAL
+
             return fatal_step
         if name.endswith(("Terminate", "FreeInstance")):
+
             def recorded(*args):
                 self.ends.append(name)
                 return real(*args)
+
             return recorded
         return real
 
@@ -120,9 +125,12 @@ def test_an_instance_refuses_every_call_after_fatal(project_fmus, name):
         with pytest.raises(FMUCallError, match=f"{fmi}Fatal"):
             inst.do_step(0.0, 1e-3)
         assert inst.fatal and not inst.can_terminate
-        with pytest.raises(CosimError, match=f"FMU 'alone': {fmi}Terminate not called: the FMU returned "
-                                             f"{fmi}Fatal earlier, after which FMI {fmu.fmi_version} allows no "
-                                             "further call"):
+        with pytest.raises(
+            CosimError,
+            match=f"FMU 'alone': {fmi}Terminate not called: the FMU returned "
+            f"{fmi}Fatal earlier, after which FMI {fmu.fmi_version} allows no "
+            "further call",
+        ):
             inst.terminate()
         inst.free()
         inst.free()  # safe twice

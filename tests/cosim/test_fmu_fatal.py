@@ -5,6 +5,7 @@ reaches pythonfmu, which reports fmi2Fatal having released its Python objects, a
 them again in fmi2FreeInstance (a segfault at exit in most runs, measured 5 of 6 before the master
 followed the rule). Each run is a fresh process, three times.
 """
+
 import subprocess
 import sys
 import textwrap
@@ -41,8 +42,20 @@ def test_a_fatal_fmu_is_abandoned_not_freed(standins, tmp_path, attempt):
     script = tmp_path / "run.py"
     script.write_text(SCRIPT.format(here=str(HERE)))
     out = tmp_path / "run.h5"
-    proc = subprocess.run([sys.executable, "-X", "faulthandler", str(script), str(standins["gas"]),
-                           str(standins["oscillator"]), str(out)], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-X",
+            "faulthandler",
+            str(script),
+            str(standins["gas"]),
+            str(standins["oscillator"]),
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "failed: FMU 'fluid': fmi2DoStep returned fmi2Fatal at t = 0.001 s" in proc.stdout
     assert "end of script" in proc.stdout

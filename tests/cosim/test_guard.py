@@ -4,19 +4,19 @@ Thresholds and why (``cosim/guard.py``, measured by ``studies/stability/sweep.py
 energy against ``0.02 (E_0 + G)`` every step, the energy balance error against ``0.05 (E_0 + G)``
 every 64 steps (``E_0`` the gas's initial energy, ``G`` the gross work of the gas on the wall).
 """
+
 import json
 import math
 import re
 
 import pytest
+from cosim_testing import ROOT
 
 from cosim.errors import DivergenceError
 from cosim.master import run
 from cosim.results import read_results
 from cosim.scenario import load_scenario, resolve_data
 from cosim.stability import initial_gas_energy
-
-from cosim_testing import ROOT
 
 HARD = ROOT / "scenarios" / "hard"
 RHO_C_A_H = 1.0 * math.sqrt(1.4e5) * 0.01 * 1e-5  # kg: the light piston's gas over one step
@@ -25,8 +25,10 @@ QUICK = ["output.snapshot_times=[]", "fluid.max_substeps=1000"]
 
 
 def light(ratio, *overrides):
-    return load_scenario(HARD / "light_piston.yaml", QUICK + [f"structure.parameters.mass={RHO_C_A_H / ratio!r}",
-                                                              "coupling.strategy=serial_staggered", *overrides])
+    return load_scenario(
+        HARD / "light_piston.yaml",
+        QUICK + [f"structure.parameters.mass={RHO_C_A_H / ratio!r}", "coupling.strategy=serial_staggered", *overrides],
+    )
 
 
 @pytest.mark.slow
@@ -54,12 +56,12 @@ def test_saturated_oscillation_of_explicit_staggering_is_stopped_by_the_energy_b
 def res_scenario(res):
     """The scenario a results file records, resolved again."""
     import yaml
+
     return resolve_data(yaml.safe_load(res["attrs"]["scenario_yaml"]))
 
 
 def test_the_balance_test_can_be_switched_off_with_null(project_fmus, tmp_path):
-    scenario = light(2.5, "coupling.predictor=first_order", "coupling.guard.max_energy_error=null",
-                     "end_time=7.0e-4")
+    scenario = light(2.5, "coupling.predictor=first_order", "coupling.guard.max_energy_error=null", "end_time=7.0e-4")
     summary = run(scenario, tmp_path / "off.h5", progress=False)  # 70 steps: past step 64, not yet collapsed
     assert summary.complete
     assert summary.extras["energy_balance"]["max_abs_error_J"] > 0.05 * initial_gas_energy(scenario)
@@ -80,8 +82,9 @@ def test_first_order_error_on_a_large_exchange_is_not_called_an_instability(proj
     the gas, and the O(H) interface energy reaches 3.8e-2 E_0 (the former test, 1e-2 E_0, stopped the
     run at step 760) but only 1.1e-2 of E_0 + G; the energy balance closes to 1.2 % of the gross wall
     work: inaccurate in proportion to the energy exchanged, not unstable."""
-    scenario = load_scenario(HARD / "hard_compression.yaml", QUICK + ["coupling.strategy=serial_staggered",
-                                                                       "coupling.predictor=none"])
+    scenario = load_scenario(
+        HARD / "hard_compression.yaml", QUICK + ["coupling.strategy=serial_staggered", "coupling.predictor=none"]
+    )
     summary = run(scenario, tmp_path / "hc.h5", progress=False)
     assert summary.complete, summary.reason
     e_0 = initial_gas_energy(scenario)
@@ -110,6 +113,9 @@ def test_a_saturated_oscillation_that_finishes_ends_with_a_warning(project_fmus,
 def test_a_stable_run_has_no_warning_and_the_warning_can_be_switched_off(project_fmus, tmp_path):
     stable = run(light(0.5, "coupling.predictor=second_order"), tmp_path / "p2.h5", progress=False)
     assert stable.complete and stable.warnings == []
-    off = run(light(2.0, "coupling.predictor=first_order", "coupling.guard.warn_energy_error=null"),
-              tmp_path / "off2.h5", progress=False)
+    off = run(
+        light(2.0, "coupling.predictor=first_order", "coupling.guard.warn_energy_error=null"),
+        tmp_path / "off2.h5",
+        progress=False,
+    )
     assert off.complete and off.warnings == []

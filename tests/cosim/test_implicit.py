@@ -9,18 +9,18 @@ et al. 2009). The spring (k = 1e4 N/m) makes the slow time (c + A Z) / k = 0.4 m
 so the converged coupling's own error shows its order; the fast time m / (c + A Z) = 2.5 us is
 below H, which only an implicit coupling survives.
 """
+
 import math
 
 import h5py
 import numpy as np
 import pytest
+from cosim_testing import seed
 
 from cosim.acceleration import ACCELERATIONS
 from cosim.errors import CapabilityError, CosimError, DivergenceError, ScenarioError
 from cosim.master import run
 from cosim.results import read_results
-
-from cosim_testing import seed
 
 C, K, A, Z, P0, P_AMB = 0.01, 1.0e4, 0.01, 400.0, 2.0e5, 1.0e5
 LIGHT = 1.0e-5  # kg: Z A H / m = 8 at H = 2e-5 s
@@ -46,6 +46,7 @@ def monolithic_displacement(mass, H, steps):
     returns for the velocity the oscillator reaches under it (load linear in t, the stand-ins'
     contract), found exactly; what a converged implicit coupling must reproduce."""
     from scipy.linalg import expm
+
     a = np.zeros((4, 4))
     a[0, 1], a[1], a[2, 3] = 1.0, [-K / mass, -C / mass, 1.0 / mass, 0.0], 1.0
     P = expm(a * H)
@@ -62,16 +63,31 @@ def monolithic_displacement(mass, H, steps):
 
 
 def scenario(standins, *overrides, structure="oscillator", mass=LIGHT):
-    return seed(f"end_time={END}", f"structure.fmu={standins[structure]}", "structure.input_hold=linear",
-                "structure.variables={force: force, displacement: displacement, velocity: velocity, "
-                "acceleration: acceleration}", f"structure.parameters={{mass: {mass}, damping: {C}, stiffness: {K}}}",
-                "output.snapshot_times=[]", "coupling.strategy=implicit", "coupling.step=2e-5", *overrides)
+    return seed(
+        f"end_time={END}",
+        f"structure.fmu={standins[structure]}",
+        "structure.input_hold=linear",
+        "structure.variables={force: force, displacement: displacement, velocity: velocity, "
+        "acceleration: acceleration}",
+        f"structure.parameters={{mass: {mass}, damping: {C}, stiffness: {K}}}",
+        "output.snapshot_times=[]",
+        "coupling.strategy=implicit",
+        "coupling.step=2e-5",
+        *overrides,
+    )
 
 
 def standin_run(standins, tmp_path, *overrides, mass=LIGHT, name="run.h5", **kwargs):
     out = tmp_path / name
-    summary = run(scenario(standins, *overrides, mass=mass), out, overwrite=True, progress=False,
-                  fluid_fmu=standins["gas"], extra_parameters={"fluid": {"p0": P0, "impedance": Z}}, **kwargs)
+    summary = run(
+        scenario(standins, *overrides, mass=mass),
+        out,
+        overwrite=True,
+        progress=False,
+        fluid_fmu=standins["gas"],
+        extra_parameters={"fluid": {"p0": P0, "impedance": Z}},
+        **kwargs,
+    )
     return summary, read_results(out)
 
 
@@ -96,8 +112,7 @@ def test_converged_coupling_is_second_order_and_creates_no_energy(standins, tmp_
     errors, mass = [], 4e-4
     for H in (4e-5, 2e-5, 1e-5):
         summary, res = standin_run(standins, tmp_path, f"coupling.step={H}", "coupling.rtol=1e-12", mass=mass)
-        errors.append(np.max(np.abs(res["interface/displacement"] - exact_displacement(res["interface/time"],
-                                                                                       mass))))
+        errors.append(np.max(np.abs(res["interface/displacement"] - exact_displacement(res["interface/time"], mass))))
         assert abs(summary.interface_energy_J) < 1e-9 * abs(summary.fluid_work_J)
     observed = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all(np.abs(observed - 2.0) < 0.2), (errors, observed)
@@ -116,8 +131,9 @@ def test_one_saved_state_per_fmu_per_step_freed_and_restored_before_each_evaluat
 
 
 def test_residual_history_and_summary_agree_with_the_tolerances(standins, tmp_path):
-    summary, res = standin_run(standins, tmp_path, "coupling.tolerances.force.rtol=1e-9",
-                               "coupling.tolerances.displacement.atol=1e-13")
+    summary, res = standin_run(
+        standins, tmp_path, "coupling.tolerances.force.rtol=1e-9", "coupling.tolerances.displacement.atol=1e-13"
+    )
     iterations = res["strategy/iterations"]
     history_step = res["strategy/history/step"]
     assert history_step.size == iterations.sum()
@@ -142,7 +158,8 @@ def test_accept_policy_flags_unconverged_steps_and_error_policy_names_step_time_
     assert summary.complete and flagged > 0
     assert summary.extras["strategy"]["flagged_steps"] == flagged
     assert summary.extras["strategy"]["flagged_times"][0] == pytest.approx(
-        res["strategy/time"][np.argmax(res["strategy/converged"] == 0.0)])
+        res["strategy/time"][np.argmax(res["strategy/converged"] == 0.0)]
+    )
     assert "step(s) accepted unconverged" in summary.text()
     with pytest.raises(CosimError) as info:
         standin_run(standins, tmp_path, *tight, name="error.h5", mass=heavy)
@@ -181,16 +198,25 @@ def test_explicit_staggering_at_the_same_ratio_is_stopped_naming_the_added_mass(
                     assert np.all(np.isfinite(data[()])), f"{group}/{name}"
 
 
-@pytest.mark.parametrize("override,fragments", [
-    ("coupling.acceleration.name=aitkin", ["coupling.acceleration.name: 'aitkin' is not allowed",
-                                           "did you mean 'aitken'?"]),
-    ("coupling.acceleration={name: constant, omega: 1.5}", ["coupling.acceleration.omega: 1.5 is out of range",
-                                                            "allowed: a number > 0 and <= 1"]),
-    ("coupling.acceleration={name: aitken, reuse: 2}", ["coupling.acceleration.reuse: unknown key (value 2)",
-                                                        "allowed keys: name, initial_relaxation"]),
-    ("coupling.tolerances.force.atol=-1", ["coupling.tolerances.force.atol: -1.0 is out of range"]),
-    ("coupling.max_iterations=0", ["coupling.max_iterations: 0 is out of range; allowed: an integer >= 1"]),
-])
+@pytest.mark.parametrize(
+    "override,fragments",
+    [
+        (
+            "coupling.acceleration.name=aitkin",
+            ["coupling.acceleration.name: 'aitkin' is not allowed", "did you mean 'aitken'?"],
+        ),
+        (
+            "coupling.acceleration={name: constant, omega: 1.5}",
+            ["coupling.acceleration.omega: 1.5 is out of range", "allowed: a number > 0 and <= 1"],
+        ),
+        (
+            "coupling.acceleration={name: aitken, reuse: 2}",
+            ["coupling.acceleration.reuse: unknown key (value 2)", "allowed keys: name, initial_relaxation"],
+        ),
+        ("coupling.tolerances.force.atol=-1", ["coupling.tolerances.force.atol: -1.0 is out of range"]),
+        ("coupling.max_iterations=0", ["coupling.max_iterations: 0 is out of range; allowed: an integer >= 1"]),
+    ],
+)
 def test_bad_implicit_options_name_key_value_and_what_is_allowed(standins, override, fragments):
     with pytest.raises(ScenarioError) as info:
         scenario(standins, override)
@@ -201,12 +227,25 @@ def test_bad_implicit_options_name_key_value_and_what_is_allowed(standins, overr
 
 def test_fmu_without_state_saving_stops_before_the_first_step(project_fmus, tmp_path):
     out = tmp_path / "never.h5"
-    c_map = ("structure.variables={force: F, displacement: s, velocity: v, acceleration: a}",
-             "structure.parameters={m: 0.5, d: 0.01, k: 1.0e5}", "structure.input_hold=constant")
+    c_map = (
+        "structure.variables={force: F, displacement: s, velocity: v, acceleration: a}",
+        "structure.parameters={m: 0.5, d: 0.01, k: 1.0e5}",
+        "structure.input_hold=constant",
+    )
     with pytest.raises(CapabilityError) as info:
-        run(seed("end_time=1e-4", "fluid.n_particles=50", "output.snapshot_times=[]", "coupling.strategy=implicit",
-                 "coupling.acceleration.name=aitken", f"structure.fmu={project_fmus['c_structure']}", *c_map),
-            out, progress=False)
+        run(
+            seed(
+                "end_time=1e-4",
+                "fluid.n_particles=50",
+                "output.snapshot_times=[]",
+                "coupling.strategy=implicit",
+                "coupling.acceleration.name=aitken",
+                f"structure.fmu={project_fmus['c_structure']}",
+                *c_map,
+            ),
+            out,
+            progress=False,
+        )
     text = str(info.value)
     assert "strategy 'implicit' needs canGetAndSetFMUstate=\"true\" but the structure FMU 'c_structure'" in text
     assert "strategies these FMUs support: serial_staggered, subcycled, parallel" in text

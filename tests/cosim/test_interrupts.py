@@ -9,6 +9,7 @@ left. Where each signal landed is recorded by the master (``interrupt_landed_in`
 requires some inside the fluid's ``doStep``. ``benchmarks/cosim/interrupt_stress.py`` does the
 same with 100 ``cosim run`` processes.
 """
+
 import json
 import os
 import random
@@ -43,8 +44,9 @@ def private_tmp(tmp_path, monkeypatch):
 def late_signals():
     """Signals that arrive after a run ended are recorded here, not let loose on pytest."""
     received = []
-    previous = {s: signal.signal(s, lambda signum, frame: received.append(signum))
-                for s in (signal.SIGINT, signal.SIGTERM)}
+    previous = {
+        s: signal.signal(s, lambda signum, frame: received.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)
+    }
     yield received
     for signum, handler in previous.items():
         signal.signal(signum, handler)
@@ -53,8 +55,9 @@ def late_signals():
 def signalled_run(scenario, out, delay, signum):
     # from another process, as a terminal or a scheduler does: a thread of ours that runs Python
     # while the signal is pending can delay its handling in CPython until the next GIL hand-over
-    sender = subprocess.Popen(["/bin/sh", "-c", f"sleep {delay:.4f}; kill -s {signal.Signals(signum).name[3:]} "
-                               f"{os.getpid()}"])
+    sender = subprocess.Popen(
+        ["/bin/sh", "-c", f"sleep {delay:.4f}; kill -s {signal.Signals(signum).name[3:]} {os.getpid()}"]
+    )
     try:
         run(scenario, out, overwrite=True, progress=False)
         return None
@@ -119,9 +122,15 @@ def cli_run(tmp_path, *args, signum):
     out = tmp_path / "run.h5"
     env = dict(os.environ, TMPDIR=str(tmp))
     # a shell may start background jobs with SIGINT ignored: give the child the default disposition
-    proc = subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(SEED), "-o", str(out), "-q", *args],
-                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cosim.cli", "run", str(SEED), "-o", str(out), "-q", *args],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 60
     partial = out.with_name(out.name + ".partial")  # the run writes here until it ends
     while not partial.exists() and proc.poll() is None and time.monotonic() < deadline:

@@ -1,4 +1,5 @@
 """``cosim.interrupts`` on its own: deferral, delivery after the block, ignored signals, threads."""
+
 import os
 import pickle
 import signal
@@ -71,6 +72,7 @@ def test_off_the_main_thread_nothing_is_installed(outer):
         with interrupts.deferred() as stop:
             seen.append(signal.getsignal(signal.SIGINT))
             stop.check()
+
     thread = threading.Thread(target=body)
     thread.start()
     thread.join()

@@ -1,22 +1,34 @@
 """The remedy a divergence message or warning suggests leaves out what the run already uses."""
+
 import pytest
+from cosim_testing import seed
 
 from cosim.stability import AddedMass, likely_cause
-
-from cosim_testing import seed
 
 SMALL = AddedMass(density=1.0, sound_speed=374.2, area=0.01, step=1e-5, mass=10.0)  # ratio 3.7e-6
 LARGE = AddedMass(density=1.0, sound_speed=374.2, area=0.01, step=1e-5, mass=3.742e-6)  # ratio 10
 
 
-@pytest.mark.parametrize("coupling, present, absent", [
-    (("coupling.strategy=serial_staggered", "coupling.predictor=none"),
-     ["coupling.predictor: second_order", "a smaller coupling.step", "coupling.strategy: implicit"], []),
-    (("coupling.strategy=serial_staggered", "coupling.predictor=second_order"),
-     ["a smaller coupling.step, or coupling.strategy: implicit"], ["coupling.predictor"]),
-    (("coupling.strategy=implicit", "coupling.predictor=second_order"),
-     ["use a smaller coupling.step."], ["coupling.predictor", "coupling.strategy: implicit"]),
-])
+@pytest.mark.parametrize(
+    "coupling, present, absent",
+    [
+        (
+            ("coupling.strategy=serial_staggered", "coupling.predictor=none"),
+            ["coupling.predictor: second_order", "a smaller coupling.step", "coupling.strategy: implicit"],
+            [],
+        ),
+        (
+            ("coupling.strategy=serial_staggered", "coupling.predictor=second_order"),
+            ["a smaller coupling.step, or coupling.strategy: implicit"],
+            ["coupling.predictor"],
+        ),
+        (
+            ("coupling.strategy=implicit", "coupling.predictor=second_order"),
+            ["use a smaller coupling.step."],
+            ["coupling.predictor", "coupling.strategy: implicit"],
+        ),
+    ],
+)
 def test_small_ratio_remedies_are_the_ones_not_in_use(coupling, present, absent):
     text = likely_cause(SMALL, seed(*coupling).coupling)
     assert text.startswith(" Added mass is an unlikely cause: rho c A H / m = 3.74e-06")

@@ -5,17 +5,17 @@ by force = -A (p - p_ambient), is the damped oscillator m q'' + (c + A Z) q' + k
 The structure stand-in integrates exactly for a load linear in time, so every error measured here
 is the coupling scheme's: its order in H, and the interface energy it creates.
 """
+
 import math
 
 import h5py
 import numpy as np
 import pytest
+from cosim_testing import seed
 
 from cosim.errors import CapabilityError, DivergenceError, FMUCallError, ResultsFileExists
 from cosim.master import run
 from cosim.results import read_results
-
-from cosim_testing import seed
 
 M, C, K, A, Z, P0, P_AMB = 0.5, 0.01, 1.0e5, 0.01, 400.0, 2.0e5, 1.0e5
 END = 0.01
@@ -25,24 +25,37 @@ def exact_displacement(t):
     c = C + A * Z
     w0 = math.sqrt(K / M)
     zeta = c / (2.0 * math.sqrt(K * M))
-    wd = w0 * math.sqrt(1.0 - zeta ** 2)
+    wd = w0 * math.sqrt(1.0 - zeta**2)
     q_static = -A * (P0 - P_AMB) / K
     return q_static * (1.0 - np.exp(-zeta * w0 * t) * (np.cos(wd * t) + zeta * w0 / wd * np.sin(wd * t)))
 
 
 def standin_scenario(standins, *overrides, structure="oscillator"):
     """The seed scenario with the exact oscillator as a foreign structure FMU (linear force hold)."""
-    return seed(f"end_time={END}", f"structure.fmu={standins[structure]}", "structure.input_hold=linear",
-                "structure.variables={force: force, displacement: displacement, velocity: velocity, "
-                "acceleration: acceleration}", "structure.parameters={mass: 0.5, damping: 0.01, stiffness: 1.0e5}",
-                "output.snapshot_times=[]", *overrides)
+    return seed(
+        f"end_time={END}",
+        f"structure.fmu={standins[structure]}",
+        "structure.input_hold=linear",
+        "structure.variables={force: force, displacement: displacement, velocity: velocity, "
+        "acceleration: acceleration}",
+        "structure.parameters={mass: 0.5, damping: 0.01, stiffness: 1.0e5}",
+        "output.snapshot_times=[]",
+        *overrides,
+    )
 
 
 def standin_run(standins, tmp_path, *overrides, structure="oscillator", name="run.h5", **kwargs):
     scenario = standin_scenario(standins, *overrides, structure=structure)
     out = tmp_path / name
-    summary = run(scenario, out, overwrite=True, progress=False, fluid_fmu=standins["gas"],
-                  extra_parameters={"fluid": {"p0": P0, "impedance": Z}}, **kwargs)
+    summary = run(
+        scenario,
+        out,
+        overwrite=True,
+        progress=False,
+        fluid_fmu=standins["gas"],
+        extra_parameters={"fluid": {"p0": P0, "impedance": Z}},
+        **kwargs,
+    )
     return summary, read_results(out)
 
 
@@ -67,8 +80,14 @@ ORDERS = [
 def test_observed_order_against_exact_solution(standins, tmp_path, strategy, predictor, extra, order):
     errors = []
     for H in (4e-5, 2e-5, 1e-5):
-        _, res = standin_run(standins, tmp_path, f"coupling.strategy={strategy}", f"coupling.predictor={predictor}",
-                             f"coupling.step={H}", *extra)
+        _, res = standin_run(
+            standins,
+            tmp_path,
+            f"coupling.strategy={strategy}",
+            f"coupling.predictor={predictor}",
+            f"coupling.step={H}",
+            *extra,
+        )
         errors.append(max_error(res))
     observed = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all(np.abs(observed - order) < 0.15), (errors, observed)
@@ -77,10 +96,12 @@ def test_observed_order_against_exact_solution(standins, tmp_path, strategy, pre
 
 def test_interface_energy_order_follows_the_predictor(standins, tmp_path):
     """Piperno & Farhat: O(H) interface energy without prediction, O(H^2)+ with a predictor."""
+
     def energy(predictor, H):
         summary, res = standin_run(standins, tmp_path, f"coupling.predictor={predictor}", f"coupling.step={H}")
         assert res["energy/interface_energy"][-1] == pytest.approx(summary.interface_energy_J)
         return abs(summary.interface_energy_J)
+
     none = [energy("none", H) for H in (2e-5, 1e-5)]
     first = [energy("first_order", H) for H in (2e-5, 1e-5)]
     assert math.log2(none[0] / none[1]) == pytest.approx(1.0, abs=0.1)
@@ -89,8 +110,9 @@ def test_interface_energy_order_follows_the_predictor(standins, tmp_path):
 
 
 def test_implicit_closes_the_interface_energy_and_records_iterations(standins, tmp_path):
-    summary, res = standin_run(standins, tmp_path, "coupling.strategy=implicit", "coupling.step=2e-5",
-                               "coupling.rtol=1e-12")
+    summary, res = standin_run(
+        standins, tmp_path, "coupling.strategy=implicit", "coupling.step=2e-5", "coupling.rtol=1e-12"
+    )
     assert abs(summary.interface_energy_J) < 1e-9 * summary.fluid_work_J
     assert np.all(res["strategy/converged"] == 1.0)
     assert 2 <= res["strategy/iterations"].min() and res["strategy/iterations"].max() <= 10
@@ -124,6 +146,7 @@ def test_ctrl_c_leaves_a_valid_file_flagged_incomplete(standins, tmp_path):
     def interrupt(n, system):
         if n >= 256:
             raise KeyboardInterrupt
+
     with pytest.raises(KeyboardInterrupt):
         standin_run(standins, tmp_path, "coupling.step=1e-5", on_step=interrupt)
     with h5py.File(tmp_path / "run.h5", "r") as f:
@@ -135,8 +158,13 @@ def test_ctrl_c_leaves_a_valid_file_flagged_incomplete(standins, tmp_path):
 
 def test_fmu_error_mid_run_names_instance_call_time_and_log(standins, tmp_path):
     with pytest.raises(FMUCallError) as info:
-        run(standin_scenario(standins), tmp_path / "run.h5", progress=False, fluid_fmu=standins["gas"],
-            extra_parameters={"fluid": {"fail_at": 5e-3}})
+        run(
+            standin_scenario(standins),
+            tmp_path / "run.h5",
+            progress=False,
+            fluid_fmu=standins["gas"],
+            extra_parameters={"fluid": {"fail_at": 5e-3}},
+        )
     text = str(info.value)
     assert "FMU 'fluid': fmi2DoStep returned fmi2Discard at t = 0.005 s" in text
     assert "forced failure at t = 0.005" in text
@@ -155,8 +183,7 @@ def test_divergence_guard_stops_with_a_message(standins, tmp_path):
 def test_state_saving_strategy_stops_before_the_run(standins, tmp_path):
     out = tmp_path / "never.h5"
     with pytest.raises(CapabilityError) as info:
-        standin_run(standins, tmp_path, "coupling.strategy=implicit", structure="oscillator_nostate",
-                    name="never.h5")
+        standin_run(standins, tmp_path, "coupling.strategy=implicit", structure="oscillator_nostate", name="never.h5")
     text = str(info.value)
     assert "strategy 'implicit' needs canGetAndSetFMUstate=\"true\" but the structure FMU 'exact_oscillator'" in text
     assert "strategies these FMUs support: serial_staggered, subcycled, parallel" in text
@@ -165,11 +192,18 @@ def test_state_saving_strategy_stops_before_the_run(standins, tmp_path):
 
 def test_unknown_parameter_and_variable_stop_before_the_run(standins, tmp_path):
     from cosim.errors import ScenarioError
+
     with pytest.raises(ScenarioError) as info:
-        standin_run(standins, tmp_path, "structure.parameters={mass: 0.5, stifness: 3}",
-                    "structure.variables.velocity=vel")
+        standin_run(
+            standins, tmp_path, "structure.parameters={mass: 0.5, stifness: 3}", "structure.variables.velocity=vel"
+        )
     problems = info.value.problems
-    assert any("structure.parameters.stifness: FMU 'exact_oscillator' has no parameter 'stifness'; did you mean "
-               "'stiffness'?" in p for p in problems)
-    assert "structure.variables.velocity: FMU 'exact_oscillator' has no variable 'vel'; its outputs: " \
-           "displacement, velocity, acceleration" in problems
+    assert any(
+        "structure.parameters.stifness: FMU 'exact_oscillator' has no parameter 'stifness'; did you mean "
+        "'stiffness'?" in p
+        for p in problems
+    )
+    assert (
+        "structure.variables.velocity: FMU 'exact_oscillator' has no variable 'vel'; its outputs: "
+        "displacement, velocity, acceleration" in problems
+    )

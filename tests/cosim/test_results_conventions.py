@@ -1,15 +1,15 @@
 """The results file follows common conventions: units on every dataset, named dimensions, CSV export."""
+
 import csv
 
 import h5py
 import numpy as np
 import pytest
+from cosim_testing import seed
 
 from cosim.cli import main
 from cosim.master import run
 from cosim.results import export_csv, read_results, units_of
-
-from cosim_testing import seed
 
 SHORT = ("end_time=1.0e-3", "fluid.n_particles=100", "output.snapshot_times=[5.0e-4, 1.0e-3]")
 
@@ -29,8 +29,9 @@ def results(project_fmus, tmp_path_factory):
 def datasets(path):
     found = {}
     with h5py.File(path, "r") as f:
-        f.visititems(lambda name, obj: found.__setitem__(name, units_of(obj)) if isinstance(obj, h5py.Dataset)
-                     else None)
+        f.visititems(
+            lambda name, obj: found.__setitem__(name, units_of(obj)) if isinstance(obj, h5py.Dataset) else None
+        )
     return found
 
 
@@ -70,9 +71,19 @@ def test_export_writes_the_interface_history_as_csv(results, tmp_path, capsys):
     assert capsys.readouterr().out.strip() == f"{out} (101 rows)"
     with open(out, newline="") as handle:
         rows = list(csv.reader(handle))
-    assert rows[0] == ["time [s]", "displacement [m]", "velocity [m/s]", "acceleration [m/s2]", "pressure [Pa]",
-                       "force [N]", "fluid_displacement [m]", "fluid_velocity [m/s]", "fluid_work [J]",
-                       "structure_work [J]", "interface_energy [J]"]
+    assert rows[0] == [
+        "time [s]",
+        "displacement [m]",
+        "velocity [m/s]",
+        "acceleration [m/s2]",
+        "pressure [Pa]",
+        "force [N]",
+        "fluid_displacement [m]",
+        "fluid_velocity [m/s]",
+        "fluid_work [J]",
+        "structure_work [J]",
+        "interface_energy [J]",
+    ]
     data = read_results(results["explicit"])
     table = np.array(rows[1:], dtype=float)
     np.testing.assert_array_equal(table[:, 0], data["interface/time"])
@@ -85,5 +96,7 @@ def test_export_refuses_a_file_that_is_not_a_results_file(tmp_path, capsys):
     with h5py.File(tmp_path / "other.h5", "w") as f:
         f.create_dataset("x", data=[1.0])
     assert main(["export", str(tmp_path / "other.h5")]) == 1
-    assert "other.h5: not the results of a cosim run: an HDF5 file without a scenario_yaml attribute" in \
-        capsys.readouterr().err
+    assert (
+        "other.h5: not the results of a cosim run: an HDF5 file without a scenario_yaml attribute"
+        in capsys.readouterr().err
+    )

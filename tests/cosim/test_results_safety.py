@@ -7,6 +7,7 @@ the first. Disk full is tested for real on a small tmpfs (needs root to mount) a
 limit (any user), with HDF5 meeting the failed write itself and with the writer refusing it first;
 a removed folder is detected at the next flush.
 """
+
 import errno
 import os
 import signal
@@ -55,6 +56,7 @@ def assert_rows_exact(path):
 
 # ---------------------------------------------------------------- before compute: the output path
 
+
 @pytest.mark.parametrize("output, words", [(".", "is a folder"), ("afile/x.h5", "afile is a file, not a folder")])
 def test_an_output_path_that_cannot_take_a_file_is_refused(tmp_path, monkeypatch, capsys, output, words):
     monkeypatch.chdir(tmp_path)
@@ -68,6 +70,7 @@ def test_an_output_path_that_cannot_take_a_file_is_refused(tmp_path, monkeypatch
 def test_a_folder_this_user_cannot_write_is_refused():
     import shutil
     import tempfile
+
     base = Path(tempfile.mkdtemp(prefix="cosim-read-only-"))  # beside /tmp: other users may enter it
     base.chmod(0o755)
     folder = base / "read_only"
@@ -105,12 +108,16 @@ def test_an_existing_file_is_refused_without_overwrite(tmp_path):
     assert (tmp_path / "r.h5").read_bytes() == b"old" and leftovers(tmp_path / "r.h5") == []
 
 
-@pytest.mark.parametrize("overrides, error", [
-    (("structure.parameters.nosuch=1",), "has no parameter 'nosuch'"),
-    (("fluid.n_particles=1e10", "coupling.step=1e-12", "end_time=1e-11", "output.snapshot_times=[]"), "of memory"),
-])
+@pytest.mark.parametrize(
+    "overrides, error",
+    [
+        (("structure.parameters.nosuch=1",), "has no parameter 'nosuch'"),
+        (("fluid.n_particles=1e10", "coupling.step=1e-12", "end_time=1e-11", "output.snapshot_times=[]"), "of memory"),
+    ],
+)
 def test_an_old_file_survives_a_run_refused_before_compute(tmp_path, overrides, error):
     from cosim_testing import seed
+
     old = tmp_path / "r.h5"
     old.write_bytes(b"the old results")
     with pytest.raises(ScenarioError, match=error):
@@ -136,6 +143,7 @@ def test_a_failed_run_replaces_the_file_marked_incomplete(tmp_path):
     from cosim_testing import seed
 
     from cosim.errors import DivergenceError
+
     old = tmp_path / "r.h5"
     old.write_bytes(b"the old results")
     with pytest.raises(DivergenceError):
@@ -146,11 +154,15 @@ def test_a_failed_run_replaces_the_file_marked_incomplete(tmp_path):
 
 # ---------------------------------------------------------------- the lock
 
+
 def test_a_second_run_on_the_same_output_is_refused_naming_the_first(tmp_path):
     target = ResultsTarget(tmp_path / "r.h5")
     try:
-        with pytest.raises(ResultsLocked, match=rf"being written by another run \(pid {os.getpid()} on \S+, started "
-                                                r"\d{4}-\d\d-\d\dT"):
+        with pytest.raises(
+            ResultsLocked,
+            match=rf"being written by another run \(pid {os.getpid()} on \S+, started "
+            r"\d{4}-\d\d-\d\dT",
+        ):
             run(rigid(*QUICK), output=tmp_path / "r.h5", overwrite=True, progress=False)
         assert not (tmp_path / "r.h5").exists()
     finally:
@@ -160,9 +172,23 @@ def test_a_second_run_on_the_same_output_is_refused_naming_the_first(tmp_path):
 
 def test_a_concurrent_run_leaves_the_first_run_intact(tmp_path):
     out = tmp_path / "r.h5"
-    first = subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(RIGID), "-o", str(out), "-q",
-                              *[f"--set={s}" for s in QUICK], "--set=end_time=0.05"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "cosim.cli",
+            "run",
+            str(RIGID),
+            "-o",
+            str(out),
+            "-q",
+            *[f"--set={s}" for s in QUICK],
+            "--set=end_time=0.05",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while not (tmp_path / "r.h5.partial").exists() and time.monotonic() < deadline:
@@ -179,13 +205,21 @@ def test_a_concurrent_run_leaves_the_first_run_intact(tmp_path):
 
 def test_the_stale_lock_of_a_killed_run_is_taken_over(tmp_path):
     out = tmp_path / "r.h5"
-    holder = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            textwrap.dedent(f"""
         import time
         from cosim.results.target import ResultsTarget
         ResultsTarget({str(out)!r}, overwrite=True)
         print("locked", flush=True)
         time.sleep(60)
-        """)], stdout=subprocess.PIPE, text=True)
+        """),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     assert holder.stdout.readline().strip() == "locked"
     holder.send_signal(signal.SIGKILL)
     holder.wait()
@@ -196,6 +230,7 @@ def test_the_stale_lock_of_a_killed_run_is_taken_over(tmp_path):
 
 
 # ---------------------------------------------------------------- I/O faults during the run
+
 
 def _fill(folder, leave: int):
     """Fill the file system of ``folder`` up to ``leave`` free bytes."""
@@ -210,8 +245,13 @@ def small_disk(tmp_path):
     """A 64 MiB tmpfs (root only; skipped elsewhere: the file-size-limit test covers any user)."""
     mount = tmp_path / "disk"
     mount.mkdir()
-    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(mount)],
-                                           capture_output=True).returncode != 0:
+    if (
+        os.geteuid() != 0
+        or subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(mount)], capture_output=True
+        ).returncode
+        != 0
+    ):
         pytest.skip("mounting a tmpfs needs root")
     yield mount
     subprocess.run(["umount", "-l", str(mount)], check=False)
@@ -250,8 +290,9 @@ def test_a_file_size_limit_ends_the_run_cleanly(tmp_path):
         """)
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert done.returncode == 1, done.stderr
-    assert done.stderr.count("\n") == 1 and "[Errno 27] File too large (the file size limit is 6291456" \
-        in done.stderr, done.stderr
+    assert (
+        done.stderr.count("\n") == 1 and "[Errno 27] File too large (the file size limit is 6291456" in done.stderr
+    ), done.stderr
     attrs, n = assert_rows_exact(out)
     assert not attrs["complete"] and "[Errno 27] File too large" in attrs["reason"] and n > 100
     assert leftovers(out) == []
@@ -259,14 +300,18 @@ def test_a_file_size_limit_ends_the_run_cleanly(tmp_path):
 
 def test_a_folder_removed_during_the_run_stops_it(tmp_path, capsys):
     import shutil
+
     folder = tmp_path / "results"
 
     def remove(done, system):
         if done == 640:
             shutil.rmtree(folder)
 
-    with pytest.raises(ResultsIOError, match=r"\[Errno 2\] No such file or directory \(.*r.h5.partial was removed "
-                                             r"during the run, or its folder\); then .*the results are lost"):
+    with pytest.raises(
+        ResultsIOError,
+        match=r"\[Errno 2\] No such file or directory \(.*r.h5.partial was removed "
+        r"during the run, or its folder\); then .*the results are lost",
+    ):
         run(rigid(*QUICK, "end_time=1"), output=folder / "r.h5", progress=False, on_step=remove)
 
 
@@ -277,8 +322,11 @@ def test_a_move_refused_at_the_end_keeps_the_results_beside_the_target(tmp_path,
         raise PermissionError(errno.EACCES, os.strerror(errno.EACCES))
 
     monkeypatch.setattr(os, "replace", refuse)  # what a folder made read-only during the run does
-    with pytest.raises(ResultsIOError, match=r"\[Errno 13\] Permission denied \(moving r.h5.partial onto it; the "
-                                             r"results are in .*r.h5.partial\)"):
+    with pytest.raises(
+        ResultsIOError,
+        match=r"\[Errno 13\] Permission denied \(moving r.h5.partial onto it; the "
+        r"results are in .*r.h5.partial\)",
+    ):
         run(rigid(*QUICK), output=out, progress=False)
     monkeypatch.undo()
     attrs, _ = assert_rows_exact(tmp_path / "r.h5.partial")
@@ -287,23 +335,37 @@ def test_a_move_refused_at_the_end_keeps_the_results_beside_the_target(tmp_path,
 
 # ---------------------------------------------------------------- plan and plot: messages, never tracebacks
 
-@pytest.mark.parametrize("sets, rc, words", [
-    (["fluid.n_particles=1e12"], 1, "coupling.step: "),
-    (["fluid.n_particles=1e12", "coupling.step=1e-14", "end_time=1e-13", "output.snapshot_times=[]"], 1,
-     "of memory"),
-    (["fluid.regions[0].p=1e308"], 1, "overflow"),
-    (["structure.parameters.mass=0"], 1, "structure.parameters.mass: 0 is outside what FMU"),
-    (["structure.parameters.alpha=0.5"], 1, "allowed: >= -0.333333 and <= 0"),
-    # no wall treatment at all: the dense gas's last particle, pushed by its one-sided pressure, crosses the
-    # fixed wall within the first steps (at Courant 0.3 the wall-approach limit collapsed the step first)
-    pytest.param(["fluid.effects={}"], 0, "cost estimate  not available: the cost probe could not run this scene "
-                                          "(SimulationError): impermeability lost: a particle is at or beyond the "
-                                          "right wall", marks=pytest.mark.slow),
-    pytest.param(["fluid.effects.variable_smoothing_length=null"], 0, "cost estimate  not available",
-                 marks=pytest.mark.slow),
-])
+
+@pytest.mark.parametrize(
+    "sets, rc, words",
+    [
+        (["fluid.n_particles=1e12"], 1, "coupling.step: "),
+        (
+            ["fluid.n_particles=1e12", "coupling.step=1e-14", "end_time=1e-13", "output.snapshot_times=[]"],
+            1,
+            "of memory",
+        ),
+        (["fluid.regions[0].p=1e308"], 1, "overflow"),
+        (["structure.parameters.mass=0"], 1, "structure.parameters.mass: 0 is outside what FMU"),
+        (["structure.parameters.alpha=0.5"], 1, "allowed: >= -0.333333 and <= 0"),
+        # no wall treatment at all: the dense gas's last particle, pushed by its one-sided pressure, crosses the
+        # fixed wall within the first steps (at Courant 0.3 the wall-approach limit collapsed the step first)
+        pytest.param(
+            ["fluid.effects={}"],
+            0,
+            "cost estimate  not available: the cost probe could not run this scene "
+            "(SimulationError): impermeability lost: a particle is at or beyond the "
+            "right wall",
+            marks=pytest.mark.slow,
+        ),
+        pytest.param(
+            ["fluid.effects.variable_smoothing_length=null"], 0, "cost estimate  not available", marks=pytest.mark.slow
+        ),
+    ],
+)
 def test_cosim_plan_never_prints_a_traceback(capsys, sets, rc, words):
     from cosim_testing import SEED
+
     code = main(["plan", str(SEED), *[f"--set={s}" for s in sets]])
     out, err = capsys.readouterr()
     assert "Traceback" not in out + err
@@ -316,8 +378,11 @@ def test_cosim_plot_refuses_what_is_not_a_run_s_results(tmp_path, capsys):
     with h5py.File(tmp_path / "study.h5", "w") as f:
         f.attrs["study"] = "coupling_over_H"
         f.create_group("runs")
-    cases = {"missing.h5": "missing.h5: no such file", "text.h5": "text.h5: not a readable HDF5 file",
-             "study.h5": "study.h5: not the results of a cosim run: a study's table (cosim study)"}
+    cases = {
+        "missing.h5": "missing.h5: no such file",
+        "text.h5": "text.h5: not a readable HDF5 file",
+        "study.h5": "study.h5: not the results of a cosim run: a study's table (cosim study)",
+    }
     for name, words in cases.items():
         assert main(["plot", str(tmp_path / name)]) == 1
         out, err = capsys.readouterr()
@@ -326,16 +391,25 @@ def test_cosim_plot_refuses_what_is_not_a_run_s_results(tmp_path, capsys):
 
 # ---------------------------------------------------------------- before compute: what the FMUs declare
 
-@pytest.mark.parametrize("scenario, override, words", [
-    ("seed_piston.yaml", "structure.parameters.mass=0", "structure.parameters.mass: 0 is outside what FMU "
-                                                        "'fsi_structure' declares for mass; allowed: > 0"),
-    ("seed_piston.yaml", "structure.parameters.alpha=0.5", "allowed: >= -0.333333 and <= 0"),
-    ("seed_piston.yaml", "structure.parameters.newton_max_iter=2.5", "is not an integer"),
-    ("seed_piston_c_structure.yaml", "structure.parameters.m=0", "FMU 'c_structure' declares for m; allowed: > 0"),
-])
+
+@pytest.mark.parametrize(
+    "scenario, override, words",
+    [
+        (
+            "seed_piston.yaml",
+            "structure.parameters.mass=0",
+            "structure.parameters.mass: 0 is outside what FMU 'fsi_structure' declares for mass; allowed: > 0",
+        ),
+        ("seed_piston.yaml", "structure.parameters.alpha=0.5", "allowed: >= -0.333333 and <= 0"),
+        ("seed_piston.yaml", "structure.parameters.newton_max_iter=2.5", "is not an integer"),
+        ("seed_piston_c_structure.yaml", "structure.parameters.m=0", "FMU 'c_structure' declares for m; allowed: > 0"),
+    ],
+)
 def test_a_parameter_the_fmu_refuses_stops_the_run_before_its_file(tmp_path, scenario, override, words):
-    from cosim.scenario import load_scenario
     from cosim_testing import ROOT
+
+    from cosim.scenario import load_scenario
+
     old = tmp_path / "r.h5"
     old.write_bytes(b"the old results")
     with pytest.raises(ScenarioError) as info:
@@ -347,10 +421,12 @@ def test_a_parameter_the_fmu_refuses_stops_the_run_before_its_file(tmp_path, sce
 def test_an_fmu_without_this_platform_s_binary_is_refused_before_the_file(tmp_path):
     import zipfile
 
+    from cosim_testing import ROOT
+
     from cosim.errors import CosimError
     from cosim.scenario import load_scenario
-    from cosim_testing import ROOT
     from fmus.build import ensure_fmu
+
     foreign = tmp_path / "other_platform.fmu"
     with zipfile.ZipFile(ensure_fmu("c_structure")) as src, zipfile.ZipFile(foreign, "w") as dst:
         for item in src.infolist():

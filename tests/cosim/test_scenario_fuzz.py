@@ -1,6 +1,7 @@
 """Property: a hostile scenario (mutated shipped scenarios and ``--set`` strings) is accepted or
 refused with the documented ScenarioError (or the plan's CosimError), never another exception,
 and never takes long (:mod:`scenario_fuzzing`)."""
+
 import signal
 import tempfile
 from pathlib import Path

@@ -4,6 +4,7 @@ Each test fails when its rule is broken: a piston allowed at both ends, the Cour
 bound made exclusive (or dropped), the region-edge tolerance made exact or loose, Aitken's factor
 left unclipped above ``relaxation_max`` (or below ``relaxation_min``).
 """
+
 import math
 
 import numpy as np
@@ -46,8 +47,7 @@ def test_a_piston_at_both_ends_is_refused_and_at_either_end_accepted():
 # --- the Courant factor: (0, 1] -----------------------------------------------------------------
 # 1e-3 stands for "small but positive": far smaller factors are refused by another rule (the
 # coupling step would need more than fluid.max_substeps CFL steps)
-@pytest.mark.parametrize("value, allowed", [(1.0, True), (math.nextafter(1.0, 2.0), False), (1e-3, True),
-                                            (0.0, False)])
+@pytest.mark.parametrize("value, allowed", [(1.0, True), (math.nextafter(1.0, 2.0), False), (1e-3, True), (0.0, False)])
 def test_the_courant_factor_is_in_0_exclusive_to_1_inclusive(value, allowed):
     data = seed_data()
     data["fluid"]["courant"] = value
@@ -78,12 +78,15 @@ def test_region_edges_within_the_tolerance_are_joined_exactly(offset):
 def test_region_edges_beyond_the_tolerance_are_refused(offset, what):
     data = seed_data()
     data["fluid"]["regions"][1]["x_start"] = 0.5 + offset
-    assert problems_of(data) == [f"fluid.regions[1].x_start: {0.5 + offset!r} leaves {what}; allowed: 0.5 (the end "
-                                 "of the previous region or tube.x_left)"]
+    assert problems_of(data) == [
+        f"fluid.regions[1].x_start: {0.5 + offset!r} leaves {what}; allowed: 0.5 (the end "
+        "of the previous region or tube.x_left)"
+    ]
     data = seed_data()
     data["fluid"]["regions"][1]["x_end"] = 1.0 - 1.1 * TOLERANCE
-    assert problems_of(data) == [f"fluid.regions[1].x_end: {1.0 - 1.1 * TOLERANCE!r} does not reach the tube end; "
-                                 "allowed: tube.x_right = 1.0"]
+    assert problems_of(data) == [
+        f"fluid.regions[1].x_end: {1.0 - 1.1 * TOLERANCE!r} does not reach the tube end; allowed: tube.x_right = 1.0"
+    ]
 
 
 def test_decimal_round_off_at_an_edge_is_accepted():
@@ -98,6 +101,7 @@ def test_the_particle_shares_of_dense_regions_do_not_overflow():
     """n rho_i w_i / sum(rho w) overflowed to inf for rho near the float limit (a zero first CFL step
     and a ZeroDivisionError in the sub-step rule); the shares depend only on the density ratios."""
     from cosim.scenario.gas_rules import initial_cfl_step, region_shares
+
     data = seed_data()
     data["fluid"]["regions"][0]["rho"], data["fluid"]["regions"][1]["rho"] = 1e307, 1e308  # the seed's 1 : 10
     scaled = resolve_data(data)  # accepted: no error of the rules
@@ -123,13 +127,16 @@ def aitken_factors(a, **options):
     return factors, iterates
 
 
-@pytest.mark.parametrize("a, bounds, expected", [
-    (0.8, {"relaxation_max": 2.0}, 2.0),           # secant 5.0, clipped to the upper bound
-    (0.8, {"relaxation_max": 5.5}, 5.0),           # bound not reached: the secant factor itself
-    (0.8, {"relaxation_max": None}, 5.0),          # no upper bound
-    (1.8, {"relaxation_min": -1.0}, -1.0),         # secant -1.25, clipped to the lower bound
-    (1.8, {"relaxation_min": None}, -1.25),
-])
+@pytest.mark.parametrize(
+    "a, bounds, expected",
+    [
+        (0.8, {"relaxation_max": 2.0}, 2.0),  # secant 5.0, clipped to the upper bound
+        (0.8, {"relaxation_max": 5.5}, 5.0),  # bound not reached: the secant factor itself
+        (0.8, {"relaxation_max": None}, 5.0),  # no upper bound
+        (1.8, {"relaxation_min": -1.0}, -1.0),  # secant -1.25, clipped to the lower bound
+        (1.8, {"relaxation_min": None}, -1.25),
+    ],
+)
 def test_aitken_clips_its_factor_to_the_bounds(a, bounds, expected):
     factors, iterates = aitken_factors(a, **bounds)
     assert factors[0] == 0.1

@@ -3,19 +3,21 @@
 Runs are kept short (the shock reaches the piston at ~0.83 ms; 2 ms shows the piston's answer)
 and use 200 particles where the assertion is about coupling, not about the gas resolution.
 """
+
 import numpy as np
 import pytest
+from cosim_testing import rigid, seed
 
 from cosim.errors import CapabilityError
 from cosim.master import run
 from cosim.plots import exact_reference
 from cosim.results import read_results
 
-from cosim_testing import rigid, seed
-
 SHORT = ("end_time=2.0e-3", "fluid.n_particles=200", "output.snapshot_times=[]")
-C_MAP = ("structure.variables={force: F, displacement: s, velocity: v, acceleration: a}",
-         "structure.parameters={m: 0.5, d: 0.01, k: 1.0e5, h_max: 1.0e-6}")
+C_MAP = (
+    "structure.variables={force: F, displacement: s, velocity: v, acceleration: a}",
+    "structure.parameters={m: 0.5, d: 0.01, k: 1.0e5, h_max: 1.0e-6}",
+)
 
 
 def history(tmp_path, name, *overrides):
@@ -27,10 +29,13 @@ def history(tmp_path, name, *overrides):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("substeps,steps", [
-    (("coupling.structure_substeps=4",), (4e-5, 2e-5, 1e-5)),
-    (("coupling.fluid_substeps=2", "coupling.structure_substeps=2"), (8e-5, 4e-5, 2e-5)),
-])
+@pytest.mark.parametrize(
+    "substeps,steps",
+    [
+        (("coupling.structure_substeps=4",), (4e-5, 2e-5, 1e-5)),
+        (("coupling.fluid_substeps=2", "coupling.structure_substeps=2"), (8e-5, 4e-5, 2e-5)),
+    ],
+)
 def test_explicit_and_subcycled_converge_to_each_other(project_fmus, tmp_path, substeps, steps):
     """The gap between CSS (no predictor, first order) and sub-cycled runs shrinks with H, at least
     at first order (faster at the larger H of the second case, where O(H^2) terms still count).
@@ -42,8 +47,14 @@ def test_explicit_and_subcycled_converge_to_each_other(project_fmus, tmp_path, s
     diffs = []
     for H in steps:
         t1, q1, _ = history(tmp_path, f"css{H}", f"coupling.step={H}", "coupling.predictor=none")
-        t2, q2, _ = history(tmp_path, f"sub{H}", f"coupling.step={H}", "coupling.strategy=subcycled",
-                            "coupling.predictor=second_order", *substeps)
+        t2, q2, _ = history(
+            tmp_path,
+            f"sub{H}",
+            f"coupling.step={H}",
+            "coupling.strategy=subcycled",
+            "coupling.predictor=second_order",
+            *substeps,
+        )
         assert np.array_equal(t1, t2)
         diffs.append(np.max(np.abs(q1 - q2)))
     amplitude = np.max(np.abs(q2))
@@ -72,8 +83,9 @@ def test_c_structure_fmu_gives_the_same_piston_history(project_fmus, tmp_path):
         steps = round(2e-3 / H)
         _, q_b, summary_b = history(tmp_path, f"lin{H}", f"coupling.step={H}")
         res = read_results(tmp_path / f"lin{H}.h5")
-        _, q_c, summary_c = history(tmp_path, f"c{H}", f"coupling.step={H}", f"structure.fmu={c_fmu}", *C_MAP,
-                                    "structure.input_hold=constant")
+        _, q_c, summary_c = history(
+            tmp_path, f"c{H}", f"coupling.step={H}", f"structure.fmu={c_fmu}", *C_MAP, "structure.input_hold=constant"
+        )
         assert summary_c.fmu_calls["structure"]["fmi2DoStep"] == steps
         assert "fmi2SetRealInputDerivatives" not in summary_c.fmu_calls["structure"]
         _, q_r, summary_r = history(tmp_path, f"r{H}", f"coupling.step={H}", f"structure.fmu={c_fmu}", *C_MAP)
@@ -90,10 +102,14 @@ def test_c_structure_fmu_gives_the_same_piston_history(project_fmus, tmp_path):
 def test_state_saving_strategy_with_the_c_fmu_stops_before_the_run(project_fmus, tmp_path):
     out = tmp_path / "never.h5"
     with pytest.raises(CapabilityError) as info:
-        run(seed(*SHORT, "coupling.strategy=implicit", f"structure.fmu={project_fmus['c_structure']}", *C_MAP),
-            out, progress=False)
-    assert "strategy 'implicit' needs canGetAndSetFMUstate=\"true\" but the structure FMU 'c_structure'" \
-        in str(info.value)
+        run(
+            seed(*SHORT, "coupling.strategy=implicit", f"structure.fmu={project_fmus['c_structure']}", *C_MAP),
+            out,
+            progress=False,
+        )
+    assert "strategy 'implicit' needs canGetAndSetFMUstate=\"true\" but the structure FMU 'c_structure'" in str(
+        info.value
+    )
     assert "serial_staggered" in str(info.value)
     assert not out.exists()
 

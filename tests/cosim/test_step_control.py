@@ -1,10 +1,14 @@
 """The adaptive coupling step (``coupling.step_control``): its checks, its grid, and runs of every
 strategy against the exact coupled solution of the stand-in FMUs."""
+
 import math
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from cosim_testing import rigid, seed
+from test_coupling_error import GAS, KNOWN, OPTIONS
+from test_master_exact import END, max_error, standin_run
 
 from cosim.errors import CapabilityError, ScenarioError
 from cosim.plan.build import _check_capabilities
@@ -12,22 +16,23 @@ from cosim.step_control import StepController
 from cosim.strategies import COUPLED, STRATEGIES
 from cosim.time_grid import AdaptiveGrid
 
-from cosim_testing import rigid, seed
-from test_coupling_error import GAS, KNOWN, OPTIONS
-from test_master_exact import END, max_error, standin_run
-
 
 def control(tolerance, absolute=0.0, min_step=1e-7, max_step=1e-3):
-    return (f"coupling.step_control={{tolerance: {tolerance!r}, absolute: {absolute!r}, min_step: {min_step!r}, "
-            f"max_step: {max_step!r}}}")
+    return (
+        f"coupling.step_control={{tolerance: {tolerance!r}, absolute: {absolute!r}, min_step: {min_step!r}, "
+        f"max_step: {max_step!r}}}"
+    )
 
 
-@pytest.mark.parametrize("overrides,key,text", [
-    ((control(0.0),), "coupling.step_control.tolerance", "out of range"),
-    ((control(1e-3, min_step=1e-4, max_step=1e-5),), "coupling.step_control.min_step", "min_step <= max_step"),
-    ((control(1e-3, min_step=2e-5, max_step=1e-4),), "coupling.step", "outside coupling.step_control's bounds"),
-    ((control(1e-3), "coupling.mode=one_way"), "coupling.step_control", "coupling.mode is 'one_way'"),
-])
+@pytest.mark.parametrize(
+    "overrides,key,text",
+    [
+        ((control(0.0),), "coupling.step_control.tolerance", "out of range"),
+        ((control(1e-3, min_step=1e-4, max_step=1e-5),), "coupling.step_control.min_step", "min_step <= max_step"),
+        ((control(1e-3, min_step=2e-5, max_step=1e-4),), "coupling.step", "outside coupling.step_control's bounds"),
+        ((control(1e-3), "coupling.mode=one_way"), "coupling.step_control", "coupling.mode is 'one_way'"),
+    ],
+)
 def test_bad_settings_are_refused_before_anything_runs(overrides, key, text):
     with pytest.raises(ScenarioError) as info:
         seed(*overrides)
@@ -37,20 +42,27 @@ def test_bad_settings_are_refused_before_anything_runs(overrides, key, text):
 def test_a_rigid_tube_has_nothing_to_control():
     with pytest.raises(ScenarioError) as info:
         rigid(control(1e-3, max_step=1e-3))
-    assert any(p.startswith("coupling.step_control:") and "no tube end is a piston" in p
-               for p in info.value.problems)
+    assert any(p.startswith("coupling.step_control:") and "no tube end is a piston" in p for p in info.value.problems)
 
 
 def test_fmus_refusing_variable_steps_are_refused():
     def side(label, flags):
-        fmu = SimpleNamespace(capabilities=flags, name=f"{label}_fmu", path=SimpleNamespace(name=f"{label}.fmu"),
-                              flag_name=lambda flag: flag)
+        fmu = SimpleNamespace(
+            capabilities=flags,
+            name=f"{label}_fmu",
+            path=SimpleNamespace(name=f"{label}.fmu"),
+            flag_name=lambda flag: flag,
+        )
         return SimpleNamespace(label=label, fmu=fmu)
+
     sides = [side("fluid", {"canHandleVariableCommunicationStepSize": True}), side("structure", {})]
     strategy = STRATEGIES["serial_staggered"]()
     _check_capabilities(strategy, sides)  # a fixed step: fine
-    with pytest.raises(CapabilityError, match=r"coupling.step_control needs canHandleVariableCommunicationStepSize=\"true\" but the "
-                                              r"structure FMU 'structure_fmu' \(structure.fmu\) declares it false"):
+    with pytest.raises(
+        CapabilityError,
+        match=r"coupling.step_control needs canHandleVariableCommunicationStepSize=\"true\" but the "
+        r"structure FMU 'structure_fmu' \(structure.fmu\) declares it false",
+    ):
         _check_capabilities(strategy, sides, step_control=True)
 
 
@@ -85,8 +97,16 @@ def test_achieved_error_follows_the_tolerance(standins, tmp_path, structure, rol
     tolerance, steps over their share rejected and redone where both FMUs can save their state."""
     achieved = []
     for tolerance in (1e-3, 1e-4):
-        summary, res = standin_run(standins, tmp_path, "coupling.predictor=none", "coupling.step=1e-5", GAS, KNOWN,
-                                   control(tolerance, absolute=tolerance * 1e-2), structure=structure)
+        summary, res = standin_run(
+            standins,
+            tmp_path,
+            "coupling.predictor=none",
+            "coupling.step=1e-5",
+            GAS,
+            KNOWN,
+            control(tolerance, absolute=tolerance * 1e-2),
+            structure=structure,
+        )
         scale = np.max(np.abs(res["interface/displacement"]))
         achieved.append(max_error(res) / (tolerance * scale + tolerance * 1e-2))
         assert res["interface/time"][-1] == END and summary.complete
@@ -101,15 +121,25 @@ def test_achieved_error_follows_the_tolerance(standins, tmp_path, structure, rol
             assert "rejected and redone from the FMUs' saved state" in summary.text()
         else:
             assert report["rejected"] == 0 and report["over_tolerance"] > 0
-            assert "forward adaptation only, no rollback: the structure FMU 'exact_oscillator' declares " \
-                   "canGetAndSetFMUstate=\"false\"" in summary.text()
+            assert (
+                "forward adaptation only, no rollback: the structure FMU 'exact_oscillator' declares "
+                'canGetAndSetFMUstate="false"' in summary.text()
+            )
     assert all(1 / 3 <= a <= 1.0 for a in achieved), achieved
 
 
 @pytest.mark.parametrize("name", COUPLED)
 def test_every_strategy_runs_within_the_tolerance(standins, tmp_path, name):
-    summary, res = standin_run(standins, tmp_path, f"coupling.strategy={name}", "coupling.step=1e-5", GAS, KNOWN,
-                               *OPTIONS[name], control(1e-3, absolute=1e-5))
+    summary, res = standin_run(
+        standins,
+        tmp_path,
+        f"coupling.strategy={name}",
+        "coupling.step=1e-5",
+        GAS,
+        KNOWN,
+        *OPTIONS[name],
+        control(1e-3, absolute=1e-5),
+    )
     scale = np.max(np.abs(res["interface/displacement"]))
     assert max_error(res) <= 3 * (1e-3 * scale + 1e-5)
     assert summary.extras["step_control"]["steps"] == summary.steps_done
@@ -119,6 +149,8 @@ def test_every_strategy_runs_within_the_tolerance(standins, tmp_path, name):
 def test_without_an_estimate_the_plan_refuses_it(standins, tmp_path):
     with pytest.raises(ScenarioError) as info:
         standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3), name="never.h5")
-    assert any("coupling.step_control: needs the coupling error estimate" in p
-               and "structure.parameter_names.stiffness" in p for p in info.value.problems)
+    assert any(
+        "coupling.step_control: needs the coupling error estimate" in p and "structure.parameter_names.stiffness" in p
+        for p in info.value.problems
+    )
     assert not (tmp_path / "never.h5").exists()

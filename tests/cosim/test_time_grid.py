@@ -1,4 +1,5 @@
 """cosim.time_grid: ticks t_start + n H ending exactly on end_time, steps that land on every tick."""
+
 import math
 
 import pytest
@@ -7,8 +8,16 @@ from cosim.errors import CosimError
 from cosim.time_grid import TimeGrid, exact_step, reachable_steps
 
 
-@pytest.mark.parametrize("start, step, end", [(0.0, 1e-5, 0.03), (1e-3, 3e-5, 1e-3 + 0.0123), (-0.5, 0.1, 0.5),
-                                              (0.25, 1 / 3, 0.25 + 10 / 3), (7e-6, 1e-5, 7e-6 + 0.01)])
+@pytest.mark.parametrize(
+    "start, step, end",
+    [
+        (0.0, 1e-5, 0.03),
+        (1e-3, 3e-5, 1e-3 + 0.0123),
+        (-0.5, 0.1, 0.5),
+        (0.25, 1 / 3, 0.25 + 10 / 3),
+        (7e-6, 1e-5, 7e-6 + 0.01),
+    ],
+)
 def test_every_tick_is_reached_exactly_and_the_last_is_end_time(start, step, end):
     grid = TimeGrid(start, step, end)
     assert grid.n_steps == round((end - start) / step)
@@ -35,7 +44,9 @@ def test_exact_step_finds_the_float_that_lands_on_the_target():
 def test_an_end_time_no_step_reaches_is_refused():
     """From t = -1 no float step lands on 1e-20 (the sums near 0 are spaced by ulp(1))."""
     assert exact_step(-1.0, 1e-20) is None
-    with pytest.raises(CosimError, match=r"no floating-point step size takes an FMU from t = -1.0 exactly to t = 1e-20"):
+    with pytest.raises(
+        CosimError, match=r"no floating-point step size takes an FMU from t = -1.0 exactly to t = 1e-20"
+    ):
         reachable_steps([-1.0, 1e-20])
     # an interior point that cannot be reached moves by less than an ulp of the step
     (t0, h0), (t1, h1) = reachable_steps([-1.0, 1e-20, 1.0])

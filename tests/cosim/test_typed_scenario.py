@@ -1,7 +1,9 @@
 """The resolved scenario is a set of frozen values, and two sources of one quantity must agree."""
+
 import dataclasses
 
 import pytest
+from cosim_testing import SEED, seed
 
 import fluid
 from cosim.coupled import Transform
@@ -11,17 +13,17 @@ from cosim.scenario import parse_yaml, resolve_data
 from cosim.scenario.fluid_options import OPTIONS, SCENARIO_OPTIONS
 from cosim.stability import added_mass, initial_gas_energy
 
-from cosim_testing import SEED, seed
-
 FORCE, WALL, VELOCITY = (f"connections[{i}]" for i in range(3))
 
 
 def connections(force=(-0.01, 1000.0), wall=(1.0, 0.0), velocity=(1.0, 0.0)) -> str:
     """A ``--set`` of the seed's three connections (piston at the left end, A = 0.01, p_amb = 1e5)."""
     (ff, fo), (wf, wo), (vf, vo) = force, wall, velocity
-    return ("connections=[{from: fluid.wall_pressure, to: structure.force, factor: %r, offset: %r}, "
-            "{from: structure.displacement, to: fluid.wall_displacement, factor: %r, offset: %r}, "
-            "{from: structure.velocity, to: fluid.wall_velocity, factor: %r, offset: %r}]" % (ff, fo, wf, wo, vf, vo))
+    return (
+        "connections=[{from: fluid.wall_pressure, to: structure.force, factor: %r, offset: %r}, "
+        "{from: structure.displacement, to: fluid.wall_displacement, factor: %r, offset: %r}, "
+        "{from: structure.velocity, to: fluid.wall_velocity, factor: %r, offset: %r}]" % (ff, fo, wf, wo, vf, vo)
+    )
 
 
 def problems_of(*overrides):
@@ -34,10 +36,12 @@ def test_a_force_connection_contradicting_the_piston_area_is_refused_before_any_
     # A = 0.02 in the connection, 0.01 in piston.area: the guard would otherwise quote the wrong one
     assert problems_of(connections(force=(-0.02, 2000.0))) == [
         f"{FORCE}.factor: -0.02 contradicts piston.area = 0.01; allowed: -0.01 (-1 x piston.area: the gas at the "
-        "left end pushes the piston away from itself); give the area once, in piston.area"]
+        "left end pushes the piston away from itself); give the area once, in piston.area"
+    ]
     assert problems_of(connections(force=(-0.01, 500.0))) == [
         f"{FORCE}.offset: 500.0 contradicts piston.ambient_pressure = 100000.0; allowed: 1000.0 (-factor x "
-        "piston.ambient_pressure); give the ambient pressure once, in piston.ambient_pressure"]
+        "piston.ambient_pressure); give the ambient pressure once, in piston.ambient_pressure"
+    ]
 
 
 def test_a_structure_whose_axis_points_the_other_way_is_one_consistent_set_of_connections():
@@ -47,17 +51,21 @@ def test_a_structure_whose_axis_points_the_other_way_is_one_consistent_set_of_co
     assert flipped.interface.area == 0.01 and flipped.interface.ambient_force == -1000.0
     assert problems_of(connections(force=(-0.01, 1000.0), wall=(-1.0, 0.0), velocity=(-1.0, 0.0)))[0].startswith(
         f"{FORCE}.factor: -0.01 contradicts piston.area = 0.01; allowed: 0.01 (-1 x fluid.wall_displacement factor "
-        "-1.0 x piston.area")
+        "-1.0 x piston.area"
+    )
 
 
 def test_the_wall_velocity_follows_the_wall_displacement():
     assert problems_of(connections(velocity=(2.0, 0.0))) == [
         f"{VELOCITY}.factor: 2.0 contradicts the fluid.wall_displacement factor 1.0; allowed: 1.0 (the wall's "
-        "velocity is the rate of its displacement)"]
+        "velocity is the rate of its displacement)"
+    ]
     assert problems_of(connections(velocity=(1.0, 0.5))) == [
-        f"{VELOCITY}.offset: 0.5; allowed: 0.0 (the wall's velocity is the rate of its displacement)"]
+        f"{VELOCITY}.offset: 0.5; allowed: 0.0 (the wall's velocity is the rate of its displacement)"
+    ]
     assert problems_of(connections(wall=(0.0, 0.0), velocity=(0.0, 0.0)))[0].startswith(
-        f"{WALL}.factor: 0.0 leaves the gas's wall fixed; allowed: a non-zero factor")
+        f"{WALL}.factor: 0.0 leaves the gas's wall fixed; allowed: a non-zero factor"
+    )
 
 
 def test_a_displaced_start_keeps_its_offset():
@@ -102,8 +110,14 @@ def test_the_scenario_fluid_options_are_the_fluid_packages_declarations():
     declared = {param.name: param for param in fluid.config.OPTIONS}
     for name in SCENARIO_OPTIONS:
         param, node = declared[name], OPTIONS[name]
-        assert (node.kind, node.default, node.low, node.high, node.choices, node.doc) == \
-               (param.kind, param.default, param.low, param.high, param.choices, param.doc)
+        assert (node.kind, node.default, node.low, node.high, node.choices, node.doc) == (
+            param.kind,
+            param.default,
+            param.low,
+            param.high,
+            param.choices,
+            param.doc,
+        )
     for param in fluid.config.OPTIONS:  # every default is allowed by its own declaration
         assert param.check(param.default, "") == param.default
     assert problems_of("fluid.courant=1.5") == ["fluid.courant: 1.5 is out of range; allowed: a number > 0 and <= 1"]

@@ -11,6 +11,7 @@
 - The study file of ``docs/howto/study.md`` lists the runs it shows, and the variant it shows
   refused is refused with its message.
 """
+
 import re
 import shlex
 import subprocess
@@ -32,7 +33,7 @@ def example_and_output(name: str) -> tuple[str, str]:
     text = (HOWTO / name).read_text()
     code = blocks(text, "python")
     assert code, f"{name} has no python example"
-    after_code = text[text.rindex("```python"):]
+    after_code = text[text.rindex("```python") :]
     printed = blocks(after_code, "output")[0]
     return "\n".join(code), printed
 
@@ -50,6 +51,7 @@ def run_example(name: str, tmp_path: Path) -> str:
 def project_fmus():
     """The project's FMUs, built here once rather than by the example (which builds on first use)."""
     from fmus.build import ensure_fmu
+
     return [ensure_fmu(name) for name in ("fsi_fluid", "fsi_structure")]
 
 
@@ -96,7 +98,7 @@ def tutorial_folder(tmp_path, monkeypatch):
     of the seed already there."""
     text = TUTORIAL.read_text()
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
-    diff = blocks(text[text.index("diff scenarios/seed_piston.yaml my_piston.yaml"):], "output")[0]
+    diff = blocks(text[text.index("diff scenarios/seed_piston.yaml my_piston.yaml") :], "output")[0]
     mine = apply_diff((ROOT / "scenarios" / "seed_piston.yaml").read_text(), diff)
     (tmp_path / "my_piston.yaml").write_text(mine)
     (tmp_path / "no_effects.yaml").write_text(without_effects(mine))
@@ -109,6 +111,7 @@ def tutorial_folder(tmp_path, monkeypatch):
 
 def cli_output(args: str, capsys) -> str:
     from cosim.cli import main
+
     try:
         main(shlex.split(args))
     except SystemExit:  # argparse's usage errors
@@ -122,6 +125,7 @@ MISTAKES = COMMAND.findall(TUTORIAL.read_text().split("## 3. Mistakes")[1])
 
 def test_the_tutorials_scenario_is_the_seed_changed_as_its_diff_shows(tutorial_folder):
     from cosim.scenario import load_scenario
+
     mine = load_scenario(tutorial_folder / "my_piston.yaml")
     assert (mine.fluid.gamma, mine.fluid.n_particles, mine.coupling.strategy) == (1.6667, 300, "implicit")
 
@@ -131,8 +135,7 @@ def test_each_mistake_of_the_tutorial_gets_the_message_it_shows(args, printed, p
     assert cli_output(args, capsys) == printed
 
 
-def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_not_divide(tmp_path, monkeypatch,
-                                                                                          capsys):
+def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_not_divide(tmp_path, monkeypatch, capsys):
     text = (HOWTO / "study.md").read_text()
     (study,) = blocks(text, "yaml")
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
@@ -146,5 +149,8 @@ def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_no
     wrong = study.replace("values: [2.0e-4, 1.0e-4, 5.0e-5, 2.5e-5]", "values: [1.6e-4, 8.0e-5, 4.0e-5, 2.0e-5]")
     (tmp_path / "studies" / "my_first_study.yaml").write_text(wrong)
     refused = cli_output("study studies/my_first_study.yaml", capsys)
-    assert refused == next(printed for args, printed in COMMAND.findall(text)
-                           if args == "study studies/my_first_study.yaml" and "problems" in printed)
+    assert refused == next(
+        printed
+        for args, printed in COMMAND.findall(text)
+        if args == "study studies/my_first_study.yaml" and "problems" in printed
+    )

@@ -1,5 +1,6 @@
 """Every relative link in the README, CONTRIBUTING and the manual leads to a file that exists, and
 every document of the manual is reachable from its index."""
+
 import re
 from pathlib import Path
 
@@ -25,6 +26,7 @@ def test_every_relative_link_resolves(path):
 def test_every_document_of_the_manual_is_linked_from_the_index():
     index = ROOT / "docs" / "index.md"
     linked = {(index.parent / target).resolve() for target in _relative_links(index)}
-    unlinked = [p.relative_to(ROOT) for p in sorted((ROOT / "docs").rglob("*.md"))
-                if p != index and p.resolve() not in linked]
+    unlinked = [
+        p.relative_to(ROOT) for p in sorted((ROOT / "docs").rglob("*.md")) if p != index and p.resolve() not in linked
+    ]
     assert not unlinked, f"docs/index.md does not link {unlinked}"

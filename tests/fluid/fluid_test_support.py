@@ -1,4 +1,5 @@
 """Shared set-ups of the fluid tests."""
+
 from __future__ import annotations
 
 import numpy as np

@@ -1,5 +1,6 @@
 """The compiled kernels' two sources (fluid.compiled): the AOT module and numba's JIT agree bit for
 bit, the signature table matches what the solver passes, and an AOT process never imports numba."""
+
 import ast
 import importlib
 import json
@@ -38,8 +39,14 @@ print(json.dumps(out))
 
 
 def run_fresh(mode: str) -> dict:
-    done = subprocess.run([sys.executable, "-c", RUN], capture_output=True, text=True, check=True,
-                          env={**os.environ, compiled.MODE_ENV: mode}, cwd=ROOT)
+    done = subprocess.run(
+        [sys.executable, "-c", RUN],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, compiled.MODE_ENV: mode},
+        cwd=ROOT,
+    )
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
@@ -90,8 +97,14 @@ print(json.dumps({"source": compiled.SOURCE, "problems": problems}))
 
 
 def test_every_entry_point_is_declared_with_the_types_the_solver_passes():
-    done = subprocess.run([sys.executable, "-c", SIGNATURES, str(Path(__file__).parent)], capture_output=True,
-                          text=True, check=True, env={**os.environ, compiled.MODE_ENV: "jit"}, cwd=ROOT)
+    done = subprocess.run(
+        [sys.executable, "-c", SIGNATURES, str(Path(__file__).parent)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, compiled.MODE_ENV: "jit"},
+        cwd=ROOT,
+    )
     result = json.loads(done.stdout.strip().splitlines()[-1])
     assert result["source"] == "jit" and result["problems"] == []
 
@@ -102,8 +115,13 @@ def test_numba_signature_expands_the_compact_form():
 
 
 def test_an_unknown_kernel_mode_is_refused_naming_the_variable_and_the_choices():
-    done = subprocess.run([sys.executable, "-c", "import fluid"], capture_output=True, text=True,
-                          env={**os.environ, compiled.MODE_ENV: "fast"}, cwd=ROOT)
+    done = subprocess.run(
+        [sys.executable, "-c", "import fluid"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, compiled.MODE_ENV: "fast"},
+        cwd=ROOT,
+    )
     assert done.returncode != 0
     assert "FSI_FMI_KERNELS = 'fast': allowed are auto, jit, aot" in done.stderr
 
@@ -119,30 +137,40 @@ def test_the_moved_functions_are_still_found_under_their_old_modules():
     from fluid.integrators import rk_stage
     from fluid.kernels import kernel_w_dw
     from fluid.neighbours import build_pairs
-    assert all(isinstance(f, numba.core.registry.CPUDispatcher)
-               for f in (keep_stage, rk_stage, kernel_w_dw, build_pairs))
+
+    assert all(
+        isinstance(f, numba.core.registry.CPUDispatcher) for f in (keep_stage, rk_stage, kernel_w_dw, build_pairs)
+    )
     with pytest.raises(AttributeError, match="has no attribute 'no_such_kernel'"):
         fluid.neighbours.no_such_kernel  # noqa: B018
 
 
 #: the Python annotation of each compact type of compiled.ENTRY_POINTS (numba ignores the
 #: annotations; mypy reads them through numba's typed Dispatcher)
-ANNOTATIONS = {"F": "FloatArray", "F2": "FloatArray", "I": "IntArray", "I2": "IntArray",
-               "B": "BoolArray", "f": "float", "i": "int", "b": "bool", "v": "None"}
+ANNOTATIONS = {
+    "F": "FloatArray",
+    "F2": "FloatArray",
+    "I": "IntArray",
+    "I2": "IntArray",
+    "B": "BoolArray",
+    "f": "float",
+    "i": "int",
+    "b": "bool",
+    "v": "None",
+}
 
 
 def _compact_parts(compact: str) -> tuple[list[str], list[str]]:
     if compact.startswith("("):
         close = compact.index(")")
-        results, arguments = compact[1:close].split(","), compact[close + 2:-1]
+        results, arguments = compact[1:close].split(","), compact[close + 2 : -1]
     else:
         head, _, tail = compact.partition("(")
         results, arguments = [head], tail[:-1]
     return [r.strip() for r in results], [a.strip() for a in arguments.split(",") if a.strip()]
 
 
-@pytest.mark.parametrize("module, name", [(m, n) for m, names in compiled.ENTRY_POINTS.items()
-                                          for n in names])
+@pytest.mark.parametrize("module, name", [(m, n) for m, names in compiled.ENTRY_POINTS.items() for n in names])
 def test_every_entry_point_is_annotated_with_its_declared_signature(module, name):
     function = getattr(importlib.import_module(f"fluid.{module}"), name).py_func
     results, arguments = _compact_parts(compiled.ENTRY_POINTS[module][name])
@@ -155,8 +183,16 @@ def test_every_entry_point_is_annotated_with_its_declared_signature(module, name
 
 def test_the_type_checker_sees_every_entry_point_and_nothing_else():
     tree = ast.parse(Path(compiled.__file__).read_text())
-    guarded = [node for node in tree.body if isinstance(node, ast.If)
-               and isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING"]
-    seen = {(imp.module, alias.name) for block in guarded for imp in block.body
-            if isinstance(imp, ast.ImportFrom) for alias in imp.names}
+    guarded = [
+        node
+        for node in tree.body
+        if isinstance(node, ast.If) and isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING"
+    ]
+    seen = {
+        (imp.module, alias.name)
+        for block in guarded
+        for imp in block.body
+        if isinstance(imp, ast.ImportFrom)
+        for alias in imp.names
+    }
     assert seen == {(m, n) for m, names in compiled.ENTRY_POINTS.items() for n in names}

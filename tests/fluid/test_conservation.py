@@ -1,10 +1,10 @@
 """Conservation in a closed tube and a gas at rest that stays at rest."""
+
 import numpy as np
 import pytest
+from fluid_test_support import SOD_TIME, assert_physical, sod_config
 
 from fluid import FluidConfig, GasRegion, SPHSolver, WallPath
-
-from fluid_test_support import SOD_TIME, assert_physical, sod_config
 
 
 def test_closed_tube_conserves_mass_and_energy():
@@ -22,10 +22,17 @@ def test_closed_tube_conserves_mass_and_energy():
 
 @pytest.mark.parametrize("wall", ["fixed", "moving"])
 def test_uniform_gas_at_rest_stays_at_rest(wall):
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.2, 0.0, 1e5),), n_particles=200,
-                         left_wall=wall,
-                         effects={"artificial_viscosity": {}, "mirror_particles": {},
-                                  "variable_smoothing_length": {}, "wall_repulsion": {}})
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, 1.2, 0.0, 1e5),),
+        n_particles=200,
+        left_wall=wall,
+        effects={
+            "artificial_viscosity": {},
+            "mirror_particles": {},
+            "variable_smoothing_length": {},
+            "wall_repulsion": {},
+        },
+    )
     solver = SPHSolver(config)
     x0 = solver.fields()["x"]
     path = WallPath.at_rest(0.0, 2e-3, 0.0) if wall == "moving" else None

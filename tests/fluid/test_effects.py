@@ -1,10 +1,10 @@
 """Effects as components: parametrised over the registry; each term against what it must do."""
+
 import numpy as np
 import pytest
+from fluid_test_support import assert_physical, sod_config
 
 from fluid import EFFECTS, FluidConfig, GasRegion, SPHSolver
-
-from fluid_test_support import assert_physical, sod_config
 
 # physical_viscosity needs a viscosity that matters at this scale to be exercised
 PARAMS = {"physical_viscosity": {"mu": 1e-3}}
@@ -38,16 +38,18 @@ def test_physical_viscosity_matches_the_viscous_term_of_navier_stokes():
     # u = A sin(kx) in a uniform gas: (15)-(16) give du/dt = (4/3)(mu/rho) d2u/dx2.
     mu, rho, amplitude = 2e-3, 1.0, 1e-3
     k = 2 * np.pi
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, rho, 0.0, 1.0),), n_particles=400,
-                         effects={"physical_viscosity": {"mu": mu}, "mirror_particles": {}})
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, rho, 0.0, 1.0),),
+        n_particles=400,
+        effects={"physical_viscosity": {"mu": mu}, "mirror_particles": {}},
+    )
     solver = SPHSolver(config)
     ws = solver._ws
     n = ws.n_real
     ws.v[:n] = amplitude * np.sin(k * ws.x[:n])
     solver._particle_set()
     solver._rates()
-    pressure_only = SPHSolver(FluidConfig(regions=config.regions, n_particles=400,
-                                          effects={"mirror_particles": {}}))
+    pressure_only = SPHSolver(FluidConfig(regions=config.regions, n_particles=400, effects={"mirror_particles": {}}))
     pressure_only._ws.v[:n] = ws.v[:n]
     pressure_only._particle_set()
     pressure_only._rates()
@@ -58,13 +60,16 @@ def test_physical_viscosity_matches_the_viscous_term_of_navier_stokes():
     # heating (4/3) mu (du/dx)^2 / rho, as (22) gives for uniaxial flow
     heating = ws.dedt[:n] - pressure_only._ws.dedt[:n]
     dudx = amplitude * k * np.cos(k * ws.x[:n])
-    expected = (4.0 / 3.0) * mu * dudx ** 2 / rho
+    expected = (4.0 / 3.0) * mu * dudx**2 / rho
     assert np.max(np.abs(heating[inner] - expected[inner])) < 0.02 * np.max(expected)
 
 
 def test_wall_repulsion_is_equation_27_divided_by_r_squared():
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=100,
-                         effects={"wall_repulsion": {"strength_factor": 2.0}})
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),),
+        n_particles=100,
+        effects={"wall_repulsion": {"strength_factor": 2.0}},
+    )
     solver = SPHSolver(config)
     ws = solver._ws
     n = ws.n_real
@@ -78,6 +83,6 @@ def test_wall_repulsion_is_equation_27_divided_by_r_squared():
     pressure_only._particle_set()
     pressure_only._rates()
     r = 0.6 * r0
-    expected = strength * ((r0 / r) ** 12 - (r0 / r) ** 4) * r / r ** 2
+    expected = strength * ((r0 / r) ** 12 - (r0 / r) ** 4) * r / r**2
     assert ws.acc[0] - pressure_only._ws.acc[0] == pytest.approx(expected, rel=1e-10)
     assert ws.wall_force[0] == pytest.approx(ws.m[0] * expected, rel=1e-10)

@@ -1,12 +1,12 @@
 """The seed paper's Fig. 7: the fluid state at t = 0.743 ms, before the shock reaches the wall."""
+
 import numpy as np
 import pytest
+from fluid_test_support import assert_physical, fig7_config
 
 from fluid import SPHSolver
 from fluid.riemann import solve_riemann
 from fluid.verification import front_position, l1_error, plateau_value
-
-from fluid_test_support import assert_physical, fig7_config
 
 T_FIG7 = 0.743e-3
 EXACT = solve_riemann((1.0, 0.0, 1e5), (10.0, 0.0, 1e6), gamma=1.4)
@@ -53,8 +53,9 @@ def test_fig7_star_pressure_and_shock_position(fig7):
 # (measured, docs/measurements/fluid.md).  Each estimate is held to 5e-3 at the resolution where the gas it
 # reads is undisturbed.
 @pytest.mark.slow
-@pytest.mark.parametrize("estimate, n", [("mls", 500), ("mls_limited", 1000),
-                                         ("ghost_pressure", 1000), ("wall_force", 1000)])
+@pytest.mark.parametrize(
+    "estimate, n", [("mls", 500), ("mls_limited", 1000), ("ghost_pressure", 1000), ("wall_force", 1000)]
+)
 def test_fig7_wall_pressure_is_still_the_initial_one(estimate, n):
     solver = SPHSolver(fig7_config(n, wall_pressure=estimate))
     solver.advance(T_FIG7)

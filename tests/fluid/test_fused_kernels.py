@@ -1,14 +1,13 @@
 """Fused compiled passes equal the separate kernels they replace, up to round-off."""
+
 import numpy as np
 import pytest
+from fluid_test_support import fig7_config
 
 from fluid import KERNELS, SPHSolver, WallPath
-from fluid.energy import ENERGY_EQUATIONS
-from fluid.core_kernels import (equation_of_state, pressure_and_artificial_viscosity,
-                                pressure_force, self_kernel_unit)
+from fluid.core_kernels import equation_of_state, pressure_and_artificial_viscosity, pressure_force, self_kernel_unit
 from fluid.effect_kernels import artificial_viscosity
-
-from fluid_test_support import fig7_config
+from fluid.energy import ENERGY_EQUATIONS
 
 PAIR_RULES = {"arithmetic": 0, "eq25": 1, "harmonic": 2}
 
@@ -35,37 +34,108 @@ def test_pressure_with_viscosity_equals_the_two_kernels(rule, energy):
         force, power = np.zeros(2), np.zeros(2)
         ea, eb = np.full(p.count, np.nan), np.full(p.count, np.nan)  # set by the pressure term
         if fused:
-            pressure_and_artificial_viscosity(acc, dedt, signal, ws.m, ws.v, ws.rho, ws.c, ws.h,
-                                              ws.p_over_rho2, own_share, ws.n_real, p.i, p.j,
-                                              p.dx, p.gw, p.count, PAIR_RULES[rule], a, b,
-                                              phi_factor, ws.ghost_side, force, power, ea, eb)
+            pressure_and_artificial_viscosity(
+                acc,
+                dedt,
+                signal,
+                ws.m,
+                ws.v,
+                ws.rho,
+                ws.c,
+                ws.h,
+                ws.p_over_rho2,
+                own_share,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.dx,
+                p.gw,
+                p.count,
+                PAIR_RULES[rule],
+                a,
+                b,
+                phi_factor,
+                ws.ghost_side,
+                force,
+                power,
+                ea,
+                eb,
+            )
         else:
-            pressure_force(acc, dedt, ws.m, ws.v, ws.p_over_rho2, own_share, ws.n_real, p.i,
-                           p.j, p.gw, p.count, ws.ghost_side, force, power, ea, eb)
-            artificial_viscosity(acc, dedt, signal, ws.m, ws.v, ws.rho, ws.c, ws.h, ws.n_real,
-                                 p.i, p.j, p.dx, p.gw, p.count, PAIR_RULES[rule], a, b,
-                                 phi_factor, ws.ghost_side, force, power, ea, eb)
-        results.append((acc[:ws.n_real], dedt[:ws.n_real], signal[:ws.n_real], force, power,
-                        ea, eb))
+            pressure_force(
+                acc,
+                dedt,
+                ws.m,
+                ws.v,
+                ws.p_over_rho2,
+                own_share,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.gw,
+                p.count,
+                ws.ghost_side,
+                force,
+                power,
+                ea,
+                eb,
+            )
+            artificial_viscosity(
+                acc,
+                dedt,
+                signal,
+                ws.m,
+                ws.v,
+                ws.rho,
+                ws.c,
+                ws.h,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.dx,
+                p.gw,
+                p.count,
+                PAIR_RULES[rule],
+                a,
+                b,
+                phi_factor,
+                ws.ghost_side,
+                force,
+                power,
+                ea,
+                eb,
+            )
+        results.append((acc[: ws.n_real], dedt[: ws.n_real], signal[: ws.n_real], force, power, ea, eb))
         # the energy coefficients are the rates: de_i/dt = sum over i's pairs of ea (v_i - v_j)
         rates = np.zeros(ws.n_real)
-        vij = ws.v[p.i[:p.count]] - ws.v[p.j[:p.count]]
-        real = p.j[:p.count] < ws.n_real
-        np.add.at(rates, p.i[:p.count], ea * vij)
-        np.add.at(rates, p.j[:p.count][real], (eb * vij)[real])
-        assert np.allclose(rates, dedt[:ws.n_real], rtol=1e-12,
-                           atol=1e-12 * np.abs(dedt[:ws.n_real]).max())
+        vij = ws.v[p.i[: p.count]] - ws.v[p.j[: p.count]]
+        real = p.j[: p.count] < ws.n_real
+        np.add.at(rates, p.i[: p.count], ea * vij)
+        np.add.at(rates, p.j[: p.count][real], (eb * vij)[real])
+        assert np.allclose(rates, dedt[: ws.n_real], rtol=1e-12, atol=1e-12 * np.abs(dedt[: ws.n_real]).max())
     for fused, separate in zip(*results):
         assert np.allclose(fused, separate, rtol=1e-12, atol=1e-12 * np.abs(separate).max())
-    assert np.any(results[0][2] > ws.c[:ws.n_real])  # the viscosity raised some signal speeds
+    assert np.any(results[0][2] > ws.c[: ws.n_real])  # the viscosity raised some signal speeds
     assert results[0][3][0] != 0.0  # and the piston felt a force
 
 
 def test_solver_fuses_only_when_the_viscosity_is_the_first_rate_effect():
-    fused = piston_solver(effects={"artificial_viscosity": {}, "wall_repulsion": {},
-                                   "mirror_particles": {}, "variable_smoothing_length": {}})
-    separate = piston_solver(effects={"wall_repulsion": {}, "artificial_viscosity": {},
-                                      "mirror_particles": {}, "variable_smoothing_length": {}})
+    fused = piston_solver(
+        effects={
+            "artificial_viscosity": {},
+            "wall_repulsion": {},
+            "mirror_particles": {},
+            "variable_smoothing_length": {},
+        }
+    )
+    separate = piston_solver(
+        effects={
+            "wall_repulsion": {},
+            "artificial_viscosity": {},
+            "mirror_particles": {},
+            "variable_smoothing_length": {},
+        }
+    )
     assert "pressure+artificial_viscosity" in fused.diagnostics()["seconds"]
     assert "pressure" in separate.diagnostics()["seconds"]
     counts = fused.diagnostics()["evaluations"]
@@ -89,7 +159,7 @@ def test_equation_of_state_and_ghost_energies():
     assert np.array_equal(p, expected_p)
     assert np.allclose(c, np.sqrt(1.4 * np.maximum(expected_p, 0.0) / rho), rtol=1e-15)
     assert c[2] == 0.0 and np.array_equal(signal, c)
-    assert np.allclose(p_over_rho2, expected_p / rho ** 2, rtol=1e-15)
+    assert np.allclose(p_over_rho2, expected_p / rho**2, rtol=1e-15)
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))

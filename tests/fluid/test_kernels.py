@@ -13,8 +13,9 @@ def test_kernel_is_normalised(name, dim):
     kernel = KERNELS[name]
     h = 0.37
     surface = {1: 2.0, 2: 2.0 * math.pi, 3: 4.0 * math.pi}[dim]
-    integral, _ = quad(lambda r: surface * r ** (dim - 1) * kernel.evaluate(r, h, dim)[0],
-                       0.0, kernel.SUPPORT * h, limit=200)
+    integral, _ = quad(
+        lambda r: surface * r ** (dim - 1) * kernel.evaluate(r, h, dim)[0], 0.0, kernel.SUPPORT * h, limit=200
+    )
     # the Gaussian is truncated at 3h: its mass outside is erfc-like, ~1e-4 in 3D
     assert integral == pytest.approx(1.0, abs=1e-12 if name == "quartic" else 5e-4)
 
@@ -58,5 +59,6 @@ def test_kernel_rejects_bad_dimension():
 
 def test_the_vectorisable_exponential_is_libm_s_to_two_ulp():
     from fluid.kernel_functions import exp_negative
+
     for t in np.concatenate([np.linspace(0.0, 9.0, 4001), np.linspace(9.0, 43.0, 301)]):
         assert exp_negative(t) == pytest.approx(math.exp(-t), rel=5e-16, abs=0.0), t

@@ -22,8 +22,11 @@ def test_pairs_match_brute_force_with_varying_h_and_ghosts(rule):
     assert len(set(zip(i.tolist(), j.tolist()))) == n  # each pair once
     assert np.allclose(pairs.dx[:n], x[i] - x[j])
     r = np.abs(x[i] - x[j])
-    hij = {"arithmetic": 0.5 * (h[i] + h[j]), "eq25": h[i] * h[j] / (h[i] + h[j]),
-           "harmonic": 2 * h[i] * h[j] / (h[i] + h[j])}[rule]
+    hij = {
+        "arithmetic": 0.5 * (h[i] + h[j]),
+        "eq25": h[i] * h[j] / (h[i] + h[j]),
+        "harmonic": 2 * h[i] * h[j] / (h[i] + h[j]),
+    }[rule]
     w, dw = KERNELS["quartic"].evaluate(r, hij)
     # The pair list evaluates the unit kernel, W(r/h, 1)/h: equal up to round-off of the
     # kernel's terms, whose scale is W(0, h) (near the support edge W is a difference of O(1)

@@ -1,15 +1,14 @@
 """Threads (FluidConfig.threads > 1, fluid.parallel_kernels): the same results as the serial solver
 to round-off, every chunk wider than the longest neighbour span, bad thread counts refused."""
+
 import numba
 import numpy as np
 import pytest
+from fluid_test_support import fig7_config, sod_config
 
 from fluid import ConfigError, SPHSolver, WallPath
 
-from fluid_test_support import fig7_config, sod_config
-
-needs_two_threads = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2,
-                                       reason="numba has a single thread here")
+needs_two_threads = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="numba has a single thread here")
 
 
 #: how far a whole run with threads may be from the serial one, relative (measured: up to 1e-9)
@@ -46,7 +45,7 @@ def test_one_right_hand_side_with_threads_is_the_serial_one_to_round_off():
         solver._particle_set()
         solver._rates()
         ws = solver._ws
-        rates.append({k: getattr(ws, k)[:ws.n_real].copy() for k in ("rho", "acc", "dedt", "signal")})
+        rates.append({k: getattr(ws, k)[: ws.n_real].copy() for k in ("rho", "acc", "dedt", "signal")})
     assert solvers[1]._ws.pairs.chunk_ranks.size - 1 >= 5
     for name, serial in rates[0].items():
         scale = np.max(np.abs(serial))
@@ -64,15 +63,13 @@ def test_threads_give_the_serial_results_to_round_off(integrator):
 @needs_two_threads
 def test_threads_keep_the_conservative_step_exact_with_a_moving_wall():
     path = WallPath.hermite(0.0, 2e-4, 0.0, 4e-3, 0.0, 25.0)
-    serial, threaded = run_both(lambda **kw: fig7_config(1500, left_wall="moving", **kw), 2e-4,
-                                path)
+    serial, threaded = run_both(lambda **kw: fig7_config(1500, left_wall="moving", **kw), 2e-4, path)
     assert_equal_to_round_off(serial, threaded, RUN_RTOL)
     e0 = SPHSolver(fig7_config(1500, left_wall="moving")).diagnostics()["total_energy"]
     d = threaded.diagnostics()
     # the gas's energy change is the wall's work on it, to round-off (as without threads)
     assert abs(d["total_energy"] - e0 - d["wall_work_left"]) < 1e-12 * e0
-    assert d["wall_pressure_work_left"] == pytest.approx(
-        serial.diagnostics()["wall_pressure_work_left"], rel=RUN_RTOL)
+    assert d["wall_pressure_work_left"] == pytest.approx(serial.diagnostics()["wall_pressure_work_left"], rel=RUN_RTOL)
 
 
 @needs_two_threads

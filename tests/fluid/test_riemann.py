@@ -1,5 +1,6 @@
 """Tests of the exact Riemann solver ``fluid.riemann`` against Toro's published values and against
 conservation laws written out independently here (Rankine-Hugoniot, isentropic fans)."""
+
 import math
 
 import numpy as np
@@ -18,8 +19,13 @@ TORO_TESTS = {
 }
 TORO_TEST5_PRINTED = ("1691.64", "8.68975", "14.2823", "31.0426")
 # Toro's descriptions of the waves of tests 1-5 (left wave, right wave).
-TORO_WAVE_KINDS = {1: ("rarefaction", "shock"), 2: ("rarefaction", "rarefaction"),
-                   3: ("rarefaction", "shock"), 4: ("shock", "rarefaction"), 5: ("shock", "shock")}
+TORO_WAVE_KINDS = {
+    1: ("rarefaction", "shock"),
+    2: ("rarefaction", "rarefaction"),
+    3: ("rarefaction", "shock"),
+    4: ("shock", "rarefaction"),
+    5: ("shock", "shock"),
+}
 # GUIDE.md seed case: gas next to the piston (left) against the high-pressure gas (right).
 SEED_LEFT, SEED_RIGHT = (1.0, 0.0, 1e5), (10.0, 0.0, 1e6)
 
@@ -64,8 +70,10 @@ def flux(rho, u, p):
 
 
 def star_states(solution):
-    return ((solution.rho_star_left, solution.u_star, solution.p_star),
-            (solution.rho_star_right, solution.u_star, solution.p_star))
+    return (
+        (solution.rho_star_left, solution.u_star, solution.p_star),
+        (solution.rho_star_right, solution.u_star, solution.p_star),
+    )
 
 
 @pytest.mark.parametrize("number", sorted(TORO_TESTS))
@@ -96,8 +104,9 @@ def test_wave_kinds_are_toros(number):
 def test_rankine_hugoniot_holds_across_every_shock(name):
     solution = solve_riemann(*PROBLEMS[name], GAMMA)
     shocks = 0
-    for outer, star, wave in zip((solution.left, solution.right), star_states(solution),
-                                 (solution.left_wave, solution.right_wave)):
+    for outer, star, wave in zip(
+        (solution.left, solution.right), star_states(solution), (solution.left_wave, solution.right_wave)
+    ):
         if wave.kind != "shock":
             continue
         shocks += 1
@@ -113,21 +122,24 @@ def test_rankine_hugoniot_holds_across_every_shock(name):
 def test_rarefaction_fans_are_isentropic_simple_waves(name):
     solution = solve_riemann(*PROBLEMS[name], GAMMA)
     t = 1.0
-    for side, outer, wave in (("left", solution.left, solution.left_wave),
-                              ("right", solution.right, solution.right_wave)):
+    for side, outer, wave in (
+        ("left", solution.left, solution.left_wave),
+        ("right", solution.right, solution.right_wave),
+    ):
         if wave.kind != "rarefaction":
             continue
         s = np.linspace(wave.head_speed, wave.tail_speed, 201)[1:-1]
         rho, u, p, e = solution.sample(s * t, t)
-        np.testing.assert_allclose(p / rho ** GAMMA, outer.p / outer.rho ** GAMMA, rtol=1e-12)
+        np.testing.assert_allclose(p / rho**GAMMA, outer.p / outer.rho**GAMMA, rtol=1e-12)
         a = np.sqrt(GAMMA * p / rho)
         sign = 1.0 if side == "left" else -1.0  # the invariant carried through the fan
         invariant = outer.u + sign * 2.0 * outer.sound_speed(GAMMA) / (GAMMA - 1.0)
-        np.testing.assert_allclose(u + sign * 2.0 * a / (GAMMA - 1.0), invariant,
-                                   atol=1e-12 * (abs(invariant) + a.max()))
+        np.testing.assert_allclose(
+            u + sign * 2.0 * a / (GAMMA - 1.0), invariant, atol=1e-12 * (abs(invariant) + a.max())
+        )
         np.testing.assert_allclose(u - sign * a, s, atol=1e-12 * (np.abs(s).max() + a.max()))
         np.testing.assert_allclose(e, p / ((GAMMA - 1.0) * rho), rtol=1e-14)
-        star = (solution.rho_star_left if side == "left" else solution.rho_star_right)
+        star = solution.rho_star_left if side == "left" else solution.rho_star_right
         edges = solution.sample(np.array([wave.head_speed, wave.tail_speed]) * t, t)
         np.testing.assert_allclose(edges.rho, [outer.rho, star], rtol=1e-12)
         np.testing.assert_allclose(edges.p, [outer.p, solution.p_star], rtol=1e-12)
@@ -156,8 +168,7 @@ def test_star_state_is_consistent_from_both_sides_for_random_problems():
         solution = solve_riemann(left, right, GAMMA)
         assert not solution.vacuum and solution.p_star > 0 and solution.iterations <= 12
         velocities = []
-        for sign, outer, rho_star in ((-1.0, left, solution.rho_star_left),
-                                      (1.0, right, solution.rho_star_right)):
+        for sign, outer, rho_star in ((-1.0, left, solution.rho_star_left), (1.0, right, solution.rho_star_right)):
             if solution.p_star > outer.p:  # shock: mass flux from the Hugoniot, m^2 = [p] / [1/rho]
                 mass_flux = math.sqrt((solution.p_star - outer.p) / (1.0 / outer.rho - 1.0 / rho_star))
                 velocities.append(outer.u + sign * (solution.p_star - outer.p) / mass_flux)
@@ -246,11 +257,13 @@ def test_vacuum_generation_gives_the_vacuum_solution():
     inside = solution.sample(np.linspace(0.9, -0.9, 7) * solution.right_wave.tail_speed * t, t)
     assert np.all(inside.rho == 0.0) and np.all(inside.p == 0.0) and np.all(np.isnan(inside.u))
     fan = solution.sample(np.linspace(solution.left_wave.head_speed, solution.left_wave.tail_speed, 50)[1:-1] * t, t)
-    np.testing.assert_allclose(fan.p / fan.rho ** GAMMA, left.p / left.rho ** GAMMA, rtol=1e-10)
+    np.testing.assert_allclose(fan.p / fan.rho**GAMMA, left.p / left.rho**GAMMA, rtol=1e-10)
     # just below the positivity limit (4.40) the star pressure is small and positive
     critical = 2.0 * 2.0 * a / (GAMMA - 1.0)
-    pressures = [solve_riemann((1.0, -0.5 * du, 0.4), (1.0, 0.5 * du, 0.4), GAMMA).p_star
-                 for du in critical * np.array([0.9, 0.99, 0.999])]
+    pressures = [
+        solve_riemann((1.0, -0.5 * du, 0.4), (1.0, 0.5 * du, 0.4), GAMMA).p_star
+        for du in critical * np.array([0.9, 0.99, 0.999])
+    ]
     assert pressures[0] > pressures[1] > pressures[2] > 0.0 and pressures[2] < 1e-6 * 0.4
 
 
@@ -284,8 +297,10 @@ def test_reflected_shock_brings_the_gas_to_rest_at_the_wall(pressure_ratio, wall
     assert (reflected.speed < 0) == (wall_side == "right")  # it runs back, away from the wall
     # Rankine-Hugoniot in the wall frame: mass, momentum, energy fluxes through the reflected shock
     w_ahead, w_behind = post.u - reflected.speed, -reflected.speed
-    fluxes = [(s.rho * w, s.rho * w * w + s.p, GAMMA * s.p / ((GAMMA - 1) * s.rho) + 0.5 * w * w)
-              for s, w in ((post, w_ahead), (wall, w_behind))]
+    fluxes = [
+        (s.rho * w, s.rho * w * w + s.p, GAMMA * s.p / ((GAMMA - 1) * s.rho) + 0.5 * w * w)
+        for s, w in ((post, w_ahead), (wall, w_behind))
+    ]
     np.testing.assert_allclose(fluxes[1], fluxes[0], rtol=1e-12)
     # the shock-tube textbook relation for the reflected pressure ratio
     pi = post.p / pre.p
@@ -317,8 +332,9 @@ def test_piston_shock(gas_side, mach):
     shock = piston_shock(gas, velocity, GAMMA, gas_side=gas_side)
     assert shock.behind.u == velocity and (shock.speed > velocity) == (gas_side == "right")
     jump = flux(shock.behind.rho, velocity, shock.behind.p) - flux(gas.rho, gas.u, gas.p)
-    state_jump = shock.speed * (conserved(shock.behind.rho, velocity, shock.behind.p)
-                                - conserved(gas.rho, gas.u, gas.p))
+    state_jump = shock.speed * (
+        conserved(shock.behind.rho, velocity, shock.behind.p) - conserved(gas.rho, gas.u, gas.p)
+    )
     np.testing.assert_allclose(jump, state_jump, rtol=1e-10, atol=1e-13 * np.abs(state_jump).max())
     # the textbook piston relation V / a = 2 / (gamma + 1) (M_s - 1 / M_s), M_s the shock Mach number
     shock_mach = abs(shock.speed) / a
@@ -331,9 +347,20 @@ def test_piston_shock(gas_side, mach):
     assert solve_riemann(*pair, GAMMA).p_star == pytest.approx(shock.behind.p, rel=1e-12)
 
 
-@pytest.mark.parametrize("field, value", [("rho", 0.0), ("rho", -1.0), ("rho", math.nan), ("rho", math.inf),
-                                          ("p", 0.0), ("p", -2.5), ("p", math.nan), ("u", math.nan),
-                                          ("u", math.inf)])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("rho", 0.0),
+        ("rho", -1.0),
+        ("rho", math.nan),
+        ("rho", math.inf),
+        ("p", 0.0),
+        ("p", -2.5),
+        ("p", math.nan),
+        ("u", math.nan),
+        ("u", math.inf),
+    ],
+)
 def test_bad_state_is_rejected_naming_parameter_and_value(field, value):
     state = {"rho": 1.0, "u": 0.0, "p": 1.0, field: value}
     with pytest.raises(ValueError, match=rf"{field} = {value!r} is not allowed: .*finite"):

@@ -1,21 +1,21 @@
 """Hard cases for the solver alone: strong contacts, collapse, non-physical states, the energy
 forms and time step, wall pressures at shocks and withdrawals, the repulsion's time step."""
+
 import numpy as np
 import pytest
-
-from fluid import (ENERGY_EQUATIONS, WALL_PRESSURES, FluidConfig, GasRegion, SimulationError,
-                   SPHSolver, WallPath)
-from fluid.riemann import GasState, piston_shock, solve_riemann
-
 from fluid_test_support import assert_physical, fig7_config, sod_config
+
+from fluid import ENERGY_EQUATIONS, WALL_PRESSURES, FluidConfig, GasRegion, SimulationError, SPHSolver, WallPath
+from fluid.riemann import GasState, piston_shock, solve_riemann
 
 # Toro's test 3 type: the pressure ratio 1e4 of scenarios/hard/strong_shock.yaml
 COLD, HOT = (1.0, 0.0, 1e2), (1.0, 0.0, 1e6)
 
 
 def strong_contact(n=300, **overrides):
-    return SPHSolver(FluidConfig(regions=(GasRegion(0.0, 0.5, *COLD), GasRegion(0.5, 1.0, *HOT)),
-                                 n_particles=n, **overrides))
+    return SPHSolver(
+        FluidConfig(regions=(GasRegion(0.0, 0.5, *COLD), GasRegion(0.5, 1.0, *HOT)), n_particles=n, **overrides)
+    )
 
 
 def exact_reflected_pressure():
@@ -89,16 +89,19 @@ def test_a_non_physical_state_stops_with_a_named_particle_not_nans(field, value)
 
 
 def test_a_division_by_zero_in_a_kernel_is_a_simulation_error():
-    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=50,
-                                   density="continuity"))
+    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=50, density="continuity"))
     solver._ws.rho[5] = 0.0  # h = h0 rho0 / rho in (24)
     with pytest.raises(SimulationError, match="ZeroDivisionError .*particle 5 "):
         solver.advance(0.01)
 
 
 def test_min_step_fraction_and_energy_step_factor_are_validated():
-    for key, value in (("min_step_fraction", 1.0), ("min_step_fraction", -0.1),
-                       ("energy_step_factor", 0.0), ("energy_step_factor", 1.5)):
+    for key, value in (
+        ("min_step_fraction", 1.0),
+        ("min_step_fraction", -0.1),
+        ("energy_step_factor", 0.0),
+        ("energy_step_factor", 1.5),
+    ):
         with pytest.raises(ValueError, match=f"{key} = "):
             sod_config(50, **{key: value})
     with pytest.raises(ValueError, match="energy_equation = 'eq23': allowed are"):
@@ -123,8 +126,11 @@ def test_the_strong_reflection_load_is_the_exact_one_with_the_ghost_push():
 @pytest.mark.parametrize("estimate", sorted(WALL_PRESSURES))
 def test_wall_pressures_at_a_fast_withdrawal_are_never_negative_except_the_plain_fit(estimate):
     # a piston withdrawn at 2.67 c from gas at rest (scenarios/hard/near_vacuum.yaml)
-    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),),
-                                   n_particles=300, left_wall="moving", wall_pressure=estimate))
+    solver = SPHSolver(
+        FluidConfig(
+            regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=300, left_wall="moving", wall_pressure=estimate
+        )
+    )
     lowest, h = np.inf, 1e-5
     for n in range(40):
         t0, t1 = n * h, (n + 1) * h
@@ -141,10 +147,17 @@ def test_wall_pressures_at_a_fast_withdrawal_are_never_negative_except_the_plain
 def test_the_repulsion_does_not_restrict_the_step_of_particles_it_does_not_push():
     steps = {}
     for effects in ({}, {"wall_repulsion": {}}):
-        solver = SPHSolver(fig7_config(500, effects={"artificial_viscosity": {},
-                                                     "mirror_particles": {},
-                                                     "variable_smoothing_length": {},
-                                                     **effects}))
+        solver = SPHSolver(
+            fig7_config(
+                500,
+                effects={
+                    "artificial_viscosity": {},
+                    "mirror_particles": {},
+                    "variable_smoothing_length": {},
+                    **effects,
+                },
+            )
+        )
         solver.advance(2e-3)
         assert_physical(solver)
         steps[bool(effects)] = solver.steps
@@ -154,8 +167,7 @@ def test_the_repulsion_does_not_restrict_the_step_of_particles_it_does_not_push(
 
 
 def test_the_repulsion_signal_speed_follows_its_force():
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=100,
-                         effects={"wall_repulsion": {}})
+    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=100, effects={"wall_repulsion": {}})
     solver = SPHSolver(config)
     ws = solver._ws
     ws.x[0] = 0.6 * 0.005  # 0.6 r0 from the left wall
@@ -169,11 +181,17 @@ def test_the_repulsion_signal_speed_follows_its_force():
 
 
 def test_a_piston_driven_in_at_mach_two_with_repulsion_stays_physical_and_impermeable():
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=200,
-                         left_wall="moving", effects={"artificial_viscosity": {},
-                                                      "mirror_particles": {},
-                                                      "variable_smoothing_length": {},
-                                                      "wall_repulsion": {}})
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),),
+        n_particles=200,
+        left_wall="moving",
+        effects={
+            "artificial_viscosity": {},
+            "mirror_particles": {},
+            "variable_smoothing_length": {},
+            "wall_repulsion": {},
+        },
+    )
     solver = SPHSolver(config)
     speed = 2.0 * np.sqrt(1.4)
     for n in range(20):
@@ -202,12 +220,20 @@ def test_the_stage_record_keeps_earlier_stages_when_its_ghost_rows_grow():
     from fluid.conservative_step import StageRecord
 
     record = StageRecord(2, 3)
-    pairs = SimpleNamespace(i=np.zeros(1, dtype=np.int64), j=np.zeros(1, dtype=np.int64),
-                            ea=np.zeros(1), eb=np.zeros(1), count=0)
+    pairs = SimpleNamespace(
+        i=np.zeros(1, dtype=np.int64), j=np.zeros(1, dtype=np.int64), ea=np.zeros(1), eb=np.zeros(1), count=0
+    )
     for k, n_ghosts in ((0, 5), (1, 40)):
-        ws = SimpleNamespace(pairs=pairs, v=np.arange(3.0) + k, n_real=3, n_total=3 + n_ghosts,
-                             ghost_src=np.arange(n_ghosts) % 3, ghost_side=np.arange(n_ghosts) % 2,
-                             kernels=compiled, parallel=False)
+        ws = SimpleNamespace(
+            pairs=pairs,
+            v=np.arange(3.0) + k,
+            n_real=3,
+            n_total=3 + n_ghosts,
+            ghost_src=np.arange(n_ghosts) % 3,
+            ghost_side=np.arange(n_ghosts) % 2,
+            kernels=compiled,
+            parallel=False,
+        )
         record.keep(k, ws)
     assert record.ghost_src.shape[1] >= 40
     assert list(record.n_ghosts) == [5, 40]
@@ -232,8 +258,7 @@ def test_a_wall_accelerating_into_the_gas_within_one_step_cannot_overtake_a_part
     # from rest to 6 c within 1e-5 s, in one advance whose start sees the wall at rest (a trial
     # iterate of an implicit coupling with a very light piston): measured before the wall's
     # approach limit, particle 0 ended behind the wall after the first 5 us CFL step
-    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=200,
-                                   left_wall="moving"))
+    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e5),), n_particles=200, left_wall="moving"))
     speed = 6.0 * np.sqrt(1.4e5)
     path = WallPath.hermite(0.0, 1e-5, 0.0, 0.5 * speed * 1e-5, 0.0, speed)
     assert path.velocity_range() == pytest.approx((0.0, speed))
@@ -247,8 +272,9 @@ def test_a_wall_accelerating_into_the_gas_within_one_step_cannot_overtake_a_part
 def test_a_particle_beyond_a_wall_stops_the_run_naming_it():
     solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=50))
     solver._ws.x[0] = -1e-3
-    with pytest.raises(SimulationError, match="impermeability lost: a particle is at or beyond "
-                                              "the left wall .*particle 0 "):
+    with pytest.raises(
+        SimulationError, match="impermeability lost: a particle is at or beyond the left wall .*particle 0 "
+    ):
         solver.advance(0.01)
 
 

@@ -1,18 +1,26 @@
 """save_state / restore_state make the next advance bit-identical (rollback)."""
+
 import numpy as np
 import pytest
+from fluid_test_support import fig7_config
 
 from fluid import WALL_PRESSURES, FluidConfig, GasRegion, SPHSolver, WallPath
-
-from fluid_test_support import fig7_config
 
 
 @pytest.mark.parametrize("density", ["summation", "continuity"])
 def test_restore_repeats_an_advance_bit_for_bit(density):
-    config = fig7_config(300, left_wall="moving", density=density,
-                         effects={"artificial_viscosity": {}, "mirror_particles": {},
-                                  "variable_smoothing_length": {}, "wall_repulsion": {},
-                                  "physical_viscosity": {"mu": 1e-3}})
+    config = fig7_config(
+        300,
+        left_wall="moving",
+        density=density,
+        effects={
+            "artificial_viscosity": {},
+            "mirror_particles": {},
+            "variable_smoothing_length": {},
+            "wall_repulsion": {},
+            "physical_viscosity": {"mu": 1e-3},
+        },
+    )
     solver = SPHSolver(config)
     solver.advance(1e-4, left=WallPath.linear(0.0, 1e-4, 0.0, 1e-3, 0.0, 20.0))
     state = solver.save_state()

@@ -1,13 +1,13 @@
 """The reused neighbour search finds exactly the full search's pairs, in an order that does not
 depend on when it last searched."""
+
 import numpy as np
 import pytest
+from fluid_test_support import fig7_config, sod_config
 
 from fluid import SPHSolver, WallPath
 from fluid.neighbours import PairList, brute_force_pair_count
 from fluid.verlet_list import VerletPairList
-
-from fluid_test_support import fig7_config, sod_config
 
 PAIR_RULES = {"arithmetic": 0, "eq25": 1, "harmonic": 2}
 
@@ -34,13 +34,27 @@ class CheckedPairs(VerletPairList):
         return n
 
 
-@pytest.mark.parametrize("config, t_end, path", [
-    (sod_config(800), 0.15, None),
-    (fig7_config(800, left_wall="moving",
-                 effects={"artificial_viscosity": {}, "mirror_particles": {},
-                          "variable_smoothing_length": {}, "wall_repulsion": {}}),
-     3e-4, WallPath.linear(0.0, 3e-4, 0.0, 6e-3, 0.0, 20.0)),
-], ids=["sod", "fig7-piston"])
+@pytest.mark.parametrize(
+    "config, t_end, path",
+    [
+        (sod_config(800), 0.15, None),
+        (
+            fig7_config(
+                800,
+                left_wall="moving",
+                effects={
+                    "artificial_viscosity": {},
+                    "mirror_particles": {},
+                    "variable_smoothing_length": {},
+                    "wall_repulsion": {},
+                },
+            ),
+            3e-4,
+            WallPath.linear(0.0, 3e-4, 0.0, 6e-3, 0.0, 20.0),
+        ),
+    ],
+    ids=["sod", "fig7-piston"],
+)
 def test_every_stage_has_the_pairs_of_a_full_search_with_few_searches(config, t_end, path):
     solver = SPHSolver(config)
     pairs = solver._ws.pairs = CheckedPairs(solver._ws.n_real)
@@ -92,8 +106,9 @@ def test_random_particles_with_ghosts_before_and_after_moving(rule):
     n_real, n_ghost = 300, 40
     lattice = (np.arange(n_real) + 0.5 + rng.uniform(-0.3, 0.3, n_real)) / n_real
     # real indices in random order along x; ghosts left of, right of and among the particles
-    ghosts = np.concatenate([rng.uniform(-0.1, 0.0, n_ghost // 2), rng.uniform(1.0, 1.1, 10),
-                             rng.uniform(0.0, 1.0, 10)])
+    ghosts = np.concatenate(
+        [rng.uniform(-0.1, 0.0, n_ghost // 2), rng.uniform(1.0, 1.1, 10), rng.uniform(0.0, 1.0, 10)]
+    )
     x = np.concatenate([rng.permutation(lattice), rng.permutation(ghosts)])
     h = rng.uniform(0.002, 0.02, n_real + n_ghost)  # a factor 10 between neighbours
     args = (n_real + n_ghost, n_real, 0, 2.0, PAIR_RULES[rule])
@@ -101,8 +116,7 @@ def test_random_particles_with_ghosts_before_and_after_moving(rule):
     searches = []
     for step in range(30):
         n = verlet.build(x, h, *args)
-        assert n == full.build(x, h, *args) == brute_force_pair_count(x, h, *args[:2], 2.0,
-                                                                        PAIR_RULES[rule])
+        assert n == full.build(x, h, *args) == brute_force_pair_count(x, h, *args[:2], 2.0, PAIR_RULES[rule])
         assert np.array_equal(pair_table(verlet, n), pair_table(full, n))
         assert np.all(verlet.i[:n] < verlet.j[:n]) and np.all(verlet.i[:n] < n_real)
         searches.append(verlet.searches)

@@ -1,20 +1,19 @@
 """Moving and fixed walls against exact shock solutions; wall pressure; wall work."""
+
 import numpy as np
 import pytest
+from fluid_test_support import assert_physical
 
 from fluid import FluidConfig, GasRegion, SPHSolver, WallPath
 from fluid.riemann import GasState, piston_shock, reflected_shock
 from fluid.verification import front_position, plateau_value
-
-from fluid_test_support import assert_physical
 
 GAS = GasState(1.0, 0.0, 1.0)
 PISTON_SPEED = 0.5
 
 
 def piston_solver(n=400, t_end=0.4):
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),), n_particles=n,
-                         left_wall="moving")
+    config = FluidConfig(regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),), n_particles=n, left_wall="moving")
     solver = SPHSolver(config)
     path = WallPath.linear(0.0, t_end, 0.0, PISTON_SPEED * t_end, PISTON_SPEED, PISTON_SPEED)
     solver.advance(t_end, left=path)
@@ -56,9 +55,11 @@ def test_shock_reflects_from_a_fixed_wall_into_the_exact_state():
     incident = piston_shock(pre, PISTON_SPEED, gamma=1.4, gas_side="right")
     post = incident.behind
     x_shock, length = 0.5, 1.0
-    config = FluidConfig(regions=(GasRegion(0.0, x_shock, post.rho, post.u, post.p),
-                                  GasRegion(x_shock, length, pre.rho, pre.u, pre.p)),
-                         n_particles=600, left_wall="moving")
+    config = FluidConfig(
+        regions=(GasRegion(0.0, x_shock, post.rho, post.u, post.p), GasRegion(x_shock, length, pre.rho, pre.u, pre.p)),
+        n_particles=600,
+        left_wall="moving",
+    )
     solver = SPHSolver(config)
     t_hit = (length - x_shock) / incident.speed
     t_end = t_hit + 0.3
@@ -68,24 +69,27 @@ def test_shock_reflects_from_a_fixed_wall_into_the_exact_state():
     reflected = reflected_shock(pre, post, gamma=1.4)
     f = solver.fields()
     x_reflected = length + reflected.speed * (t_end - t_hit)
-    front = front_position(f["x"], f["rho"], 0.5 * (post.rho + reflected.behind.rho),
-                           "right_to_left")
+    front = front_position(f["x"], f["rho"], 0.5 * (post.rho + reflected.behind.rho), "right_to_left")
     assert front == pytest.approx(x_reflected, abs=0.02)
     near_wall = (front + 0.04, length - 0.04)
     assert plateau_value(f["x"], f["p"], *near_wall) == pytest.approx(reflected.behind.p, rel=0.02)
-    assert plateau_value(f["x"], f["rho"], *near_wall) == pytest.approx(reflected.behind.rho,
-                                                                        rel=0.03)
+    assert plateau_value(f["x"], f["rho"], *near_wall) == pytest.approx(reflected.behind.rho, rel=0.03)
     assert abs(plateau_value(f["x"], f["u"], *near_wall)) < 0.02 * PISTON_SPEED
     assert solver.wall_pressure("right") == pytest.approx(reflected.behind.p, rel=0.03)
 
 
 def linear_pressure_solver(estimate, slope):
     """100 equally spaced particles on [0, 1] with p set to 2 + slope x."""
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=100,
-                         density="continuity", spacing="equal_spacing", wall_pressure=estimate)
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),),
+        n_particles=100,
+        density="continuity",
+        spacing="equal_spacing",
+        wall_pressure=estimate,
+    )
     solver = SPHSolver(config)
     ws = solver._ws
-    ws.p[:ws.n_real] = 2.0 + slope * ws.x[:ws.n_real]
+    ws.p[: ws.n_real] = 2.0 + slope * ws.x[: ws.n_real]
     return solver
 
 
@@ -106,8 +110,8 @@ def test_limited_fit_stays_within_the_fitted_pressures():
     for name, expected in (("mls", None), ("mls_limited", 1.0)):
         solver = linear_pressure_solver(name, 0.0)
         ws = solver._ws
-        x = ws.x[:ws.n_real]
-        ws.p[:ws.n_real] = 1.0 + 1e4 * np.maximum(0.98 - x, 0.0)
+        x = ws.x[: ws.n_real]
+        ws.p[: ws.n_real] = 1.0 + 1e4 * np.maximum(0.98 - x, 0.0)
         if expected is None:
             assert solver.wall_pressure("right") < 0.0
         else:
@@ -116,8 +120,12 @@ def test_limited_fit_stays_within_the_fitted_pressures():
 
 def test_wall_force_estimate_is_the_push_the_gas_feels_and_does_the_wall_work():
     t_end = 0.4
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),), n_particles=400,
-                         left_wall="moving", wall_pressure="wall_force")
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),),
+        n_particles=400,
+        left_wall="moving",
+        wall_pressure="wall_force",
+    )
     solver = SPHSolver(config)
     # a gas at rest: the mirror ghosts push with p up to the lattice bias of the kernel sums
     assert solver.wall_pressure("left") == pytest.approx(GAS.p, rel=2e-3)
@@ -145,21 +153,23 @@ def test_wall_path_ends_and_velocity(kind):
 
 
 def test_moving_wall_needs_a_path_covering_the_interval():
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=50,
-                         left_wall="moving")
+    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=50, left_wall="moving")
     solver = SPHSolver(config)
     with pytest.raises(ValueError, match="left = None"):
         solver.advance(0.1)
     with pytest.raises(ValueError, match="covering"):
         solver.advance(0.1, left=WallPath.at_rest(0.0, 0.05, 0.0))
     with pytest.raises(ValueError, match="right = .*fixed"):
-        solver.advance(0.1, left=WallPath.at_rest(0.0, 0.1, 0.0),
-                       right=WallPath.at_rest(0.0, 0.1, 1.0))
+        solver.advance(0.1, left=WallPath.at_rest(0.0, 0.1, 0.0), right=WallPath.at_rest(0.0, 0.1, 1.0))
 
 
 def test_ghost_pressure_is_the_normalised_pressure_push_of_the_mirror_pairs():
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),), n_particles=400,
-                         left_wall="moving", wall_pressure="ghost_pressure")
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),),
+        n_particles=400,
+        left_wall="moving",
+        wall_pressure="ghost_pressure",
+    )
     solver = SPHSolver(config)
     # normalised by the push of a unit pressure on this lattice: a gas at rest gives the
     # pressure of its particles (the summation density makes it 0.99993 p at the wall)
@@ -181,15 +191,18 @@ def test_ghost_pressure_is_the_normalised_pressure_push_of_the_mirror_pairs():
 
 
 def test_ghost_pressure_is_zero_across_a_vacuum_gap_and_never_negative():
-    config = FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=100,
-                         left_wall="moving", wall_pressure="ghost_pressure")
+    config = FluidConfig(
+        regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),),
+        n_particles=100,
+        left_wall="moving",
+        wall_pressure="ghost_pressure",
+    )
     solver = SPHSolver(config)
     # the wall withdraws at 10 c, twice the gas's escape speed 2 c/(gamma - 1): a gap opens
     path = WallPath.linear(0.0, 0.01, 0.0, -0.12, -12.0, -12.0)
     solver.advance(0.01, left=path)
     assert solver._ws.n_total > solver._ws.n_real  # ghosts exist, but beyond every support
     assert solver.wall_pressure("left") == 0.0
-    mls = SPHSolver(FluidConfig(regions=config.regions, n_particles=100, left_wall="moving",
-                                wall_pressure="mls"))
+    mls = SPHSolver(FluidConfig(regions=config.regions, n_particles=100, left_wall="moving", wall_pressure="mls"))
     mls.advance(0.01, left=path)
     assert mls.wall_pressure("left") != 0.0  # the fit reads the gas, whatever the gap

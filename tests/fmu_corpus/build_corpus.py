@@ -9,6 +9,7 @@ the C code is compiled with gcc against the FMI 2.0 headers fmpy ships (:mod:`fm
 
 ``build_corpus(out_dir) -> {name: path}``; ``python build_corpus.py OUT_DIR`` does the same.
 """
+
 from __future__ import annotations
 
 import sys
@@ -21,19 +22,48 @@ from fmus.archive import write_reproducible_zip
 from fmus.native import compile_shared_library
 
 HERE = Path(__file__).resolve().parent
-ROLES = ("force", "position", "velocity", "acceleration", "mass", "stiffness", "damping", "rest",
-         "kinetic", "potential", "dissipated")
+ROLES = (
+    "force",
+    "position",
+    "velocity",
+    "acceleration",
+    "mass",
+    "stiffness",
+    "damping",
+    "rest",
+    "kinetic",
+    "potential",
+    "dissipated",
+)
 #: the outputs an FMU may declare: its motion, and the energies oscillator.c always computes
 _MOTION = ("position", "velocity", "acceleration")
 _ENERGIES = ("kinetic", "potential", "dissipated")
 _NAMESPACE = uuid.UUID("0c6b8d3e-5a2f-4e51-9d7c-3f1a2b4c5d6e")
 
 #: OpenModelica's log categories (its FMUs declare these)
-OM_CATEGORIES = ("logEvents", "logSingularLinearSystems", "logNonlinearSystems", "logDynamicStateSelection",
-                 "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logStatusPending",
-                 "logAll", "logFmi2Call")
-_PROFILE_DEFAULTS = {"INTEGRATOR_EULER": 0, "SUBSTEPS": 10, "STRICT_TIME": 1, "STRICT_STOP": 0, "CALL_TRACE": 1,
-                     "CHATTY": 0, "STATE_LIE": 0, "INTERFACE_ME": 0}
+OM_CATEGORIES = (
+    "logEvents",
+    "logSingularLinearSystems",
+    "logNonlinearSystems",
+    "logDynamicStateSelection",
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logStatusPending",
+    "logAll",
+    "logFmi2Call",
+)
+_PROFILE_DEFAULTS = {
+    "INTEGRATOR_EULER": 0,
+    "SUBSTEPS": 10,
+    "STRICT_TIME": 1,
+    "STRICT_STOP": 0,
+    "CALL_TRACE": 1,
+    "CHATTY": 0,
+    "STATE_LIE": 0,
+    "INTERFACE_ME": 0,
+}
 
 
 @dataclass(frozen=True)
@@ -60,55 +90,160 @@ class CorpusFMU:
         return "{" + str(uuid.uuid5(_NAMESPACE, self.name)) + "}"
 
 
-_CS_FLAGS = {"canHandleVariableCommunicationStepSize": "true", "canGetAndSetFMUstate": "false",
-             "canInterpolateInputs": "false", "maxOutputDerivativeOrder": "0"}
+_CS_FLAGS = {
+    "canHandleVariableCommunicationStepSize": "true",
+    "canGetAndSetFMUstate": "false",
+    "canInterpolateInputs": "false",
+    "maxOutputDerivativeOrder": "0",
+}
 
-CORPUS = {fmu.name: fmu for fmu in (
-    CorpusFMU("om_oscillator", "OpenModelica-like: F, x1, v1, a1, m1, k1, c1, no units; one explicit Euler step per "
-              "doStep; doStep exactly at its time and never past stopTime; logs every call under logFmi2Call; "
-              "declares canGetAndSetFMUstate false yet answers fmi2GetFMUstate with OK",
-              {"force": "F", "position": "x1", "velocity": "v1", "acceleration": "a1", "mass": "m1",
-               "stiffness": "k1", "damping": "c1"},
-              profile={"INTEGRATOR_EULER": 1, "SUBSTEPS": 1, "STRICT_STOP": 1, "STATE_LIE": 1},
-              flags=_CS_FLAGS, default_experiment={"startTime": "0", "stopTime": "1", "tolerance": "1e-06",
-                                                   "stepSize": "0.002"}),
-    CorpusFMU("msl_mass", "Modelica Standard Library names with dots: force.f, mass1.s, mass1.v, mass1.a, mass1.m, "
-              "spring.c, damper.d, with units; explicit Euler on 10 equal steps per doStep",
-              {"force": "force.f", "position": "mass1.s", "velocity": "mass1.v", "acceleration": "mass1.a",
-               "mass": "mass1.m", "stiffness": "spring.c", "damping": "damper.d"},
-              profile={"INTEGRATOR_EULER": 1, "SUBSTEPS": 10}, units=True, flags=_CS_FLAGS),
-    CorpusFMU("flipped_piston", "its axis points the other way and its position is absolute: y = y_rest - q, force u "
-              "= -F, with y_rest = 0.25 m; RK4 on 10 equal steps per doStep",
-              {"force": "u", "position": "y", "velocity": "dy", "acceleration": "ddy", "mass": "mass",
-               "stiffness": "k", "damping": "d", "rest": "y_rest"},
-              starts={"mass": 0.5, "stiffness": 1.0e5, "damping": 0.01, "rest": 0.25}, units=True, flags=_CS_FLAGS),
-    CorpusFMU("chatty_oscillator", "logs a message of status OK after every doStep whatever its logging settings, "
-              "and every call under logFmi2Call; RK4 on 10 equal steps per doStep",
-              {"force": "F", "position": "x", "velocity": "v", "acceleration": "a", "mass": "m", "stiffness": "k",
-               "damping": "d"},
-              profile={"CHATTY": 1}, flags=_CS_FLAGS),
-    CorpusFMU("energy_oscillator", "reports its energies as outputs, Ekin, Epot and Ediss (the damper's, integrated "
-              "with the motion), as a Dymola export of a model with energy monitors does; F, x, v, a, m, k, d with "
-              "units; RK4 on 10 equal steps per doStep",
-              {"force": "F", "position": "x", "velocity": "v", "acceleration": "a", "mass": "m", "stiffness": "k",
-               "damping": "d", "kinetic": "Ekin", "potential": "Epot", "dissipated": "Ediss"},
-              units=True, flags=_CS_FLAGS),
-    CorpusFMU("win64_only", "binaries for win64 and darwin64 only (placeholder files: the master must refuse it "
-              "before loading anything)",
-              {"force": "F", "position": "x", "velocity": "v", "acceleration": "a", "mass": "m", "stiffness": "k",
-               "damping": "d"},
-              flags=_CS_FLAGS, platforms=("win64", "darwin64")),
-    CorpusFMU("me_oscillator", "Model Exchange only: the state derivatives, no doStep and no solver of its own",
-              {"force": "F", "position": "x", "velocity": "v", "acceleration": "a", "mass": "m", "stiffness": "k",
-               "damping": "d"},
-              profile={"INTERFACE_ME": 1}, flags={}),
-)}
+CORPUS = {
+    fmu.name: fmu
+    for fmu in (
+        CorpusFMU(
+            "om_oscillator",
+            "OpenModelica-like: F, x1, v1, a1, m1, k1, c1, no units; one explicit Euler step per "
+            "doStep; doStep exactly at its time and never past stopTime; logs every call under logFmi2Call; "
+            "declares canGetAndSetFMUstate false yet answers fmi2GetFMUstate with OK",
+            {
+                "force": "F",
+                "position": "x1",
+                "velocity": "v1",
+                "acceleration": "a1",
+                "mass": "m1",
+                "stiffness": "k1",
+                "damping": "c1",
+            },
+            profile={"INTEGRATOR_EULER": 1, "SUBSTEPS": 1, "STRICT_STOP": 1, "STATE_LIE": 1},
+            flags=_CS_FLAGS,
+            default_experiment={"startTime": "0", "stopTime": "1", "tolerance": "1e-06", "stepSize": "0.002"},
+        ),
+        CorpusFMU(
+            "msl_mass",
+            "Modelica Standard Library names with dots: force.f, mass1.s, mass1.v, mass1.a, mass1.m, "
+            "spring.c, damper.d, with units; explicit Euler on 10 equal steps per doStep",
+            {
+                "force": "force.f",
+                "position": "mass1.s",
+                "velocity": "mass1.v",
+                "acceleration": "mass1.a",
+                "mass": "mass1.m",
+                "stiffness": "spring.c",
+                "damping": "damper.d",
+            },
+            profile={"INTEGRATOR_EULER": 1, "SUBSTEPS": 10},
+            units=True,
+            flags=_CS_FLAGS,
+        ),
+        CorpusFMU(
+            "flipped_piston",
+            "its axis points the other way and its position is absolute: y = y_rest - q, force u "
+            "= -F, with y_rest = 0.25 m; RK4 on 10 equal steps per doStep",
+            {
+                "force": "u",
+                "position": "y",
+                "velocity": "dy",
+                "acceleration": "ddy",
+                "mass": "mass",
+                "stiffness": "k",
+                "damping": "d",
+                "rest": "y_rest",
+            },
+            starts={"mass": 0.5, "stiffness": 1.0e5, "damping": 0.01, "rest": 0.25},
+            units=True,
+            flags=_CS_FLAGS,
+        ),
+        CorpusFMU(
+            "chatty_oscillator",
+            "logs a message of status OK after every doStep whatever its logging settings, "
+            "and every call under logFmi2Call; RK4 on 10 equal steps per doStep",
+            {
+                "force": "F",
+                "position": "x",
+                "velocity": "v",
+                "acceleration": "a",
+                "mass": "m",
+                "stiffness": "k",
+                "damping": "d",
+            },
+            profile={"CHATTY": 1},
+            flags=_CS_FLAGS,
+        ),
+        CorpusFMU(
+            "energy_oscillator",
+            "reports its energies as outputs, Ekin, Epot and Ediss (the damper's, integrated "
+            "with the motion), as a Dymola export of a model with energy monitors does; F, x, v, a, m, k, d with "
+            "units; RK4 on 10 equal steps per doStep",
+            {
+                "force": "F",
+                "position": "x",
+                "velocity": "v",
+                "acceleration": "a",
+                "mass": "m",
+                "stiffness": "k",
+                "damping": "d",
+                "kinetic": "Ekin",
+                "potential": "Epot",
+                "dissipated": "Ediss",
+            },
+            units=True,
+            flags=_CS_FLAGS,
+        ),
+        CorpusFMU(
+            "win64_only",
+            "binaries for win64 and darwin64 only (placeholder files: the master must refuse it "
+            "before loading anything)",
+            {
+                "force": "F",
+                "position": "x",
+                "velocity": "v",
+                "acceleration": "a",
+                "mass": "m",
+                "stiffness": "k",
+                "damping": "d",
+            },
+            flags=_CS_FLAGS,
+            platforms=("win64", "darwin64"),
+        ),
+        CorpusFMU(
+            "me_oscillator",
+            "Model Exchange only: the state derivatives, no doStep and no solver of its own",
+            {
+                "force": "F",
+                "position": "x",
+                "velocity": "v",
+                "acceleration": "a",
+                "mass": "m",
+                "stiffness": "k",
+                "damping": "d",
+            },
+            profile={"INTERFACE_ME": 1},
+            flags={},
+        ),
+    )
+}
 
-_UNITS = {"force": "N", "position": "m", "velocity": "m/s", "acceleration": "m/s2", "mass": "kg", "stiffness": "N/m",
-          "damping": "N.s/m", "rest": "m", **{role: "J" for role in _ENERGIES}}
-_BASE_UNITS = {"N": {"kg": "1", "m": "1", "s": "-2"}, "m": {"m": "1"}, "m/s": {"m": "1", "s": "-1"},
-               "m/s2": {"m": "1", "s": "-2"}, "kg": {"kg": "1"}, "N/m": {"kg": "1", "s": "-2"},
-               "N.s/m": {"kg": "1", "s": "-1"}, "J": {"kg": "1", "m": "2", "s": "-2"}}
+_UNITS = {
+    "force": "N",
+    "position": "m",
+    "velocity": "m/s",
+    "acceleration": "m/s2",
+    "mass": "kg",
+    "stiffness": "N/m",
+    "damping": "N.s/m",
+    "rest": "m",
+    **{role: "J" for role in _ENERGIES},
+}
+_BASE_UNITS = {
+    "N": {"kg": "1", "m": "1", "s": "-2"},
+    "m": {"m": "1"},
+    "m/s": {"m": "1", "s": "-1"},
+    "m/s2": {"m": "1", "s": "-2"},
+    "kg": {"kg": "1"},
+    "N/m": {"kg": "1", "s": "-2"},
+    "N.s/m": {"kg": "1", "s": "-1"},
+    "J": {"kg": "1", "m": "2", "s": "-2"},
+}
 
 
 def profile_header(fmu: CorpusFMU) -> bytes:
@@ -116,18 +251,32 @@ def profile_header(fmu: CorpusFMU) -> bytes:
     profile = {**_PROFILE_DEFAULTS, **fmu.profile}
     names = ", ".join(f'"{fmu.names.get(role, role)}"' for role in ROLES)
     starts = ", ".join(repr(float(fmu.starts.get(role, 0.0))) for role in ROLES)
-    lines = [f'#define MODEL_GUID "{fmu.guid}"', *(f"#define {k} {v}" for k, v in profile.items()),
-             f"static const char *NAMES[] = {{{names}}};", f"static const double STARTS[] = {{{starts}}};", ""]
+    lines = [
+        f'#define MODEL_GUID "{fmu.guid}"',
+        *(f"#define {k} {v}" for k, v in profile.items()),
+        f"static const char *NAMES[] = {{{names}}};",
+        f"static const double STARTS[] = {{{starts}}};",
+        "",
+    ]
     return "\n".join(lines).encode()
 
 
 def model_description(fmu: CorpusFMU) -> bytes:
-    root = ET.Element("fmiModelDescription", {
-        "fmiVersion": "2.0", "modelName": fmu.name, "guid": fmu.guid, "description": fmu.behaves,
-        "generationTool": "fsi-fmi tests/fmu_corpus", "variableNamingConvention": "structured",
-        "numberOfEventIndicators": "0"})
-    ET.SubElement(root, "ModelExchange" if fmu.model_exchange else "CoSimulation",
-                  {"modelIdentifier": fmu.name, **fmu.flags})
+    root = ET.Element(
+        "fmiModelDescription",
+        {
+            "fmiVersion": "2.0",
+            "modelName": fmu.name,
+            "guid": fmu.guid,
+            "description": fmu.behaves,
+            "generationTool": "fsi-fmi tests/fmu_corpus",
+            "variableNamingConvention": "structured",
+            "numberOfEventIndicators": "0",
+        },
+    )
+    ET.SubElement(
+        root, "ModelExchange" if fmu.model_exchange else "CoSimulation", {"modelIdentifier": fmu.name, **fmu.flags}
+    )
     roles = [role for role in ROLES if role in fmu.names]
     if fmu.units:
         units = ET.SubElement(root, "UnitDefinitions")
@@ -162,10 +311,19 @@ def model_description(fmu: CorpusFMU) -> bytes:
     outputs = ET.SubElement(structure, "Outputs")
     outputs_declared = [role for role in _MOTION + _ENERGIES if role in index]
     for role in outputs_declared:
-        deps = ("" if role in _ENERGIES or not fmu.model_exchange else
-                {"position": "", "velocity": "", "acceleration": " ".join(
-                    str(index[r]) for r in ("force", "position", "velocity") + tuple(
-                        p for p in ("mass", "stiffness", "damping", "rest") if p in index))}[role])
+        deps = (
+            ""
+            if role in _ENERGIES or not fmu.model_exchange
+            else {
+                "position": "",
+                "velocity": "",
+                "acceleration": " ".join(
+                    str(index[r])
+                    for r in ("force", "position", "velocity")
+                    + tuple(p for p in ("mass", "stiffness", "damping", "rest") if p in index)
+                ),
+            }[role]
+        )
         ET.SubElement(outputs, "Unknown", {"index": str(index[role]), "dependencies": deps})
     if fmu.model_exchange:
         derivatives = ET.SubElement(structure, "Derivatives")
@@ -173,13 +331,22 @@ def model_description(fmu: CorpusFMU) -> bytes:
             ET.SubElement(derivatives, "Unknown", {"index": str(index[role])})
     initial = ET.SubElement(structure, "InitialUnknowns")
     parameters = [p for p in ("mass", "stiffness", "damping", "rest") if p in index]
-    depends = {"position": [p for p in ("rest",) if p in index], "velocity": [],
-               "acceleration": ["force", "position", "velocity"] + parameters if fmu.model_exchange else
-               ["force"] + parameters,
-               "kinetic": ["mass"], "potential": [p for p in ("stiffness", "rest") if p in index], "dissipated": []}
+    depends = {
+        "position": [p for p in ("rest",) if p in index],
+        "velocity": [],
+        "acceleration": ["force", "position", "velocity"] + parameters
+        if fmu.model_exchange
+        else ["force"] + parameters,
+        "kinetic": ["mass"],
+        "potential": [p for p in ("stiffness", "rest") if p in index],
+        "dissipated": [],
+    }
     for role in ("acceleration",) if fmu.model_exchange else outputs_declared:
-        ET.SubElement(initial, "Unknown", {"index": str(index[role]),
-                                           "dependencies": " ".join(str(index[r]) for r in depends[role])})
+        ET.SubElement(
+            initial,
+            "Unknown",
+            {"index": str(index[role]), "dependencies": " ".join(str(index[r]) for r in depends[role])},
+        )
     ET.indent(root, space="  ")
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8") + b"\n"
 

@@ -1,6 +1,6 @@
 """The corpus of foreign-behaving FMUs, built once per test session into a temporary folder."""
-import pytest
 
+import pytest
 from build_corpus import build_corpus
 
 
@@ -16,4 +16,5 @@ def project_fmus():
     from pathlib import Path
 
     from fmus.build import ensure_fmu
+
     return {name: Path(ensure_fmu(name)) for name in ("fsi_fluid", "fsi_structure", "c_structure")}

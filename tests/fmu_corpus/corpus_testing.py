@@ -1,4 +1,5 @@
 """The seed case with a corpus FMU swapped in, mapped as a user would map it (scenario overrides)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -15,29 +16,43 @@ SHORT = ("end_time=2.0e-3", "fluid.n_particles=200", "output.snapshot_times=[]")
 #: the three connections of an FMU whose axis points the other way, with its rest position 0.25 m,
 #: written by hand: its force is -F, the gas's wall moves by 0.25 - y (the defaults: factor -0.01,
 #: offset 1000); structure.orientation: against_x with structure.rest_position: 0.25 says the same
-FLIPPED_CONNECTIONS = ("connections=[{from: fluid.wall_pressure, to: structure.force, factor: 0.01, offset: -1000.0}, "
-                       "{from: structure.displacement, to: fluid.wall_displacement, factor: -1.0, offset: 0.25}, "
-                       "{from: structure.velocity, to: fluid.wall_velocity, factor: -1.0}]")
+FLIPPED_CONNECTIONS = (
+    "connections=[{from: fluid.wall_pressure, to: structure.force, factor: 0.01, offset: -1000.0}, "
+    "{from: structure.displacement, to: fluid.wall_displacement, factor: -1.0, offset: 0.25}, "
+    "{from: structure.velocity, to: fluid.wall_velocity, factor: -1.0}]"
+)
 
 #: how a user maps each runnable corpus FMU onto the master's roles
 MAPPINGS = {
-    "om_oscillator": ("structure.variables={force: F, displacement: x1, velocity: v1, acceleration: a1}",
-                      "structure.parameter_names={stiffness: k1, damping: c1, mass: m1}",
-                      "structure.parameters={m1: 0.5}"),
-    "msl_mass": ("structure.variables={force: force.f, displacement: mass1.s, velocity: mass1.v, "
-                 "acceleration: mass1.a}",
-                 "structure.parameter_names={stiffness: spring.c, damping: damper.d, mass: mass1.m}",
-                 "structure.parameters={}", 'structure.parameters."mass1.m"=0.5'),
-    "flipped_piston": ("structure.variables={force: u, displacement: y, velocity: dy, acceleration: ddy}",
-                       "structure.parameter_names={stiffness: k, damping: d, mass: mass}",
-                       "structure.parameters={mass: 0.5}",
-                       "structure.orientation=against_x", "structure.rest_position=0.25"),
-    "chatty_oscillator": ("structure.variables={force: F, displacement: x, velocity: v, acceleration: a}",
-                          "structure.parameter_names={stiffness: k, damping: d, mass: m}",
-                          "structure.parameters={m: 0.5}"),
-    "energy_oscillator": ("structure.variables={force: F, displacement: x, velocity: v, acceleration: a}",
-                          "structure.parameter_names={stiffness: k, damping: d}", "structure.parameters={m: 0.5}",
-                          "structure.energies={kinetic: Ekin, potential: Epot, dissipated: Ediss}"),
+    "om_oscillator": (
+        "structure.variables={force: F, displacement: x1, velocity: v1, acceleration: a1}",
+        "structure.parameter_names={stiffness: k1, damping: c1, mass: m1}",
+        "structure.parameters={m1: 0.5}",
+    ),
+    "msl_mass": (
+        "structure.variables={force: force.f, displacement: mass1.s, velocity: mass1.v, acceleration: mass1.a}",
+        "structure.parameter_names={stiffness: spring.c, damping: damper.d, mass: mass1.m}",
+        "structure.parameters={}",
+        'structure.parameters."mass1.m"=0.5',
+    ),
+    "flipped_piston": (
+        "structure.variables={force: u, displacement: y, velocity: dy, acceleration: ddy}",
+        "structure.parameter_names={stiffness: k, damping: d, mass: mass}",
+        "structure.parameters={mass: 0.5}",
+        "structure.orientation=against_x",
+        "structure.rest_position=0.25",
+    ),
+    "chatty_oscillator": (
+        "structure.variables={force: F, displacement: x, velocity: v, acceleration: a}",
+        "structure.parameter_names={stiffness: k, damping: d, mass: m}",
+        "structure.parameters={m: 0.5}",
+    ),
+    "energy_oscillator": (
+        "structure.variables={force: F, displacement: x, velocity: v, acceleration: a}",
+        "structure.parameter_names={stiffness: k, damping: d}",
+        "structure.parameters={m: 0.5}",
+        "structure.energies={kinetic: Ekin, potential: Epot, dissipated: Ediss}",
+    ),
 }
 #: the piston displacement q from each FMU's position output
 TO_PISTON = {"flipped_piston": lambda y: 0.25 - y}

@@ -1,12 +1,12 @@
 """cosim inspect on the corpus: what a user maps roles from, for FMUs the master runs and for those
 it refuses (which it describes too, saying why it cannot run them); every corpus FMU passes
 fmpy's validation."""
+
 import pytest
+from build_corpus import CORPUS
 from fmpy.validation import validate_fmu
 
 from cosim.cli import main
-
-from build_corpus import CORPUS
 
 
 def inspect(capsys, path) -> str:

@@ -6,19 +6,19 @@ two histories then differ by the two integrators' errors, plus what the gas make
 difference. Each integrator's own error is measured in the same run: its displacement against
 the exact response of the oscillator to the very force it was given (:func:`exact_response`).
 """
+
 import json
 
 import h5py
 import numpy as np
 import pytest
+from corpus_testing import FLIPPED_CONNECTIONS, MAPPINGS, SEED, SHORT, TO_PISTON, corpus_scenario, exact_response
 
 from cosim.errors import CapabilityError, CosimError, FMUCallError, ScenarioError
 from cosim.master import run
 from cosim.plan import build_plan
 from cosim.results import read_results
 from cosim.scenario import load_scenario
-
-from corpus_testing import FLIPPED_CONNECTIONS, MAPPINGS, SEED, SHORT, TO_PISTON, corpus_scenario, exact_response
 
 
 def _history(path):
@@ -33,9 +33,15 @@ def held_references(project_fmus, tmp_path_factory):
     folder = tmp_path_factory.mktemp("references")
     out = {}
     for label, scenario in (
-            ("builtin", load_scenario(SEED, list(SHORT) + ["structure.input_hold=constant"])),
-            ("exact", load_scenario(SEED.parent / "seed_piston_c_structure.yaml", list(SHORT) + [
-                "structure.input_hold=constant", "structure.parameters={m: 0.5, h_max: 1.0e-7}"]))):
+        ("builtin", load_scenario(SEED, list(SHORT) + ["structure.input_hold=constant"])),
+        (
+            "exact",
+            load_scenario(
+                SEED.parent / "seed_piston_c_structure.yaml",
+                list(SHORT) + ["structure.input_hold=constant", "structure.parameters={m: 0.5, h_max: 1.0e-7}"],
+            ),
+        ),
+    ):
         summary = run(scenario, folder / f"{label}.h5", progress=False)
         assert summary.complete, summary.reason
         t, q, force = _history(folder / f"{label}.h5")
@@ -69,8 +75,11 @@ def test_the_strict_fmu_runs_to_an_end_time_that_naive_stepping_overshoots(corpu
     OpenModelica-like FMU refuses; the master's last step ends exactly on end_time."""
     end, step = 2.99e-3, 1.0e-5
     assert 298 * step + step > end
-    summary = run(corpus_scenario(corpus["om_oscillator"], "om_oscillator", f"end_time={end}", "fluid.n_particles=100"),
-                  tmp_path / "strict.h5", progress=False)
+    summary = run(
+        corpus_scenario(corpus["om_oscillator"], "om_oscillator", f"end_time={end}", "fluid.n_particles=100"),
+        tmp_path / "strict.h5",
+        progress=False,
+    )
     assert summary.complete, summary.reason
     assert summary.fmu_calls["structure"]["fmi2DoStep"] == 299
 
@@ -78,10 +87,14 @@ def test_the_strict_fmu_runs_to_an_end_time_that_naive_stepping_overshoots(corpu
 def test_state_saving_is_judged_by_the_declared_flag_not_by_the_return_code(corpus, tmp_path):
     """om_oscillator answers fmi2GetFMUstate with OK (and then fails) but declares the flag false."""
     with pytest.raises(CapabilityError) as info:
-        run(corpus_scenario(corpus["om_oscillator"], "om_oscillator", "coupling.strategy=implicit"),
-            tmp_path / "never.h5", progress=False)
-    assert "strategy 'implicit' needs canGetAndSetFMUstate=\"true\" but the structure FMU 'om_oscillator'" \
-        in str(info.value)
+        run(
+            corpus_scenario(corpus["om_oscillator"], "om_oscillator", "coupling.strategy=implicit"),
+            tmp_path / "never.h5",
+            progress=False,
+        )
+    assert "strategy 'implicit' needs canGetAndSetFMUstate=\"true\" but the structure FMU 'om_oscillator'" in str(
+        info.value
+    )
     assert not (tmp_path / "never.h5").exists()
 
 
@@ -95,10 +108,14 @@ def test_an_axis_the_other_way_and_an_absolute_position_are_two_keys(corpus, tmp
     with pytest.raises(CosimError) as info:
         run(scenario, tmp_path / "default_connections.h5", progress=False)
     text = str(info.value)
-    assert "structure output y at the start (the FMU's initial displacement): 0.25 m would start the gas's wall " \
-           "0.25 m from its configured position" in text
-    assert "if 0.25 is where the FMU puts the piston at rest at its tube end (an FMU that outputs an absolute " \
-           "position), say so: structure.rest_position = 0.25" in text
+    assert (
+        "structure output y at the start (the FMU's initial displacement): 0.25 m would start the gas's wall "
+        "0.25 m from its configured position" in text
+    )
+    assert (
+        "if 0.25 is where the FMU puts the piston at rest at its tube end (an FMU that outputs an absolute "
+        "position), say so: structure.rest_position = 0.25" in text
+    )
     by_keys = corpus_scenario(corpus[name], name)
     by_hand = load_scenario(SEED, list(SHORT) + [f"structure.fmu={corpus[name]}", *mapping, FLIPPED_CONNECTIONS])
     assert by_keys.data == by_hand.data
@@ -108,18 +125,29 @@ def test_the_guard_bounds_the_displacement_from_the_rest_position(corpus, tmp_pa
     """An absolute position far outside the tube (y_rest = 5 m, the tube 1 m long) is no divergence:
     the guard's max_displacement and the summary's largest displacement count from the rest."""
     name = "flipped_piston"
-    summary = run(corpus_scenario(corpus[name], name, "structure.parameters={mass: 0.5, y_rest: 5.0}",
-                                  "structure.rest_position=5.0"), tmp_path / "far.h5", progress=False)
+    summary = run(
+        corpus_scenario(
+            corpus[name], name, "structure.parameters={mass: 0.5, y_rest: 5.0}", "structure.rest_position=5.0"
+        ),
+        tmp_path / "far.h5",
+        progress=False,
+    )
     assert summary.complete, summary.reason
     assert 1e-3 < summary.max_abs_displacement_m < 0.02
     assert np.min(read_results(tmp_path / "far.h5")["interface/displacement"]) > 4.98
 
 
-@pytest.mark.parametrize("name, expected", [
-    ("win64_only", r"win64_only.fmu: binaries for darwin64, win64 only; this machine needs "
-                   r"binaries/linux64/win64_only.so \(FMI 2.0, x86_64-linux\)"),
-    ("me_oscillator", r"me_oscillator.fmu: Model Exchange only: it declares no <CoSimulation> element"),
-])
+@pytest.mark.parametrize(
+    "name, expected",
+    [
+        (
+            "win64_only",
+            r"win64_only.fmu: binaries for darwin64, win64 only; this machine needs "
+            r"binaries/linux64/win64_only.so \(FMI 2.0, x86_64-linux\)",
+        ),
+        ("me_oscillator", r"me_oscillator.fmu: Model Exchange only: it declares no <CoSimulation> element"),
+    ],
+)
 def test_an_fmu_the_master_cannot_run_is_refused_before_the_run(corpus, tmp_path, name, expected):
     out = tmp_path / "never.h5"
     scenario = load_scenario(SEED, list(SHORT) + [f"structure.fmu={corpus[name]}", *MAPPINGS["chatty_oscillator"]])
@@ -141,8 +169,7 @@ def test_fmu_logging_is_off_by_default_and_an_error_names_the_fmus_words(corpus,
     assert summary.complete and "fmu_log" not in summary.extras
     assert not (tmp_path / "quiet.h5.fmu.log").exists()
     with pytest.raises(FMUCallError) as info:
-        run(corpus_scenario(corpus[name], name, "structure.parameters={m: -1.0}"), tmp_path / "bad.h5",
-            progress=False)
+        run(corpus_scenario(corpus[name], name, "structure.parameters={m: -1.0}"), tmp_path / "bad.h5", progress=False)
     text = str(info.value)
     assert text.startswith("FMU 'structure': fmi2ExitInitializationMode returned fmi2Error")
     assert "[fmi2Error] logStatusError: m must be > 0 (got -1)" in text
@@ -162,21 +189,30 @@ def test_fmu_log_on_writes_every_message_and_the_setup_fmpy_gives(corpus, tmp_pa
     summary = run(corpus_scenario(corpus[name], name, "output.fmu_log=all"), tmp_path / "log.h5", progress=False)
     log = (tmp_path / "log.h5.fmu.log").read_text().splitlines()
     assert summary.extras["fmu_log"] == {"file": str(tmp_path / "log.h5.fmu.log"), "lines": len(log)}
-    assert "structure [fmi2OK] logFmi2Call: fmi2SetupExperiment(toleranceDefined=1, tolerance=9.9999999999999995e-07, " \
-           "startTime=0, stopTimeDefined=1, stopTime=0.002)" in log
+    assert (
+        "structure [fmi2OK] logFmi2Call: fmi2SetupExperiment(toleranceDefined=1, tolerance=9.9999999999999995e-07, "
+        "startTime=0, stopTimeDefined=1, stopTime=0.002)" in log
+    )
     assert sum("fmi2DoStep(" in line for line in log) == 200
-    run(corpus_scenario(corpus[name], name, "output.fmu_log=[logFmi2Call]", "structure.tolerance=1e-8"),
-        tmp_path / "tol.h5", progress=False)
+    run(
+        corpus_scenario(corpus[name], name, "output.fmu_log=[logFmi2Call]", "structure.tolerance=1e-8"),
+        tmp_path / "tol.h5",
+        progress=False,
+    )
     assert any("toleranceDefined=1, tolerance=1e-08," in line for line in (tmp_path / "tol.h5.fmu.log").open())
-    run(corpus_scenario(corpus["msl_mass"], "msl_mass", "output.fmu_log=[logFmi2Call]"), tmp_path / "none.h5",
-        progress=False)
+    run(
+        corpus_scenario(corpus["msl_mass"], "msl_mass", "output.fmu_log=[logFmi2Call]"),
+        tmp_path / "none.h5",
+        progress=False,
+    )
     assert any("toleranceDefined=0," in line for line in (tmp_path / "none.h5.fmu.log").open())
 
 
 def test_an_unknown_log_category_is_refused_naming_the_declared_ones(corpus, tmp_path):
     with pytest.raises(ScenarioError) as info:
-        build_plan(corpus_scenario(corpus["om_oscillator"], "om_oscillator", "output.fmu_log=[logEverything]"),
-                   build=False)
+        build_plan(
+            corpus_scenario(corpus["om_oscillator"], "om_oscillator", "output.fmu_log=[logEverything]"), build=False
+        )
     (problem,) = info.value.problems
     assert problem.startswith("output.fmu_log: 'logEverything' is no log category of the FMUs; allowed: 'all' or")
     assert "the structure FMU 'om_oscillator': logEvents," in problem and "logFmi2Call" in problem
@@ -185,8 +221,11 @@ def test_an_unknown_log_category_is_refused_naming_the_declared_ones(corpus, tmp
 def test_a_results_file_records_the_calls_of_an_interpolating_fmu(project_fmus, tmp_path):
     """c_structure declares canInterpolateInputs: by default the master ramps its force."""
     out = tmp_path / "ramped.h5"
-    run(load_scenario(SEED.parent / "seed_piston_c_structure.yaml", list(SHORT) + ["structure.input_hold=linear"]),
-        out, progress=False)
+    run(
+        load_scenario(SEED.parent / "seed_piston_c_structure.yaml", list(SHORT) + ["structure.input_hold=linear"]),
+        out,
+        progress=False,
+    )
     with h5py.File(out) as f:
         calls = json.loads(f.attrs["fmu_calls"])["structure"]
     assert calls["fmi2SetRealInputDerivatives"] == calls["fmi2DoStep"] == 200
@@ -194,6 +233,7 @@ def test_a_results_file_records_the_calls_of_an_interpolating_fmu(project_fmus, 
 
 def test_cli_fmu_log_turns_logging_on_with_categories(corpus, tmp_path):
     from cosim.cli import main
+
     scenario = tmp_path / "om.yaml"
     overrides = [arg for o in corpus_scenario_overrides(corpus, "om_oscillator") for arg in ("--set", o)]
     scenario.write_text(SEED.read_text())

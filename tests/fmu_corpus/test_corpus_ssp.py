@@ -1,5 +1,6 @@
 """The seed scene with each runnable corpus FMU as the structure, exported as an SSP package and
 read back: the same scene, the structure FMU now the package's copy of the file."""
+
 from __future__ import annotations
 
 import pytest

@@ -7,6 +7,7 @@ refuses a step that does not start exactly at its time or ends past its stop tim
 driven through cosim.fmi and the master's coupled system; the fluid is a stand-in holding the same
 two rules in Python.
 """
+
 from decimal import Decimal
 
 import pytest
@@ -14,8 +15,8 @@ import pytest
 from cosim.coupled import CoupledSystem, Side, Transform
 from cosim.errors import FMUCallError
 from cosim.fmi import FMU
-from cosim.time_grid import TimeGrid
 from cosim.strategies.staggered import SerialStaggered, SubCycled
+from cosim.time_grid import TimeGrid
 
 STEPS = ("1e-5", "2e-5", "2.5e-5", "3e-5", "7e-6", "1.1e-4")
 STARTS = {"0": range(1, 101), "1e-3": range(1, 201, 3)}  #: start time -> the step multiples swept
@@ -52,7 +53,8 @@ def _naive_overshoots(start, step, end, n):
 def test_sweep_every_step_starts_on_the_fmus_clock_and_the_last_ends_at_the_stop_time(corpus):
     fmu = FMU(corpus["om_oscillator"])
     strategies = [SerialStaggered(predictor="second_order")] + [
-        SubCycled(predictor="first_order", fluid_substeps=f, structure_substeps=s) for f, s in ((2, 1), (1, 3), (4, 2))]
+        SubCycled(predictor="first_order", fluid_substeps=f, structure_substeps=s) for f, s in ((2, 1), (1, 3), (4, 2))
+    ]
     combos = list(_combinations())
     assert len(combos) >= 1000
     naive_failures = 0
@@ -67,9 +69,15 @@ def test_sweep_every_step_starts_on_the_fmus_clock_and_the_last_ends_at_the_stop
                 inst.set_values({"m1": 0.5, "k1": 1.0e5, "c1": 0.01})
                 inst.exit_initialization()
                 fluid = StrictFluid(start, end)
-                system = CoupledSystem(fluid, Side(inst, ["F"], ["x1", "v1", "a1"], []),
-                                       {"structure.force": Transform(-0.01, 1000.0)}, start, step, linear_hold=False,
-                                       t_end=end)
+                system = CoupledSystem(
+                    fluid,
+                    Side(inst, ["F"], ["x1", "v1", "a1"], []),
+                    {"structure.force": Transform(-0.01, 1000.0)},
+                    start,
+                    step,
+                    linear_hold=False,
+                    t_end=end,
+                )
                 system.initialise(1.0e5, 0.0, 0.0, 0.0, 0.0)
                 strategy.start(system)
                 for k in range(system.grid.n_steps):
@@ -102,7 +110,9 @@ def test_the_strict_fmu_refuses_a_step_past_its_stop_time_by_one_ulp(corpus):
         for n in range(2999):
             inst.do_step(grid.time(n), grid.step(n))
         assert grid.time(2999) + 1e-5 == 0.030000000000000002
-        with pytest.raises(FMUCallError, match=r"the step to 0.030000000000000002 ends after stopTime 0.02999999999999999"):
+        with pytest.raises(
+            FMUCallError, match=r"the step to 0.030000000000000002 ends after stopTime 0.02999999999999999"
+        ):
             inst.do_step(grid.time(2999), 1e-5)
     finally:
         inst.free()

@@ -1,4 +1,5 @@
 """Build the real FMUs once per test session, into a temporary folder."""
+
 from __future__ import annotations
 
 import fmpy
@@ -16,5 +17,7 @@ def built_fmus(tmp_path_factory):
 @pytest.fixture(scope="session")
 def unzipped(built_fmus, tmp_path_factory):
     """{name: folder} of each FMU extracted once."""
-    return {name: fmpy.extract(str(path), str(tmp_path_factory.mktemp(f"unzip_{name}")))
-            for name, path in built_fmus.items()}
+    return {
+        name: fmpy.extract(str(path), str(tmp_path_factory.mktemp(f"unzip_{name}")))
+        for name, path in built_fmus.items()
+    }

@@ -1,4 +1,5 @@
 """Driving built FMUs through fmpy's low-level API, with the FMU's log captured."""
+
 from __future__ import annotations
 
 import ctypes
@@ -6,8 +7,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import fmpy
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.logging import addLoggerProxy
 
 from fmus.specs import SPECS
@@ -87,8 +88,7 @@ _RECORD_CALLBACK = fmi2CallbackLoggerTYPE(_record)
 def open_slave(unzipped: Path, name: str, instance_name: str = "instance", logging_on: bool = False) -> LoggedSlave:
     """Instantiate the FMU extracted at ``unzipped`` with a logger that records its messages."""
     md = fmpy.read_model_description(str(unzipped))
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier=name,
-                    instanceName=instance_name)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped), modelIdentifier=name, instanceName=instance_name)
     slave = LoggedSlave(fmu, name)
     key = len(_RECORDERS) + 1
     _RECORDERS[key] = slave.messages

@@ -1,4 +1,5 @@
 """The build: valid model descriptions from the spec tables, reproducible bytes, ensure_fmu."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -58,8 +59,11 @@ def test_units_are_declared_with_si_base_units(built_fmus):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(bool(sanitizer()), reason="a sanitizer build embeds the compile folder's name in its "
-                    "instrumentation: only the release build is reproducible")
+@pytest.mark.skipif(
+    bool(sanitizer()),
+    reason="a sanitizer build embeds the compile folder's name in its "
+    "instrumentation: only the release build is reproducible",
+)
 def test_builds_are_byte_reproducible(built_fmus, tmp_path):
     again = build.build_all(tmp_path)
     for name, path in built_fmus.items():
@@ -69,8 +73,12 @@ def test_builds_are_byte_reproducible(built_fmus, tmp_path):
 def test_python_fmus_ship_the_shim_and_pythonfmu_binary(built_fmus):
     with zipfile.ZipFile(built_fmus["fsi_structure"]) as archive:
         names = set(archive.namelist())
-    assert {"binaries/linux64/fsi_structure.so", "resources/pythonfmu-export.so",
-            "resources/structure_fmu.py", "resources/slavemodule.txt"} <= names
+    assert {
+        "binaries/linux64/fsi_structure.so",
+        "resources/pythonfmu-export.so",
+        "resources/structure_fmu.py",
+        "resources/slavemodule.txt",
+    } <= names
     assert not any(n.startswith("binaries/win64") for n in names)
 
 
@@ -101,18 +109,29 @@ def test_ensure_fmu_replaces_a_damaged_file(tmp_path):
 
 def test_content_hash_covers_the_sources():
     labels = [label for label, _ in build._hash_inputs("fsi_structure")]
-    for needed in ("fmus/structure_fmu.py", "fmus/c_shim/pythonfmu_shim.c", "fmus/build.py", "fmus/specs.py",
-                   "pythonfmu.__version__", "fmpy/c-code/fmi2Functions.h", "compiler"):
+    for needed in (
+        "fmus/structure_fmu.py",
+        "fmus/c_shim/pythonfmu_shim.c",
+        "fmus/build.py",
+        "fmus/specs.py",
+        "pythonfmu.__version__",
+        "fmpy/c-code/fmi2Functions.h",
+        "compiler",
+    ):
         assert needed in labels
-    for name, layer, header in (("c_structure", "fmi2.c", "fmi2Functions.h"), ("c_structure3", "fmi3.c",
-                                                                                "fmi3Functions.h")):
+    for name, layer, header in (
+        ("c_structure", "fmi2.c", "fmi2Functions.h"),
+        ("c_structure3", "fmi3.c", "fmi3Functions.h"),
+    ):
         c_labels = [label for label, _ in build._hash_inputs(name)]
         assert {f"fmus/c_structure/{layer}", "fmus/c_structure/model.h", f"fmpy/c-code/{header}"} <= set(c_labels)
     assert len({build.content_hash(n) for n in build.FMU_NAMES}) == len(build.FMU_NAMES) == 5
 
 
 def test_unknown_fmu_name_is_rejected_with_the_allowed_names(tmp_path):
-    with pytest.raises(ValueError, match="'fsi_struct'.*fsi_structure, fsi_fluid, fsi_planar_fluid, c_structure, c_structure3"):
+    with pytest.raises(
+        ValueError, match="'fsi_struct'.*fsi_structure, fsi_fluid, fsi_planar_fluid, c_structure, c_structure3"
+    ):
         build.ensure_fmu("fsi_struct", tmp_path)
 
 

@@ -1,4 +1,5 @@
 """c_structure: the C FMU solves m s'' + d s' + k s + k3 s^3 = F to RK4 accuracy, with fmi2 semantics."""
+
 from __future__ import annotations
 
 import ctypes
@@ -7,7 +8,6 @@ import fmpy
 import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2FMUstate
-
 from fmu_test_support import FMI2_ERROR, call_status, open_slave
 
 M, D, K, F = 0.5, 0.01, 1.0e5, 100.0
@@ -56,8 +56,9 @@ def test_matches_the_exact_solution_with_fourth_order_convergence(unzipped):
 
 
 def test_runs_under_fmpy_simulate_fmu(built_fmus):
-    result = fmpy.simulate_fmu(str(built_fmus["c_structure"]), stop_time=0.01, output_interval=1e-3,
-                               start_values={"F": F})
+    result = fmpy.simulate_fmu(
+        str(built_fmus["c_structure"]), stop_time=0.01, output_interval=1e-3, start_values={"F": F}
+    )
     np.testing.assert_allclose(result["s"], exact_step_response(result["time"]), rtol=0, atol=1e-9 * F / K)
 
 
@@ -76,10 +77,17 @@ def test_state_saving_is_refused_as_declared(c_structure):
     assert fmpy.read_model_description(c_structure.fmu.unzipDirectory).coSimulation.canGetAndSetFMUstate is False
 
 
-@pytest.mark.parametrize("name,value,allowed", [
-    ("m", 0.0, "m > 0"), ("m", -2.0, "m > 0"), ("d", -1.0, "d >= 0"), ("k", float("nan"), "k >= 0"),
-    ("h_max", 0.0, "h_max > 0"), ("s0", float("inf"), "finite"),
-])
+@pytest.mark.parametrize(
+    "name,value,allowed",
+    [
+        ("m", 0.0, "m > 0"),
+        ("m", -2.0, "m > 0"),
+        ("d", -1.0, "d >= 0"),
+        ("k", float("nan"), "k >= 0"),
+        ("h_max", 0.0, "h_max > 0"),
+        ("s0", float("inf"), "finite"),
+    ],
+)
 def test_invalid_parameter_gives_fmi2error_naming_it(c_structure, name, value, allowed):
     c_structure.fmu.setupExperiment(startTime=0.0)
     c_structure.set(**{name: value})
@@ -124,8 +132,12 @@ def test_variable_step_sizes_give_the_same_solution_as_fixed_ones(unzipped):
 def test_guid_mismatch_refuses_to_instantiate(unzipped):
     from fmpy.fmi2 import FMU2Slave
 
-    fmu = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=unzipped["c_structure"],
-                    modelIdentifier="c_structure", instanceName="wrong")
+    fmu = FMU2Slave(
+        guid="{00000000-0000-0000-0000-000000000000}",
+        unzipDirectory=unzipped["c_structure"],
+        modelIdentifier="c_structure",
+        instanceName="wrong",
+    )
     with pytest.raises(Exception, match="Failed to instantiate"):
         fmu.instantiate()
     fmu.freeLibrary()

@@ -1,4 +1,5 @@
 """fsi_fluid: driven by fmpy with a prescribed wall motion it equals fluid/ driven directly."""
+
 from __future__ import annotations
 
 import json
@@ -9,17 +10,25 @@ import h5py
 import numpy as np
 import psutil
 import pytest
+from fmu_test_support import FMI2_ERROR, call_status, open_slave
 
 from fluid import FluidConfig, SPHSolver, WallPath
-from fmu_test_support import FMI2_ERROR, call_status, open_slave
-from fmus.specs import SEED_FLUID_CONFIG
 from fmus.native import sanitizer
+from fmus.specs import SEED_FLUID_CONFIG
 
 H = 1.0e-5
 N_PARTICLES = 120
 CONFIG = json.dumps(dict(json.loads(SEED_FLUID_CONFIG), n_particles=N_PARTICLES))
-OUTPUTS = ("wall_pressure", "total_energy", "mass", "momentum", "min_density", "min_pressure", "min_energy",
-           "wall_work")
+OUTPUTS = (
+    "wall_pressure",
+    "total_energy",
+    "mass",
+    "momentum",
+    "min_density",
+    "min_pressure",
+    "min_energy",
+    "wall_work",
+)
 PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 
 
@@ -38,7 +47,7 @@ def direct_run(n_steps, wall_motion="linear", snapshot_times=(), config=CONFIG, 
     q0, v0 = motion(0.0)
     rows = []
     for n in range(n_steps):
-        t0, t1 = n * H, n * H + H
+        t1 = n * H + H
         q1, v1 = motion(t1)
         path = PATHS[wall_motion](solver.t, t1, x_wall + q0, x_wall + q1, v0, v1) if moving else None
         for stop in [t for t in snapshot_times if solver.t < t < t1] + [t1]:
@@ -47,8 +56,18 @@ def direct_run(n_steps, wall_motion="linear", snapshot_times=(), config=CONFIG, 
                 snapshots[stop] = solver.fields()
         q0, v0 = q1, v1
         d = solver.diagnostics()
-        rows.append([solver.wall_pressure("left"), d["total_energy"], d["mass"], d["momentum"], d["min_rho"],
-                     d["min_p"], d["min_e"], d["wall_work_left"]])
+        rows.append(
+            [
+                solver.wall_pressure("left"),
+                d["total_energy"],
+                d["mass"],
+                d["momentum"],
+                d["min_rho"],
+                d["min_p"],
+                d["min_e"],
+                d["wall_work_left"],
+            ]
+        )
     return np.array(rows), snapshots
 
 
@@ -84,8 +103,9 @@ def test_fmu_equals_fluid_driven_directly(fluid, wall_motion):
 
 
 def test_runs_under_fmpy_simulate_fmu(built_fmus):
-    result = fmpy.simulate_fmu(str(built_fmus["fsi_fluid"]), stop_time=10 * H, output_interval=H,
-                               start_values={"config": CONFIG})
+    result = fmpy.simulate_fmu(
+        str(built_fmus["fsi_fluid"]), stop_time=10 * H, output_interval=H, start_values={"config": CONFIG}
+    )
     at_rest, _ = direct_run(10, motion=lambda t: (0.0, 0.0))
     np.testing.assert_array_equal(result["wall_pressure"][1:], at_rest[:, 0])
 

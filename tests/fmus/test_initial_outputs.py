@@ -5,6 +5,7 @@ libcosim does, to settle its connections before the first step. Each case sets p
 input in initialization mode, reads the outputs there, and expects what the FMU reports after
 fmi2ExitInitializationMode / fmi3ExitInitializationMode; a value set after a read is followed.
 """
+
 from __future__ import annotations
 
 import json
@@ -32,19 +33,36 @@ def _planar_config(p_left):
 #: FMU -> (parameters and inputs set first, outputs compared, a change made after a first read,
 #: the output that change must move)
 CASES = {
-    "fsi_fluid": ({"config": _fluid_config(1.0e5), "wall_displacement": 0.0},
-                  ("wall_pressure", "total_energy", "mass", "min_pressure"),
-                  {"config": _fluid_config(2.0e5)}, "wall_pressure"),
-    "fsi_planar_fluid": ({"config": _planar_config(1.0e5), "wall_displacement": 0.0},
-                         ("wall_pressure", "wall_force", "face_length", "total_energy", "mass"),
-                         {"config": _planar_config(2.0e5)}, "wall_pressure"),
-    "fsi_structure": ({"mass": 0.5, "stiffness": 1.0e5, "damping": 0.01, "x0": 1e-3, "v0": -0.2, "force": 70.0},
-                      ("displacement", "velocity", "acceleration", "kinetic_energy", "strain_energy"),
-                      {"force": -30.0}, "acceleration"),
-    "c_structure": ({"m": 0.5, "k": 1.0e5, "d": 0.01, "s0": 1e-3, "v0": -0.2, "F": 70.0},
-                    ("s", "v", "a"), {"F": -30.0}, "a"),
-    "c_structure3": ({"m": 0.5, "k": 1.0e5, "d": 0.01, "s0": 1e-3, "v0": -0.2, "F": 70.0},
-                     ("s", "v", "a"), {"F": -30.0}, "a"),
+    "fsi_fluid": (
+        {"config": _fluid_config(1.0e5), "wall_displacement": 0.0},
+        ("wall_pressure", "total_energy", "mass", "min_pressure"),
+        {"config": _fluid_config(2.0e5)},
+        "wall_pressure",
+    ),
+    "fsi_planar_fluid": (
+        {"config": _planar_config(1.0e5), "wall_displacement": 0.0},
+        ("wall_pressure", "wall_force", "face_length", "total_energy", "mass"),
+        {"config": _planar_config(2.0e5)},
+        "wall_pressure",
+    ),
+    "fsi_structure": (
+        {"mass": 0.5, "stiffness": 1.0e5, "damping": 0.01, "x0": 1e-3, "v0": -0.2, "force": 70.0},
+        ("displacement", "velocity", "acceleration", "kinetic_energy", "strain_energy"),
+        {"force": -30.0},
+        "acceleration",
+    ),
+    "c_structure": (
+        {"m": 0.5, "k": 1.0e5, "d": 0.01, "s0": 1e-3, "v0": -0.2, "F": 70.0},
+        ("s", "v", "a"),
+        {"F": -30.0},
+        "a",
+    ),
+    "c_structure3": (
+        {"m": 0.5, "k": 1.0e5, "d": 0.01, "s0": 1e-3, "v0": -0.2, "F": 70.0},
+        ("s", "v", "a"),
+        {"F": -30.0},
+        "a",
+    ),
 }
 
 

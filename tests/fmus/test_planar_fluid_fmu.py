@@ -1,5 +1,6 @@
 """fsi_planar_fluid: driven by fmpy with a prescribed piston motion it equals fluid.planar driven
 directly; its state restores bit for bit; a bad configuration is refused with its reason."""
+
 from __future__ import annotations
 
 import json
@@ -18,11 +19,15 @@ from fmus.specs import PLANAR_FLUID, SEED_PLANAR_CONFIG
 
 H = 1.0e-5
 #: the seed channel at 20 mm spacing, 0.32 m high (800 particles): a fast FMU
-CONFIG = json.dumps({**json.loads(SEED_PLANAR_CONFIG), "spacing": 0.02,
-                     "blocks": [dict(b, y_end=0.32) for b in json.loads(SEED_PLANAR_CONFIG)["blocks"]],
-                     "periodic": {"y": [0.0, 0.32]}})
-OUTPUTS = ("wall_pressure", "wall_force", "face_length", "total_energy", "mass", "momentum",
-           "min_density", "wall_work")
+CONFIG = json.dumps(
+    {
+        **json.loads(SEED_PLANAR_CONFIG),
+        "spacing": 0.02,
+        "blocks": [dict(b, y_end=0.32) for b in json.loads(SEED_PLANAR_CONFIG)["blocks"]],
+        "periodic": {"y": [0.0, 0.32]},
+    }
+)
+OUTPUTS = ("wall_pressure", "wall_force", "face_length", "total_energy", "mass", "momentum", "min_density", "wall_work")
 
 
 def wall(t):
@@ -33,8 +38,9 @@ def wall(t):
 
 @pytest.fixture(scope="module")
 def unzipped(tmp_path_factory):
-    path = build_python_fmu(Path(__file__).parents[2] / "fmus" / "planar_fluid_fmu.py",
-                            tmp_path_factory.mktemp("planar_fmu"), PLANAR_FLUID)
+    path = build_python_fmu(
+        Path(__file__).parents[2] / "fmus" / "planar_fluid_fmu.py", tmp_path_factory.mktemp("planar_fmu"), PLANAR_FLUID
+    )
     return fmpy.extract(str(path), str(tmp_path_factory.mktemp("planar_unzipped")))
 
 
@@ -86,8 +92,18 @@ def direct_run(n):
         q0, v0 = q1, v1
         d = solver.diagnostics()
         load = solver.wall_load("piston")
-        rows.append([load / length, load, length, d["total_energy"] / length, d["mass"] / length,
-                     d["momentum_x"] / length, d["min_rho"], d["wall_work_piston"] / length])
+        rows.append(
+            [
+                load / length,
+                load,
+                length,
+                d["total_energy"] / length,
+                d["mass"] / length,
+                d["momentum_x"] / length,
+                d["min_rho"],
+                d["wall_work_piston"] / length,
+            ]
+        )
     return np.array(rows)
 
 
@@ -118,5 +134,4 @@ def test_a_configuration_without_a_piston_is_refused(slave):
     slave.fmu.enterInitializationMode()
     with pytest.raises(Exception, match="fmi2ExitInitializationMode failed with status 3"):
         slave.fmu.exitInitializationMode()
-    assert any("config has 0 moving walls []: allowed is exactly one" in message
-               for message in slave.logged.errors())
+    assert any("config has 0 moving walls []: allowed is exactly one" in message for message in slave.logged.errors())

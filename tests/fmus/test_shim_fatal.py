@@ -7,6 +7,7 @@ ignores FMI 2.0's "no further call after fmi2Fatal": it steps on, reads, termina
 Without the shim this crashes every time (measured 3 of 3, exit -11); with it the process ends
 normally. Each case runs in a fresh process, three times.
 """
+
 from __future__ import annotations
 
 import subprocess
@@ -53,6 +54,7 @@ DRIVER = textwrap.dedent("""
 def raising_fmu(tmp_path_factory):
     """The acoustic gas stand-in (``raise_at``: do_step raises) behind the project's shim."""
     from pythonfmu.builder import FmuBuilder
+
     out = tmp_path_factory.mktemp("raising")
     built = Path(FmuBuilder.build_FMU(SOURCE, dest=out / "plain"))
     return write_reproducible_zip(out / "acoustic_gas.fmu", install_shim(read_zip(built), "acoustic_gas"))
@@ -61,8 +63,12 @@ def raising_fmu(tmp_path_factory):
 @pytest.mark.parametrize("attempt", range(3))
 def test_calls_after_pythonfmus_fatal_are_refused_and_freeing_is_safe(raising_fmu, tmp_path, attempt):
     (tmp_path / "driver.py").write_text(DRIVER)
-    proc = subprocess.run([sys.executable, "-X", "faulthandler", str(tmp_path / "driver.py"), str(raising_fmu)],
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-X", "faulthandler", str(tmp_path / "driver.py"), str(raising_fmu)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     # two good steps, the one that raises, then every call refused by the shim with fmi2Fatal
     assert "statuses ok ok 4 4 4 4" in proc.stdout, proc.stdout + proc.stderr[-2000:]

@@ -1,4 +1,5 @@
 """fsi_structure: the FMU reproduces structure/ exactly, restores bit for bit, refuses bad input."""
+
 from __future__ import annotations
 
 import ctypes
@@ -10,15 +11,25 @@ import numpy as np
 import psutil
 import pytest
 from fmpy.fmi2 import fmi2FMUstate
-
 from fmu_test_support import FMI2_DISCARD, FMI2_ERROR, call_status, open_slave
-from fmus.specs import SEED_FLUID_CONFIG, STRUCTURE
+
 from fmus.native import sanitizer
+from fmus.specs import SEED_FLUID_CONFIG, STRUCTURE
 from structure import CubicSpringModel, HHTStepper, kinetic_energy, piston_model, strain_energy
 
 H = 1.0e-4
-PISTON = dict(mass=0.5, damping=0.01, stiffness=1.0e5, stiffness_cubic=0.0, alpha=-0.05, x0=1e-3,
-              v0=-0.2, max_step=2.5e-5, newton_tol=1e-10, newton_max_iter=25)
+PISTON = dict(
+    mass=0.5,
+    damping=0.01,
+    stiffness=1.0e5,
+    stiffness_cubic=0.0,
+    alpha=-0.05,
+    x0=1e-3,
+    v0=-0.2,
+    max_step=2.5e-5,
+    newton_tol=1e-10,
+    newton_max_iter=25,
+)
 HARDENING = dict(PISTON, stiffness_cubic=4.0e10, x0=2e-3)
 OUTPUTS = ("displacement", "velocity", "acceleration", "kinetic_energy", "strain_energy", "damping_work")
 
@@ -33,20 +44,27 @@ def direct_outputs(params, interpolation, n_steps, force=force_at):
         model = piston_model(params["mass"], params["damping"], params["stiffness"])
     else:
         model = CubicSpringModel(params["mass"], params["damping"], params["stiffness"], params["stiffness_cubic"])
-    stepper = HHTStepper(model, alpha=params["alpha"], newton_tol=params["newton_tol"],
-                         newton_max_iter=params["newton_max_iter"])
+    stepper = HHTStepper(
+        model, alpha=params["alpha"], newton_tol=params["newton_tol"], newton_max_iter=params["newton_max_iter"]
+    )
     f_prev = force(0.0)
     state = stepper.initial_state(0.0, params["x0"], params["v0"], f_prev)
     rows = []
     for n in range(n_steps):
         t = n * H
         f_end = force(t + H)
-        state = stepper.advance(state, t + H, f_prev if interpolation == "linear" else f_end, f_end,
-                                params["max_step"])
+        state = stepper.advance(state, t + H, f_prev if interpolation == "linear" else f_end, f_end, params["max_step"])
         f_prev = f_end
-        rows.append([state.q[0], state.v[0], model.equilibrium_acceleration(state.q, state.v, f_end)[0],
-                     kinetic_energy(model, state),
-                     strain_energy(model, state), state.damping_work])
+        rows.append(
+            [
+                state.q[0],
+                state.v[0],
+                model.equilibrium_acceleration(state.q, state.v, f_end)[0],
+                kinetic_energy(model, state),
+                strain_energy(model, state),
+                state.damping_work,
+            ]
+        )
     return np.array(rows)
 
 
@@ -107,8 +125,12 @@ def test_initial_outputs_come_from_equilibrium(structure):
 
 
 def test_runs_under_fmpy_simulate_fmu(built_fmus):
-    result = fmpy.simulate_fmu(str(built_fmus["fsi_structure"]), stop_time=20 * H, output_interval=H,
-                               start_values={"force": 300.0, "x0": 1e-3, "max_step": 2.5e-5})
+    result = fmpy.simulate_fmu(
+        str(built_fmus["fsi_structure"]),
+        stop_time=20 * H,
+        output_interval=H,
+        start_values={"force": 300.0, "x0": 1e-3, "max_step": 2.5e-5},
+    )
     assert result["time"][-1] == pytest.approx(20 * H)
     params = dict(PISTON, x0=1e-3, v0=0.0, alpha=-0.05)
     expected = direct_outputs(params, "linear", 20, force=lambda t: 300.0)
@@ -124,8 +146,9 @@ def test_matches_structure_under_libcosim(built_fmus):
 
     log_output_level(CosimLogLevel.ERROR)
     execution = CosimExecution.from_step_size(round(H * 1e9))  # libcosim counts nanoseconds
-    index = execution.add_local_slave(CosimLocalSlave(fmu_path=str(built_fmus["fsi_structure"]),
-                                                      instance_name="structure"))
+    index = execution.add_local_slave(
+        CosimLocalSlave(fmu_path=str(built_fmus["fsi_structure"]), instance_name="structure")
+    )
     override = CosimManipulator.create_override()
     execution.add_manipulator(override)
     observer = CosimObserver.create_last_value()
@@ -156,7 +179,7 @@ def test_save_step_restore_step_is_bit_identical(structure, params):
     first = fmu_outputs_from(structure, 7, 12)
     structure.fmu.setFMUstate(saved)
     fmu_outputs_from(structure, 7, 5, force=lambda t: -5e3)  # a different branch...
-    structure.fmu.setFMUstate(saved)                         # ...abandoned
+    structure.fmu.setFMUstate(saved)  # ...abandoned
     again = fmu_outputs_from(structure, 7, 12)
     structure.fmu.freeFMUstate(saved)
     np.testing.assert_array_equal(again, first)
@@ -264,7 +287,9 @@ def test_an_unexpected_exception_is_fmi2fatal_and_leaves_the_process_intact(unzi
     foreign_state = fluid.fmu.getFMUstate()
     initialized(structure, PISTON)
     assert call_status(structure.fmu.setFMUstate, foreign_state) == FMI2_FATAL
-    assert any(status == FMI2_FATAL and "Traceback" in text for status, _, text in structure.messages), structure.messages
+    assert any(status == FMI2_FATAL and "Traceback" in text for status, _, text in structure.messages), (
+        structure.messages
+    )
     fluid.fmu.freeFMUstate(foreign_state)
     fluid.free()
     for _ in range(3):  # instances keep working after the fatal one is freed

@@ -17,6 +17,7 @@ of the wall pressure the fluid FMU reports; the fluid package states that consis
 (``tests/fluid/test_walls.py``: the work of the extrapolated wall pressure equals the wall's work on
 the gas within 2 %). The balance cannot be closer than that, and should not be further off.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -85,8 +86,10 @@ def assert_impermeable(res, scenario):
     t_rec = res["diagnostics/fluid/time"]
     assert outside.size == t_rec.size >= 2
     behind = np.flatnonzero(outside > 0)
-    assert behind.size == 0, (f"{int(outside[behind[0]])} particles beyond a wall at t = {t_rec[behind[0]]:.4g} s "
-                              f"(deepest {depth[behind[0]]:.3g} m)")
+    assert behind.size == 0, (
+        f"{int(outside[behind[0]])} particles beyond a wall at t = {t_rec[behind[0]]:.4g} s "
+        f"(deepest {depth[behind[0]]:.3g} m)"
+    )
     assert np.all(depth == 0.0), f"largest penetration {depth.max():.3g} m"
     x_left, x_right = scenario.fluid.x_left, scenario.fluid.x_right
     t_snap, x = res["fluid/time"], res["fluid/x"]
@@ -101,8 +104,11 @@ def assert_impermeable(res, scenario):
 
 def assert_ordered(res):
     """No particle passed another (in 1D the flow map of the gas is monotone)."""
-    passed = [(float(t), int(i)) for t, row in zip(res["fluid/time"], np.diff(res["fluid/x"], axis=1))
-              for i in np.flatnonzero(row <= 0)]
+    passed = [
+        (float(t), int(i))
+        for t, row in zip(res["fluid/time"], np.diff(res["fluid/x"], axis=1))
+        for i in np.flatnonzero(row <= 0)
+    ]
     assert not passed, f"particles i + 1 at or behind particle i at (t, i): {passed[:5]}"
 
 
@@ -120,15 +126,19 @@ def balance_problems(summary, strategy) -> list[str]:
     terms = balance["contributors_max_abs_J"]
     problems = []
     if balance["relative_error"] > BALANCE_TOLERANCE:
-        problems.append(f"balance error {balance['relative_error']:.3g} of the gross wall work {scale:.4g} J "
-                        f"(allowed {BALANCE_TOLERANCE}); terms / gross work: "
-                        + ", ".join(f"{k} {v / scale:.2g}" for k, v in terms.items()))
+        problems.append(
+            f"balance error {balance['relative_error']:.3g} of the gross wall work {scale:.4g} J "
+            f"(allowed {BALANCE_TOLERANCE}); terms / gross work: "
+            + ", ".join(f"{k} {v / scale:.2g}" for k, v in terms.items())
+        )
     coupling = (terms["interface_energy"] + terms["ambient_mismatch"]) / scale
     if coupling > COUPLING_TOLERANCE[strategy]:
         problems.append(f"coupling terms {coupling:.3g} (allowed {COUPLING_TOLERANCE[strategy]})")
     if terms["fluid_time_integration"] / scale > FLUID_INTEGRATION_TOLERANCE:
-        problems.append(f"fluid time integration {terms['fluid_time_integration'] / scale:.3g} "
-                        f"(allowed {FLUID_INTEGRATION_TOLERANCE})")
+        problems.append(
+            f"fluid time integration {terms['fluid_time_integration'] / scale:.3g} "
+            f"(allowed {FLUID_INTEGRATION_TOLERANCE})"
+        )
     return problems
 
 

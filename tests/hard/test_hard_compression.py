@@ -3,11 +3,18 @@
 Impermeability and positivity at a compression of ~13; the deepest compression is bounded by the
 adiabatic one (the shocks the piston sends only add entropy, which makes the gas stiffer).
 """
-import pytest
-from scipy.optimize import brentq
 
-from hard_support import (assert_bounded, assert_energy_balance, assert_finished_and_finite,
-                          assert_impermeable, assert_ordered, assert_positive, run_case)
+import pytest
+from hard_support import (
+    assert_bounded,
+    assert_energy_balance,
+    assert_finished_and_finite,
+    assert_impermeable,
+    assert_ordered,
+    assert_positive,
+    run_case,
+)
+from scipy.optimize import brentq
 
 pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
 

@@ -5,16 +5,23 @@ per predictor); the guard must stop it with the added-mass message, never with N
 coupling stays stable and follows the massless-piston solution. A heavy piston (ratio 1e-3) is
 fine with explicit staggering.
 """
+
 import math
 
 import h5py
 import numpy as np
 import pytest
+from hard_support import (
+    assert_bounded,
+    assert_energy_balance,
+    assert_finished_and_finite,
+    assert_impermeable,
+    assert_ordered,
+    assert_positive,
+    run_case,
+)
 
 from cosim.errors import DivergenceError
-
-from hard_support import (assert_bounded, assert_energy_balance, assert_finished_and_finite,
-                          assert_impermeable, assert_ordered, assert_positive, run_case)
 
 pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
 
@@ -48,8 +55,12 @@ def test_implicit_coupling_is_sound_at_ratio_10(implicit):
 
 @pytest.fixture(scope="module")
 def implicit_400(tmp_path_factory):
-    return run_case("light_piston", tmp_path_factory.mktemp("light_implicit_400"), "fluid.n_particles=400",
-                    "output.snapshot_times=[]")
+    return run_case(
+        "light_piston",
+        tmp_path_factory.mktemp("light_implicit_400"),
+        "fluid.n_particles=400",
+        "output.snapshot_times=[]",
+    )
 
 
 def massless_error(res):
@@ -94,12 +105,13 @@ def test_explicit_staggering_at_ratio_10_is_stopped_with_the_added_mass_message(
 
 def test_explicit_staggering_with_a_heavy_piston_is_sound(tmp_path):
     mass = ADDED_MASS / 1e-3
-    summary, res, scenario = run_case("light_piston", tmp_path, "coupling.strategy=serial_staggered",
-                                      f"structure.parameters.mass={mass}")
+    summary, res, scenario = run_case(
+        "light_piston", tmp_path, "coupling.strategy=serial_staggered", f"structure.parameters.mass={mass}"
+    )
     assert_finished_and_finite(summary, res)
     assert_positive(res)
     assert_impermeable(res, scenario)
     assert_ordered(res)
     # from rest under 50 N: q <= F t^2 / (2 m) at most (the gas only holds it back)
-    assert_bounded(res, 0.0, NET_FORCE * 2e-3 ** 2 / (2 * mass))
+    assert_bounded(res, 0.0, NET_FORCE * 2e-3**2 / (2 * mass))
     assert_energy_balance(summary, "serial_staggered")

@@ -4,11 +4,18 @@ Bounded energy drift: the energy balance stays within its tolerance at every rec
 the run (the summary's relative error is the largest over the run), and the piston's amplitude
 only decays (radiation into the gas).
 """
+
 import numpy as np
 import pytest
-
-from hard_support import (assert_bounded, assert_energy_balance, assert_finished_and_finite,
-                          assert_impermeable, assert_ordered, assert_positive, run_case)
+from hard_support import (
+    assert_bounded,
+    assert_energy_balance,
+    assert_finished_and_finite,
+    assert_impermeable,
+    assert_ordered,
+    assert_positive,
+    run_case,
+)
 
 pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
 

@@ -12,13 +12,20 @@ by 0.016 J over 59 steps), and the structure integrator's error of the same load
 the gross wall work by itself. Closing it needs the transient resolved (a coupling step below
 ~0.2 us, or a piston start that is not impulsive), not another wall-pressure estimate.
 """
+
 import numpy as np
 import pytest
+from hard_support import (
+    assert_bounded,
+    assert_finished_and_finite,
+    assert_impermeable,
+    assert_ordered,
+    balance_problems,
+    positivity_problems,
+    run_case,
+)
 
 from fluid.riemann import solve_riemann
-
-from hard_support import (assert_bounded, assert_finished_and_finite, assert_impermeable, assert_ordered,
-                          balance_problems, positivity_problems, run_case)
 
 pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
 
@@ -50,18 +57,24 @@ def test_near_vacuum_is_reached(vacuum):
     assert res["diagnostics/fluid/min_density"].min() < 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="the 300-particle gas cannot follow a piston withdrawn at 2.67 c: a "
-                                       "vacuum gap (up to 1.7 h) opens and the wall pressure (the ghosts' "
-                                       "push) is exactly 0 at 2e-5..4e-5 s, not positive (no longer negative)")
+@pytest.mark.xfail(
+    strict=True,
+    reason="the 300-particle gas cannot follow a piston withdrawn at 2.67 c: a "
+    "vacuum gap (up to 1.7 h) opens and the wall pressure (the ghosts' "
+    "push) is exactly 0 at 2e-5..4e-5 s, not positive (no longer negative)",
+)
 def test_near_vacuum_wall_pressure_is_positive(vacuum):
     _, res, _ = vacuum
     assert np.all(res["interface/pressure"] > 0)
 
 
-@pytest.mark.xfail(strict=True, reason="impulsive start: the SPH wall force falls from 1e5 Pa to ~0 inside the "
-                                       "first 1e-5 s step, which the master samples at its ends only: 4.13 of "
-                                       "the 4.15 J wall-work mismatch (60 % of the gross wall work) is that "
-                                       "step; the structure's HHT error of that load drop alone is 3.2 %")
+@pytest.mark.xfail(
+    strict=True,
+    reason="impulsive start: the SPH wall force falls from 1e5 Pa to ~0 inside the "
+    "first 1e-5 s step, which the master samples at its ends only: 4.13 of "
+    "the 4.15 J wall-work mismatch (60 % of the gross wall work) is that "
+    "step; the structure's HHT error of that load drop alone is 3.2 %",
+)
 def test_near_vacuum_closes_the_energy_balance(vacuum):
     summary, _, _ = vacuum
     problems = balance_problems(summary, "implicit")

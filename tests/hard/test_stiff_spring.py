@@ -4,10 +4,17 @@ The HHT-alpha structure is unconditionally stable, so the question is the coupli
 coupling closes the energy balance; explicit staggering stays stable (its coupling error at
 omega H = pi/2 is large, docs/measurements/hard.md has the figures).
 """
-import pytest
 
-from hard_support import (assert_bounded, assert_energy_balance, assert_finished_and_finite,
-                          assert_impermeable, assert_ordered, assert_positive, run_case)
+import pytest
+from hard_support import (
+    assert_bounded,
+    assert_energy_balance,
+    assert_finished_and_finite,
+    assert_impermeable,
+    assert_ordered,
+    assert_positive,
+    run_case,
+)
 
 pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
 
@@ -29,7 +36,9 @@ def test_stiff_spring_is_stable_positive_impermeable_and_bounded(tmp_path, strat
 
 def test_stiff_spring_period_is_four_steps():
     from hard_support import HARD
+
     from cosim.scenario import load_scenario
+
     data = load_scenario(HARD / "stiff_spring.yaml").data
     m, k = data["structure"]["parameters"]["mass"], data["structure"]["effects"]["spring"]["stiffness"]
     assert 2 * 3.141592653589793 * (m / k) ** 0.5 == pytest.approx(4 * data["coupling"]["step"], rel=1e-4)

@@ -13,13 +13,20 @@ Two fluid-solver weaknesses this case found are fixed (docs/measurements/fluid.m
   reflection): the default wall pressure is now the mirror ghosts' pressure push, 3.68e6 Pa as
   exactly reflected, and the energy balance closes.
 """
+
 import numpy as np
 import pytest
+from hard_support import (
+    assert_bounded,
+    assert_finished_and_finite,
+    assert_impermeable,
+    assert_ordered,
+    assert_positive,
+    balance_problems,
+    run_case,
+)
 
 from fluid.riemann import GasState, piston_shock, solve_riemann
-
-from hard_support import (assert_bounded, assert_finished_and_finite, assert_impermeable, assert_ordered,
-                          assert_positive, balance_problems, run_case)
 
 pytestmark = pytest.mark.slow  # a hard case runs the project's FMUs for seconds
 
@@ -52,8 +59,9 @@ def test_strong_shock_run_finishes_impermeable_and_bounded(strong):
 def test_strong_shock_coupling_creates_no_energy(strong):
     summary, _, _ = strong
     balance = summary.extras["energy_balance"]
-    coupling = balance["contributors_max_abs_J"]["interface_energy"] + balance["contributors_max_abs_J"][
-        "ambient_mismatch"]
+    coupling = (
+        balance["contributors_max_abs_J"]["interface_energy"] + balance["contributors_max_abs_J"]["ambient_mismatch"]
+    )
     assert coupling < 1e-6 * balance["scale_J"]
     assert summary.extras["strategy"]["flagged_steps"] == 0
 

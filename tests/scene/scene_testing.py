@@ -1,4 +1,5 @@
 """Helpers shared by the scene tests (a uniquely named module: the test folders are not packages)."""
+
 from pathlib import Path
 
 import numpy as np

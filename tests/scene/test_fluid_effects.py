@@ -1,19 +1,20 @@
 """The two new fluid effects against exact answers: heat conduction and the body force."""
+
 import numpy as np
 import pytest
+from scene_testing import SEED_EFFECTS, column_config, isothermal_column
 
 from fluid import EFFECTS, FluidConfig, GasRegion, SimulationError, SPHSolver, WallPath
 from fluid.riemann import GasState, piston_shock
-
-from scene_testing import SEED_EFFECTS, column_config, isothermal_column
 
 CONDUCTION = {**SEED_EFFECTS, "heat_conduction": {}}
 
 
 def piston_run(n, effects, t_end=0.2):
     """A piston moving at 0.5 into gas at rest (rho = p = 1), the README's wall-heating case."""
-    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=n,
-                                   left_wall="moving", effects=effects))
+    solver = SPHSolver(
+        FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=n, left_wall="moving", effects=effects)
+    )
     solver.advance(t_end, left=WallPath.linear(0.0, t_end, 0.0, 0.5 * t_end, 0.5, 0.5))
     return solver
 
@@ -83,8 +84,7 @@ def test_heat_conduction_exchanges_energy_in_pairs_including_across_the_walls():
 
 
 def test_a_zero_body_force_changes_nothing():
-    config = dict(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)),
-                  n_particles=200)
+    config = dict(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)), n_particles=200)
     runs = []
     for effects in (SEED_EFFECTS, {**SEED_EFFECTS, "body_force": {"g": 0.0}}):
         solver = SPHSolver(FluidConfig(**config, effects=effects))
@@ -113,8 +113,13 @@ def test_isothermal_column_at_rest_keeps_the_exact_hydrostatic_profile():
 
 
 def test_body_force_energy_with_the_potential_is_conserved():
-    solver = SPHSolver(FluidConfig(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),), n_particles=200,
-                                   effects={**SEED_EFFECTS, "body_force": {"g": -0.5}}))
+    solver = SPHSolver(
+        FluidConfig(
+            regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1.0),),
+            n_particles=200,
+            effects={**SEED_EFFECTS, "body_force": {"g": -0.5}},
+        )
+    )
     start = solver.diagnostics()
     solver.advance(1.5)  # the uniform gas falls, sloshes and heats
     end = solver.diagnostics()
@@ -143,8 +148,7 @@ def test_body_force_limits_the_time_step_to_resolve_free_fall():
 
 def test_gas_falling_onto_a_mirror_wall_stops_the_run_naming_the_particle():
     cold = dict(regions=(GasRegion(0.0, 1.0, 1.0, 0.0, 1e-8),), n_particles=100)
-    falling = SPHSolver(FluidConfig(**cold, effects={"mirror_particles": {},
-                                                     "body_force": {"g": -10.0}}))
+    falling = SPHSolver(FluidConfig(**cold, effects={"mirror_particles": {}, "body_force": {"g": -10.0}}))
     with pytest.raises(SimulationError, match=r"particle 0 .*pressed against the left wall"):
         falling.advance(0.1)
     assert falling.t == pytest.approx(np.sqrt(2 * 0.005 / 10.0), rel=0.01)  # free fall from dx/2

@@ -1,5 +1,6 @@
 """The seed scene in 2D (fluid.dimension: 2): its schema, its plan, and its piston history
 against the 1D seed run."""
+
 import json
 
 import numpy as np
@@ -35,18 +36,25 @@ def test_the_plan_runs_the_planar_fluid_fmu_with_the_channel_of_the_scene():
     config = PlanarConfig.from_mapping(json.loads(plan.fluid.parameters["config"]))
     assert config.spacing == pytest.approx(0.01)
     assert config.periodic == {"y": (0.0, pytest.approx(0.2))}
-    assert [(b.x_start, b.x_end, b.rho, b.p) for b in config.blocks] == [(0.0, 0.5, 1.0, 1.0e5),
-                                                                          (0.5, 1.0, 10.0, 1.0e6)]
-    assert [(w.name, w.normal, w.motion) for w in config.walls] == [("left", (1.0, 0.0), "moving"),
-                                                                     ("right", (-1.0, 0.0), "fixed")]
+    assert [(b.x_start, b.x_end, b.rho, b.p) for b in config.blocks] == [
+        (0.0, 0.5, 1.0, 1.0e5),
+        (0.5, 1.0, 10.0, 1.0e6),
+    ]
+    assert [(w.name, w.normal, w.motion) for w in config.walls] == [
+        ("left", (1.0, 0.0), "moving"),
+        ("right", (-1.0, 0.0), "fixed"),
+    ]
 
 
-@pytest.mark.parametrize("overrides, key", [
-    (("fluid.left=fixed", "fluid.right=piston"), "fluid.left"),
-    (("fluid.effects.physical_viscosity={mu: 1.0e-5}",), "fluid.effects.physical_viscosity"),
-    (("fluid.spacing=equal_mass",), "fluid.spacing"),
-    (("fluid.n_particles=151",), "fluid"),  # the regions' edges fall between lattice spacings
-])
+@pytest.mark.parametrize(
+    "overrides, key",
+    [
+        (("fluid.left=fixed", "fluid.right=piston"), "fluid.left"),
+        (("fluid.effects.physical_viscosity={mu: 1.0e-5}",), "fluid.effects.physical_viscosity"),
+        (("fluid.spacing=equal_mass",), "fluid.spacing"),
+        (("fluid.n_particles=151",), "fluid"),  # the regions' edges fall between lattice spacings
+    ],
+)
 def test_what_a_2d_scene_cannot_state_is_refused_naming_the_key(overrides, key):
     problems = problems_of(*overrides)
     assert any(p.startswith(key) for p in problems), problems
@@ -57,10 +65,12 @@ def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_erro
     pushed it 2.6 mm. The 2D history is closer to the 1D seed run (500 particles) than the 1D
     solver at the same spacing is (measured: 3.1 % against 10.8 % of the largest excursion)."""
     end = {"end_time": 1.5e-3}
-    planar = simulate(PLANAR_SEED, {**end, "fluid.n_particles": 30, "output.snapshot_times": [1.0e-3]},
-                      output=tmp_path / "planar.h5")
-    line = simulate(SEED, {**end, "fluid.n_particles": 30, "fluid.spacing": "equal_spacing",
-                           "output.snapshot_times": []})
+    planar = simulate(
+        PLANAR_SEED, {**end, "fluid.n_particles": 30, "output.snapshot_times": [1.0e-3]}, output=tmp_path / "planar.h5"
+    )
+    line = simulate(
+        SEED, {**end, "fluid.n_particles": 30, "fluid.spacing": "equal_spacing", "output.snapshot_times": []}
+    )
     reference = simulate(SEED, {**end, "output.snapshot_times": []})
     q2, q1, q = (r.arrays["interface/displacement"] for r in (planar, line, reference))
     scale = np.abs(q).max()

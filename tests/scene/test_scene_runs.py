@@ -1,15 +1,15 @@
 """Scenes through the master and the real FMUs: only what a scene names runs, and it is recorded."""
+
 import h5py
 import numpy as np
 import pytest
+from scene_testing import seed
 
 import fluid
 import fmus.build
 from cosim import fmi
 from cosim.master import run
 from cosim.results import read_results
-
-from scene_testing import seed
 
 ALL_FLUID = "fluid.effects={" + ", ".join(f"{name}: {{}}" for name in fluid.EFFECTS) + "}"
 
@@ -59,8 +59,9 @@ PUSH = "piston.ambient_pressure=2.0e5"
 
 def test_one_way_leaves_the_fluids_wall_fixed_while_the_structure_moves(project_fmus, tmp_path):
     # the energy guard does not apply: the structure's work is all interface energy by construction
-    summary, one_way = run_scene(tmp_path, "one_way", "coupling.mode=one_way", PUSH,
-                                 "coupling.guard.max_interface_energy=1.0e-9")
+    summary, one_way = run_scene(
+        tmp_path, "one_way", "coupling.mode=one_way", PUSH, "coupling.guard.max_interface_energy=1.0e-9"
+    )
     assert "one_way" in summary.extras["energy_balance"]["not_available"]
     _, rigid = run_scene(tmp_path, "rigid", "coupling.mode=none", PUSH)
     _, two_way = run_scene(tmp_path, "two_way", PUSH)
@@ -95,8 +96,9 @@ def test_switching_the_damping_off_gives_zero_damping_work_and_the_spring_off_ze
 
 @pytest.mark.parametrize("name", sorted(fluid.EFFECTS))
 def test_a_switched_off_fluid_effect_is_never_evaluated_in_the_fmu(project_fmus, tmp_path, name):
-    summary, _ = run_scene(tmp_path, name, ALL_FLUID, f"fluid.effects.{name}=false", "end_time=1.0e-4",
-                           "output.snapshot_times=[]")
+    summary, _ = run_scene(
+        tmp_path, name, ALL_FLUID, f"fluid.effects.{name}=false", "end_time=1.0e-4", "output.snapshot_times=[]"
+    )
     report = summary.effect_costs
     assert name not in report["fluid"]
     assert not any(name in part.split("+") for part in report["fluid_core"])  # nor inside a fused kernel
@@ -111,8 +113,12 @@ def test_the_results_and_the_summary_list_the_effects_that_ran_and_their_time(pr
     with h5py.File(tmp_path / "seed.h5") as f:
         effects = f["effects"]
         assert effects.attrs["coupling"] == "two_way" and effects.attrs["costs_reported"]
-        assert sorted(effects["fluid"]) == ["artificial_viscosity", "heat_conduction", "mirror_particles",
-                                            "variable_smoothing_length"]
+        assert sorted(effects["fluid"]) == [
+            "artificial_viscosity",
+            "heat_conduction",
+            "mirror_particles",
+            "variable_smoothing_length",
+        ]
         conduction = effects["fluid/heat_conduction"].attrs
         assert conduction["parameters"] == '{"alpha": 0.5, "alpha_pressure": 0.0}'
         assert conduction["evaluations"] > 0 and conduction["seconds"] > 0
@@ -131,7 +137,8 @@ def test_the_results_and_the_summary_list_the_effects_that_ran_and_their_time(pr
 def test_a_zero_body_force_and_conduction_at_rest_change_nothing_through_the_fmu(project_fmus, tmp_path):
     at_rest = ("fluid.regions=[{x_start: 0.0, x_end: 1.0, rho: 1.2, p: 1.0e5}]", "coupling.mode=none")
     _, plain = run_scene(tmp_path, "plain", *at_rest)
-    _, added = run_scene(tmp_path, "added", *at_rest, "fluid.effects.body_force={g: 0.0}",
-                         "fluid.effects.heat_conduction=true")
+    _, added = run_scene(
+        tmp_path, "added", *at_rest, "fluid.effects.body_force={g: 0.0}", "fluid.effects.heat_conduction=true"
+    )
     for key in ("x", "rho", "u", "p", "e"):
         assert np.array_equal(plain[f"fluid/{key}"], added[f"fluid/{key}"]), key

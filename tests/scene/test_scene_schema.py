@@ -1,12 +1,12 @@
 """A scene names its effects: what is missing, unknown or contradictory is one readable line."""
+
 import pytest
+from scene_testing import RIGID, SEED
 
 import fluid
 from cosim.errors import ScenarioError
 from cosim.scenario import load_scenario, parse_yaml, resolve_data
 from cosim.scene import COUPLING_MODES, STRUCTURE_EFFECTS
-
-from scene_testing import RIGID, SEED
 
 
 def seed_data():
@@ -25,8 +25,10 @@ def test_an_effect_map_left_out_lists_the_effects_that_exist(side):
     del data[side]["effects"]
     (problem,) = problems_of(data)
     available = fluid.EFFECTS if side == "fluid" else STRUCTURE_EFFECTS
-    assert problem.startswith(f"{side}.effects: missing; a scene names the effects it computes, an effect not named is "
-                              f"not computed. Available: {', '.join(available)}; e.g. {{")
+    assert problem.startswith(
+        f"{side}.effects: missing; a scene names the effects it computes, an effect not named is "
+        f"not computed. Available: {', '.join(available)}; e.g. {{"
+    )
     assert problem.endswith("or {} for none")
 
 
@@ -36,15 +38,21 @@ def test_an_empty_effect_map_computes_nothing_and_is_allowed():
     assert all(row.value == 0.0 and not row.named for row in scenario.structure.parameter_roles)
 
 
-@pytest.mark.parametrize("side, typo, nearest", [("fluid", "heat_conductoin", "heat_conduction"),
-                                                 ("fluid", "body_forces", "body_force"),
-                                                 ("structure", "dampnig", "damping"),
-                                                 ("structure", "springs", "spring")])
+@pytest.mark.parametrize(
+    "side, typo, nearest",
+    [
+        ("fluid", "heat_conductoin", "heat_conduction"),
+        ("fluid", "body_forces", "body_force"),
+        ("structure", "dampnig", "damping"),
+        ("structure", "springs", "spring"),
+    ],
+)
 def test_an_unknown_effect_suggests_the_nearest_and_lists_what_exists(side, typo, nearest):
     (problem,) = problems_of(seed_data(), [f"{side}.effects.{typo}=true"])
     names = list(fluid.EFFECTS) if side == "fluid" else list(STRUCTURE_EFFECTS)
-    assert problem == (f"{side}.effects.{typo}: unknown key (value True); did you mean {nearest!r}? allowed keys: "
-                       f"{', '.join(names)}")
+    assert problem == (
+        f"{side}.effects.{typo}: unknown key (value True); did you mean {nearest!r}? allowed keys: {', '.join(names)}"
+    )
 
 
 @pytest.mark.parametrize("name", sorted(STRUCTURE_EFFECTS))
@@ -53,8 +61,9 @@ def test_a_structure_effect_without_its_parameters_names_each_one_needed(name):
     needed = [key for key, node in cls.options.items() if node.default is not None and repr(node.default) == "REQUIRED"]
     assert needed  # every structure effect has a value no default can stand for
     problems = problems_of(seed_data(), [f"structure.effects.{name}={{}}"])
-    assert problems == [f"structure.effects.{name}.{key}: missing; expected {cls.options[key].allowed()}"
-                        for key in needed]
+    assert problems == [
+        f"structure.effects.{name}.{key}: missing; expected {cls.options[key].allowed()}" for key in needed
+    ]
 
 
 @pytest.mark.parametrize("name", sorted(fluid.EFFECTS))
@@ -77,20 +86,26 @@ def test_a_value_named_twice_must_agree():
     assert load_scenario(SEED, ["structure.parameters.damping=0.01"])  # the same value twice is harmless
     assert problems_of(seed_data(), ["structure.parameters.stiffness=2.0e5"]) == [
         "structure.parameters.stiffness: 200000.0 contradicts structure.effects.spring (stiffness = 100000.0); name it "
-        "once, in structure.effects.spring"]
+        "once, in structure.effects.spring"
+    ]
     assert problems_of(seed_data(), ["structure.effects.damping=false", "structure.parameters.damping=0.01"]) == [
         "structure.parameters.damping: 0.01 contradicts damping not named in structure.effects (damping = 0.0); name "
-        "it once, in structure.effects.damping"]
+        "it once, in structure.effects.damping"
+    ]
 
 
 def test_parameter_names_belong_to_foreign_fmus():
     (problem,) = problems_of(seed_data(), ["structure.parameter_names.damping=d"])
     assert problem.startswith("structure.parameter_names: {'damping': 'd'} given for the builtin FMU")
-    foreign = ["structure.fmu=other.fmu", "structure.variables={force: F, displacement: s, velocity: v}",
-               "structure.parameter_names={damping: d}"]
+    foreign = [
+        "structure.fmu=other.fmu",
+        "structure.variables={force: F, displacement: s, velocity: v}",
+        "structure.parameter_names={damping: d}",
+    ]
     assert problems_of(seed_data(), [*foreign, "structure.parameters.d=0.5"]) == [
         "structure.parameters.d: 0.5 contradicts structure.effects.damping (damping = 0.01); name it once, in "
-        "structure.effects.damping"]
+        "structure.effects.damping"
+    ]
     # a role the foreign FMU does not map leaves its own parameter alone
     assert resolve_data(seed_data(), [*foreign, "structure.parameters.k=5.0"])
 
@@ -112,9 +127,11 @@ def test_coupling_mode_defaults_follow_the_tube_ends_and_a_rigid_tube_cannot_cou
     assert resolve_data(data).coupling.mode.name == "none"
     assert problems_of(parse_yaml(RIGID.read_text()), ["coupling.mode=one_way"]) == [
         "coupling.mode: 'one_way' couples a structure but no tube end is a piston; allowed: 'none' (or make an end "
-        "'piston')"]
+        "'piston')"
+    ]
     assert problems_of(seed_data(), ["coupling.mode=sideways"])[0].startswith(
-        "coupling.mode: 'sideways' is not allowed; allowed: one of 'two_way', 'one_way', 'none'")
+        "coupling.mode: 'sideways' is not allowed; allowed: one of 'two_way', 'one_way', 'none'"
+    )
 
 
 def test_a_piston_scene_without_coupling_needs_no_structure_section():

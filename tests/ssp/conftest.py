@@ -1,4 +1,5 @@
 """An exported seed package, once per session."""
+
 import pytest
 from ssp_testing import SEED, export
 

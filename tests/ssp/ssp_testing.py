@@ -1,4 +1,5 @@
 """Helpers shared by the SSP tests (a uniquely named module: the test folders are not packages)."""
+
 from __future__ import annotations
 
 import zipfile

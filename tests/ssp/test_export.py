@@ -1,4 +1,5 @@
 """``cosim export-ssp``: the package states the scene in SSP's terms and validates."""
+
 from __future__ import annotations
 
 import json
@@ -31,7 +32,9 @@ def test_fmpy_reads_and_validates_the_package(seed_package):
     description = read_ssd(str(package), validate=True)  # fmpy's own reader and schemas, the .ssv files too
     components = {c.name: c for c in description.system.elements}
     assert {name: c.source for name, c in components.items()} == {
-        "fluid": "resources/fsi_fluid.fmu", "structure": "resources/fsi_structure.fmu"}
+        "fluid": "resources/fsi_fluid.fmu",
+        "structure": "resources/fsi_structure.fmu",
+    }
     [fluid_set] = components["fluid"].parameterBindings[0].parameterValues
     assert {p.name for p in fluid_set.parameters} == {"config", "wall_motion"}
 
@@ -48,8 +51,10 @@ def test_components_carry_the_fmus_and_every_parameter_the_plan_sets(seed_packag
         assert fluid == {"wall_motion": scenario.coupling.wall_motion}
         assert set(plan.fluid.parameters) - {"config", "wall_motion"} == {"snapshot_times", "snapshot_file"}
         structure = parameters(package, "structure")
-        assert structure == {name: str(value) if isinstance(value, str) else repr(float(value))
-                             for name, value in plan.structure.parameters.items()}
+        assert structure == {
+            name: str(value) if isinstance(value, str) else repr(float(value))
+            for name, value in plan.structure.parameters.items()
+        }
         assert {"stiffness": "100000.0", "damping": "0.01", "stiffness_cubic": "0.0"}.items() <= structure.items()
     finally:
         plan.close()
@@ -58,8 +63,10 @@ def test_components_carry_the_fmus_and_every_parameter_the_plan_sets(seed_packag
 def test_connectors_have_the_fmus_units(seed_package):
     _, package = seed_package
     root = ssd(package)
-    units = {(c.getparent().getparent().get("name"), c.get("name")): (c.get("kind"), c[0].get("unit"))
-             for c in root.iterfind(".//ssd:Connector", NSMAP)}
+    units = {
+        (c.getparent().getparent().get("name"), c.get("name")): (c.get("kind"), c[0].get("unit"))
+        for c in root.iterfind(".//ssd:Connector", NSMAP)
+    }
     assert units[("fluid", "wall_pressure")] == ("output", "Pa")
     assert units[("fluid", "wall_displacement")] == ("input", "m")
     assert units[("structure", "force")] == ("input", "N")
@@ -76,24 +83,33 @@ def test_connections_are_the_pistons_linear_transformations(seed_package):
         t = c.find("ssc:LinearTransformation", NSMAP)
         factor, offset = (float(t.get("factor")), float(t.get("offset"))) if t is not None else (1.0, 0.0)
         rows[(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))] = (
-            factor, offset, c.get("suppressUnitConversion"))
-    assert rows == {("fluid", "wall_pressure", "structure", "force"): (-area, area * ambient, "true"),
-                    ("structure", "displacement", "fluid", "wall_displacement"): (1.0, 0.0, None),
-                    ("structure", "velocity", "fluid", "wall_velocity"): (1.0, 0.0, None)}
+            factor,
+            offset,
+            c.get("suppressUnitConversion"),
+        )
+    assert rows == {
+        ("fluid", "wall_pressure", "structure", "force"): (-area, area * ambient, "true"),
+        ("structure", "displacement", "fluid", "wall_displacement"): (1.0, 0.0, None),
+        ("structure", "velocity", "fluid", "wall_velocity"): (1.0, 0.0, None),
+    }
 
 
 def test_against_x_flips_the_transformations(tmp_path):
     _, package = export(SEED, tmp_path / "flipped.ssp", "structure.orientation=against_x")
-    factors = {c.get("endConnector"): float(c.find("ssc:LinearTransformation", NSMAP).get("factor"))
-               for c in ssd(package).iterfind(".//ssd:Connection", NSMAP)}
+    factors = {
+        c.get("endConnector"): float(c.find("ssc:LinearTransformation", NSMAP).get("factor"))
+        for c in ssd(package).iterfind(".//ssd:Connection", NSMAP)
+    }
     assert factors == {"force": 0.01, "wall_displacement": -1.0, "wall_velocity": -1.0}
 
 
 def test_default_experiment_and_the_coupling_step(seed_package):
     scenario, package = seed_package
     experiment = ssd(package).find("ssd:DefaultExperiment", NSMAP)
-    assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (scenario.timing.t0,
-                                                                                        scenario.timing.t1)
+    assert (float(experiment.get("startTime")), float(experiment.get("stopTime"))) == (
+        scenario.timing.t0,
+        scenario.timing.t1,
+    )
     [step] = experiment.iterfind(".//fsi:CouplingStep", FSI)
     [osp] = experiment.iterfind(".//osp:FixedStepAlgorithm", FSI)
     assert float(step.get("value")) == float(osp.get("baseStepSize")) == scenario.timing.H
@@ -104,9 +120,9 @@ def test_a_foreign_structure_keeps_its_names_and_roles(tmp_path):
     root = ssd(package)
     [scene] = root.iterfind(".//fsi:Scene", FSI)
     assert {r.get("name"): r.get("connector") for r in scene.iterfind("fsi:Role", FSI)} == dict(
-        scenario.structure.variables)
-    assert parameters(package, "structure") == {"m": "0.5", "h_max": "1e-06", "k": "100000.0", "k3": "0.0",
-                                                "d": "0.01"}
+        scenario.structure.variables
+    )
+    assert parameters(package, "structure") == {"m": "0.5", "h_max": "1e-06", "k": "100000.0", "k3": "0.0", "d": "0.01"}
     force = next(c for c in root.iterfind(".//ssd:Connection", NSMAP) if c.get("endConnector") == "F")
     assert force.get("suppressUnitConversion") is None  # the FMU's F declares no unit: nothing to convert
 

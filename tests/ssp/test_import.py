@@ -1,4 +1,5 @@
 """``cosim run system.ssp``: a package reads back as a scene; a scenario may name one."""
+
 from __future__ import annotations
 
 import logging
@@ -16,13 +17,26 @@ ROUND_TRIPS = {
     "seed_parallel": (SEED, ("coupling.strategy=parallel", "coupling.predictor=none")),
     "c_structure": (SEED_C, ()),
     "rigid": (RIGID, ()),
-    "against_x_at_rest_elsewhere": (SEED_C, ("structure.orientation=against_x", "structure.rest_position=0.25",
-                                             "structure.parameters.s0=0.25")),
-    "no_damper_cubic_spring": (SEED, ("structure.effects.damping=null",
-                                      "structure.effects.spring.stiffness_cubic=1e9")),
-    "implicit_and_other_gas": (SEED, ("coupling.strategy=implicit", "fluid.n_particles=300", "fluid.kernel=quartic",
-                                      "piston.ambient_pressure=101325", "piston.area=0.0123",
-                                      "fluid.effects.heat_conduction={}", "coupling.wall_motion=linear")),
+    "against_x_at_rest_elsewhere": (
+        SEED_C,
+        ("structure.orientation=against_x", "structure.rest_position=0.25", "structure.parameters.s0=0.25"),
+    ),
+    "no_damper_cubic_spring": (
+        SEED,
+        ("structure.effects.damping=null", "structure.effects.spring.stiffness_cubic=1e9"),
+    ),
+    "implicit_and_other_gas": (
+        SEED,
+        (
+            "coupling.strategy=implicit",
+            "fluid.n_particles=300",
+            "fluid.kernel=quartic",
+            "piston.ambient_pressure=101325",
+            "piston.area=0.0123",
+            "fluid.effects.heat_conduction={}",
+            "coupling.wall_motion=linear",
+        ),
+    ),
 }
 
 
@@ -51,8 +65,9 @@ def test_overrides_apply_to_the_packages_scene(seed_package):
 
 def test_a_scenario_names_a_package_and_adds_what_it_does_not_say(seed_package, tmp_path):
     original, package = seed_package
-    (tmp_path / "run.yaml").write_text(f"system: {package}\ncoupling: {{strategy: implicit}}\n"
-                                       "output: {snapshot_times: [], record_every: 2}\n")
+    (tmp_path / "run.yaml").write_text(
+        f"system: {package}\ncoupling: {{strategy: implicit}}\noutput: {{snapshot_times: [], record_every: 2}}\n"
+    )
     scenario = load_scenario(tmp_path / "run.yaml")
     assert scenario.coupling.strategy == "implicit" and scenario.output.record_every == 2
     assert scenario.fluid == original.fluid and scenario.interface == original.interface
@@ -61,21 +76,26 @@ def test_a_scenario_names_a_package_and_adds_what_it_does_not_say(seed_package, 
 
 def test_a_mapping_names_a_package_relative_to_its_folder(seed_package):
     original, package = seed_package
-    scenario = resolve_data({"system": {"package": package.name, "fluid": "fluid", "structure": "structure"}},
-                            base_dir=package.parent)
+    scenario = resolve_data(
+        {"system": {"package": package.name, "fluid": "fluid", "structure": "structure"}}, base_dir=package.parent
+    )
     assert scenario.digest == original.digest
 
 
 def test_a_scenario_contradicting_its_package_is_refused_naming_both(seed_package, tmp_path):
     _, package = seed_package
-    (tmp_path / "bad.yaml").write_text(f"system: {package}\nend_time: 0.01\n"
-                                       "structure: {effects: {spring: {stiffness: 2.0e5}}}\n")
+    (tmp_path / "bad.yaml").write_text(
+        f"system: {package}\nend_time: 0.01\nstructure: {{effects: {{spring: {{stiffness: 2.0e5}}}}}}\n"
+    )
     with pytest.raises(ScenarioError) as raised:
         load_scenario(tmp_path / "bad.yaml")
     text = str(raised.value)
     assert "end_time: the scenario gives 0.01, the package states 0.03" in text and "<DefaultExperiment>" in text
-    assert ("structure.effects.spring.stiffness: the scenario gives 200000.0, the package states 100000.0" in text
-            and "resources/structure.ssv" in text and "<Parameter name='stiffness'>" in text)
+    assert (
+        "structure.effects.spring.stiffness: the scenario gives 200000.0, the package states 100000.0" in text
+        and "resources/structure.ssv" in text
+        and "<Parameter name='stiffness'>" in text
+    )
 
 
 def _foreign(text):
@@ -97,15 +117,17 @@ def test_roles_and_settings_from_the_scenario_for_a_package_without_our_annotati
         "  parameter_names: {stiffness: k, stiffness_cubic: k3, damping: d, mass: m}\n"
         "  input_hold: constant\n"
         "  effects: {spring: {}}\n"  # damping: named by its non-zero value in the parameter set
-        "coupling: {step: 1.0e-5, predictor: second_order}\n")
+        "coupling: {step: 1.0e-5, predictor: second_order}\n"
+    )
     scenario = load_scenario(tmp_path / "run.yaml")
     assert scenario.fluid == original.fluid and scenario.timing == original.timing
     assert scenario.interface == original.interface  # the piston's area and ambient pressure from the connections
     assert scenario.structure == original.structure
 
 
-def test_a_project_fmu_built_from_other_sources_runs_as_the_current_build_with_a_warning(seed_package, monkeypatch,
-                                                                                         caplog):
+def test_a_project_fmu_built_from_other_sources_runs_as_the_current_build_with_a_warning(
+    seed_package, monkeypatch, caplog
+):
     import cosim.scenario.package as package_module
 
     original, package = seed_package

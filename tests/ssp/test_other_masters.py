@@ -14,6 +14,7 @@ tolerance 1e-11 leaves a factor 200 for round-off to grow and stays far below wh
 start gives: with a fluid FMU whose outputs were 0 until it left initialization, libcosim started
 the piston with ~1000 N instead of 0.07 N and the displacement history differed by 1.5e-2.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -41,8 +42,12 @@ def short(tmp_path_factory):
 #: master -> the module of tools/ that runs a package with it
 MASTERS = {"libcosim": "run_ssp_with_libcosim", "fmpy": "run_ssp_with_fmpy"}
 #: cosim's interface quantity -> the connector the other masters report
-CONNECTORS = {"displacement": "structure.displacement", "velocity": "structure.velocity",
-              "force": "structure.force", "pressure": "fluid.wall_pressure"}
+CONNECTORS = {
+    "displacement": "structure.displacement",
+    "velocity": "structure.velocity",
+    "force": "structure.force",
+    "pressure": "fluid.wall_pressure",
+}
 
 
 @pytest.mark.parametrize("master", sorted(MASTERS))

@@ -40,7 +40,7 @@ def record(stepper, state, dt, n_steps, load=None):
     """Step n_steps times; ``load(t)`` gives the load (zero if None). Returns the list of states."""
     states = [state]
     zero = np.zeros(state.n_dof)
-    for n in range(n_steps):
+    for _ in range(n_steps):
         t = state.t
         load_n = zero if load is None else load(t)
         load_np1 = zero if load is None else load(t + dt)

@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
+from structure_test_support import oscillator
 
 from structure import HHTStepper, LinearModel, piston_model
-from structure_test_support import oscillator
 
 ALPHAS = (0.0, -0.05, -0.1, -0.2, -0.3, -1.0 / 3.0)
 
@@ -41,7 +41,10 @@ def sup_errors(alpha, steps_per_period):
     model = piston_model(MASS, DAMPING, STIFFNESS)
     stepper = HHTStepper(model, alpha=alpha)
     dt = 1.0 / steps_per_period
-    load = lambda t: FORCE * math.sin(FORCING * t)
+
+    def load(t):
+        return FORCE * math.sin(FORCING * t)
+
     state = stepper.initial_state(0.0, Q0, V0, load(0.0))
     errors = np.zeros(5)
     every = steps_per_period // 20  # compare at the same 60 instants for every Δt
@@ -53,8 +56,9 @@ def sup_errors(alpha, steps_per_period):
         q, v, a = forced_response(t, MASS, DAMPING, STIFFNESS, FORCE, FORCING, Q0, V0)
         _, _, a_shifted = forced_response(t + alpha * dt, MASS, DAMPING, STIFFNESS, FORCE, FORCING, Q0, V0)
         equilibrium = model.equilibrium_acceleration(state.q, state.v, load(t))[0]
-        errors = np.maximum(errors, np.abs([state.q[0] - q, state.v[0] - v, state.a[0] - a_shifted,
-                                            equilibrium - a, state.a[0] - a]))
+        errors = np.maximum(
+            errors, np.abs([state.q[0] - q, state.v[0] - v, state.a[0] - a_shifted, equilibrium - a, state.a[0] - a])
+        )
     return errors
 
 
@@ -129,7 +133,9 @@ def test_static_equilibrium_is_kept_exactly():
         assert np.max(np.abs(state.v)) < 1e-13 and np.max(np.abs(state.a)) < 1e-12
 
 
-@pytest.mark.parametrize("duration, max_step, substeps", [(1e-3, 3e-4, 4), (1e-3, 1e-3, 1), (0.3, 0.1, 3), (1e-3, 2e-3, 1)])
+@pytest.mark.parametrize(
+    "duration, max_step, substeps", [(1e-3, 3e-4, 4), (1e-3, 1e-3, 1), (0.3, 0.1, 3), (1e-3, 2e-3, 1)]
+)
 def test_advance_is_equal_substeps_with_linearly_interpolated_load(duration, max_step, substeps):
     stepper = HHTStepper(oscillator(period=2e-3, damping_ratio=0.01), alpha=-0.1)
     start = stepper.initial_state(0.1, 1e-4, 0.0, 5.0)
@@ -169,7 +175,10 @@ def test_substeps_resolve_a_linear_load_ramp_exactly_like_fine_steps():
     """A load linear in time is represented exactly, so sub-stepping inside one coupling interval
     and stepping the same sub-steps with the exact load values agree to round-off, for any α."""
     model = oscillator(period=1.0, damping_ratio=0.02)
-    ramp = lambda t: 3.0 - 2.0 * t
+
+    def ramp(t):
+        return 3.0 - 2.0 * t
+
     for alpha in (0.0, -0.25):
         stepper = HHTStepper(model, alpha=alpha)
         coarse = fine = stepper.initial_state(0.0, 0.0, 0.0, ramp(0.0))

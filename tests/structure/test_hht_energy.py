@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
+from structure_test_support import history, oscillator, record
 
 from structure import HHTStepper, LinearModel, mechanical_energy, numerical_dissipation, piston_model
-from structure_test_support import history, oscillator, record
 
 
 def chain_model(damping_scale=0.0):
@@ -63,7 +63,10 @@ def algorithmic_energy(model, alpha, dt, states):
     mu = abs(alpha * (0.5 + alpha))
     _, q, v, a = history(states)
     d = np.vstack((np.zeros((1, q.shape[1])), np.diff(q, axis=0)))
-    quad = lambda x, A: np.einsum("ni,ij,nj->n", x, A, x)
+
+    def quad(x, A):
+        return np.einsum("ni,ij,nj->n", x, A, x)
+
     energy = 0.5 * quad(v, M) + 0.5 * quad(q, K) + 0.5 * mu * quad(d, K) + alpha**2 / 8 * dt**2 * quad(a, M)
     jumps_d, jumps_a = np.diff(d, axis=0), np.diff(a, axis=0)
     dissipation = 0.5 * mu * quad(jumps_d, K) + abs(alpha) * alpha**2 / 4 * dt**2 * quad(jumps_a, M)
@@ -116,12 +119,18 @@ def test_energy_balance_closes_for_trapezoidal_rule_with_load_and_damping(system
     if system == "sdof":
         model = piston_model(0.5, 3.0, 1e5)
         q0, v0 = [0.001], [0.5]
-        load = lambda t: np.array([200.0 * math.sin(300.0 * t) + 50.0])
+
+        def load(t):
+            return np.array([200.0 * math.sin(300.0 * t) + 50.0])
+
         dt, t_end, max_step = 1e-3, 0.5, 2.5e-4
     else:
         model = chain_model(damping_scale=0.002)
         q0, v0 = [0.01, -0.02, 0.005], [0.1, 0.0, -0.2]
-        load = lambda t: np.array([1.0, -0.5 * t, 2.0 * math.cos(7.0 * t)])
+
+        def load(t):
+            return np.array([1.0, -0.5 * t, 2.0 * math.cos(7.0 * t)])
+
         dt, t_end, max_step = 0.01, 5.0, 0.0025
     stepper = HHTStepper(model, alpha=0.0)
     start = state = stepper.initial_state(0.0, q0, v0, load(0.0))

@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 from scipy.linalg import eigh
+from structure_test_support import hht_amplification, history, principal_root, record
 
 from structure import HHTStepper, LinearModel
-from structure_test_support import hht_amplification, history, principal_root, record
 
 
 def chain():

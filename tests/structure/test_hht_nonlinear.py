@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 from scipy.special import ellipk
+from structure_test_support import history, record
 
 from structure import (
     CallableModel,
@@ -15,7 +16,6 @@ from structure import (
     mechanical_energy,
     tangent_error,
 )
-from structure_test_support import history, record
 
 MASS, K1 = 0.5, 1e5
 OMEGA0 = math.sqrt(K1 / MASS)
@@ -35,7 +35,9 @@ def upward_crossing_period(t, q):
 
 
 @pytest.mark.parametrize("alpha", (0.0, -0.3))
-@pytest.mark.parametrize("k3, amplitude, dt_over_period", [(1e9, 0.01, 0.1), (1e9, 0.01, 0.2), (-1e9, 0.004, 0.2), (1e11, 0.01, 0.05)])
+@pytest.mark.parametrize(
+    "k3, amplitude, dt_over_period", [(1e9, 0.01, 0.1), (1e9, 0.01, 0.2), (-1e9, 0.004, 0.2), (1e11, 0.01, 0.05)]
+)
 def test_newton_converges_quadratically(alpha, k3, amplitude, dt_over_period):
     model = CubicSpringModel(MASS, 0.01, K1, k3)
     stepper = HHTStepper(model, alpha=alpha, newton_tol=1e-14, newton_max_iter=50)
@@ -65,7 +67,10 @@ def test_newton_converges_quadratically(alpha, k3, amplitude, dt_over_period):
 
 def test_wrong_tangent_converges_only_linearly_and_is_detected():
     k1, k3, alpha, dt, amplitude = K1, 1e9, -0.1, 0.2 * PERIOD0, 0.01
-    force = lambda q, v: k1 * q + k3 * q**3
+
+    def force(q, v):
+        return k1 * q + k3 * q**3
+
     right = CallableModel([[MASS]], force, lambda q, v: (np.array([[k1 + 3 * k3 * q[0] ** 2]]), np.zeros((1, 1))))
     wrong = CallableModel([[MASS]], force, lambda q, v: (np.array([[k1 + k3 * q[0] ** 2]]), np.zeros((1, 1))))
     point = (np.array([amplitude]), np.array([0.0]))
@@ -153,7 +158,9 @@ def test_newton_on_a_linear_callable_reproduces_the_direct_linear_solution():
         y, report = newton.step_with_report(y, 0.01, *loads)
         assert report.iterations == 1  # the residual is linear in a_{n+1}
     for name in ("q", "v", "a"):
-        assert np.allclose(getattr(x, name), getattr(y, name), rtol=1e-12, atol=1e-12 * np.max(np.abs(getattr(x, name))))
+        assert np.allclose(
+            getattr(x, name), getattr(y, name), rtol=1e-12, atol=1e-12 * np.max(np.abs(getattr(x, name)))
+        )
     assert y.damping_work == pytest.approx(x.damping_work, rel=1e-12)
     assert y.load_work == pytest.approx(x.load_work, rel=1e-12)
 
@@ -216,7 +223,9 @@ def test_one_dof_float_newton_matches_the_array_newton(alpha):
 @pytest.mark.parametrize("n_dof", (1, 2))
 def test_singular_iteration_matrix_is_reported(n_dof):
     # α = 0, Δt = 1: J = M + βΔt² K_t = I − I = 0 for K_t = −4 I.
-    model = CallableModel(np.eye(n_dof), lambda q, v: -4.0 * q, lambda q, v: (-4.0 * np.eye(n_dof), np.zeros((n_dof, n_dof))))
+    model = CallableModel(
+        np.eye(n_dof), lambda q, v: -4.0 * q, lambda q, v: (-4.0 * np.eye(n_dof), np.zeros((n_dof, n_dof)))
+    )
     stepper = HHTStepper(model, alpha=0.0)
     start = stepper.initial_state(0.0, np.zeros(n_dof), np.zeros(n_dof), np.zeros(n_dof))
     with pytest.raises(NewtonConvergenceError, match="singular iteration matrix") as failure:

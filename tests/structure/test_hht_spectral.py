@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
+from structure_test_support import free_vibration, hht_amplification, principal_root
 
 from structure import HHTStepper, StructureState, amplification_matrix, piston_model, spectral_properties
-from structure_test_support import free_vibration, hht_amplification, principal_root
 
 DT_OVER_PERIOD = (0.01, 0.05, 0.1)
 ALPHAS = (0.0, -0.1, -0.3)
@@ -82,7 +82,9 @@ def test_elongation_and_decay_grow_with_step_and_dissipation():
 @pytest.mark.parametrize("alpha", (0.0, -0.05, -0.1, -0.3, -1.0 / 3.0))
 @pytest.mark.parametrize("omega_dt", (0.01, 0.3, 1.0, 3.0, 100.0))
 def test_package_closed_form_matches_matrix_derived_from_the_scheme(alpha, omega_dt):
-    assert np.allclose(amplification_matrix(alpha, omega_dt), hht_amplification(alpha, omega_dt), rtol=1e-13, atol=1e-13)
+    assert np.allclose(
+        amplification_matrix(alpha, omega_dt), hht_amplification(alpha, omega_dt), rtol=1e-13, atol=1e-13
+    )
 
 
 def stepped_amplification_matrix(alpha, omega_dt, damping_ratio=0.0):

@@ -69,7 +69,7 @@ def test_registry_rejects_an_unknown_model_name():
 
 
 def test_registry_factories_document_their_parameters():
-    for name, factory in MODELS.items():
+    for _name, factory in MODELS.items():
         for parameter in inspect.signature(factory).parameters:
             assert parameter in (factory.__doc__ or "")
 
@@ -88,7 +88,10 @@ def test_registry_factories_document_their_parameters():
     ],
 )
 def test_piston_and_cubic_spring_reject_bad_scalars(parameter, value, allowed):
-    for factory, base in ((piston_model, {k: PAPER[k] for k in ("mass", "damping", "stiffness")}), (CubicSpringModel, PAPER)):
+    for factory, base in (
+        (piston_model, {k: PAPER[k] for k in ("mass", "damping", "stiffness")}),
+        (CubicSpringModel, PAPER),
+    ):
         with pytest.raises(StructureInputError) as error:
             factory(**{**base, parameter: value})
         assert error.value.parameter == parameter
@@ -111,19 +114,79 @@ SPD = np.array([[2.0, 0.5], [0.5, 1.0]])
 @pytest.mark.parametrize(
     "M, C, K, message",
     [
-        ([[1.0, 0.2], [0.0, 1.0]], np.zeros((2, 2)), SPD, r"M \(mass matrix\) = a matrix with max\|A - A\^T\| = 0.2: must be symmetric"),
-        ([[1.0, 0.0], [0.0, 0.0]], np.zeros((2, 2)), SPD, r"M \(mass matrix\) = a matrix with smallest eigenvalue 0: must be positive definite"),
-        ([[1.0, 2.0], [2.0, 1.0]], np.zeros((2, 2)), SPD, r"M \(mass matrix\) = a matrix with smallest eigenvalue -1: must be positive definite"),
-        ([[-1.0]], [[0.0]], [[1.0]], r"M \(mass matrix\) = a matrix with smallest eigenvalue -1: must be positive definite"),
-        (SPD, [[0.0, 1.0], [-1.0, 0.0]], SPD, r"C \(damping matrix\) = a matrix with max\|A - A\^T\| = 2: must be symmetric"),
-        (SPD, [[1.0, 2.0], [2.0, 1.0]], SPD, r"C \(damping matrix\) = a matrix with smallest eigenvalue -1: must be positive semi-definite"),
-        (SPD, np.zeros((2, 2)), [[-3.0, 0.0], [0.0, 1.0]], r"K \(stiffness matrix\) = a matrix with smallest eigenvalue -3: must be positive semi-definite"),
+        (
+            [[1.0, 0.2], [0.0, 1.0]],
+            np.zeros((2, 2)),
+            SPD,
+            r"M \(mass matrix\) = a matrix with max\|A - A\^T\| = 0.2: must be symmetric",
+        ),
+        (
+            [[1.0, 0.0], [0.0, 0.0]],
+            np.zeros((2, 2)),
+            SPD,
+            r"M \(mass matrix\) = a matrix with smallest eigenvalue 0: must be positive definite",
+        ),
+        (
+            [[1.0, 2.0], [2.0, 1.0]],
+            np.zeros((2, 2)),
+            SPD,
+            r"M \(mass matrix\) = a matrix with smallest eigenvalue -1: must be positive definite",
+        ),
+        (
+            [[-1.0]],
+            [[0.0]],
+            [[1.0]],
+            r"M \(mass matrix\) = a matrix with smallest eigenvalue -1: must be positive definite",
+        ),
+        (
+            SPD,
+            [[0.0, 1.0], [-1.0, 0.0]],
+            SPD,
+            r"C \(damping matrix\) = a matrix with max\|A - A\^T\| = 2: must be symmetric",
+        ),
+        (
+            SPD,
+            [[1.0, 2.0], [2.0, 1.0]],
+            SPD,
+            r"C \(damping matrix\) = a matrix with smallest eigenvalue -1: must be positive semi-definite",
+        ),
+        (
+            SPD,
+            np.zeros((2, 2)),
+            [[-3.0, 0.0], [0.0, 1.0]],
+            r"K \(stiffness matrix\) = a matrix with smallest eigenvalue -3: must be positive semi-definite",
+        ),
         (SPD, np.zeros((3, 3)), SPD, r"C \(damping matrix\) = a 3x3 matrix: must be 2x2 to match the mass matrix"),
-        (SPD, np.zeros((2, 2)), [[1.0]], r"K \(stiffness matrix\) = a 1x1 matrix: must be 2x2 to match the mass matrix"),
-        ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], np.zeros((2, 2)), SPD, r"M \(mass matrix\) = an array of shape \(2, 3\): must be a non-empty square matrix"),
-        (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), r"M \(mass matrix\) = an array of shape \(0, 0\): must be a non-empty square matrix"),
-        (SPD, np.zeros((2, 2)), [[1.0, math.nan], [math.nan, 1.0]], r"K \(stiffness matrix\) = a matrix with non-finite entries: all entries must be finite"),
-        (SPD, np.zeros((2, 2)), [["a", "b"], ["c", "d"]], r"K \(stiffness matrix\) = .*: must be a square matrix of real numbers"),
+        (
+            SPD,
+            np.zeros((2, 2)),
+            [[1.0]],
+            r"K \(stiffness matrix\) = a 1x1 matrix: must be 2x2 to match the mass matrix",
+        ),
+        (
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            np.zeros((2, 2)),
+            SPD,
+            r"M \(mass matrix\) = an array of shape \(2, 3\): must be a non-empty square matrix",
+        ),
+        (
+            np.zeros((0, 0)),
+            np.zeros((0, 0)),
+            np.zeros((0, 0)),
+            r"M \(mass matrix\) = an array of shape \(0, 0\): must be a non-empty square matrix",
+        ),
+        (
+            SPD,
+            np.zeros((2, 2)),
+            [[1.0, math.nan], [math.nan, 1.0]],
+            r"K \(stiffness matrix\) = a matrix with non-finite entries: all entries must be finite",
+        ),
+        (
+            SPD,
+            np.zeros((2, 2)),
+            [["a", "b"], ["c", "d"]],
+            r"K \(stiffness matrix\) = .*: must be a square matrix of real numbers",
+        ),
     ],
 )
 def test_linear_model_rejects_bad_matrices(M, C, K, message):
@@ -142,13 +205,20 @@ def test_linear_model_accepts_round_off_asymmetry_and_a_rigid_body_mode():
 
 
 def test_callable_model_checks_its_functions():
-    force = lambda q, v: 2.0 * q
-    tangent = lambda q, v: (2.0 * np.eye(2), np.zeros((2, 2)))
+    def force(q, v):
+        return 2.0 * q
+
+    def tangent(q, v):
+        return (2.0 * np.eye(2), np.zeros((2, 2)))
+
     with pytest.raises(StructureInputError, match=r"force = 3.0: must be a callable"):
         CallableModel(np.eye(2), 3.0, tangent)
     with pytest.raises(StructureInputError, match=r"force\(q, v\) = an array of shape \(3,\): must have shape \(2,\)"):
         CallableModel(np.eye(2), lambda q, v: np.zeros(3), tangent)
-    with pytest.raises(StructureInputError, match=r"tangent\(q, v\)\[1\] \(C_t\) = an array of shape \(1, 1\): must have shape \(2, 2\)"):
+    with pytest.raises(
+        StructureInputError,
+        match=r"tangent\(q, v\)\[1\] \(C_t\) = an array of shape \(1, 1\): must have shape \(2, 2\)",
+    ):
         CallableModel(np.eye(2), force, lambda q, v: (np.eye(2), np.zeros((1, 1))))
     with pytest.raises(StructureInputError, match=r"M \(mass matrix\)"):
         CallableModel(-np.eye(2), force, tangent)
@@ -164,7 +234,9 @@ def test_callable_model_strain_energy_and_damping_defaults():
     q, v = np.array([0.8]), np.array([-2.0])
     assert model.strain_energy(q) == pytest.approx(0.5 * k1 * 0.64 + 0.25 * k3 * 0.8**4, rel=1e-14)
     assert model.damping_force(q, v) == pytest.approx([c * -2.0], rel=1e-14)
-    with_potential = CallableModel([[1.0]], lambda q, v: q, lambda q, v: (np.eye(1), np.zeros((1, 1))), potential=lambda q: 42.0)
+    with_potential = CallableModel(
+        [[1.0]], lambda q, v: q, lambda q, v: (np.eye(1), np.zeros((1, 1))), potential=lambda q: 42.0
+    )
     assert with_potential.strain_energy(q) == 42.0
 
 
@@ -209,16 +281,25 @@ def test_stepping_rejects_bad_arguments():
         (lambda: stepper.step(state, math.nan, 0.0, 0.0), r"dt = nan: must be finite"),
         (lambda: stepper.step(state, 1e-3, math.nan, 0.0), r"load_n = nan: must be finite"),
         (lambda: stepper.step(state, 1e-3, "ten", 0.0), r"load_n = 'ten': must be 1 real number"),
-        (lambda: stepper.step(state, 1e-3, 0.0, [1.0, 2.0]), r"load_np1 = an array of shape \(2,\): must have shape \(1,\)"),
+        (
+            lambda: stepper.step(state, 1e-3, 0.0, [1.0, 2.0]),
+            r"load_np1 = an array of shape \(2,\): must have shape \(1,\)",
+        ),
         (lambda: stepper.step("state", 1e-3, 0.0, 0.0), r"state = 'state': must be a StructureState with 1 DOF"),
         (lambda: stepper.advance(None, 1.0, 0.0, 0.0, 1e-3), r"state = None: must be a StructureState with 1 DOF"),
-        (lambda: stepper.step(state, 1e-3, 0.0, np.zeros((1, 1))), r"load_np1 = an array of shape \(1, 1\): must have shape \(1,\)"),
+        (
+            lambda: stepper.step(state, 1e-3, 0.0, np.zeros((1, 1))),
+            r"load_np1 = an array of shape \(1, 1\): must have shape \(1,\)",
+        ),
         (lambda: stepper.advance(state, -1.0, 0.0, 0.0, 1e-3), r"t_end = -1.0: must be >= the state's time t = 0.0"),
         (lambda: stepper.advance(state, 1.0, 0.0, 0.0, 0.0), r"max_step = 0.0: must be > 0"),
         (lambda: stepper.advance(state, 1.0, 0.0, math.inf, 1e-3), r"load_end = inf: must be finite"),
         (lambda: stepper.advance(state, 1.0, np.array([math.nan]), 0.0, 1e-3), r"load_start = nan: must be finite"),
         (lambda: stepper.advance(state, math.nan, 0.0, 0.0, 1e-3), r"t_end = nan: must be finite"),
-        (lambda: stepper.initial_state(0.0, [0.0, 1.0], 0.0, 0.0), r"q0 = an array of shape \(2,\): must have shape \(1,\)"),
+        (
+            lambda: stepper.initial_state(0.0, [0.0, 1.0], 0.0, 0.0),
+            r"q0 = an array of shape \(2,\): must have shape \(1,\)",
+        ),
         (lambda: stepper.initial_state(0.0, 0.0, math.nan, 0.0), r"v0 = \[nan\]: must be finite"),
         (lambda: stepper.initial_state(0.0, 0.0, 0.0, "x"), r"load0 = 'x': must be 1 real number"),
     ]

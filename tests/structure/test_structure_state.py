@@ -58,7 +58,10 @@ def test_state_rejects_bad_values(arguments, message):
 )
 def test_rollback_replays_bit_identically_whatever_happened_in_between(model):
     stepper = HHTStepper(model, alpha=-0.05)
-    load = lambda t: -2e3 * math.sin(500.0 * t)
+
+    def load(t):
+        return -2e3 * math.sin(500.0 * t)
+
     H = 1e-4
     state = stepper.initial_state(0.0, 0.001, 0.0, load(0.0))
     for n in range(20):

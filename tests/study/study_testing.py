@@ -1,4 +1,5 @@
 """Helpers shared by the study tests (a uniquely named module: the test folders are not packages)."""
+
 import textwrap
 from pathlib import Path
 

@@ -1,6 +1,7 @@
 """Studies run end to end with the real FMUs (small: 100-200 particles, < 1 ms of gas):
 metrics against the exact Riemann solution, the cache (zero reruns, resume after an interrupt or a
 kill), a failed run recorded while the study goes on, a Dask LocalCluster, the CLI."""
+
 import csv
 import json
 import os
@@ -13,6 +14,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from study_testing import RIGID, ROOT, SEED
 
 import fluid
 from cosim.cli import main
@@ -20,8 +22,6 @@ from cosim.scenario import load_scenario
 from cosim.study import load_study, run_study
 from fluid import riemann
 from fluid.verification import l1_error
-
-from study_testing import RIGID, ROOT, SEED
 
 RIGID_STUDY = f"""
 name: rigid
@@ -72,8 +72,15 @@ def test_exact_reference_metrics_match_the_fluid_package_and_a_rerun_executes_no
     fit = report.orders["rho_l1"][""]
     assert fit["order"] == pytest.approx(np.log(rows["100"]["rho_l1"] / rows["200"]["rho_l1"]) / np.log(2.0))
     out = tmp_path / "out"
-    for name in ("rigid.csv", "rigid.h5", "rigid_orders.csv", "rigid.md", "rigid_pareto_rho_l1.png", "rigid_order_rho_l1.png",
-                 "rigid_pareto_p_l1.png"):
+    for name in (
+        "rigid.csv",
+        "rigid.h5",
+        "rigid_orders.csv",
+        "rigid.md",
+        "rigid_pareto_rho_l1.png",
+        "rigid_order_rho_l1.png",
+        "rigid_pareto_p_l1.png",
+    ):
         assert (out / name).is_file(), name
     with open(out / "rigid.csv") as f:
         table = list(csv.DictReader(f))
@@ -98,6 +105,7 @@ def test_an_interrupted_study_resumes_where_it_stopped(study_file, tmp_path):
 
     def interrupt(done, total, outcome):
         raise KeyboardInterrupt
+
     with pytest.raises(KeyboardInterrupt):
         run_study(load_study(path), out_dir=tmp_path / "out", log=lambda _: None, on_outcome=interrupt)
     assert len(cached_entries(tmp_path / "out" / "cache")) == 1
@@ -114,12 +122,20 @@ def test_a_signalled_study_stops_its_workers_and_resumes(study_file, tmp_path, s
     its workers (none is left behind), exits with 128 + the signal, and the next call executes only
     what is not cached."""
     import psutil
-    path = study_file(RIGID_STUDY.replace("[100, 200]", "[100, 110, 120, 130, 140]")
-                      .replace("repeats: 2", "repeats: 1"))
+
+    path = study_file(
+        RIGID_STUDY.replace("[100, 200]", "[100, 110, 120, 130, 140]").replace("repeats: 2", "repeats: 1")
+    )
     cache = tmp_path / "out" / "cache"
-    proc = subprocess.Popen([sys.executable, "-m", "cosim.cli", "study", str(path), "-o", str(tmp_path / "out"),
-                             "-j", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL), start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cosim.cli", "study", str(path), "-o", str(tmp_path / "out"), "-j", "2"],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        start_new_session=True,
+    )
     deadline = time.monotonic() + 60
     while not cached_entries(cache) and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)
@@ -144,8 +160,13 @@ def test_a_killed_study_process_resumes_where_it_stopped(study_file, tmp_path):
     """SIGKILL the whole ``cosim study`` process group after its first finished run."""
     path = study_file(RIGID_STUDY.replace("[100, 200]", "[100, 110, 120, 130]").replace("repeats: 2", "repeats: 1"))
     cache = tmp_path / "out" / "cache"
-    proc = subprocess.Popen([sys.executable, "-m", "cosim.cli", "study", str(path), "-o", str(tmp_path / "out")],
-                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cosim.cli", "study", str(path), "-o", str(tmp_path / "out")],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while not cached_entries(cache) and time.monotonic() < deadline and proc.poll() is None:
@@ -179,8 +200,11 @@ def test_a_failed_run_is_recorded_and_the_study_goes_on(study_file, tmp_path):
     ok, failed = report.rows
     assert report.failed == 1 and ok["status"] == "ok" and ok["rho_l1"] > 0
     assert failed["status"] == "failed"
-    message = re.match(r"diverged at t = 1e-05 s \(step 1\): \|wall pressure\| = ([0-9.]+) Pa exceeds the guard "
-                       r"50000 Pa \(coupling.guard\)", failed["error"])
+    message = re.match(
+        r"diverged at t = 1e-05 s \(step 1\): \|wall pressure\| = ([0-9.]+) Pa exceeds the guard "
+        r"50000 Pa \(coupling.guard\)",
+        failed["error"],
+    )
     assert message and abs(float(message.group(1)) / 1e5 - 1.0) < 1e-3, failed["error"]  # the gas at rest: 1e5 Pa
     assert np.isnan(failed["wall_time_s"]) and "rho_l1" not in failed
     with open(tmp_path / "out" / "guarded.csv") as f:
@@ -195,11 +219,17 @@ def test_a_failed_run_is_recorded_and_the_study_goes_on(study_file, tmp_path):
 def test_dask_local_cluster_runs_the_study_like_local_processes(study_file, tmp_path):
     distributed = pytest.importorskip("distributed")
     path = study_file(RIGID_STUDY.replace("repeats: 2", "repeats: 1"))
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  silence_logs=40) as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+    ) as cluster:
         lines = []
-        report = run_study(load_study(path), scheduler=cluster.scheduler_address, out_dir=tmp_path / "dask",
-                           log=lines.append, plots=False)
+        report = run_study(
+            load_study(path),
+            scheduler=cluster.scheduler_address,
+            out_dir=tmp_path / "dask",
+            log=lines.append,
+            plots=False,
+        )
     assert report.executed == 2 and report.failed == 0
     assert any("executing on the Dask cluster at tcp://" in line and "1 workers, 1 threads" in line for line in lines)
     rows = {row["fluid.n_particles"]: row for row in report.rows}
@@ -267,9 +297,17 @@ def test_a_run_the_guard_warned_about_is_marked_in_the_tables(study_file, tmp_pa
 
 def test_isolated_jobs_run_in_fresh_processes_forked_from_one_kept_run_server():
     from cosim.study import worker
+
     scenario = load_scenario(RIGID, ["end_time=2.0e-5", "fluid.n_particles=50", "output.snapshot_times=[]"])
-    payload = {"key": "k" * 16, "title": "rigid", "scenario": scenario.mapping(), "source": scenario.source,
-               "base_dir": str(scenario.base_dir), "repeats": 1, "warmup": False}
+    payload = {
+        "key": "k" * 16,
+        "title": "rigid",
+        "scenario": scenario.mapping(),
+        "source": scenario.source,
+        "base_dir": str(scenario.base_dir),
+        "repeats": 1,
+        "warmup": False,
+    }
     first, second = worker.execute_isolated(payload), worker.execute_isolated(payload)
     assert first["status"] == second["status"] == "ok" and first["complete"] and second["results"]
     assert first["pid"] != second["pid"] != os.getpid()  # each run in a process of its own

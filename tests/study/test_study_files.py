@@ -1,11 +1,11 @@
 """Study files: axis expansion (product, zip, cases), cache keys, and every validation message."""
+
 import pytest
+from study_testing import RIGID, SEED
 
 from cosim.cli import main
 from cosim.errors import ScenarioError
 from cosim.study import load_study
-
-from study_testing import RIGID, SEED
 
 
 def test_axes_expand_to_their_cartesian_product_with_labels_and_values(study_file):
@@ -41,8 +41,9 @@ def test_axes_expand_to_their_cartesian_product_with_labels_and_values(study_fil
 def test_cache_key_is_the_resolved_scenario_not_its_spelling(study_file):
     """The same resolved scenario, reached by different overrides, has the same key; any change differs."""
     a = load_study(study_file(f"scenario: {SEED}\nset: {{coupling.step: 1.0e-5}}\n", "a.yaml"))
-    b = load_study(study_file(f"scenario: {SEED}\nset: {{coupling: {{step: 1.0e-5, predictor: second_order}}}}\n",
-                              "b.yaml"))
+    b = load_study(
+        study_file(f"scenario: {SEED}\nset: {{coupling: {{step: 1.0e-5, predictor: second_order}}}}\n", "b.yaml")
+    )
     c = load_study(study_file(f"scenario: {SEED}\nset: {{coupling.step: 2.0e-5}}\n", "c.yaml"))
     assert a.runs[0].key == b.runs[0].key  # the seed file already says second_order
     assert a.runs[0].key != c.runs[0].key
@@ -50,12 +51,14 @@ def test_cache_key_is_the_resolved_scenario_not_its_spelling(study_file):
 
 
 def test_reference_run_is_the_base_with_its_overrides(study_file):
-    study = load_study(study_file(f"""
+    study = load_study(
+        study_file(f"""
         scenario: {SEED}
         set: {{end_time: 2.0e-3}}
         axes: [{{key: coupling.step, values: [2.0e-5, 1.0e-5]}}]
         reference: {{run: {{name: fine, set: {{coupling.strategy: implicit, coupling.step: 2.5e-6}}}}}}
-        """))
+        """)
+    )
     ref = study.reference_run
     assert ref.role == "reference" and ref.title == "fine" and ref.scenario.coupling.strategy == "implicit"
     assert ref.scenario.timing.H == 2.5e-6 and ref.scenario.timing.t1 == 2e-3
@@ -68,7 +71,8 @@ def problems_of(path):
 
 
 def test_study_file_mistakes_are_all_reported_at_once(study_file):
-    problems = problems_of(study_file(f"""
+    problems = problems_of(
+        study_file(f"""
         scenario: {SEED}
         repeat: 3
         axes:
@@ -79,43 +83,61 @@ def test_study_file_mistakes_are_all_reported_at_once(study_file):
           - cases: [{{label: a, set: {{}}}}, {{label: a, set: {{}}}}]
         reference: {{exact: true, richardson: {{axis: coupling.stepp}}}}
         analysis: {{errors: [piston_maxx]}}
-        """))
-    assert "repeat: unknown key (value 3); did you mean 'repeats'? allowed keys: name, description, scenario, set, " \
-           "axes, repeats, warmup, reference, analysis" in problems
+        """)
+    )
+    assert (
+        "repeat: unknown key (value 3); did you mean 'repeats'? allowed keys: name, description, scenario, set, "
+        "axes, repeats, warmup, reference, analysis" in problems
+    )
     assert "axes[0].values: missing; `key` needs a list of values" in problems
     assert "axes[1]: gives key, zip; allowed: exactly one of `key` (with `values`), `zip`, `cases`" in problems
-    assert "axes[2].zip: lists of unequal lengths (fluid.n_particles: 2, fluid.courant: 1); allowed: equal lengths" \
+    assert (
+        "axes[2].zip: lists of unequal lengths (fluid.n_particles: 2, fluid.courant: 1); allowed: equal lengths"
         in problems
+    )
     assert "axes[3].cases: labels ['a'] appear more than once; allowed: unique labels" in problems
-    assert any(p.startswith("analysis.errors[0]: 'piston_maxx' is not allowed; allowed: one of 'piston_max'")
-               and "did you mean 'piston_max'?" in p for p in problems)
+    assert any(
+        p.startswith("analysis.errors[0]: 'piston_maxx' is not allowed; allowed: one of 'piston_max'")
+        and "did you mean 'piston_max'?" in p
+        for p in problems
+    )
     assert len(problems) == 6  # the cross-key rules wait for the keys to be valid
 
 
 def test_cross_key_rules(study_file):
-    problems = problems_of(study_file(f"""
+    problems = problems_of(
+        study_file(f"""
         scenario: {SEED}
         axes:
           - {{key: coupling.step, values: [2.0e-5, 1.0e-5]}}
           - {{name: scheme, cases: [{{label: a, set: {{coupling.predictor: none}}}}]}}
         reference: {{exact: true, richardson: {{axis: coupling.stepp}}}}
         analysis: {{refine: scheme, group_by: [schem]}}
-        """))
+        """)
+    )
     assert "reference: gives exact, richardson; allowed: at most one of exact, run, richardson" in problems
-    assert "reference.richardson.axis: 'coupling.stepp' is not an axis of this study; did you mean 'coupling.step'?; " \
-           "allowed: 'coupling.step', 'scheme'" in problems
+    assert (
+        "reference.richardson.axis: 'coupling.stepp' is not an axis of this study; did you mean 'coupling.step'?; "
+        "allowed: 'coupling.step', 'scheme'" in problems
+    )
     assert "analysis.refine: 'scheme' is a zip/cases axis; allowed: a one-key axis (`key` + `values`)" in problems
     assert any(p.startswith("analysis.group_by: 'schem' is not an axis") for p in problems)
-    problems = problems_of(study_file(f"""
+    problems = problems_of(
+        study_file(
+            f"""
         scenario: {SEED}
         axes: [{{key: coupling.step, values: [2.0e-5, 1.0e-5]}}]
         reference: {{richardson: {{axis: coupling.step}}}}
-        """, "r.yaml"))
+        """,
+            "r.yaml",
+        )
+    )
     assert problems == ["reference.richardson.axis: 'coupling.step' has 2 distinct value(s); allowed: at least 3"]
 
 
 def test_scenario_problems_name_the_place_in_the_study_file(study_file):
-    problems = problems_of(study_file(f"""
+    problems = problems_of(
+        study_file(f"""
         scenario: {SEED}
         set: {{coupling.stepp: 1.0e-5}}
         axes:
@@ -125,32 +147,47 @@ def test_scenario_problems_name_the_place_in_the_study_file(study_file):
             cases:
               - {{label: CSS, set: {{coupling.strategy: serial_staggered}}}}
               - {{label: bad, set: {{coupling.strategy: serial_staggered, coupling.fluid_substeps: 2}}}}
-        """))
+        """)
+    )
     # the scenario's own message, prefixed with where the study set the key; once per distinct problem
     # (not in the 2 runs where coupling.step is invalid: the scenario engine stops at that one)
-    assert any(p.startswith("set (coupling.stepp = 1e-05): coupling.stepp: unknown key (value 1e-05); did you mean "
-                            "'step'? allowed keys: ") and p.endswith(" (in 4 runs)") for p in problems), problems
-    assert ("axes[0].values[1] (coupling.step = -1.0): coupling.step: -1.0 is out of range; allowed: a number > 0 "
-            "(in 2 runs)") in problems
-    assert any(p.startswith("axes[1].cases[1].set (coupling.fluid_substeps = 2): coupling.fluid_substeps: unknown key")
-               for p in problems)
+    assert any(
+        p.startswith(
+            "set (coupling.stepp = 1e-05): coupling.stepp: unknown key (value 1e-05); did you mean "
+            "'step'? allowed keys: "
+        )
+        and p.endswith(" (in 4 runs)")
+        for p in problems
+    ), problems
+    assert (
+        "axes[0].values[1] (coupling.step = -1.0): coupling.step: -1.0 is out of range; allowed: a number > 0 "
+        "(in 2 runs)"
+    ) in problems
+    assert any(
+        p.startswith("axes[1].cases[1].set (coupling.fluid_substeps = 2): coupling.fluid_substeps: unknown key")
+        for p in problems
+    )
     # 3e-5 does not divide the seed's 30 ms into whole steps? it does (1000): no problem for it
     assert not any("values[2]" in p for p in problems)
 
 
 def test_missing_scenario_and_bad_override_key(study_file, tmp_path):
     assert problems_of(study_file("scenario: nowhere.yaml\n")) == [
-        f"scenario: no such file 'nowhere.yaml' (looked for {tmp_path / 'nowhere.yaml'})"]
+        f"scenario: no such file 'nowhere.yaml' (looked for {tmp_path / 'nowhere.yaml'})"
+    ]
     problems = problems_of(study_file(f"scenario: {RIGID}\nset: {{'fluid.regions[7].rho': 2.0}}\n", "k.yaml"))
-    assert problems == ["set: --set fluid.regions[7].rho: no item [7] at fluid.regions (a list of 2); "
-                        "allowed: [0] .. [1]"]
+    assert problems == [
+        "set: --set fluid.regions[7].rho: no item [7] at fluid.regions (a list of 2); allowed: [0] .. [1]"
+    ]
 
 
 def test_cli_reports_problems_and_lists_runs(study_file, capsys, tmp_path):
     bad = study_file(f"scenario: {SEED}\naxes: [{{key: coupling.step, values: [0.0]}}]\n", "bad.yaml")
     assert main(["study", str(bad)]) == 1
     err = capsys.readouterr().err
-    assert "cosim study: " in err and "axes[0].values[0] (coupling.step = 0.0): coupling.step: 0.0 is out of range" in err
+    assert (
+        "cosim study: " in err and "axes[0].values[0] (coupling.step = 0.0): coupling.step: 0.0 is out of range" in err
+    )
     good = study_file(f"scenario: {SEED}\naxes: [{{key: coupling.step, values: [2.0e-5, 1.0e-5]}}]\n", "good.yaml")
     assert main(["study", str(good), "--list", "-o", str(tmp_path / "out")]) == 0
     out = capsys.readouterr().out

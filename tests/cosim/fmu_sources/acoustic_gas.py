@@ -11,6 +11,7 @@ gas by the wall, integral of p v dt, exact for that linear motion. ``fail_at`` m
 fail (returning an error) once the step starts at or after that time: a mid-run FMU failure.
 ``raise_at`` makes doStep raise instead, a Python exception that reaches pythonfmu (fmi2Fatal).
 """
+
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
 from pythonfmu.enums import Fmi2Status
 
@@ -38,11 +39,9 @@ class acoustic_gas(Fmi2Slave):
         for name in ("wall_pressure", "wall_work"):
             self.register_variable(Real(name, causality=Fmi2Causality.output))
         for name in ("p0", "impedance", "fail_at", "raise_at"):
-            self.register_variable(Real(name, causality=Fmi2Causality.parameter,
-                                        variability=Fmi2Variability.tunable))
+            self.register_variable(Real(name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable))
         for name in ("snapshot_times", "snapshot_file", "config"):
-            self.register_variable(String(name, causality=Fmi2Causality.parameter,
-                                          variability=Fmi2Variability.tunable))
+            self.register_variable(String(name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable))
 
     def exit_initialization_mode(self):
         self._v_start = self.wall_velocity
@@ -62,8 +61,13 @@ class acoustic_gas(Fmi2Slave):
         return True
 
     def _get_fmu_state(self):
-        return {"v_start": self._v_start, "work": self.wall_work, "p": self.wall_pressure,
-                "q": self.wall_displacement, "v": self.wall_velocity}
+        return {
+            "v_start": self._v_start,
+            "work": self.wall_work,
+            "p": self.wall_pressure,
+            "q": self.wall_displacement,
+            "v": self.wall_velocity,
+        }
 
     def _set_fmu_state(self, state):
         self._v_start, self.wall_work, self.wall_pressure = state["v_start"], state["work"], state["p"]

@@ -6,6 +6,7 @@ held at the new value (``hold_constant`` = true, the FMI default). For a load li
 step is exact (matrix exponential of the system augmented with F and dF/dt), so any error in a
 coupled run is the coupling scheme's own. The state is four floats: save/restore is exact.
 """
+
 import numpy as np
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 from scipy.linalg import expm
@@ -30,10 +31,10 @@ class exact_oscillator(Fmi2Slave):
         for name in ("displacement", "velocity", "acceleration"):
             self.register_variable(Real(name, causality=Fmi2Causality.output))
         for name in ("mass", "damping", "stiffness", "x0", "v0"):
-            self.register_variable(Real(name, causality=Fmi2Causality.parameter,
-                                        variability=Fmi2Variability.tunable))
-        self.register_variable(Boolean("hold_constant", causality=Fmi2Causality.parameter,
-                                       variability=Fmi2Variability.tunable))
+            self.register_variable(Real(name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable))
+        self.register_variable(
+            Boolean("hold_constant", causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable)
+        )
 
     def exit_initialization_mode(self):
         self.displacement, self.velocity = self.x0, self.v0
@@ -60,8 +61,13 @@ class exact_oscillator(Fmi2Slave):
         return True
 
     def _get_fmu_state(self):
-        return {"q": self.displacement, "v": self.velocity, "a": self.acceleration, "f": self.force,
-                "f0": self._force_start}
+        return {
+            "q": self.displacement,
+            "v": self.velocity,
+            "a": self.acceleration,
+            "f": self.force,
+            "f0": self._force_start,
+        }
 
     def _set_fmu_state(self, state):
         self.displacement, self.velocity, self.acceleration = state["q"], state["v"], state["a"]
