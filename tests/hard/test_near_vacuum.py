@@ -71,9 +71,9 @@ def test_near_vacuum_wall_pressure_is_positive(vacuum):
 @pytest.mark.xfail(
     strict=True,
     reason="impulsive start: the SPH wall force falls from 1e5 Pa to ~0 inside the "
-    "first 1e-5 s step, which the master samples at its ends only: 4.13 of "
-    "the 4.15 J wall-work mismatch (60 % of the gross wall work) is that "
-    "step; the structure's HHT error of that load drop alone is 3.2 %",
+    "first 1e-5 s step, which the master samples at its ends only: nearly all "
+    "of the wall-work mismatch (0.62 of the gross wall work, docs/measurements/hard.md) "
+    "is that step",
 )
 def test_near_vacuum_closes_the_energy_balance(vacuum):
     summary, _, _ = vacuum
