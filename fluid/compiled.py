@@ -93,7 +93,9 @@ ENTRY_POINTS = {
         "continuity_rate": "v(F, F, F, i, I, I, F, i)",
         "equation_of_state": "v(F, F, f, I, i, i, F, F, F, F)",
         "pressure_force": "v(F, F, F, F, F, f, i, I, I, F, i, I, F, F, F, F)",
-        "pressure_and_artificial_viscosity": "v(F, F, F, F, F, F, F, F, F, f, i, I, I, F, F, i, i, f, f, f, I, F, F, F, F)",
+        "pressure_and_artificial_viscosity": (
+            "v(F, F, F, F, F, F, F, F, F, f, i, I, I, F, F, i, i, f, f, f, I, F, F, F, F)"
+        ),
     },
     "step_kernels": {
         "largest": "f(F, i)",

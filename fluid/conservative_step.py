@@ -11,7 +11,8 @@ What: every pair term of the momentum equation (21) (pressure, artificial viscos
 viscous stress (15)) also writes, per pair p = (i, j), the coefficients of its energy rates,
 de_i/dt += A_p (v_i - v_j) and de_j/dt += B_p (v_i - v_j) with m_i A_p + m_j B_p = m_i m_j
 S_p dW_ij/dx_i, the work of the pair's force (:mod:`fluid.energy`).  :func:`keep_stage` keeps
-them and the stage's velocities (the last stage's list is still the live one at the step's end); after the last stage :func:`conserve_stage_pairs` replaces each
+them and the stage's velocities (the last stage's list is still the live one at the step's end);
+after the last stage :func:`conserve_stage_pairs` replaces each
 stage's v_i - v_j by vbar_i - vbar_j.  Summed over a step, a pair's internal energy change then
 equals minus the kinetic energy its force gave, dt sum_k b_k m_i m_j S_p^k dW^k (vbar_i - vbar_j),
 exactly.  A pair with a wall's mirror ghost, velocity 2 v_wall - v_source, takes vbar of its

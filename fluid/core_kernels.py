@@ -24,13 +24,7 @@ from .kernel_functions import kernel_w_dw
 from .neighbour_kernels import pair_smoothing_length
 
 # the step kernels were defined here: callers import them from this module too
-from .step_kernels import (
-    cfl_step,
-    largest,
-    nearest_to_wall,
-    rk_stage,  # noqa: F401
-    time_step,
-)
+from .step_kernels import cfl_step, largest, nearest_to_wall, rk_stage, time_step  # noqa: F401
 
 
 @njit(cache=True)

@@ -109,21 +109,24 @@ class Workspace:
 
     def make_ghosts(self, kernel: Callable[..., int]) -> None:
         """Run a ghost-making kernel, growing the ghost capacity when it asks for more."""
-        args = lambda: (
-            self.x,
-            self.v,
-            self.m,
-            self.e,
-            self.h,
-            self.rho,
-            self.n_real,  # noqa: E731
-            self.wall_x,
-            self.wall_v,
-            self.wall_active,
-            self.ghost_reach,
-            self.ghost_src,
-            self.ghost_side,
-        )
+
+        def args() -> tuple:  # read again after a reallocation
+            return (
+                self.x,
+                self.v,
+                self.m,
+                self.e,
+                self.h,
+                self.rho,
+                self.n_real,
+                self.wall_x,
+                self.wall_v,
+                self.wall_active,
+                self.ghost_reach,
+                self.ghost_src,
+                self.ghost_side,
+            )
+
         n = kernel(*args())
         if n < 0:
             self._allocate(int(1.5 * -n) + 8)

@@ -135,7 +135,7 @@ def main() -> None:
             f"| {name} | {statistics.median(walls):.2f} [{min(walls):.2f}, {max(walls):.2f}] | "
             f"{statistics.median(c for _, c in rows):.2f} |"
         )
-    ratios = [d[0] / l[0] for d, l in zip(times["dask"], times["local"])]
+    ratios = [dask[0] / local[0] for dask, local in zip(times["dask"], times["local"])]
     print(
         f"wall ratio Dask / local, pair by pair: median {statistics.median(ratios):.2f} "
         f"[{min(ratios):.2f}, {max(ratios):.2f}]; load average {os.getloadavg()[0]:.1f}"

@@ -108,7 +108,8 @@ def column_table():
         ff = free.fields()
         print(
             f"| {n} | {rel.mean():.2e} | {rel.max():.2e} | {rel[inner].max():.2e} | {np.abs(f['u']).max() / c:.2e} | "
-            f"{energy:+.1e} | {np.abs(ff['u']).max() / c:.2f}, {np.abs(ff['rho'] / np.exp(-k * ff['x']) - 1).max():.2f} |",
+            f"{energy:+.1e} | {np.abs(ff['u']).max() / c:.2f}, "
+            f"{np.abs(ff['rho'] / np.exp(-k * ff['x']) - 1).max():.2f} |",
             flush=True,
         )
     solver = SPHSolver(

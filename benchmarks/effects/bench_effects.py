@@ -78,7 +78,7 @@ def costs_table(end_time, repeats, out_dir):
     times = {label: [] for label in VARIANTS}
     cpus = {label: [] for label in VARIANTS}
     steps, components = {}, {}
-    for label, (path, overrides) in VARIANTS.items():  # warm: compiled kernels loaded, FMUs built
+    for path, overrides in VARIANTS.values():  # warm: compiled kernels loaded, FMUs built
         run_once(path, overrides, min(end_time, 2e-4), out_dir)
     for _ in range(repeats):
         for label, (path, overrides) in VARIANTS.items():

@@ -128,7 +128,7 @@ def wall_heating() -> None:
         print(
             f"- N = {n}: e of the 3 particles at the piston / exact = "
             + ", ".join(f"{f['e'][k] / e_exact:.3f}" for k in first)
-            + f"; rho / exact = "
+            + "; rho / exact = "
             + ", ".join(f"{f['rho'][k] / exact.behind.rho:.3f}" for k in first)
             + f"; wall pressure ({config.wall_pressure}) / exact = "
             f"{solver.wall_pressure('left') / exact.behind.p:.4f}"

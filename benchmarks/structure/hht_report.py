@@ -115,7 +115,10 @@ def convergence_table(levels=(40, 80, 160, 320)):
     m, k = 1.0, (2 * math.pi) ** 2
     c, force, forcing, q0, v0 = 2 * 0.05 * math.sqrt(k * m), 1.0, 2 * math.pi * 0.37, 0.1, 0.2
     model = piston_model(m, c, k)
-    load = lambda t: force * math.sin(forcing * t)
+
+    def load(t):
+        return force * math.sin(forcing * t)
+
     lines = [
         "| α | q | q̇ | a_n vs q̈(t_n+αΔt) | M⁻¹(Q−f) vs q̈(t_n) | a_n vs q̈(t_n) | max error of q at Δt = T/320 |",
         "|---|---|---|---|---|---|---|",
@@ -259,7 +262,7 @@ def energy_table(n_steps=5000):
     E_{n+1} − E_n = −½|μ|k(Δd)² − |α|(α²/4)Δt² m (Δa)² exactly: the residual of that identity,
     and how often the mechanical energy alone rises."""
     lines = [
-        "| α | Δt/T | max \|E_n/E_0 − 1\| (α = 0) or identity residual / E_0 (α < 0) "
+        r"| α | Δt/T | max \|E_n/E_0 − 1\| (α = 0) or identity residual / E_0 (α < 0) "
         "| steps where ½mv²+½kq² rises by > 1e-12·E_0 | E_mech after 50 periods / E_0 |",
         "|---|---|---|---|---|",
     ]
@@ -271,9 +274,10 @@ def energy_table(n_steps=5000):
             stepper = HHTStepper(model, alpha=alpha)
             state = stepper.initial_state(0.0, 1.0, 0.3, 0.0)
             e0 = mechanical_energy(model, state)
-            algorithmic = lambda s, d: (
-                mechanical_energy(model, s) + 0.5 * mu * k * d * d + alpha**2 / 8 * r * r * m * s.a[0] ** 2
-            )
+
+            def algorithmic(s, d, mu=mu, alpha=alpha, r=r):
+                return mechanical_energy(model, s) + 0.5 * mu * k * d * d + alpha**2 / 8 * r * r * m * s.a[0] ** 2
+
             d, worst, rises, previous = 0.0, 0.0, 0, e0
             after_50 = math.nan
             for n in range(n_steps):

@@ -159,7 +159,7 @@ def _expand(study, problems) -> list[RunSpec]:
 
 def _resolve_run(study, labels, values, overrides, problems, role="run") -> RunSpec | None:
     data = copy.deepcopy(study.base)
-    title = ", ".join(f"{n}={l}" for n, l in labels.items()) or role
+    title = ", ".join(f"{name}={label}" for name, label in labels.items()) or role
     local = []
     for override in overrides:
         try:

@@ -114,7 +114,7 @@ def _execute_job(payload: dict) -> dict:
             outcome["warmup_error"] = _warm_up(scenario, work)
             outcome["warmup_s"] = time.perf_counter() - start
         out = work / "results.h5"
-        for repeat in range(payload["repeats"]):
+        for _ in range(payload["repeats"]):
             if out.exists():
                 out.unlink()
             wall, cpu = time.perf_counter(), time.process_time()

@@ -517,7 +517,7 @@ def linear_sequence(acceleration, steps=6):
     for t in range(steps):
         A, b = A0 + 0.02 * t * B, b0 * (1 + 0.05 * t)
 
-        def operator(y):
+        def operator(y, A=A, b=b):  # this step's system
             inputs.append(y.copy())
             return A @ y + b
 
@@ -552,7 +552,7 @@ def test_kratos_aitken_first_iteration_rule_is_reproduced_where_its_cap_acts():
         for t in range(4):
             b = np.array([1.0 + 0.3 * t])
 
-            def operator(y):
+            def operator(y, b=b):  # this step's right-hand side
                 inputs.append(y.copy())
                 return -0.5 * y + b
 

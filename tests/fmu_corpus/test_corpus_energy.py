@@ -133,7 +133,8 @@ def test_without_a_mass_the_summary_says_why_and_that_the_guard_test_was_off(cor
     assert summary.complete
     assert summary.extras["energy_balance"] == {
         "not_available": (
-            "the structure's energy is not known: the kinetic energy: the FMU reports none (structure.energies.kinetic) "
+            "the structure's energy is not known: the kinetic energy: the FMU reports none "
+            "(structure.energies.kinetic) "
             "and no mass parameter is mapped (structure.parameter_names.mass); the divergence guard's energy-balance "
             "test was off (its interface-energy test ran)"
         )
@@ -157,17 +158,20 @@ def test_the_mass_is_the_fmus_start_value_when_the_scenario_sets_none(corpus):
     [
         (
             ("structure.parameter_names={damping: c1, mass: m1}",),
-            "the potential energy: the FMU reports none (structure.energies.potential) and its stiffness is not mapped to a "
+            "the potential energy: the FMU reports none (structure.energies.potential) and its stiffness is not "
+            "mapped to a "
             "parameter (structure.parameter_names.stiffness), so the master does not know the FMU's own value",
         ),
         (
             ("structure.parameter_names={stiffness: k1, mass: m1}",),
-            "the dissipated energy: the FMU reports none (structure.energies.dissipated) and its damping is not mapped to a "
+            "the dissipated energy: the FMU reports none (structure.energies.dissipated) and its damping is not "
+            "mapped to a "
             "parameter (structure.parameter_names.damping), so the master does not know the FMU's own value",
         ),
         (
             ("structure.effects.spring.stiffness_cubic=1.0e7",),  # a nonlinear spring the FMU has no parameter for
-            "the potential energy: the FMU reports none (structure.energies.potential) and the scene's spring is nonlinear "
+            "the potential energy: the FMU reports none (structure.energies.potential) and the scene's spring is "
+            "nonlinear "
             "(stiffness_cubic = 1e+07) while no FMU parameter is mapped to stiffness_cubic "
             "(structure.parameter_names.stiffness_cubic): the FMU's spring law is unknown",
         ),

@@ -47,7 +47,7 @@ def direct_run(n_steps, wall_motion="linear", snapshot_times=(), config=CONFIG, 
     q0, v0 = motion(0.0)
     rows = []
     for n in range(n_steps):
-        t0, t1 = n * H, n * H + H
+        t1 = n * H + H
         q1, v1 = motion(t1)
         path = PATHS[wall_motion](solver.t, t1, x_wall + q0, x_wall + q1, v0, v1) if moving else None
         for stop in [t for t in snapshot_times if solver.t < t < t1] + [t1]:

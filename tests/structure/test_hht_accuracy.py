@@ -41,7 +41,10 @@ def sup_errors(alpha, steps_per_period):
     model = piston_model(MASS, DAMPING, STIFFNESS)
     stepper = HHTStepper(model, alpha=alpha)
     dt = 1.0 / steps_per_period
-    load = lambda t: FORCE * math.sin(FORCING * t)
+
+    def load(t):
+        return FORCE * math.sin(FORCING * t)
+
     state = stepper.initial_state(0.0, Q0, V0, load(0.0))
     errors = np.zeros(5)
     every = steps_per_period // 20  # compare at the same 60 instants for every Δt
@@ -172,7 +175,10 @@ def test_substeps_resolve_a_linear_load_ramp_exactly_like_fine_steps():
     """A load linear in time is represented exactly, so sub-stepping inside one coupling interval
     and stepping the same sub-steps with the exact load values agree to round-off, for any α."""
     model = oscillator(period=1.0, damping_ratio=0.02)
-    ramp = lambda t: 3.0 - 2.0 * t
+
+    def ramp(t):
+        return 3.0 - 2.0 * t
+
     for alpha in (0.0, -0.25):
         stepper = HHTStepper(model, alpha=alpha)
         coarse = fine = stepper.initial_state(0.0, 0.0, 0.0, ramp(0.0))

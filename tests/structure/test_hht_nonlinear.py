@@ -67,7 +67,10 @@ def test_newton_converges_quadratically(alpha, k3, amplitude, dt_over_period):
 
 def test_wrong_tangent_converges_only_linearly_and_is_detected():
     k1, k3, alpha, dt, amplitude = K1, 1e9, -0.1, 0.2 * PERIOD0, 0.01
-    force = lambda q, v: k1 * q + k3 * q**3
+
+    def force(q, v):
+        return k1 * q + k3 * q**3
+
     right = CallableModel([[MASS]], force, lambda q, v: (np.array([[k1 + 3 * k3 * q[0] ** 2]]), np.zeros((1, 1))))
     wrong = CallableModel([[MASS]], force, lambda q, v: (np.array([[k1 + k3 * q[0] ** 2]]), np.zeros((1, 1))))
     point = (np.array([amplitude]), np.array([0.0]))

@@ -69,7 +69,7 @@ def test_registry_rejects_an_unknown_model_name():
 
 
 def test_registry_factories_document_their_parameters():
-    for name, factory in MODELS.items():
+    for _name, factory in MODELS.items():
         for parameter in inspect.signature(factory).parameters:
             assert parameter in (factory.__doc__ or "")
 
@@ -205,8 +205,12 @@ def test_linear_model_accepts_round_off_asymmetry_and_a_rigid_body_mode():
 
 
 def test_callable_model_checks_its_functions():
-    force = lambda q, v: 2.0 * q
-    tangent = lambda q, v: (2.0 * np.eye(2), np.zeros((2, 2)))
+    def force(q, v):
+        return 2.0 * q
+
+    def tangent(q, v):
+        return (2.0 * np.eye(2), np.zeros((2, 2)))
+
     with pytest.raises(StructureInputError, match=r"force = 3.0: must be a callable"):
         CallableModel(np.eye(2), 3.0, tangent)
     with pytest.raises(StructureInputError, match=r"force\(q, v\) = an array of shape \(3,\): must have shape \(2,\)"):
