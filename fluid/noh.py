@@ -11,11 +11,13 @@ u = -u0, p = 0.  For gamma = 5/3 in 2D: post-shock density 16, pressure 16/3, sh
 Numerical solutions dip below the post-shock density at the origin ("wall heating": the entropy
 made by the start-up of the shock stays with the first particles).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from .sedov import RadialProfile
 
@@ -23,14 +25,16 @@ from .sedov import RadialProfile
 class NohSolution:
     """Noh's implosion in ``geometry`` j = 1, 2 or 3 with inflow speed ``u0`` and density ``rho0``."""
 
-    def __init__(self, gamma: float = 5.0 / 3.0, geometry: int = 2, u0: float = 1.0,
-                 rho0: float = 1.0):
+    def __init__(self, gamma: float = 5.0 / 3.0, geometry: int = 2, u0: float = 1.0, rho0: float = 1.0) -> None:
         if geometry not in (1, 2, 3):
-            raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), "
-                             "3 (spherical)")
+            raise ValueError(f"geometry = {geometry!r}: allowed are 1 (planar), 2 (cylindrical), 3 (spherical)")
         for name, value, low in (("gamma", gamma, 1.0), ("u0", u0, 0.0), ("rho0", rho0, 0.0)):
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not math.isfinite(value) or value <= low:
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not math.isfinite(value)
+                or value <= low
+            ):
                 raise ValueError(f"{name} = {value!r}: allowed is a finite number > {low:g}")
         self.gamma, self.j, self.u0, self.rho0 = float(gamma), geometry, float(u0), float(rho0)
 
@@ -44,19 +48,19 @@ class NohSolution:
 
     @property
     def post_shock_pressure(self) -> float:
-        return (self.gamma - 1.0) * self.post_shock_density * 0.5 * self.u0 ** 2
+        return (self.gamma - 1.0) * self.post_shock_density * 0.5 * self.u0**2
 
     def shock_radius(self, t: float) -> float:
         return self.shock_speed * t
 
-    def sample(self, r, t: float) -> RadialProfile:
+    def sample(self, r: npt.ArrayLike, t: float) -> RadialProfile:
         """Density, radial velocity (negative: inwards), pressure and e at radii ``r``, time t."""
-        r = np.abs(np.asarray(r, dtype=float))
-        inside = r < self.shock_radius(t)
+        radii = np.abs(np.asarray(r, dtype=float))
+        inside = radii < self.shock_radius(t)
         with np.errstate(divide="ignore"):
-            stream = self.rho0 * (1.0 + self.u0 * t / r) ** (self.j - 1)
+            stream = self.rho0 * (1.0 + self.u0 * t / radii) ** (self.j - 1)
         rho = np.where(inside, self.post_shock_density, stream)
         u = np.where(inside, 0.0, -self.u0)
         p = np.where(inside, self.post_shock_pressure, 0.0)
-        e = np.where(inside, 0.5 * self.u0 ** 2, 0.0)
+        e = np.where(inside, 0.5 * self.u0**2, 0.0)
         return RadialProfile(rho, u, p, e)
