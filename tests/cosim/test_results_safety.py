@@ -267,8 +267,10 @@ def test_a_full_disk_ends_the_run_with_every_flushed_row(small_disk, monkeypatch
         if done == 640:
             _fill(small_disk, leave=256 * 1024)
 
+    # every block flushes (a flush interval shorter than any block), so the rows up to step 640 are
+    # in the file when the disk fills after it, whatever the machine's speed
     with pytest.raises(ResultsIOError) as info:
-        run(rigid(*QUICK, "end_time=1"), output=out, progress=False, on_step=fill_the_disk)
+        run(rigid(*QUICK, "end_time=1", "output.flush_seconds=1e-9"), output=out, progress=False, on_step=fill_the_disk)
     assert info.value.errno == errno.ENOSPC
     assert str(info.value).startswith(f"results file {out}: [Errno 28] No space left on device")
     attrs, n = assert_rows_exact(out)
