@@ -89,6 +89,7 @@ def check_interrupted_file(out, signum):
     return attrs.get("interrupt_landed_in", "")
 
 
+@pytest.mark.slow
 def test_random_interrupts_stop_every_run_cleanly(tmp_path, private_tmp, late_signals):
     scenario = seed(f"end_time={END}", f"output.snapshot_times=[{SNAPSHOT}]")
     run(scenario, tmp_path / "full.h5", overwrite=True, progress=False)  # loads what a process loads once

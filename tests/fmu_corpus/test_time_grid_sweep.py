@@ -50,6 +50,7 @@ def _naive_overshoots(start, step, end, n):
     return start + (n - 1) * step + step != end
 
 
+@pytest.mark.slow
 def test_sweep_every_step_starts_on_the_fmus_clock_and_the_last_ends_at_the_stop_time(corpus):
     fmu = FMU(corpus["om_oscillator"])
     strategies = [SerialStaggered(predictor="second_order")] + [

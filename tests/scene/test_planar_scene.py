@@ -60,6 +60,7 @@ def test_what_a_2d_scene_cannot_state_is_refused_naming_the_key(overrides, key):
     assert any(p.startswith(key) for p in problems), problems
 
 
+@pytest.mark.slow
 def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_error(tmp_path):
     """30 particles along the tube (33 mm), to 1.5 ms: the shock has reflected at the piston and
     pushed it 2.6 mm. The 2D history is closer to the 1D seed run (500 particles) than the 1D

@@ -44,6 +44,7 @@ def test_planar_sod_stays_one_dimensional(sod_channel_run):
         assert np.ptp(f["rho"][same]) < 1e-9 * f["rho"][same].mean()
 
 
+@pytest.mark.slow
 def test_closed_channel_conserves_mass_and_energy_through_reflections():
     solver = PlanarSolver(sod_channel(CELLS, height_cells=16))
     start = solver.diagnostics()
@@ -54,6 +55,7 @@ def test_closed_channel_conserves_mass_and_energy_through_reflections():
     assert end["particles_outside"] == 0
 
 
+@pytest.mark.slow
 def test_noh_implosion_against_the_exact_solution():
     config, particles = noh(50)
     solver = PlanarSolver(config, particles)

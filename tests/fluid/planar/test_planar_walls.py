@@ -132,6 +132,7 @@ def test_inclined_piston_in_a_closed_channel_drives_the_exact_shock():
     assert solver.diagnostics()["particles_outside"] == 0
 
 
+@pytest.mark.slow
 def test_seed_channel_piston_load_follows_the_1d_solver_and_the_exact_reflection():
     """The seed case (§5) as a channel 16 spacings high, periodic across, the piston held: the
     shock reaches it at 0.83 ms and reflects; the planar piston pressure against the 1D solver at
