@@ -1,4 +1,4 @@
-# Study 1 (issue 7): what accuracy costs on the seed case — explicit serial staggered (with and
+# Study 1: what accuracy costs on the seed case — explicit serial staggered (with and
 # without its structural predictor), sub-cycled, parallel and implicit coupling over the coupling
 # step H, against a finer implicit run. Run one at a time (the default -j 1): the wall times are
 # the point.

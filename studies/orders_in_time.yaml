@@ -1,4 +1,4 @@
-# Study 3 (issue 7): observed orders in time of every coupling strategy, with and without the
+# Study 3: observed orders in time of every coupling strategy, with and without the
 # structural predictors, on the seed case. The structure integrates with sub-steps of at most
 # 1e-6 s (its own HHT error then does not scale with H), and the fluid takes its own CFL steps of
 # ~7e-7 s inside every H: what is left to converge with H is the coupling.

@@ -1,4 +1,4 @@
-# Study 3c (issue 7): the runs of orders_in_time.yaml (all from the run cache) against a 4x finer
+# Study 3c: the runs of orders_in_time.yaml (all from the run cache) against a 4x finer
 # reference, H = 4.6875e-7 s: below the fluid's CFL step (~7e-7 s), so in the reference the fluid
 # steps at H instead of its CFL step. Every run then also carries the fluid's own time-integration
 # error at its CFL step, which no coupling step removes: a floor under the errors.

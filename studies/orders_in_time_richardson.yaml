@@ -1,4 +1,4 @@
-# Study 3b (issue 7): the same runs as orders_in_time.yaml (all of them come from the run cache),
+# Study 3b: the same runs as orders_in_time.yaml (all of them come from the run cache),
 # measured against each scheme's own Richardson extrapolation instead of the fine implicit run:
 # an error that does not change with H (the fluid's own CFL time stepping, the same in every run)
 # cancels, so what is left is the coupling's convergence. The order of each extrapolation is

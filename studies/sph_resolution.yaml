@@ -1,4 +1,4 @@
-# Study 2 (issue 7): SPH resolution on the seed tube against the exact Riemann solution at the
+# Study 2: SPH resolution on the seed tube against the exact Riemann solution at the
 # paper's 0.743 ms (the shock is ~5 cm from the piston, which has not moved yet: the gas is still
 # the exact solution of its Riemann problem). Two SPH variants: the fluid package's defaults
 # (Gaussian kernel, summation density (10), variable h (24)) and the paper's choices (the quartic

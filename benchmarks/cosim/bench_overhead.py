@@ -18,7 +18,7 @@ time: a fused twin earns its place in ``cosim`` only where it saves at least 5 %
 
 Each ratio is taken from a master run and a hand-written loop measured next to each other (ABBA
 order for the raw loop, the FMU2Slave loop right after); the median ratio and its spread over the
-repeats are reported. Target (issue 5): median master / hand-written fmpy loop <= 1.3, the loop
+repeats are reported. Target: median master / hand-written fmpy loop <= 1.3, the loop
 being the one through ``FMU2Slave`` (~16 us, the loop the issue's "libcosim costs 4-10x it" refers
 to: libcosim runs these FMUs at 60-160 us, GUIDE). Our stricter goal: <= 1.3 against the raw
 ctypes floor (~10 us).
@@ -300,7 +300,7 @@ def main():
         print(f"  hand-written loop, fmpy FMU2Slave methods: {s:7.2f} us")
         print(f"  cosim master (serial_staggered, HDF5)    : {m:7.2f} us")
         for what, values, note in (
-            ("FMU2Slave loop", slave_ratios, "issue 5's target: median <= 1.3 (the loop libcosim costs 4-10x of)"),
+            ("FMU2Slave loop", slave_ratios, "target: median <= 1.3 (the loop libcosim costs 4-10x of)"),
             ("raw loop", ratios, "our stricter goal: median <= 1.3 of the floor"),
         ):
             print(

@@ -1,4 +1,4 @@
-"""Accuracy of the two fluid effects of issue 8 against exact solutions (fluid package directly).
+"""Accuracy of the heat-conduction and body-force effects against exact solutions (fluid package directly).
 
 - ``heating``: the wall-heating case of docs/measurements/fluid.md (a piston moving at 0.5 into gas at
   rest, rho = p = 1, gamma = 1.4, t = 0.4): e and rho of the three particles next to the piston
