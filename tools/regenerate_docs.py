@@ -74,8 +74,7 @@ def _cli_reference() -> str:
 
     with mock.patch.dict(os.environ, {"COLUMNS": "100"}):
         parser = build_parser()
-    subparsers = next(a for a in parser._actions if a.choices and a.dest == "command")
-    with mock.patch.dict(os.environ, {"COLUMNS": "100"}):
+        subparsers = next(a for a in parser._actions if a.choices and a.dest == "command")
         blocks = ["```\n$ cosim --help\n" + parser.format_help().rstrip() + "\n```"]
         for name, sub in subparsers.choices.items():
             blocks.append(f"#### `cosim {name}`\n\n```\n$ cosim {name} --help\n{sub.format_help().rstrip()}\n```")
@@ -123,7 +122,7 @@ def _results_layout() -> str:
                     units = obj.attrs.get("units", "")
                     units = units.decode() if isinstance(units, bytes) else str(units)
                     rows.append(f"| `/{name}` | {_dimensions(obj)} | {units} |")
-                elif not any(True for _ in obj.values() if isinstance(_, h5py.Dataset)) and not len(obj):
+                elif not len(obj):  # a group that holds only attributes
                     rows.append(f"| `/{name}/` | group (attributes only) | |")
 
             f.visititems(visit)
