@@ -284,6 +284,38 @@ class SolverFromConfig(OutputsInInitialization, ComponentCosts):
         self._start_cost_report()
 
 
+def stored_variables(spec: FmuSpec) -> tuple[str, ...]:
+    """What a saved state holds: every variable but the cost report (computed from the counters)."""
+    return tuple(v.name for v in spec.variables if v.name != "component_costs")
+
+
+class FluidStateSaving:
+    """fmi2GetFMUstate / fmi2SetFMUstate of a gas adapter: its variables (``STORED_VARIABLES``),
+    its solver's state, the wall inputs the coming step starts from (``_wall_start``) and the
+    snapshots taken (:class:`fmus.snapshots.SnapshotTaking`, whose file follows the restored state)."""
+
+    STORED_VARIABLES: tuple[str, ...] = ()
+
+    @fmi_call()
+    def _get_fmu_state(self):
+        return {
+            "variables": {name: getattr(self, name) for name in self.STORED_VARIABLES},
+            "solver": None if self._solver is None else self._solver.save_state(),
+            "wall_start": self._wall_start,
+            "snapshots": dict(self._snapshots),  # Snapshot objects are immutable: share them
+        }
+
+    @fmi_call()
+    def _set_fmu_state(self, state):
+        for name, value in state["variables"].items():
+            setattr(self, name, value)
+        if state["solver"] is not None and self._solver is not None:
+            self._keep_abandoned_costs(state["solver"])
+            self._solver.restore_state(state["solver"])
+        self._wall_start = state["wall_start"]
+        self._restore_snapshots(state["snapshots"])
+
+
 class SetupExperiment:
     """fmi2SetupExperiment of a solver's adapter: the FMU's clock starts at the start time."""
 

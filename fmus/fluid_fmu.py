@@ -44,6 +44,7 @@ from fluid import FluidConfig, SimulationError, SPHSolver
 from fmus.adapter_support import (
     TIME_TOLERANCE,
     WALL_PATHS,
+    FluidStateSaving,
     SetupExperiment,
     SolverFromConfig,
     checked_wall_inputs,
@@ -52,16 +53,16 @@ from fmus.adapter_support import (
     register_interface,
     reject,
     step_call,
+    stored_variables,
 )
 from fmus.snapshots import SnapshotTaking
 from fmus.specs import FLUID
 
-#: what a saved state holds: every variable but the cost report (computed from the counters)
-_STORED_VARIABLES = tuple(v.name for v in FLUID.variables if v.name != "component_costs")
 
-
-class FsiFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
+class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid` (interface: :data:`fmus.specs.FLUID`)."""
+
+    STORED_VARIABLES = stored_variables(FLUID)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -146,23 +147,3 @@ class FsiFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
         self.particles_outside = float(d["particles_outside"])
         self.max_penetration = d["max_penetration"]
         self.wall_work = d[f"wall_work_{self._side}"]
-
-    # ------------------------------------------------------------------ state
-    @fmi_call()
-    def _get_fmu_state(self):
-        return {
-            "variables": {name: getattr(self, name) for name in _STORED_VARIABLES},
-            "solver": None if self._solver is None else self._solver.save_state(),
-            "wall_start": self._wall_start,
-            "snapshots": dict(self._snapshots),  # Snapshot objects are immutable: share them
-        }
-
-    @fmi_call()
-    def _set_fmu_state(self, state):
-        for name, value in state["variables"].items():
-            setattr(self, name, value)
-        if state["solver"] is not None and self._solver is not None:
-            self._keep_abandoned_costs(state["solver"])
-            self._solver.restore_state(state["solver"])
-        self._wall_start = state["wall_start"]
-        self._restore_snapshots(state["snapshots"])

@@ -34,6 +34,7 @@ from fluid.planar import PlanarConfig, PlanarSolver
 from fmus.adapter_support import (
     TIME_TOLERANCE,
     WALL_PATHS,
+    FluidStateSaving,
     SetupExperiment,
     SolverFromConfig,
     checked_wall_inputs,
@@ -42,19 +43,20 @@ from fmus.adapter_support import (
     register_interface,
     reject,
     step_call,
+    stored_variables,
 )
 from fmus.snapshots import PLANAR_FIELDS, SnapshotTaking
 from fmus.specs import PLANAR_FLUID
 
 SPEC = PLANAR_FLUID
-_STORED_VARIABLES = tuple(v.name for v in SPEC.variables if v.name != "component_costs")
 
 
-class FsiPlanarFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
+class FsiPlanarFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
     :data:`fmus.specs.PLANAR_FLUID`)."""
 
     SNAPSHOT_FIELDS = PLANAR_FIELDS
+    STORED_VARIABLES = stored_variables(SPEC)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -123,23 +125,3 @@ class FsiPlanarFluid(SolverFromConfig, SnapshotTaking, SetupExperiment, Fmi2Slav
         self.particles_outside = float(d["particles_outside"])
         self.max_penetration = d["max_penetration"]
         self.wall_work = d[f"wall_work_{piston}"] / length
-
-    # ------------------------------------------------------------------ state
-    @fmi_call()
-    def _get_fmu_state(self):
-        return {
-            "variables": {name: getattr(self, name) for name in _STORED_VARIABLES},
-            "solver": None if self._solver is None else self._solver.save_state(),
-            "wall_start": self._wall_start,
-            "snapshots": dict(self._snapshots),
-        }  # Snapshot objects are immutable: share them
-
-    @fmi_call()
-    def _set_fmu_state(self, state):
-        for name, value in state["variables"].items():
-            setattr(self, name, value)
-        if state["solver"] is not None and self._solver is not None:
-            self._keep_abandoned_costs(state["solver"])
-            self._solver.restore_state(state["solver"])
-        self._wall_start = state["wall_start"]
-        self._restore_snapshots(state["snapshots"])
