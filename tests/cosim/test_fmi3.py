@@ -21,6 +21,7 @@ C_SCENARIO = ROOT / "scenarios" / "seed_piston_c_structure.yaml"
 SHORT = ["end_time=2.0e-3", "fluid.n_particles=200", "output.snapshot_times=[]"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("hold", ["constant", "linear"])
 def test_fmi3_build_gives_the_fmi2_builds_piston_history(project_fmus, tmp_path, hold):
     histories, calls = {}, {}

@@ -107,6 +107,7 @@ def test_every_accelerator_converges_where_the_theory_says(standins, tmp_path, n
             standin_run(standins, tmp_path, *overrides)
 
 
+@pytest.mark.slow
 def test_converged_coupling_is_second_order_and_creates_no_energy(standins, tmp_path):
     """With the fast time m / (c + A Z) = 0.1 ms = 5 H resolved (m = 4e-4 kg, Z A H / m = 0.2)."""
     errors, mass = [], 4e-4

@@ -142,6 +142,7 @@ def cli_run(tmp_path, *args, signum):
     return proc.returncode, err, out, tmp
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_the_cli_exits_128_plus_the_signal(tmp_path, signum, status):
     code, err, out, tmp = cli_run(tmp_path, "--set", "end_time=0.02", signum=signum)

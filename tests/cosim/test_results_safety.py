@@ -170,6 +170,7 @@ def test_a_second_run_on_the_same_output_is_refused_naming_the_first(tmp_path):
     assert leftovers(tmp_path / "r.h5") == []
 
 
+@pytest.mark.slow
 def test_a_concurrent_run_leaves_the_first_run_intact(tmp_path):
     out = tmp_path / "r.h5"
     first = subprocess.Popen(
@@ -278,6 +279,7 @@ def test_a_full_disk_ends_the_run_with_every_flushed_row(small_disk, monkeypatch
     assert n >= 640 and leftovers(out) == []
 
 
+@pytest.mark.slow
 def test_a_file_size_limit_ends_the_run_cleanly(tmp_path):
     """Without root: the kernel's file-size limit (RLIMIT_FSIZE), which the writer reads and stops
     short of, so the file keeps its rows and says why it ended."""

@@ -6,6 +6,7 @@ import signal
 import tempfile
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from scenario_fuzzing import hostile_case, outcome
 
@@ -21,6 +22,7 @@ def _alarm(signum, frame):
     raise _Hang(f"a case took more than {CASE_SECONDS} s")
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(hostile_case())
 def test_hostile_scenarios_give_only_scenario_errors(case):

@@ -91,6 +91,7 @@ def test_controller_shrinks_on_a_large_error_and_grows_on_none():
     assert controller.state() == state and len(controller.steps) == 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("structure,rollback", [("oscillator", True), ("oscillator_nostate", False)])
 def test_achieved_error_follows_the_tolerance(standins, tmp_path, structure, rollback):
     """Explicit staggering without a predictor: the achieved error within a factor 3 of the

@@ -55,6 +55,7 @@ def project_fmus():
     return [ensure_fmu(name) for name in ("fsi_fluid", "fsi_structure")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["add_effect.md", "add_strategy.md"])
 def test_the_examples_run_as_written_and_print_what_the_guide_shows(name, project_fmus, tmp_path):
     stdout, printed = run_example(name, tmp_path)

@@ -50,6 +50,7 @@ def run_fresh(mode: str) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_the_aot_module_and_the_jit_give_the_same_results_bit_for_bit():
     aot, jit = run_fresh("aot"), run_fresh("jit")
     assert aot["source"] == "aot" and jit["source"] == "jit"
@@ -96,6 +97,7 @@ print(json.dumps({"source": compiled.SOURCE, "problems": problems}))
 """
 
 
+@pytest.mark.slow
 def test_every_entry_point_is_declared_with_the_types_the_solver_passes():
     done = subprocess.run(
         [sys.executable, "-c", SIGNATURES, str(Path(__file__).parent)],

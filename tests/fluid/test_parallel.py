@@ -32,6 +32,7 @@ def assert_equal_to_round_off(serial, threaded, rtol):
         assert np.max(np.abs(a[name] - b[name])) <= rtol * scale, name
 
 
+@pytest.mark.slow
 @needs_two_threads
 def test_one_right_hand_side_with_threads_is_the_serial_one_to_round_off():
     # 2000 particles: 7 chunks of ~285, so both colours and the chunk seams are exercised
@@ -52,6 +53,7 @@ def test_one_right_hand_side_with_threads_is_the_serial_one_to_round_off():
         assert np.max(np.abs(rates[1][name] - serial)) <= 1e-14 * scale, name
 
 
+@pytest.mark.slow
 @needs_two_threads
 @pytest.mark.parametrize("integrator", ["ssp_rk3", "ssp_rk2"])
 def test_threads_give_the_serial_results_to_round_off(integrator):
@@ -60,6 +62,7 @@ def test_threads_give_the_serial_results_to_round_off(integrator):
     assert_equal_to_round_off(serial, threaded, RUN_RTOL)
 
 
+@pytest.mark.slow
 @needs_two_threads
 def test_threads_keep_the_conservative_step_exact_with_a_moving_wall():
     path = WallPath.hermite(0.0, 2e-4, 0.0, 4e-3, 0.0, 25.0)

@@ -70,6 +70,7 @@ def test_noh_implosion_against_the_exact_solution():
     assert abs(d["total_energy"] / 2.0 - 1.0) < 1e-4  # the stream's kinetic energy, m/2
 
 
+@pytest.mark.slow
 def test_sedov_blast_against_the_exact_solution():
     config, particles = sedov(52)
     solver = PlanarSolver(config, particles)

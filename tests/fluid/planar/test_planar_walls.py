@@ -83,6 +83,7 @@ def piston_channel(cells=200, height_cells=10, t_end=0.3):
     return solver, height
 
 
+@pytest.mark.slow
 def test_piston_drives_the_exact_shock_and_its_load_is_the_pressure_over_its_length():
     t_end = 0.3
     solver, height = piston_channel(t_end=t_end)
@@ -100,6 +101,7 @@ def test_piston_drives_the_exact_shock_and_its_load_is_the_pressure_over_its_len
     assert solver.wall_pressure("left") == pytest.approx(exact.behind.p, rel=2e-3)
 
 
+@pytest.mark.slow
 def test_moving_wall_work_and_impulse_are_the_exact_ones_and_close_the_energy_balance():
     t_end = 0.3
     solver, height = piston_channel(t_end=t_end)
