@@ -152,8 +152,8 @@ class FluidConfig:
     kernel : str
         Name in :data:`fluid.kernels.KERNELS`.  The default is the Gaussian, not the paper's
         quartic (12): on a uniform lattice the quartic's discrete sum over-estimates the density
-        by 0.2 % at h/dx = 1.3 (0.45 % at 1.2), an error that does not shrink with N and stalls
-        Sod convergence at L1(rho) ~ 2e-3; the Gaussian's is 7e-5.
+        by an error that does not shrink with N, which stalls Sod's convergence; the Gaussian's
+        is far smaller (docs/measurements/fluid.md, "Kernel").
     density : str
         Name in :data:`fluid.density.DENSITY_MODELS`.
     spacing : {"equal_mass", "equal_spacing"}
@@ -167,11 +167,9 @@ class FluidConfig:
         each particle's own smoothing scale h_ii (h_i; h_i / 2 with ``pair_h="eq25"``).
     integrator : str
         Name in :data:`fluid.integrators.INTEGRATORS`.  The default, SSP-RK3 at ``courant``
-        1.0, is more accurate than SSP-RK2 at 0.3 in a third of its steps: Sod L1(rho) at
-        400 / 1600 / 3200 particles 1.84e-3 / 4.97e-4 / 3.43e-4 in 158 / 628 / 1253 steps,
-        against 1.88e-3 / 5.12e-4 / 4.04e-4 in 528 / 2093 / 4177 (docs/measurements/fluid.md, "Time
-        step"): SSP-RK2's step is limited by its own time error, not by stability (its L1 at
-        3200 particles is 5.4e-4 at courant 0.5, 1.8e-3 at 1, 5e-2 at 1.5; SSP-RK3's 8e-4 at 2).
+        1.0, is at least as accurate as SSP-RK2 at 0.3 in about a third of its steps: SSP-RK2's
+        step is limited by its own time error, not by stability (docs/measurements/fluid.md,
+        "Time step").
     h_factor : float
         Initial smoothing length over the initial particle spacing, h0 = h_factor * dx.
     pair_h : {"arithmetic", "eq25", "harmonic"}
@@ -192,8 +190,7 @@ class FluidConfig:
     conservative_energy_step : bool
         Give each step's pair work (pressure, artificial and physical viscosity) to the internal
         energy with the step's mean velocity (v^n + v^(n+1))/2, so that the time integration
-        conserves the total energy exactly (:mod:`fluid.conservative_step`; measured on a
-        pressure ratio of 1e4: the closed tube's energy error falls from 2.4e-5 to round-off).
+        conserves the total energy to round-off (:mod:`fluid.conservative_step`).
         ``False``: each stage's rate with its own velocities (the plain Runge–Kutta step).
     force_step_factor : float
         C_f in (0, 1] of the force criterion dt <= C_f sqrt(h_i/|a_i|) of the forces that act on

@@ -2,10 +2,9 @@
 
 Why: an explicit Runge–Kutta step gives each stage's pair work to the internal energy with that
 stage's velocities, while the kinetic energy changes by sum_i m_i vbar_i (v_i^(n+1) - v_i^n) with
-vbar = (v^n + v^(n+1))/2.  The two differ by O(dt^3) per step, and in a strong shock that adds up:
-measured on a pressure ratio of 1e4 (300 particles, SSP-RK2, Courant 0.3), the closed tube gained
-1.4e-5 of its energy by 0.6 ms, 3e-3 of the work the reflected shock then does on the piston in
-scenarios/hard/strong_shock.yaml (the hard cases allow the SPH integration 1e-3 of it).
+vbar = (v^n + v^(n+1))/2.  The two differ by O(dt^3) per step, and in a strong shock that adds up
+to more of the energy than a coupled run's energy balance can allow the fluid's integration
+(scenarios/hard/strong_shock.yaml; docs/measurements/fluid.md, "Robustness").
 
 What: every pair term of the momentum equation (21) (pressure, artificial viscosity (17)–(19),
 viscous stress (15)) also writes, per pair p = (i, j), the coefficients of its energy rates,

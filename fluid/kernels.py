@@ -72,12 +72,11 @@ class WideGaussianKernel(Kernel):
 
     Why: truncated at 3h, the Gaussian's gradient is not consistent: the first moment of its
     derivative, the integral of x dW/dx, is -(erf(3) - 6 e^-9 / sqrt(pi)) = -(1 - 4.4e-4) in 1D
-    instead of -1, so every pressure force is ~4e-4 too weak.  Measured on Sod: the velocity
-    behind the shock stays 4.2e-4 below the exact one at 1600 and at 3200 particles (an error
-    that does not converge), the shock falls 0.2 mm behind and so does its reflection from a
-    wall.  Truncated at 3.5h the moment is within 2e-5 of -1: the plateau error converges
-    (-9e-5 at 400 particles, -6.7e-6 at 3200), Sod's L1(rho) is 1-13 % lower, for a third more
-    pairs (20 % more time at 3204 particles; docs/measurements/fluid.md, "Contacts and walls").
+    instead of -1, so every pressure force is ~4e-4 too weak: on Sod the velocity behind the
+    shock keeps a relative error of that size that does not converge, and the shock and its
+    reflection from a wall fall behind.  Truncated at 3.5h the moment is within 2e-5 of -1 and
+    the plateau error converges, for a third more pairs (docs/measurements/fluid.md, "Contacts
+    and walls").
     """
 
     KERNEL_ID = WIDE_GAUSSIAN_ID

@@ -12,20 +12,19 @@ with the work the wall did on the particles (``wall_work_*``: ghost pairs and re
 
   with B the same sum for a unit pressure on the initial particle set.  In the continuum limit
   B = 1 and the push is the wall pressure (for a uniform gas 2 p int_0^inf W dx = p); on a
-  lattice B carries the kernel's bias (B = 0.9988 with the Gaussian at h/dx = 1.3: the raw push
-  of a gas at rest is 0.12 % low, which at the light piston's 5 % net load moved the piston 2.4 %
-  too fast), so dividing by it makes the estimate exact for a uniform gas.  Positive while the
+  lattice B carries the kernel's bias (slightly below 1: a light piston, whose net load is a
+  small difference of pressures, feels the bias many times over), so dividing by it makes the
+  estimate exact for a uniform gas.  Positive while the
   gas pressure is (each pair pushes), exactly 0 when no particle is within a kernel support of
   the wall (a vacuum gap), bounded by the largest pressure next to the wall (times the ratio of
   the current to the initial unit push), and its work is the wall's pressure work on the gas up
   to B.  It reads the push of every pair, so the oscillation of the first particles' pressure
   after a strong reflection (wall heating) averages out, as it does in the momentum they
   exchange with the wall.  Normalising by the current unit push instead (a weighted mean of the
-  pressures) weighs the heated, low-density first particle by 1/rho^2: +10 % of the gross wall
-  work in the strong shock's energy balance.  The artificial viscosity's part of the ghost force
-  is left out: a numerical viscous stress, switched on only while the wall approaches a
-  particle (17), whose kink at zero relative velocity made the implicit coupling need up to 15
-  sub-iterations at rho c A H / m = 10 (8 without it).
+  pressures) weighs the heated, low-density first particle by 1/rho^2, which breaks the strong
+  shock's energy balance.  The artificial viscosity's part of the ghost force is left out: a
+  numerical viscous stress, switched on only while the wall approaches a particle (17), whose
+  kink at zero relative velocity about doubles the sub-iterations of an implicit coupling.
 - ``"wall_force"``: the whole force per unit area the wall exerts on the gas (pressure,
   artificial and physical viscosity, repulsion): its work is the wall's work on the gas exactly.
 - ``"mls_limited"``: the paper's diffuse approximation (§3, "Action on the solid boundaries"), a
@@ -35,10 +34,9 @@ with the work the wall did on the particles (``wall_work_*``: ghost pairs and re
   strong reflection (wall heating).
 - ``"mls"``: the same fit, unlimited (the previous default): negative at a fast-withdrawing wall.
 
-Measured (docs/measurements/fluid.md, "Robustness", ``benchmarks/fluid/robustness.py``): a 1e4
-pressure-ratio shock reflected from a wall at rest (exact reflected pressure 3.68e6 Pa):
-``ghost_pressure`` and ``wall_force`` 3.681e6 Pa, ``mls_limited`` 4.32e6 (+17 %), ``mls`` 4.76e6
-(+29 %, and -1.2e5 Pa as the shock arrives).
+On a strong shock reflected from a wall at rest, ``ghost_pressure`` and ``wall_force`` give the
+exact reflected pressure and the two fits over-shoot it (docs/measurements/fluid.md,
+"Robustness", ``benchmarks/fluid/robustness.py``).
 """
 
 from __future__ import annotations
