@@ -38,7 +38,8 @@ EPILOG = """examples:
 
 
 def _cmd_run(args):
-    from .master import run, summary_json
+    from .master import run
+    from .run_report import summary_json
     from .scenario import load_scenario
 
     overrides = list(args.set)

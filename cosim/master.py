@@ -19,25 +19,19 @@ Run sequence (:func:`run`):
 
 from __future__ import annotations
 
-import json
 import logging
 import math
-import platform
 import shutil
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
-import h5py
-import numpy as np
 from tqdm import tqdm
 
-from . import __version__, costs, coupling_error, energy_balance, interrupts, step_control
+from . import costs, coupling_error, interrupts, run_report, step_control
 from .coupled import CoupledSystem, Side
 from .errors import CosimError
-from .fmi import fmpy_version
 from .fmi.logs import FMULogFile
 from .guard import BALANCE_EVERY, DivergenceGuard
 from .plan import RunPlan, build_plan, initial_wall_problem, results_size
@@ -46,99 +40,6 @@ from .snapshots import merge_snapshots
 from .strategies import Requirements
 
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class RunSummary:
-    """What ``cosim run`` prints at the end; also stored as JSON in the results file."""
-
-    results: str
-    complete: bool
-    reason: str
-    strategy: str
-    steps_done: int
-    steps_planned: int
-    wall_time_s: float
-    fmu_calls: dict
-    fluid_work_J: float
-    structure_work_J: float
-    interface_energy_J: float
-    max_abs_displacement_m: float  #: from the rest position (structure.rest_position)
-    effects: list
-    snapshots: int
-    extras: dict = field(default_factory=dict)
-    effect_costs: dict = field(default_factory=dict)  #: cosim.scene.costs.effects_report
-    warnings: list = field(default_factory=list)  #: cosim.guard.DivergenceGuard.final_warnings
-
-    def text(self) -> str:
-        calls = ", ".join(f"{name} {sum(c.values())}" for name, c in self.fmu_calls.items())
-        lines = [
-            f"{'complete' if self.complete else 'INCOMPLETE'}: {self.reason}",
-            f"  results        {self.results}",
-            f"  strategy       {self.strategy}",
-            f"  steps          {self.steps_done} of {self.steps_planned}",
-            f"  wall time      {self.wall_time_s:.3f} s",
-            f"  FMU calls      {calls}",
-            *(costs.summary_lines(self.effect_costs) or [f"  effects        {', '.join(self.effects) or 'none'}"]),
-            f"  snapshots      {self.snapshots}",
-        ]
-        if self.strategy != "fluid_only":
-            lines += [
-                f"  fluid work     {self.fluid_work_J:.6g} J (done by the gas on the piston)",
-                f"  structure work {self.structure_work_J:.6g} J (received by the structure)",
-                f"  interface energy {self.interface_energy_J:.6g} J (created by the coupling; "
-                f"{_relative(self.interface_energy_J, self.fluid_work_J)} of the fluid work)",
-                f"  max |displacement| {self.max_abs_displacement_m:.6g} m",
-            ]
-        lines += _extras_text(self.extras)
-        lines += [f"  WARNING        {text}" for text in self.warnings]
-        return "\n".join(lines)
-
-
-def _extras_text(extras) -> list:
-    lines = []
-    report = extras.get("strategy")
-    if report is not None and "iterations_mean" in report:
-        lines.append(
-            f"  iterations     {report['iterations_mean']:.3g} per step on average, at most "
-            f"{report['iterations_max']} ({report['acceleration']['name']}); "
-            f"{report['flagged_steps']} step(s) accepted unconverged"
-        )
-    choice = extras.get("strategy_choice")
-    if choice is not None:
-        lines.append(f"  chosen (auto)  {choice['reason']}")
-    if "coupling_error" in extras:
-        lines.append(coupling_error.summary_line(extras["coupling_error"]))
-    if "step_control" in extras:
-        lines.append(step_control.summary_line(extras["step_control"]))
-    fmu_log = extras.get("fmu_log")
-    if fmu_log is not None:
-        lines.append(f"  FMU log        {fmu_log['file']} ({fmu_log['lines']} messages)")
-    balance = extras.get("energy_balance")
-    if balance is not None and "not_available" in balance:
-        lines.append(f"  energy balance not available: {balance['not_available']}")
-    elif balance is not None:
-        terms = ", ".join(f"{k.replace('_', ' ')} {v:.3g}" for k, v in balance["contributors_J"].items())
-        lines.append(
-            f"  energy balance error {balance['error_J']:.3g} J at the end, at most "
-            f"{balance['max_abs_error_J']:.3g} J = {balance['relative_error']:.2e} of the gross work of "
-            f"the gas on the piston ({balance['scale_J']:.4g} J); terms [J]: {terms}"
-        )
-        computed = {
-            term: source
-            for term, source in balance.get("structure_energy", {}).items()
-            if not source.startswith("FMU output")
-        }
-        if computed:
-            lines.append(
-                "  structure energy computed by the master: "
-                + "; ".join(f"{term}: {source}" for term, source in computed.items())
-            )
-    return lines
-
-
-def _relative(a, b):
-    return f"{abs(a) / abs(b):.2e}" if b else "n/a"
 
 
 def default_results_path(scenario) -> Path:
@@ -151,7 +52,7 @@ def default_results_path(scenario) -> Path:
 
 def run(
     scenario, output=None, overwrite=False, progress=True, fluid_fmu=None, extra_parameters=None, on_step=None
-) -> RunSummary:
+) -> run_report.RunSummary:
     """Run a resolved scenario; return its summary. Raises :class:`CosimError` on failure (the
     results file is then left flagged incomplete) and re-raises ``KeyboardInterrupt``.
 
@@ -215,7 +116,7 @@ class _Runner:
                 strategy=plan.strategy.name,
                 steps_planned=plan.n_steps,
                 **choice,
-                **_versions(),
+                **run_report.versions(),
             )
             system = self._instantiate_and_initialise()
             self._loop(system)
@@ -462,7 +363,7 @@ class _Runner:
             self.writer.finish(complete, reason)
         self.summary = summary
 
-    def _records(self, system, complete, reason, wall_time) -> RunSummary:
+    def _records(self, system, complete, reason, wall_time) -> run_report.RunSummary:
         writer = self.writer
         fluid_costs = costs.read_fluid_costs(self.instances.get("fluid"))  # before terminate and free
         for inst in self.instances.values():
@@ -487,7 +388,7 @@ class _Runner:
             balance = {"not_available": "coupling one_way: the gas does no work on a wall that does not move"}
         elif system is not None and system.structure is not None:
             try:
-                balance = self._energy_balance(writer)
+                balance = run_report.record_energy_balance(writer, self.plan, self.guard)
             except Exception as exc:  # noqa: BLE001 - a failed balance must not hide the run's outcome
                 balance = {"not_available": f"{type(exc).__name__}: {exc}"}
         effect_costs = costs.effects_report(self.plan.scenario, fluid_costs)
@@ -498,8 +399,8 @@ class _Runner:
             except ResultsIOError as exc:
                 complete, reason = False, f"{reason}; then {exc}"
         effects = costs.effect_names(effect_costs)
-        max_displacement = _max_abs_displacement(writer, self._rest_position())
-        summary = RunSummary(
+        max_displacement = run_report.max_abs_displacement(writer, self._rest_position())
+        summary = run_report.RunSummary(
             results=str(writer.path),
             complete=complete,
             reason=reason,
@@ -548,59 +449,7 @@ class _Runner:
             extras["fmu_log"] = {"file": str(self.fmu_log.path), "lines": self.fmu_log.lines}
         return extras
 
-    def _energy_balance(self, writer) -> dict:
-        """``/energy/balance/`` from the recorded series; its summary (or why it is not available)."""
-        writer.flush()
-        energy = self.plan.structure_energy
-        off = (
-            "; the divergence guard's energy-balance test was off (its interface-energy test ran)"
-            if self.guard is not None and self.guard.balance_fraction is not None
-            else ""
-        )
-        if energy is not None and not energy.available:
-            return {"not_available": f"the structure's energy is not known: {energy.why_not()}{off}"}
-        series = {path: writer.file[path][()] for path in energy_balance.NEEDED if path in writer.file}
-        lacking = energy_balance.missing_outputs(series)
-        if lacking:
-            return {"not_available": f"the FMUs do not report {', '.join(lacking)}{off}"}
-        interface = self.plan.scenario.interface
-        ambient = interface.ambient_force
-        balance = energy_balance.energy_balance(series, interface.area, ambient)
-        names = ("system_energy", "balance_error") + energy_balance.CONTRIBUTORS
-        out = writer.add_series("energy/balance", ("time",) + names)
-        columns = [writer.file["interface/time"][()], balance["total"], balance["error"]]
-        columns += [balance[name] for name in energy_balance.CONTRIBUTORS]
-        out.extend(zip(*columns))
-        summary = energy_balance.summarise(balance, energy_balance.gross_wall_work(series, ambient))
-        summary["structure_energy"] = dict(energy.sources)
-        return summary
-
-
-def _max_abs_displacement(writer, rest: float):
-    """The structure's largest displacement from its rest position (its own units and axis)."""
-    try:
-        writer.flush()
-    except CosimError:
-        pass  # the writer's fault is the run's reason already; what reached the file is read
-    ds = writer.file["interface/displacement"] if "interface/displacement" in writer.file else None
-    return float(np.max(np.abs(ds[()] - rest))) if ds is not None and ds.shape[0] else 0.0
-
-
-def _versions():
-    return {
-        "version_fsi_fmi": __version__,
-        "version_fmpy": fmpy_version(),
-        "version_numpy": np.__version__,
-        "version_h5py": h5py.__version__,
-        "version_python": sys.version.split()[0],
-        "platform": platform.platform(),
-    }
-
 
 def _progress_bar(total):
     # delay: runs shorter than a few seconds show no bar; disable=None: none when stderr is no terminal
     return tqdm(total=total, unit="step", delay=3.0, leave=False, dynamic_ncols=True, disable=None)
-
-
-def summary_json(summary: RunSummary) -> str:
-    return json.dumps(summary.__dict__, indent=2)
