@@ -155,3 +155,52 @@ def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_no
         for args, printed in COMMAND.findall(text)
         if args == "study studies/my_first_study.yaml" and "problems" in printed
     )
+
+
+# -- the effect guide's commands, with its effect registered ---------------------------------------------------
+
+#: a measured time and its share, in a summary's cost lines: it differs between runs
+TIMING = re.compile(r"\d+\.\d+ s \(\d+%\)")
+
+CLI_WITH_EFFECT = """
+import contextlib, io, shlex, sys
+import fluid
+{step_one}
+fluid.EFFECTS["uniform_heating"] = UniformHeating  # before cosim.scenario is imported
+from cosim.cli import main
+for args in {commands!r}:
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+        try:
+            main(shlex.split(args))
+        except SystemExit:
+            pass
+    print(out.getvalue(), end="")
+    print("<<end of command>>")
+"""
+
+
+def shown_lines(printed: str, command: str) -> list[str]:
+    """What a guide's block shows of a command's output: its lines but the elisions (``...``),
+    filtered as the command's ``| grep PATTERN`` does, timings masked."""
+    pattern = command.split("| grep ", 1)[1].strip() if "| grep " in command else ""
+    return [TIMING.sub("<time>", line) for line in printed.splitlines() if line.strip() != "..." and pattern in line]
+
+
+@pytest.mark.slow
+def test_the_effect_guides_commands_print_what_it_shows_once_the_effect_is_registered(project_fmus, tmp_path):
+    text = (HOWTO / "add_effect.md").read_text()
+    step_one = blocks(text, "python")[0]
+    shown = [(args.split(" | ")[0], args, printed) for args, printed in COMMAND.findall(text)]
+    script = tmp_path / "cli_with_effect.py"
+    script.write_text(CLI_WITH_EFFECT.format(step_one=step_one, commands=[cli for cli, _, _ in shown]))
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    outputs = done.stdout.split("<<end of command>>\n")[:-1]
+    assert len(outputs) == len(shown)
+    for (_, args, printed), output in zip(shown, outputs):
+        wanted = shown_lines(printed, args)
+        got = iter(TIMING.sub("<time>", line) for line in output.splitlines())
+        missing = [line for line in wanted if not any(line == candidate for candidate in got)]
+        assert not missing, f"add_effect.md, `cosim {args}`: not printed (in this order): {missing}\n{output}"
