@@ -66,8 +66,15 @@ def run_once(scenario_path, overrides, end_time, out_dir):
     cpu = time.process_time() - cpu
     os.unlink(name)
     costs = summary.effect_costs
-    substeps = costs["fluid_core"]["pressure"]["evaluations"] / 2  # ssp_rk2: two right-hand sides per step
-    return summary.wall_time_s, cpu, substeps, costs
+    return summary.wall_time_s, cpu, cfl_substeps(scenario, costs), costs
+
+
+def cfl_substeps(scenario, costs) -> float:
+    """The fluid's CFL sub-steps of a run: its pressure evaluations over the integrator's stages."""
+    import fluid
+
+    integrator = fluid.INTEGRATORS[fluid.FluidConfig.from_mapping(scenario.fluid.config()).integrator]
+    return costs["fluid_core"]["pressure"]["evaluations"] / len(integrator.ALPHA)
 
 
 def costs_table(end_time, repeats, out_dir):
@@ -133,7 +140,7 @@ def estimates_table(out_dir):
         probe = time.perf_counter() - tic
         out = Path(out_dir) / "estimate.h5"
         summary = run(scenario, out, overwrite=True, progress=False)
-        substeps = summary.effect_costs["fluid_core"]["pressure"]["evaluations"] / 2
+        substeps = cfl_substeps(scenario, summary.effect_costs)
         print(
             f"| {label} | {estimate.fluid_substeps} | {substeps:.0f} | {estimate.fluid_substeps / substeps - 1:+.0%} | "
             f"{estimate.total_seconds:.2f} | {summary.wall_time_s:.2f} | "
