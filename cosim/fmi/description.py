@@ -14,10 +14,12 @@ FMI 1.0, Model Exchange only (no ``<CoSimulation>``), or no binary for this plat
 from __future__ import annotations
 
 import difflib
+import os
 import shutil
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Sequence
 from xml.etree import ElementTree as ET
 
 import fmpy
@@ -31,7 +33,7 @@ from .logs import LogSettings
 VERSIONS = ("2.0", "3.0")
 
 #: master's capability name -> {FMI version: attribute of <CoSimulation>, or None: not in that version}
-CAPABILITIES = {
+CAPABILITIES: dict[str, dict[str, str | None]] = {
     "canHandleVariableCommunicationStepSize": {
         "2.0": "canHandleVariableCommunicationStepSize",
         "3.0": "canHandleVariableCommunicationStepSize",
@@ -84,7 +86,7 @@ class Variable:
 class FMU:
     """A co-simulation FMU on disk: its description, capabilities and variables (unzipped once)."""
 
-    def __init__(self, path, runnable: bool = True):
+    def __init__(self, path: str | os.PathLike[str], runnable: bool = True) -> None:
         """Read the FMU at ``path``; with ``runnable`` (the default) refuse one the master cannot
         run here; without, keep why in :attr:`problem` (``cosim inspect`` describes any FMU)."""
         self.path = Path(path)
@@ -103,12 +105,12 @@ class FMU:
         interface = md.coSimulation or md.modelExchange
         self.model_identifier = interface.modelIdentifier if interface is not None else ""
         self.declared, intermediate = _declared(self.path)
-        self.capabilities = {name: self._flag(name) for name in CAPABILITIES}
+        self.capabilities: dict[str, bool | int] = {name: self._flag(name) for name in CAPABILITIES}
         self.variables = {v.name: _variable(v, v.name in intermediate) for v in md.modelVariables}
         self.log_categories = [c.name for c in (md.logCategories or [])]
         #: unit name -> its SI exponents, factor and offset (``UnitDefinitions/Unit/BaseUnit``)
         self.unit_definitions = {u.name: _base_unit(u.baseUnit) for u in (md.unitDefinitions or [])}
-        self._unzip_dir = None
+        self._unzip_dir: str | None = None
         #: why the master cannot run this FMU here (None: it can)
         self.problem = self._not_co_simulation() or self._missing_binary()
         if runnable and self.problem:
@@ -116,7 +118,7 @@ class FMU:
 
     # -- what the FMU declares --------------------------------------------------------------------
 
-    def _flag(self, name):
+    def _flag(self, name: str) -> bool | int:
         attribute = CAPABILITIES[name][self.fmi_version]
         raw = self.declared.get(attribute) if attribute else None
         if name in _INTEGER_FLAGS:
@@ -206,10 +208,10 @@ class FMU:
             missing.append(f'no intermediateUpdate="true" on {input_name}')
         return ", ".join(missing) or None
 
-    def names(self, causality=None):
+    def names(self, causality: str | None = None) -> list[str]:
         return [n for n, v in self.variables.items() if causality is None or v.causality == causality]
 
-    def variable(self, name) -> Variable:
+    def variable(self, name: str) -> Variable:
         try:
             return self.variables[name]
         except KeyError:
@@ -222,7 +224,9 @@ class FMU:
 
     # -- instances ------------------------------------------------------------------------------
 
-    def instantiate(self, instance_name: str, log=None, interpolated_inputs=()):
+    def instantiate(
+        self, instance_name: str, log: LogSettings | None = None, interpolated_inputs: Sequence[str] = ()
+    ) -> Instance2 | Instance3:
         """A new instance; ``log`` is a :class:`~cosim.fmi.logs.LogSettings` (default: logging off);
         ``interpolated_inputs`` the inputs the master will ramp over each step (FMI 3.0 instances
         ask for them as intermediate variables)."""
@@ -233,14 +237,14 @@ class FMU:
             return Instance2(self, instance_name, self._unzip_dir, settings)
         return Instance3(self, instance_name, self._unzip_dir, settings, interpolated_inputs)
 
-    def close(self):
+    def close(self) -> None:
         """Remove the unzipped copy (call after every instance is freed)."""
         if self._unzip_dir is not None:
             shutil.rmtree(self._unzip_dir, ignore_errors=True)
             self._unzip_dir = None
 
 
-def _declared(path: Path) -> tuple[dict, set]:
+def _declared(path: Path) -> tuple[dict[str, str], set[str | None]]:
     """The ``<CoSimulation>`` attributes exactly as written (strings), and the names of the
     variables declaring ``intermediateUpdate="true"`` (FMI 3.0; fmpy does not read it)."""
     with zipfile.ZipFile(path) as archive:
@@ -259,23 +263,23 @@ def _declared(path: Path) -> tuple[dict, set]:
 BASE_UNIT_EXPONENTS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
 
 
-def _base_unit(base) -> dict:
+def _base_unit(base: Any) -> dict[str, float]:
     """A ``BaseUnit`` as ``{exponent name: int, "factor": float, "offset": float}`` ({} when absent)."""
     if base is None:
         return {}
-    out = {name: int(getattr(base, name, 0) or 0) for name in BASE_UNIT_EXPONENTS}
+    out: dict[str, float] = {name: int(getattr(base, name, 0) or 0) for name in BASE_UNIT_EXPONENTS}
     out.update(factor=float(getattr(base, "factor", 1.0)), offset=float(getattr(base, "offset", 0.0)))
     return out
 
 
-def _unit_of(variable) -> str:
+def _unit_of(variable: Any) -> str:
     if getattr(variable, "unit", None):
         return variable.unit
     declared = getattr(variable, "declaredType", None)
     return getattr(declared, "unit", None) or ""
 
 
-def _variable(v, intermediate_update: bool) -> Variable:
+def _variable(v: Any, intermediate_update: bool) -> Variable:
     derivative = getattr(v, "derivative", None)
     return Variable(
         name=v.name,

@@ -12,12 +12,23 @@ from __future__ import annotations
 
 import ctypes
 from pathlib import Path
+from typing import Any, Callable, Sequence
 
 import fmpy
 from fmpy import fmi2
 
-from .instance import LIVE, CountedCall, Instance, forget_resource_import_path, step_failed
-from .logs import debug_logging
+from .instance import (
+    LIVE,
+    CountedCall,
+    FMUView,
+    Instance,
+    RealArray,
+    ReferenceArray,
+    StepCall,
+    forget_resource_import_path,
+    step_failed,
+)
+from .logs import LogSettings, debug_logging
 
 try:
     from fmpy.logging import addLoggerProxy as _add_logger_proxy
@@ -25,7 +36,7 @@ except Exception:  # noqa: BLE001 - the proxy is an optional native helper of fm
     _add_logger_proxy = None
 
 
-def _dispatch_log(env, instance_name, status, category, message):
+def _dispatch_log(env: object, instance_name: bytes | None, status: int, category: bytes, message: bytes) -> None:
     name = (instance_name or b"").decode("utf-8", "replace")
     inst = LIVE.get(("2.0", name))
     if inst is not None:
@@ -46,7 +57,7 @@ _SETTERS = {
 class Instance2(Instance):
     CALLS = {"free": "fmi2FreeInstance", "get_real": "fmi2GetReal"}
 
-    def __init__(self, fmu, instance_name, unzip_dir, log):
+    def __init__(self, fmu: FMUView, instance_name: str, unzip_dir: str, log: LogSettings) -> None:
         super().__init__(fmu, instance_name, log)
         self._key = ("2.0", self.name)
         self._slave = fmi2.FMU2Slave(
@@ -90,7 +101,7 @@ class Instance2(Instance):
 
     # -- life cycle ----------------------------------------------------------------------------
 
-    def setup(self, start_time, stop_time=None, tolerance=None):
+    def setup(self, start_time: float, stop_time: float | None = None, tolerance: float | None = None) -> None:
         super().setup(start_time, stop_time, tolerance)
         self._call(
             "fmi2SetupExperiment",
@@ -102,21 +113,21 @@ class Instance2(Instance):
             stop_time if stop_time is not None else 0.0,
         )
 
-    def enter_initialization(self):
+    def enter_initialization(self) -> None:
         self._call("fmi2EnterInitializationMode", self._c)
 
-    def exit_initialization(self):
+    def exit_initialization(self) -> None:
         self._call("fmi2ExitInitializationMode", self._c)
 
-    def terminate(self):
+    def terminate(self) -> None:
         self._call("fmi2Terminate", self._c)
 
-    def _free_instance(self):
+    def _free_instance(self) -> None:
         self._fn["fmi2FreeInstance"](self._c)
 
     # -- variables -----------------------------------------------------------------------------
 
-    def _set_typed(self, fmi_type, vrs, values):
+    def _set_typed(self, fmi_type: str, vrs: list[int], values: list[Any]) -> None:
         name, ctype = _SETTERS[fmi_type]
         if fmi_type == "String":
             values = [v.encode() for v in values]
@@ -124,7 +135,7 @@ class Instance2(Instance):
             values = [fmi2.fmi2True if v else fmi2.fmi2False for v in values]
         self._call(name, self._c, (fmi2.fmi2ValueReference * len(vrs))(*vrs), len(vrs), (ctype * len(vrs))(*values))
 
-    def _real_io(self, names, setter, count=True):
+    def _real_io(self, names: Sequence[str], setter: bool, count: bool = True) -> CountedCall:
         n = len(names)
         vrs = (fmi2.fmi2ValueReference * n)(*self._vrs(names))
         values = (fmi2.fmi2Real * n)()
@@ -132,20 +143,27 @@ class Instance2(Instance):
         fn, c = self._fn[name], self._c
         return CountedCall(self, name, values, lambda: fn(c, vrs, n, values), count)
 
-    def get_strings(self, names):
+    def get_strings(self, names: Sequence[str]) -> list[str]:
         """String variables by name (e.g. a cost report an FMU computes when it is read)."""
         vrs = (fmi2.fmi2ValueReference * len(names))(*self._vrs(names))
         values = (fmi2.fmi2String * len(names))()
         self._call("fmi2GetString", self._c, vrs, len(names), values)
         return [(v or b"").decode("utf-8", "replace") for v in values]
 
-    def stepper(self, inputs, outputs, input_values=None, output_values=None, start_values=None):
+    def stepper(
+        self,
+        inputs: Sequence[str],
+        outputs: Sequence[str],
+        input_values: RealArray | None = None,
+        output_values: RealArray | None = None,
+        start_values: RealArray | None = None,
+    ) -> Stepper2:
         """The hot path: ``step(t, h)`` = set inputs, fmi2DoStep, get outputs (:class:`Stepper2`)."""
         return Stepper2(self, inputs, outputs, input_values, output_values, start_values)
 
     # -- stepping and state --------------------------------------------------------------------
 
-    def do_step(self, t: float, h: float):
+    def do_step(self, t: float, h: float) -> None:
         self.time = t  # the time a failure is reported at: the start of the failed step
         self._counts["fmi2DoStep"] += 1
         try:
@@ -156,15 +174,15 @@ class Instance2(Instance):
             raise self._error("fmi2DoStep", status, f"step from t = {t!r} by {h!r}")
         self.time = t + h
 
-    def _get_state(self):
+    def _get_state(self) -> ctypes.c_void_p:
         state = fmi2.fmi2FMUstate()
         self._call("fmi2GetFMUstate", self._c, ctypes.byref(state))
         return state
 
-    def set_state(self, state):
+    def set_state(self, state: ctypes.c_void_p) -> None:
         self._call("fmi2SetFMUstate", self._c, state)
 
-    def _free_state(self, state):
+    def _free_state(self, state: ctypes.c_void_p) -> None:
         self._call("fmi2FreeFMUstate", self._c, ctypes.byref(state))
 
 
@@ -181,7 +199,15 @@ class Stepper2:
 
     __slots__ = ("inputs", "outputs", "starts", "step", "_count", "call_names")
 
-    def __init__(self, instance, inputs, outputs, input_values=None, output_values=None, start_values=None):
+    def __init__(
+        self,
+        instance: Instance2,
+        inputs: Sequence[str],
+        outputs: Sequence[str],
+        input_values: RealArray | None = None,
+        output_values: RealArray | None = None,
+        start_values: RealArray | None = None,
+    ) -> None:
         real, vr = fmi2.fmi2Real, fmi2.fmi2ValueReference
         n_in, n_out = len(inputs), len(outputs)
         in_vrs = (vr * n_in)(*instance._vrs(inputs))
@@ -193,7 +219,7 @@ class Stepper2:
         c, set_real, do_step, get_real = instance._c, fn["fmi2SetReal"], fn["fmi2DoStep"], fn["fmi2GetReal"]
         calls = 0
 
-        def step(t, h):
+        def step(t: float, h: float) -> RealArray:
             nonlocal calls
             calls += 1
             # statuses > fmi2Warning are failures; pythonfmu turns exceptions into fmi2Error itself
@@ -208,23 +234,33 @@ class Stepper2:
                 raise step_failed(instance, "fmi2GetReal", status, t + h, h)
             return out_values
 
-        self.call_names = ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal")
-        count = lambda: calls  # noqa: E731
+        self.call_names: tuple[str, ...] = ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal")
+        count: Callable[[], int] = lambda: calls  # noqa: E731
+        run: StepCall = step
         if start_values is not None:
-            step, count = _interpolating(instance, in_vrs, n_in, out_vrs, n_out, in_values, out_values, start_values)
+            run, count = _interpolating(instance, in_vrs, n_in, out_vrs, n_out, in_values, out_values, start_values)
             self.call_names += ("fmi2SetRealInputDerivatives",)
-        self.step, self._count = step, count
+        self.step, self._count = run, count
         instance._hot_io.append(self)
 
     @property
     def calls(self) -> int:
         return self._count()
 
-    def __call__(self, t, h):
+    def __call__(self, t: float, h: float) -> RealArray:
         return self.step(t, h)
 
 
-def _interpolating(instance, in_vrs, n_in, out_vrs, n_out, in_values, out_values, starts):
+def _interpolating(
+    instance: Instance2,
+    in_vrs: ReferenceArray,
+    n_in: int,
+    out_vrs: ReferenceArray,
+    n_out: int,
+    in_values: RealArray,
+    out_values: RealArray,
+    starts: RealArray,
+) -> tuple[StepCall, Callable[[], int]]:
     """The interpolating ``step`` closure and its call counter."""
     fn = instance._fn
     c, set_real, do_step, get_real = instance._c, fn["fmi2SetReal"], fn["fmi2DoStep"], fn["fmi2GetReal"]
@@ -233,7 +269,7 @@ def _interpolating(instance, in_vrs, n_in, out_vrs, n_out, in_values, out_values
     slopes = (fmi2.fmi2Real * n_in)()
     calls = 0
 
-    def step(t, h):
+    def step(t: float, h: float) -> RealArray:
         nonlocal calls
         calls += 1
         for i in range(n_in):

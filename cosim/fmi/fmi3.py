@@ -16,26 +16,37 @@ from __future__ import annotations
 import ctypes
 import itertools
 import os
+from typing import Any, Callable, Sequence
 
 from fmpy import fmi3
 
-from .instance import LIVE, CountedCall, Instance, forget_resource_import_path, step_failed
-from .logs import debug_logging
+from ..errors import FMUCallError
+from .instance import LIVE, CountedCall, FMUView, Instance, RealArray, forget_resource_import_path, step_failed
+from .logs import LogSettings, debug_logging
 
 _KEYS = itertools.count(1)
 
 
-def _dispatch_log(env, status, category, message):
+def _dispatch_log(env: int, status: int, category: bytes, message: bytes) -> None:
     inst = LIVE.get(("3.0", env))
     if inst is not None:
         inst.log.add(status, category, message)
 
 
-def _dispatch_update(env, time, set_requested, get_allowed, step_finished, can_return_early, early, early_time):
+def _dispatch_update(
+    env: int,
+    time: float,
+    set_requested: bool,
+    get_allowed: bool,
+    step_finished: bool,
+    can_return_early: bool,
+    early: ctypes._Pointer[ctypes.c_bool],
+    early_time: ctypes._Pointer[ctypes.c_double],
+) -> None:
     inst = LIVE.get(("3.0", env))
     if early:
         early[0] = False
-    if inst is not None and set_requested and inst._ramp is not None:
+    if isinstance(inst, Instance3) and set_requested and inst._ramp is not None:
         inst._ramp(time)
 
 
@@ -66,10 +77,19 @@ _SETTERS = {
 class Instance3(Instance):
     CALLS = {"free": "fmi3FreeInstance", "get_real": "fmi3GetFloat64"}
 
-    def __init__(self, fmu, instance_name, unzip_dir, log, interpolated_inputs=()):
+    def __init__(
+        self,
+        fmu: FMUView,
+        instance_name: str,
+        unzip_dir: str,
+        log: LogSettings,
+        interpolated_inputs: Sequence[str] = (),
+    ) -> None:
         super().__init__(fmu, instance_name, log)
         self._key = ("3.0", next(_KEYS))
-        self._ramp = None  #: while an interpolating step runs: sets the inputs at an intermediate time
+        self._ramp: Callable[[float], None] | None = (
+            None  #: while an interpolating step runs: sets the inputs at an intermediate time
+        )
         self._slave = fmi3.FMU3Slave(
             guid=fmu.model_description.guid,
             unzipDirectory=unzip_dir,
@@ -113,7 +133,7 @@ class Instance3(Instance):
 
     # -- life cycle ----------------------------------------------------------------------------
 
-    def enter_initialization(self):
+    def enter_initialization(self) -> None:
         start, stop, tolerance = self._experiment
         self._call(
             "fmi3EnterInitializationMode",
@@ -125,25 +145,25 @@ class Instance3(Instance):
             stop if stop is not None else 0.0,
         )
 
-    def exit_initialization(self):
+    def exit_initialization(self) -> None:
         self._call("fmi3ExitInitializationMode", self._c)
 
-    def terminate(self):
+    def terminate(self) -> None:
         self._call("fmi3Terminate", self._c)
 
-    def _free_instance(self):
+    def _free_instance(self) -> None:
         self._fn["fmi3FreeInstance"](self._c)
 
     # -- variables -----------------------------------------------------------------------------
 
-    def _set_typed(self, fmi_type, vrs, values):
+    def _set_typed(self, fmi_type: str, vrs: list[int], values: list[Any]) -> None:
         name, ctype = _SETTERS[fmi_type]
         if fmi_type == "String":
             values = [v.encode() for v in values]
         n = len(vrs)
         self._call(name, self._c, (fmi3.fmi3ValueReference * n)(*vrs), n, (ctype * n)(*values), n)
 
-    def _real_io(self, names, setter, count=True):
+    def _real_io(self, names: Sequence[str], setter: bool, count: bool = True) -> CountedCall:
         n = len(names)
         vrs = (fmi3.fmi3ValueReference * n)(*self._vrs(names))
         values = (fmi3.fmi3Float64 * n)()
@@ -151,19 +171,26 @@ class Instance3(Instance):
         fn, c = self._fn[name], self._c
         return CountedCall(self, name, values, lambda: fn(c, vrs, n, values, n), count)
 
-    def get_strings(self, names):
+    def get_strings(self, names: Sequence[str]) -> list[str]:
         n = len(names)
         values = (fmi3.fmi3String * n)()
         self._call("fmi3GetString", self._c, (fmi3.fmi3ValueReference * n)(*self._vrs(names)), n, values, n)
         return [(v or b"").decode("utf-8", "replace") for v in values]
 
-    def stepper(self, inputs, outputs, input_values=None, output_values=None, start_values=None):
+    def stepper(
+        self,
+        inputs: Sequence[str],
+        outputs: Sequence[str],
+        input_values: RealArray | None = None,
+        output_values: RealArray | None = None,
+        start_values: RealArray | None = None,
+    ) -> Stepper3:
         """The hot path: ``step(t, h)`` = set inputs, fmi3DoStep, get outputs (:class:`Stepper3`)."""
         return Stepper3(self, inputs, outputs, input_values, output_values, start_values)
 
     # -- stepping and state --------------------------------------------------------------------
 
-    def _step_outcome(self, status, t, h):
+    def _step_outcome(self, status: int, t: float, h: float) -> FMUCallError | None:
         """The failure of a doStep that returned ``status`` (None when it reached t + h)."""
         if status > 1:
             return step_failed(self, "fmi3DoStep", status, t, h)
@@ -173,7 +200,7 @@ class Instance3(Instance):
             return step_failed(self, "fmi3DoStep", f"early return at t = {self._last_time.value!r}", t, h)
         return None
 
-    def do_step(self, t: float, h: float):
+    def do_step(self, t: float, h: float) -> None:
         self.time = t
         self._counts["fmi3DoStep"] += 1
         status = self._fn["fmi3DoStep"](
@@ -191,15 +218,15 @@ class Instance3(Instance):
             raise failure
         self.time = t + h
 
-    def _get_state(self):
+    def _get_state(self) -> ctypes.c_void_p:
         state = fmi3.fmi3FMUState()
         self._call("fmi3GetFMUState", self._c, ctypes.byref(state))
         return state
 
-    def set_state(self, state):
+    def set_state(self, state: ctypes.c_void_p) -> None:
         self._call("fmi3SetFMUState", self._c, state)
 
-    def _free_state(self, state):
+    def _free_state(self, state: ctypes.c_void_p) -> None:
         self._call("fmi3FreeFMUState", self._c, ctypes.byref(state))
 
 
@@ -212,7 +239,15 @@ class Stepper3:
 
     __slots__ = ("inputs", "outputs", "starts", "step", "_count", "call_names")
 
-    def __init__(self, instance, inputs, outputs, input_values=None, output_values=None, start_values=None):
+    def __init__(
+        self,
+        instance: Instance3,
+        inputs: Sequence[str],
+        outputs: Sequence[str],
+        input_values: RealArray | None = None,
+        output_values: RealArray | None = None,
+        start_values: RealArray | None = None,
+    ) -> None:
         real, vr = fmi3.fmi3Float64, fmi3.fmi3ValueReference
         n_in, n_out = len(inputs), len(outputs)
         in_vrs = (vr * n_in)(*instance._vrs(inputs))
@@ -227,30 +262,34 @@ class Stepper3:
         last = ctypes.pointer(instance._last_time)
         terminated, returned_early = instance._terminate, instance._early
         interpolating = start_values is not None
-        set_values = start_values if interpolating else in_values
+        set_values = start_values if start_values is not None else in_values  # start_values when interpolating
         slopes, ramped = (real * n_in)(), (real * n_in)()
         counts = {"steps": 0, "ramps": 0}
+        step_start = 0.0  # tc, the start of the step being taken
 
-        def ramp_to(time):
+        def ramp_to(time: float) -> None:
             counts["ramps"] += 1
-            tc = ramp_to.tc
+            tc = step_start
             for i in range(n_in):
-                ramped[i] = start_values[i] + slopes[i] * (time - tc)
+                ramped[i] = set_values[i] + slopes[i] * (time - tc)
             set_f64(c, in_vrs, n_in, ramped, n_in)
 
-        def step(t, h):
+        def step(t: float, h: float) -> RealArray:
+            nonlocal step_start
             counts["steps"] += 1
             if interpolating:
                 for i in range(n_in):
-                    slopes[i] = (in_values[i] - start_values[i]) / h
-                ramp_to.tc = t
+                    slopes[i] = (in_values[i] - set_values[i]) / h
+                step_start = t
                 instance._ramp = ramp_to
             status = set_f64(c, in_vrs, n_in, set_values, n_in)
             if status > 1:
                 raise step_failed(instance, "fmi3SetFloat64", status, t, h)
             status = do_step(c, t, h, True, event, terminate, early, last)
             if status > 1 or terminated.value or returned_early.value:
-                raise instance._step_outcome(status, t, h)
+                failure = instance._step_outcome(status, t, h)
+                assert failure is not None  # the condition above is the one _step_outcome tests
+                raise failure
             status = get_f64(c, out_vrs, n_out, out_values, n_out)
             if status > 1:
                 raise step_failed(instance, "fmi3GetFloat64", status, t + h, h)
@@ -266,9 +305,9 @@ class Stepper3:
         return self._count["steps"]
 
     @property
-    def extra_calls(self) -> dict:
+    def extra_calls(self) -> dict[str, int]:
         """fmi3SetFloat64 calls made inside steps, at the FMU's intermediate updates."""
         return {"fmi3SetFloat64": self._count["ramps"]}
 
-    def __call__(self, t, h):
+    def __call__(self, t: float, h: float) -> RealArray:
         return self.step(t, h)

@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-from .description import CAPABILITIES, FMU
+from .description import CAPABILITIES, FMU, Variable
 
 
-def _range(v) -> str:
+def _range(v: Variable) -> str:
     low, high = v.minimum, v.maximum
     if low is None and high is None:
         return "-"
     return f"[{'' if low is None else low}, {'' if high is None else high}]"
 
 
-def _value(x) -> str:
+def _value(x: object) -> str:
     return "" if x is None else str(x)
 
 
