@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import csv
+import os
 from pathlib import Path
+from typing import Any
 
 import h5py
+import numpy as np
 
 from ..errors import CosimError
 from .writer import ENERGY, ENERGY_DERIVED, INTERFACE
@@ -15,14 +18,14 @@ class ResultsFileError(CosimError):
     """A file that is not a readable cosim results file."""
 
 
-def units_of(dataset) -> str:
+def units_of(dataset: h5py.Dataset) -> str:
     """A dataset's unit: its ``units`` attribute, or ``unit`` in files written before ``units``."""
     attrs = dataset.attrs
     value = attrs.get("units", attrs.get("unit", ""))
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
-def open_results(path) -> h5py.File:
+def open_results(path: str | os.PathLike[str]) -> h5py.File:
     """A cosim run's results file, open for reading; :class:`ResultsFileError` naming why not
     (no such file, not HDF5, another HDF5 file such as a study's table)."""
     path = Path(path)
@@ -41,14 +44,15 @@ def open_results(path) -> h5py.File:
     return f
 
 
-def read_results(path) -> dict:
+def read_results(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Load a results file into plain dicts of numpy arrays (plots, studies, tests)."""
-    out = {"attrs": {}}
+    attrs: dict[str, Any] = {}
+    out: dict[str, Any] = {"attrs": attrs}
     with open_results(path) as f:
         for key, value in f.attrs.items():
-            out["attrs"][key] = value.decode() if isinstance(value, bytes) else value
+            attrs[key] = value.decode() if isinstance(value, bytes) else value
 
-        def visit(name, obj):
+        def visit(name: str, obj: object) -> None:
             if isinstance(obj, h5py.Dataset):
                 out[name] = obj[()]
 
@@ -60,14 +64,15 @@ def read_results(path) -> dict:
 EXPORTED = (("interface", INTERFACE), ("energy", ENERGY + tuple(ENERGY_DERIVED)))
 
 
-def export_csv(path, out) -> int:
+def export_csv(path: str | os.PathLike[str], out: str | os.PathLike[str]) -> int:
     """Write a run's interface history (``/interface`` and ``/energy``, one row per recorded step) as
     CSV with a header ``name [unit]``; return the number of rows."""
     with open_results(path) as f:
         missing = [group for group, _ in EXPORTED if group not in f]
         if missing:
             raise ValueError(f"{path}: no {', '.join('/' + g for g in missing)} group; not a cosim results file")
-        columns, header = [], []
+        columns: list[np.ndarray] = []
+        header: list[str] = []
         for group, names in EXPORTED:
             for name in names:
                 if group == "energy" and name == "time":

@@ -26,6 +26,7 @@ import resource
 import socket
 import sys
 from pathlib import Path
+from typing import Any, overload
 
 from ..errors import CosimError, ResultsFileExists
 
@@ -49,14 +50,14 @@ class ResultsLocked(CosimError):
 class ResultsIOError(CosimError):
     """Writing the results failed (disk full, file or folder removed, permission lost)."""
 
-    def __init__(self, path, error: OSError | str, detail: str = ""):
+    def __init__(self, path: str | os.PathLike[str], error: OSError | str, detail: str = "") -> None:
         self.path = Path(path)
         self.errno = error.errno if isinstance(error, OSError) else None
         text = error if isinstance(error, str) else _os_error_text(error)
         self.text = f"{text}{f' ({detail})' if detail else ''}"  #: the message without the path
         super().__init__(f"results file {self.path}: {self.text}")
 
-    def then(self, later: "ResultsIOError") -> "ResultsIOError":
+    def then(self, later: ResultsIOError) -> ResultsIOError:
         """This fault followed by a later one (the first is the cause, the later tells what it cost)."""
         return ResultsIOError(self.path, f"{self.text}; then {later.text}")
 
@@ -72,7 +73,7 @@ def os_error(code: int) -> OSError:
     return OSError(code, os.strerror(code))
 
 
-def check_output_path(path) -> Path:
+def check_output_path(path: str | os.PathLike[str]) -> Path:
     """``path`` if it can take a results file; else :class:`ResultsPathError` naming why."""
     path = Path(path)
     if path.name in ("", ".", "..") or path.is_dir():
@@ -94,7 +95,7 @@ def check_output_path(path) -> Path:
     return path
 
 
-def refuse_overwrite(path: Path, overwrite: bool):
+def refuse_overwrite(path: Path, overwrite: bool) -> None:
     """Raise unless ``path`` is free or ``overwrite`` is set."""
     if path.exists() and not overwrite:
         stem, n = path.stem, 2
@@ -122,18 +123,18 @@ def _process_start() -> str:
 class OutputLock:
     """An exclusive ``flock`` on ``<results>.lock``, whose content names the holder."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path) -> None:
         self.path = path
-        self._fd = None
-        self.took_over = None  #: the holder of a stale lock file this lock replaced, if any
+        self._fd: int | None = None
+        self.took_over: dict[str, Any] | None = None  #: the holder of a stale lock file this lock replaced, if any
 
     @classmethod
-    def acquire(cls, results: Path) -> "OutputLock":
+    def acquire(cls, results: Path) -> OutputLock:
         lock = cls(results.with_name(results.name + LOCK_SUFFIX))
         lock._acquire(results)
         return lock
 
-    def _acquire(self, results: Path):
+    def _acquire(self, results: Path) -> None:
         for _ in range(10):  # the holder may release between our open and our flock: open again
             try:
                 fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
@@ -164,7 +165,7 @@ class OutputLock:
             return
         raise ResultsLocked(f"results file {results}: its lock {self.path} keeps changing hands")
 
-    def release(self):
+    def release(self) -> None:
         if self._fd is None:
             return
         try:
@@ -175,7 +176,7 @@ class OutputLock:
         self._fd = None
 
 
-def holder_record() -> dict:
+def holder_record() -> dict[str, int | str]:
     return {
         "pid": os.getpid(),
         "host": socket.gethostname(),
@@ -184,7 +185,11 @@ def holder_record() -> dict:
     }
 
 
-def _read_holder(fd: int, default="holder unknown"):
+@overload
+def _read_holder(fd: int) -> str: ...
+@overload
+def _read_holder(fd: int, default: None) -> dict[str, Any] | None: ...
+def _read_holder(fd: int, default: str | None = "holder unknown") -> str | dict[str, Any] | None:
     try:
         data = json.loads(os.pread(fd, 4096, 0).decode() or "null")
     except (OSError, ValueError):
@@ -201,12 +206,12 @@ class SpaceGuard:
     :data:`RESERVE_BYTES` to spare, and holds that reserve as a ballast file to give back if a
     write fails regardless (another program filled the disk)."""
 
-    def __init__(self, partial: Path, path: Path):
+    def __init__(self, partial: Path, path: Path) -> None:
         self.partial, self.path = partial, path  # the file written, the one named in messages
         self.ballast = partial.with_name(partial.name + BALLAST_SUFFIX)
         self._reserve()
 
-    def _reserve(self):
+    def _reserve(self) -> None:
         try:
             fd = os.open(self.ballast, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
             try:
@@ -219,7 +224,7 @@ class SpaceGuard:
                 self.path, exc, f"reserving {RESERVE_BYTES // 2**20} MiB for the end of the run"
             ) from None
 
-    def check(self, nbytes: int, size_now: int):
+    def check(self, nbytes: int, size_now: int) -> None:
         """Raise :class:`ResultsIOError` (ENOSPC or EFBIG) when ``nbytes`` more would not fit."""
         stat = os.statvfs(self.partial.parent)
         free = stat.f_bavail * stat.f_frsize
@@ -235,7 +240,7 @@ class SpaceGuard:
                 f"the file size limit is {limit} bytes, the file would reach {size_now + nbytes}",
             )
 
-    def give_back(self):
+    def give_back(self) -> None:
         """Free the reserve: the end of the run writes into it."""
         self.ballast.unlink(missing_ok=True)
 
@@ -243,7 +248,7 @@ class SpaceGuard:
 class ResultsTarget:
     """A claimed results path: checked, locked, with its temporary file's name beside it."""
 
-    def __init__(self, path, overwrite: bool = False):
+    def __init__(self, path: str | os.PathLike[str], overwrite: bool = False) -> None:
         self.path = check_output_path(path)
         self.overwrite = overwrite
         refuse_overwrite(self.path, overwrite)
@@ -271,7 +276,7 @@ class ResultsTarget:
         self.partial = self.path.with_name(self.path.name + PARTIAL_SUFFIX)
         self.committed = False
 
-    def check_space(self, nbytes: int):
+    def check_space(self, nbytes: int) -> None:
         """Refuse a run whose results (``nbytes``, estimated) do not fit in the free space."""
         stat = os.statvfs(self.path.parent)
         free = stat.f_bavail * stat.f_frsize
@@ -282,7 +287,7 @@ class ResultsTarget:
                 f"the results need about {nbytes} bytes and {RESERVE_BYTES} to spare, {free} are free",
             )
 
-    def commit(self):
+    def commit(self) -> None:
         """Move the temporary file onto the target (the end of every run that created one)."""
         if self.committed:
             return
@@ -297,13 +302,13 @@ class ResultsTarget:
             raise ResultsIOError(self.path, exc, f"moving {self.partial.name} onto it; {kept}") from None
         self.committed = True
 
-    def release(self):
+    def release(self) -> None:
         """Drop the lock; remove the folders this target created if the run left nothing in them."""
         self.lock.release()
         if not self.committed and not self.partial.exists():
             self._remove_created()
 
-    def _remove_created(self):
+    def _remove_created(self) -> None:
         for folder in reversed(self._created):
             try:
                 folder.rmdir()
@@ -313,7 +318,7 @@ class ResultsTarget:
 
 def _missing_folders(folder: Path) -> list[Path]:
     """The folders ``mkdir(parents=True)`` would create for ``folder``, outermost first."""
-    missing = []
+    missing: list[Path] = []
     while not folder.exists() and folder != folder.parent:
         missing.append(folder)
         folder = folder.parent

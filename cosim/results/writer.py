@@ -11,9 +11,12 @@ import os
 import re
 import time
 from pathlib import Path
+from types import TracebackType
+from typing import Callable, Iterable, Literal, Mapping, Sequence
 
 import h5py
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .target import ResultsIOError, ResultsTarget, SpaceGuard, os_error
 
@@ -29,7 +32,9 @@ INTERFACE = (
 )
 ENERGY = ("time", "fluid_work", "structure_work")
 #: the interface energy (Piperno & Farhat): the energy the coupling created, W_S − W_F
-ENERGY_DERIVED = {"interface_energy": lambda c: c["structure_work"] - c["fluid_work"]}
+#: a derived dataset: a function of a flushed block's columns
+Derive = Callable[[Mapping[str, np.ndarray]], np.ndarray]
+ENERGY_DERIVED: dict[str, Derive] = {"interface_energy": lambda c: c["structure_work"] - c["fluid_work"]}
 #: the structure's energies as the master accounts them (cosim.structure_energy)
 STRUCTURE_ENERGY = ("time", "kinetic", "potential", "dissipated")
 #: the recorded fields of a fluid snapshot (y and v: a planar gas only)
@@ -89,16 +94,22 @@ class Series:
     outputs).
     """
 
-    def __init__(self, group: h5py.Group, names, units=None, derived=None):
+    def __init__(
+        self,
+        group: h5py.Group,
+        names: Iterable[str],
+        units: Mapping[str, str] | None = None,
+        derived: Mapping[str, Derive] | None = None,
+    ) -> None:
         self.names = tuple(names)
         self.derived = dict(derived or {})
         self.group = group
-        self._rows = []
+        self._rows: list[Sequence[float]] = []
         self.append = self._rows.append  #: append(row): one row, a sequence of len(names) numbers
         units = dict(UNITS, **(units or {}))
         # the datasets stay open: HDF5 writes their chunks at the file's flush, whose failure is raised
         # (a dataset closed as its Python object goes writes them then, and only prints a failure)
-        self.datasets = {}
+        self.datasets: dict[str, h5py.Dataset] = {}
         for name in self.names + tuple(self.derived):
             ds = self.datasets[name] = group.create_dataset(
                 name, shape=(0,), maxshape=(None,), dtype="f8", chunks=(CHUNK_BYTES // 8,)
@@ -110,7 +121,7 @@ class Series:
                 if name != "time":
                     group[name].dims[0].attach_scale(group["time"])
 
-    def extend(self, rows):
+    def extend(self, rows: Iterable[Sequence[float]]) -> None:
         self._rows.extend(rows)
 
     @property
@@ -119,11 +130,11 @@ class Series:
         width = len(self.names) + len(self.derived)
         return len(self._rows) * width * 8 + width * CHUNK_BYTES if self._rows else 0
 
-    def drop(self):
+    def drop(self) -> None:
         """Forget the buffered rows (after an I/O fault: they cannot be written)."""
         self._rows.clear()
 
-    def truncate(self, n_rows: int):
+    def truncate(self, n_rows: int) -> None:
         """Cut every dataset back to ``n_rows`` (the rows of the last flush that reached the file)."""
         for ds in self.datasets.values():
             ds.resize((n_rows,))
@@ -132,7 +143,7 @@ class Series:
     def n_rows(self) -> int:
         return self.datasets[self.names[0]].shape[0]
 
-    def flush(self):
+    def flush(self) -> None:
         if not self._rows:
             return
         # fromiter over the flattened rows converts about twice as fast as np.asarray(list of tuples)
@@ -155,13 +166,13 @@ class ResultsWriter:
     """Creates the temporary file of a claimed :class:`ResultsTarget` (``complete=False``),
     appends series, and :meth:`finish` records the outcome and moves the file onto its target."""
 
-    def __init__(self, target: ResultsTarget, flush_seconds: float = 2.0):
+    def __init__(self, target: ResultsTarget, flush_seconds: float = 2.0) -> None:
         self.target = target
         self.path = target.path  #: where the file is once the run has ended
         self.series: dict[str, Series] = {}
         self.flush_seconds = flush_seconds
         self.fault: ResultsIOError | None = None  #: the I/O fault that stopped the writer
-        self.file = None
+        self.file: h5py.File | None = None
         self._committed_rows: dict[str, int] = {}
         self.space = SpaceGuard(target.partial, target.path)
         try:
@@ -180,7 +191,13 @@ class ResultsWriter:
             raise ResultsIOError(target.path, _h5_os_error(exc), f"creating {target.partial.name}") from None
         self._last_flush = time.monotonic()
 
-    def set_attrs(self, **attrs):
+    @property
+    def _open(self) -> h5py.File:
+        """The file being written (:meth:`finish` closes it and sets :attr:`file` to None)."""
+        assert self.file is not None, f"results file {self.path}: written after the run's end"
+        return self.file
+
+    def set_attrs(self, **attrs: object) -> None:
         """Root attributes (dicts and lists as JSON). After an I/O fault they are still tried (they
         are small, and the reserve is free) but a failure is not raised again."""
         for key, value in attrs.items():
@@ -188,26 +205,32 @@ class ResultsWriter:
                 value = json.dumps(value)
             if self.fault is not None:
                 try:
-                    self.file.attrs[key] = value
+                    self._open.attrs[key] = value
                 except (OSError, RuntimeError):
                     pass
                 continue
             with self.writing():
-                self.file.attrs[key] = value
+                self._open.attrs[key] = value
 
-    def add_series(self, group_path: str, names, derived=None, units=None) -> Series:
+    def add_series(
+        self,
+        group_path: str,
+        names: Iterable[str],
+        derived: Mapping[str, Derive] | None = None,
+        units: Mapping[str, str] | None = None,
+    ) -> Series:
         with self.writing():
-            series = Series(self.file.require_group(group_path), names, units=units, derived=derived)
+            series = Series(self._open.require_group(group_path), names, units=units, derived=derived)
         self.series[group_path] = series
         self._committed_rows[group_path] = 0
         return series
 
-    def maybe_flush(self):
+    def maybe_flush(self) -> None:
         """Flush when ``flush_seconds`` have passed since the last flush (cheap to call often)."""
         if time.monotonic() - self._last_flush >= self.flush_seconds:
             self.flush()
 
-    def flush(self):
+    def flush(self) -> None:
         """Write the buffered rows; an I/O fault stops the writer and raises :class:`ResultsIOError`."""
         if self.fault is not None:
             for series in self.series.values():
@@ -217,11 +240,11 @@ class ResultsWriter:
         with self.writing(needed):
             for series in self.series.values():
                 series.flush()
-            self.file.flush()
+            self._open.flush()
         self._committed_rows = {key: series.n_rows for key, series in self.series.items()}
         self._last_flush = time.monotonic()
 
-    def add_snapshots(self, times, fields: dict):
+    def add_snapshots(self, times: ArrayLike, fields: Mapping[str, ArrayLike]) -> None:
         """``/fluid/time`` (n), ``/fluid/particle`` and ``/fluid/<field>`` (n x particles), with both
         dimension scales attached."""
         if self.fault is not None:
@@ -229,7 +252,7 @@ class ResultsWriter:
         arrays = {name: np.asarray(data, dtype="f8") for name, data in fields.items()}
         needed = METADATA_BYTES + sum(a.nbytes for a in arrays.values())
         with self.writing(needed):
-            group = self.file.require_group("fluid")
+            group = self._open.require_group("fluid")
             for name in list(group):
                 del group[name]
             n_particles = next(iter(arrays.values())).shape[1] if arrays else 0
@@ -243,7 +266,7 @@ class ResultsWriter:
                 ds.attrs["units"] = UNITS.get(name, "")
                 ds.dims[0].attach_scale(group["time"])
                 ds.dims[1].attach_scale(group["particle"])
-            self.file.flush()
+            self._open.flush()
 
     def finish(self, complete: bool, reason: str) -> Path:
         """End the run's file, whatever ended the run: flush, record ``complete`` and ``reason``,
@@ -280,9 +303,9 @@ class ResultsWriter:
             raise self.fault.then(failure) if self.fault is not None and failure is not self.fault else failure
         return self.path
 
-    def _close_quietly(self):
+    def _close_quietly(self) -> None:
         try:
-            self.file.close()
+            self._open.close()
         except (OSError, RuntimeError):
             pass
         self.file = None
@@ -292,7 +315,7 @@ class ResultsWriter:
         the checks before it, an I/O failure in it turned into the writer's fault."""
         return _Writing(self, nbytes)
 
-    def _check_before_write(self, nbytes: int):
+    def _check_before_write(self, nbytes: int) -> None:
         """The file is still ours at its path, and ``nbytes`` more fit."""
         try:
             here = os.stat(self.target.partial).st_ino
@@ -320,10 +343,10 @@ class ResultsWriter:
 class _Writing:
     """Context of one write to the file: checks before, turns any failure into the writer's fault."""
 
-    def __init__(self, writer: ResultsWriter, nbytes: int):
+    def __init__(self, writer: ResultsWriter, nbytes: int) -> None:
         self.writer, self.nbytes = writer, nbytes
 
-    def __enter__(self):
+    def __enter__(self) -> None:
         writer = self.writer
         if writer.fault is not None:
             raise writer.fault
@@ -332,7 +355,9 @@ class _Writing:
         except ResultsIOError as fault:
             raise writer._stop(fault) from None
 
-    def __exit__(self, kind, exc, tb):
+    def __exit__(
+        self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> Literal[False]:
         if exc is None or not isinstance(exc, (OSError, RuntimeError)) or isinstance(exc, ResultsIOError):
             return False
         raise self.writer._stop(ResultsIOError(self.writer.path, _h5_os_error(exc))) from None
