@@ -5,18 +5,18 @@ from __future__ import annotations
 import difflib
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Iterable, Mapping, Protocol
 
 from ..key_path import quote_key
 
 
 class _Required:
-    def __repr__(self):
+    def __repr__(self) -> str:
         return "REQUIRED"
 
 
 class _Absent:
-    def __repr__(self):
+    def __repr__(self) -> str:
         return "ABSENT"
 
 
@@ -29,7 +29,7 @@ _TYPE_NAMES = {float: "a number", int: "an integer", str: "a string", bool: "tru
 MAX_INTEGER = 2**53
 
 
-def describe(value) -> str:
+def describe(value: object) -> str:
     """Short, readable rendering of a user value for messages (never fails, never long)."""
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 190:
         try:
@@ -55,7 +55,7 @@ def text_problem(value: str) -> str | None:
     return None
 
 
-def number_problem(value) -> str | None:
+def number_problem(value: float) -> str | None:
     """Why a YAML number cannot be used as one (NaN, infinite, too large to be a float), or None."""
     if isinstance(value, float):
         return None if math.isfinite(value) else "is not finite"
@@ -64,18 +64,30 @@ def number_problem(value) -> str | None:
     return None
 
 
-def join_path(path: str, key) -> str:
+def join_path(path: str, key: str | int) -> str:
     """``path`` and one more key or index, as :mod:`cosim.key_path` writes it (``"mass1.m"`` quoted)."""
     if isinstance(key, int):
         return f"{path}[{key}]"
     return f"{path}.{quote_key(key)}" if path else quote_key(key)
 
 
-class Problems(list):
+class Problems(list[str]):
     """One readable line per problem: ``'<key path>: <value> <what is wrong>; allowed: ...'``."""
 
-    def add(self, path, message):
+    def add(self, path: str, message: str) -> None:
         self.append(f"{path or '<top level>'}: {message}")
+
+
+class Node(Protocol):
+    """A schema node: its default (:data:`REQUIRED`, :data:`ABSENT` or a value), its meaning, and
+    ``check``: the resolved value (a user's YAML value, checked, defaults filled) or :data:`ABSENT`
+    with the problems added."""
+
+    @property
+    def default(self) -> Any: ...
+    @property
+    def doc(self) -> str: ...
+    def check(self, value: Any, path: str, problems: Problems) -> Any: ...
 
 
 @dataclass(frozen=True)
@@ -94,7 +106,7 @@ class Scalar:
     high: float | None = None
     low_open: bool = False
     high_open: bool = False
-    choices: tuple | None = None
+    choices: tuple[Any, ...] | None = None
     nullable: bool = False
     unit: str = ""
     nonempty: bool = False
@@ -117,7 +129,7 @@ class Scalar:
             text += " (or null)"
         return text
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> Any:
         if value is None:
             if self.nullable:
                 return None
@@ -167,14 +179,14 @@ class Scalar:
 class ListOf:
     """A list of items sharing one schema; ``min_items``/``max_items`` bound its length."""
 
-    item: Any
+    item: Node
     default: Any = REQUIRED
     doc: str = ""
     min_items: int = 0
     max_items: int | None = None
     scalar_ok: bool = False  # a lone scalar is read as a one-element list
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> list[Any] | _Absent:
         if self.scalar_ok and not isinstance(value, (list, tuple)) and value is not None:
             value = [value]
         if not isinstance(value, (list, tuple)):
@@ -197,23 +209,24 @@ class Section:
     relations between keys and runs only when every key was valid.
     """
 
-    fields: Mapping[str, Any]
+    fields: Mapping[str, Node]
     default: Any = REQUIRED
     doc: str = ""
-    post: Callable | None = None
+    post: Callable[[dict[str, Any], str, Problems], object] | None = None
     chooser: str | None = None
-    variants: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    variants: Mapping[str, Mapping[str, Node]] = field(default_factory=dict)
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | _Absent:
         value = _mapping(value, path, problems)
-        if value is ABSENT:
+        if isinstance(value, _Absent):
             return ABSENT
-        out = {}
+        out: dict[str, Any] = {}
         problems_before = len(problems)
         self._fill(self.fields, value, path, problems, out)
-        fields = dict(self.fields)
+        fields: dict[str, Node | None] = dict(self.fields)
         if self.chooser is not None and len(problems) == problems_before:
-            extra = self.variants.get(out.get(self.chooser), {})
+            chosen = out.get(self.chooser)
+            extra = self.variants.get(chosen, {}) if isinstance(chosen, str) else {}
             self._fill(extra, value, path, problems, out)
             fields.update(extra)
         elif self.chooser is not None:
@@ -233,7 +246,9 @@ class Section:
         return out
 
     @staticmethod
-    def _fill(fields, value, path, problems, out):
+    def _fill(
+        fields: Mapping[str, Node], value: Mapping[str, Any], path: str, problems: Problems, out: dict[str, Any]
+    ) -> None:
         for key, node in fields.items():
             sub = join_path(path, key)
             if key in value:
@@ -254,16 +269,18 @@ class Section:
 class MapOf:
     """A mapping with free keys (e.g. an FMU's parameters under their own names)."""
 
-    value: Any
+    value: Node
     default: Any = REQUIRED
     doc: str = ""
-    keys: Callable | None = None  # keys(resolved_parent) -> allowed names, or None for any
+    keys: Callable[[Mapping[str, Any]], Iterable[str] | None] | None = (
+        None  # keys(resolved_parent) -> allowed names, or None for any
+    )
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | _Absent:
         value = _mapping(value, path, problems)
-        if value is ABSENT:
+        if isinstance(value, _Absent):
             return ABSENT
-        out = {}
+        out: dict[str, Any] = {}
         for key, item in value.items():
             trouble = f"is {type(key).__name__}" if not isinstance(key, str) else text_problem(key)
             if trouble:
@@ -283,7 +300,7 @@ class Toggle:
     default: Any = ABSENT
     doc: str = ""
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | _Absent:
         if value is False or value is None:
             return ABSENT
         if value is True:
@@ -298,7 +315,7 @@ class Any_:
     default: Any = REQUIRED
     doc: str = ""
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> Any:
         return value
 
 
@@ -313,7 +330,7 @@ class ParameterValue:
 
     ALLOWED = "a finite number, an integer, true or false, or a string"
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> bool | int | float | str | _Absent:
         if value is None:
             return ABSENT  # not set, as null means for any key
         if isinstance(value, bool):
@@ -330,7 +347,7 @@ class ParameterValue:
         return value
 
 
-def _mapping(value, path, problems):
+def _mapping(value: Any, path: str, problems: Problems) -> Mapping[Any, Any] | _Absent:
     """``value`` as a mapping (``null`` is an empty one), or ``ABSENT`` with the problem added."""
     if value is None:
         return {}
@@ -340,7 +357,7 @@ def _mapping(value, path, problems):
     return value
 
 
-def _copy(value):
+def _copy(value: Any) -> Any:
     if isinstance(value, dict):
         return {k: _copy(v) for k, v in value.items()}
     if isinstance(value, list):
@@ -348,7 +365,7 @@ def _copy(value):
     return value
 
 
-def _expected(node) -> str:
+def _expected(node: Node) -> str:
     if isinstance(node, Scalar):
         return node.allowed()
     if isinstance(node, ListOf):
@@ -356,12 +373,12 @@ def _expected(node) -> str:
     return "a mapping"
 
 
-def check_node(node, value, path, problems):
+def check_node(node: Node, value: Any, path: str, problems: Problems) -> Any:
     """Validate ``value`` against ``node``; return the resolved value or ``ABSENT`` on a problem."""
     return node.check(value, path, problems)
 
 
-def resolve(schema: Section, data, source="scenario"):
+def resolve(schema: Section, data: Any, source: str = "scenario") -> tuple[dict[str, Any] | _Absent, Problems]:
     """Validate and fill defaults; return ``(resolved_dict, problems)``."""
     problems = Problems()
     out = schema.check(data, "", problems)

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from .nodes import ABSENT, REQUIRED, Any_, ListOf, MapOf, ParameterValue, Scalar, Section, Toggle, join_path
+from typing import Iterator, Mapping
+
+from .nodes import ABSENT, REQUIRED, Any_, ListOf, MapOf, Node, ParameterValue, Scalar, Section, Toggle, join_path
 
 
-def walk_docs(node, path="", when=""):
+def walk_docs(node: Node, path: str = "", when: str = "") -> Iterator[tuple[str, Node, str]]:
     """Yield ``(key_path, node, when)`` for every documented key, depth first (for the reference).
 
     ``when`` is empty for a key every value of its section takes, else the condition under which
@@ -20,6 +22,7 @@ def walk_docs(node, path="", when=""):
             yield p, sub, when
             yield from walk_docs(sub, p, when)
         for key, sub, values in _variant_keys(node):
+            assert node.chooser is not None, "a section with variants names the key choosing them"
             p = join_path(path, key)
             condition = f"{join_path(path, node.chooser)}: {', '.join(values)}"
             condition = f"{when}; {condition}" if when else condition
@@ -31,10 +34,10 @@ def walk_docs(node, path="", when=""):
         yield from walk_docs(node.value, path + ".<name>", when)
 
 
-def _variant_keys(section: Section) -> list:
+def _variant_keys(section: Section) -> list[tuple[str, Node, list[str]]]:
     """``[(key, node, [chooser values taking it])]`` over a section's variants: a key the variants
     share with one schema is one row, a key with different schemas one row per schema."""
-    rows: list = []
+    rows: list[tuple[str, Node, list[str]]] = []
     for value, extra in section.variants.items():
         for key, sub in extra.items():
             row = next((r for r in rows if r[0] == key and r[1] == sub), None)
@@ -56,7 +59,7 @@ KIND_WORDS = {
 }
 
 
-def _allowed(node, words) -> str:
+def _allowed(node: Node, words: Mapping[str, str]) -> str:
     if isinstance(node, Scalar):
         return node.allowed()
     if isinstance(node, ListOf) and isinstance(node.item, Scalar):
@@ -66,7 +69,7 @@ def _allowed(node, words) -> str:
     return words.get(type(node).__name__, "a value")
 
 
-def reference_table(schema, kind_words=None) -> str:
+def reference_table(schema: Node, kind_words: Mapping[str, str] | None = None) -> str:
     """A schema's reference as a markdown table: every key, its default, what it allows, its meaning.
 
     ``kind_words`` adds (or replaces) the descriptions of node classes beside :data:`KIND_WORDS`.
@@ -77,7 +80,8 @@ def reference_table(schema, kind_words=None) -> str:
         default = getattr(node, "default", "")
         default = "required" if default is REQUIRED else ("—" if default is ABSENT else repr(default))
         allowed = _allowed(node, words)
-        unit = f" [{node.unit}]" if getattr(node, "unit", "") else ""
+        node_unit = getattr(node, "unit", "")
+        unit = f" [{node_unit}]" if node_unit else ""
         only = f" (only with {when})" if when else ""
         lines.append(f"| `{path}` | {default} | {allowed} | {node.doc}{unit}{only} |")
     return "\n".join(lines)
