@@ -11,6 +11,8 @@ the run itself talks to the fluid FMU, which validates its ``config`` again with
 
 from __future__ import annotations
 
+from typing import Any
+
 import fluid
 from fluid import config as fluid_config
 
@@ -22,11 +24,11 @@ SCENARIO_OPTIONS = ("kernel", "density", "integrator", "spacing", "pair_h", "cou
 _PARAMS = {param.name: param for param in fluid_config.OPTIONS}
 
 
-def _first_line(cls) -> str:
+def _first_line(cls: type) -> str:
     return (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
 
 
-def scalar(param, default=None) -> Scalar:
+def scalar(param: fluid.Param, default: object = None) -> Scalar:
     """A ``fluid.Param`` as a schema :class:`Scalar`: the same kind, default, range, choices and doc."""
     return Scalar(
         param.kind,
@@ -61,7 +63,7 @@ def effects_section() -> Section:
     )
 
 
-def fluid_config_mapping(fluid_section: dict) -> dict:
+def fluid_config_mapping(fluid_section: dict[str, Any]) -> dict[str, Any]:
     """Translate the resolved ``fluid`` section to the mapping ``FluidConfig.from_mapping`` reads.
 
     The schema accepts region edges that meet within its tolerance (1e-12 of the tube length:
@@ -88,7 +90,7 @@ def fluid_config_mapping(fluid_section: dict) -> dict:
     return config
 
 
-def check_fluid_config(mapping: dict) -> str | None:
+def check_fluid_config(mapping: dict[str, Any]) -> str | None:
     """``FluidConfig.from_mapping``'s own verdict (None when valid): catches rules only it knows."""
     try:
         fluid.FluidConfig.from_mapping(mapping)
@@ -101,7 +103,7 @@ def check_fluid_config(mapping: dict) -> str | None:
 CONFIG_KEYS = ("regions", "n_particles", "gamma", "left_wall", "right_wall", "effects") + tuple(OPTIONS)
 
 
-def fluid_section_of_config(config: dict) -> tuple[dict, list[str]]:
+def fluid_section_of_config(config: dict[str, Any]) -> tuple[dict[str, Any], list[str]]:
     """The ``fluid`` section whose :func:`fluid_config_mapping` is ``config`` (a fluid FMU's
     configuration read back: an SSP package's parameter value), and what keeps it from being one.
 

@@ -10,9 +10,12 @@ whose threshold overflows. Each rule names the key, the value and what is allowe
 from __future__ import annotations
 
 import math
+from typing import Any
+
+from ..spec import Problems
 
 
-def region_shares(fluid: dict) -> list[float]:
+def region_shares(fluid: dict[str, Any]) -> list[float]:
     """Each region's ideal particle count: ``n_particles`` split in proportion to the regions' mass
     (``spacing: equal_mass``, the paper's particles) or length (``equal_spacing``), as the fluid
     package places them before rounding to whole particles."""
@@ -27,7 +30,7 @@ def region_shares(fluid: dict) -> list[float]:
     return [fluid["n_particles"] * (w / total) for w in weights]
 
 
-def check_gas(fluid: dict, path: str, problems) -> None:
+def check_gas(fluid: dict[str, Any], path: str, problems: Problems) -> None:
     """Finite energies and sound speeds, and regions at least one particle spacing wide."""
     gamma = fluid["gamma"]
     length = fluid["tube"]["x_right"] - fluid["tube"]["x_left"]
@@ -80,7 +83,7 @@ def check_gas(fluid: dict, path: str, problems) -> None:
             )
 
 
-def initial_cfl_step(fluid: dict) -> float:
+def initial_cfl_step(fluid: dict[str, Any]) -> float:
     """An estimate of the fluid's first CFL step (26), courant h / (c + |u|) with h = h_factor dx
     at the ideal particle spacing dx of each region: the figure the sub-step rule needs, not the
     solver's exact step (its effects and smoothing lengths change it by a small factor)."""
@@ -92,7 +95,7 @@ def initial_cfl_step(fluid: dict) -> float:
     return min(steps)
 
 
-def check_substeps(scenario: dict, problems) -> None:
+def check_substeps(scenario: dict[str, Any], problems: Problems) -> None:
     """A coupling step needs at most ``fluid.max_substeps`` CFL sub-steps of the fluid at the start."""
     fluid, step = scenario["fluid"], scenario["coupling"]["step"]
     dt = initial_cfl_step(fluid)

@@ -6,9 +6,10 @@ I/O stays here, at the edge: :mod:`.schema`, :mod:`.rules` and :mod:`.setup` onl
 from __future__ import annotations
 
 import copy
+import os
 import re
 from pathlib import Path
-from typing import Mapping
+from typing import Any, Iterable, Mapping, Sequence
 
 import yaml
 
@@ -29,6 +30,9 @@ MAX_VALUES = 100_000
 class _Loader(yaml.SafeLoader):
     """SafeLoader that records duplicate keys and reads 1e5 as a number (YAML 1.2 floats)."""
 
+    duplicates: list[tuple[Any, int, int]]  #: (key, its first line, the line repeating it)
+    problems: list[str]
+
 
 # YAML 1.1 (PyYAML) needs a dot in a float: '1e5' would be the *string* "1e5".
 _Loader.add_implicit_resolver(
@@ -40,13 +44,14 @@ _Loader.add_implicit_resolver(
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
-def _construct_mapping(loader, node, deep=False):
+def _construct_mapping(loader: _Loader, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
     # duplicates among the mapping's own keys only: a merge key (<<: *base) brings in defaults
     # that the mapping's own keys override, as YAML defines it
     own = [key_node for key_node, _ in node.value if key_node.tag != _MERGE_TAG]
     loader.flatten_mapping(node)
-    mapping, lines = {}, {}
-    own_lines = {}
+    mapping: dict[Any, Any] = {}
+    lines: dict[Any, int] = {}
+    own_lines: dict[Any, int] = {}
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=deep)
         line = key_node.start_mark.line + 1
@@ -67,14 +72,14 @@ def _construct_mapping(loader, node, deep=False):
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 
 
-def parse_yaml(text: str, source: str = "scenario"):
+def parse_yaml(text: str, source: str = "scenario") -> Any:
     """Parse a YAML document (an empty one is ``{}``); duplicate keys and syntax errors raise
     :class:`ScenarioError`."""
     data = _parse_value(text, source)
     return {} if data is None else data
 
 
-def _parse_value(text: str, source: str):
+def _parse_value(text: str, source: str) -> Any:
     """Parse YAML text as it stands: ``null`` (or nothing) is ``None``.
 
     A document over :data:`MAX_DOCUMENT_BYTES`, nested deeper than :data:`MAX_NESTING` or
@@ -109,7 +114,7 @@ def _parse_value(text: str, source: str):
     return data
 
 
-def _yaml_problem(exc) -> str:
+def _yaml_problem(exc: Exception) -> str:
     text = " ".join(str(exc).split())
     return f"not valid YAML: {text[:300]}"
 
@@ -121,7 +126,8 @@ def _check_nesting(text: str, source: str) -> None:
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_NESTING:
-                line = event.start_mark.line + 1
+                mark = event.start_mark  # a parser's events carry their marks
+                line = mark.line + 1 if mark is not None else "?"
                 raise ScenarioError(
                     [f"line {line}: nested {depth} levels deep; allowed: at most {MAX_NESTING}"], source
                 )
@@ -129,12 +135,12 @@ def _check_nesting(text: str, source: str) -> None:
             depth -= 1
 
 
-def check_size(data, source: str = "scenario") -> None:
+def check_size(data: Any, source: str = "scenario") -> None:
     """Refuse data nested deeper than :data:`MAX_NESTING` or holding more than :data:`MAX_VALUES`
     values, counting a value each time it is reached (a YAML alias, a shared or recursive object).
 
     Reading stops at the limit, so an alias bomb or a recursive list costs at most that much."""
-    count, stack = 0, [(data, 1)]
+    count, stack = 0, [(data, 1)]  # (a value, its depth)
     while stack:
         value, depth = stack.pop()
         count += 1
@@ -159,7 +165,7 @@ def check_size(data, source: str = "scenario") -> None:
             stack.extend((item, depth + 1) for item in items)
 
 
-def parse_override(text: str):
+def parse_override(text: str) -> tuple[list[str | int], Any]:
     """``'a.b[0].c=value'`` -> (``['a', 'b', 0, 'c']``, value read with YAML scalar rules); a key
     holding dots or brackets is written in double quotes (:mod:`cosim.key_path`)."""
     try:
@@ -171,9 +177,9 @@ def parse_override(text: str):
     return parts, value
 
 
-def apply_override(data: dict, parts, value):
+def apply_override(data: dict[str, Any], parts: Sequence[str | int], value: Any) -> None:
     """Set ``data[parts...] = value``, creating mappings on the way; list indices must exist."""
-    node = data
+    node: Any = data  # a dict or a list: the checks below refuse a key that does not fit it
     for i, part in enumerate(parts):
         where = _dotted(parts[:i]) or "<top level>"
         if isinstance(part, int) and not isinstance(node, list):
@@ -204,11 +210,11 @@ def apply_override(data: dict, parts, value):
         node = child
 
 
-def _dotted(parts):
+def _dotted(parts: Sequence[str | int]) -> str:
     return key_path.format_path(parts)
 
 
-def _derived_defaults(data):
+def _derived_defaults(data: Any) -> None:
     """Defaults that depend on other keys, applied before validation (see the schema docs)."""
     fluid = data.get("fluid") if isinstance(data, dict) else None
     if not isinstance(fluid, dict):
@@ -222,7 +228,13 @@ def _derived_defaults(data):
         coupling["strategy"] = "fluid_only" if rigid else "serial_staggered"
 
 
-def resolve_data(data, overrides=(), source="scenario", base_dir=None, path=None) -> Scenario:
+def resolve_data(
+    data: Any,
+    overrides: Iterable[str] = (),
+    source: str = "scenario",
+    base_dir: str | os.PathLike[str] | None = None,
+    path: Path | None = None,
+) -> Scenario:
     """Apply overrides, check everything, return the typed :class:`Scenario` or raise with all problems."""
     if isinstance(data, dict):
         check_size(data, source)  # before anything walks it: an alias bomb, a recursive list
@@ -233,14 +245,16 @@ def resolve_data(data, overrides=(), source="scenario", base_dir=None, path=None
         apply_override(data, *parse_override(text))
     _derived_defaults(data)
     resolved, problems = resolve(schema.SCENARIO, data, source)
-    if not problems:
-        rules.check_scenario(resolved, problems)
+    if problems:
+        raise ScenarioError(problems, source)
+    assert isinstance(resolved, dict), "the schema resolves a mapping wherever it finds no problem"
+    rules.check_scenario(resolved, problems)
     if problems:
         raise ScenarioError(problems, source)
     return build_scenario(resolved, source, base_dir, path)
 
 
-def read_scenario_file(path) -> dict:
+def read_scenario_file(path: str | os.PathLike[str]) -> Any:
     """A scenario file's mapping as written (parsed, not yet resolved); an SSP package, or a file
     naming one (``system``), as the mapping of its scene (:mod:`.package`)."""
     path = Path(path)
@@ -276,7 +290,7 @@ def read_text(path: Path) -> str:
         ) from None
 
 
-def load_scenario(path, overrides=()) -> Scenario:
+def load_scenario(path: str | os.PathLike[str], overrides: Iterable[str] = ()) -> Scenario:
     """Read, override and resolve a scenario file."""
     path = Path(path)
     return resolve_data(read_scenario_file(path), overrides, str(path), path.parent, path)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import copy
 import json
 import logging
+import os
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -37,8 +38,10 @@ from fmus.specs import SPECS
 
 from .. import key_path
 from ..errors import ScenarioError
+from ..fmi import FMU
 from ..scene import PARAMETER_ROLES, STRUCTURE_EFFECTS
-from ..ssp import SceneAnnotation, is_package_path, read_fmus, read_package
+from ..ssp import Component, Parameter, SceneAnnotation, SystemStructure, is_package_path, read_fmus, read_package
+from ..ssp.model import Origin
 from .fluid_options import fluid_section_of_config
 from .schema import BUILTIN_STRUCTURE, BUILTIN_STRUCTURE_VARIABLES, CONNECTION_TARGETS, FLUID_INPUTS, FLUID_OUTPUTS
 
@@ -54,7 +57,7 @@ _SYSTEM_KEYS = ("package", "fluid", "structure")
 __all__ = ["expand_system", "is_package_path"]
 
 
-def expand_system(data, base_dir) -> Any:
+def expand_system(data: Any, base_dir: str | os.PathLike[str] | None) -> Any:
     """``data`` with its ``system`` key replaced by the package's scene (see the module docstring)."""
     if not isinstance(data, dict) or "system" not in data:
         return data
@@ -69,7 +72,7 @@ def expand_system(data, base_dir) -> Any:
     return _merged(_merged(suggested, given), stated)
 
 
-def _system_key(value, base_dir: Path):
+def _system_key(value: Any, base_dir: Path) -> tuple[Path, dict[str, str | None]]:
     where = "system"
     if isinstance(value, str):
         value = {"package": value}
@@ -97,7 +100,7 @@ def _system_key(value, base_dir: Path):
     return path, {key: value.get(key) for key in ("fluid", "structure")}
 
 
-def _merged(base, top):
+def _merged(base: Any, top: Any) -> Any:
     """``top`` over ``base``, mappings merged key by key."""
     if isinstance(base, Mapping) and isinstance(top, Mapping):
         out = {key: copy.deepcopy(value) for key, value in base.items()}
@@ -107,7 +110,7 @@ def _merged(base, top):
     return copy.deepcopy(top)
 
 
-def _conflicts(stated, given, origins, path) -> list[str]:
+def _conflicts(stated: Any, given: Any, origins: Mapping[tuple[str, ...], str], path: tuple[str, ...]) -> list[str]:
     """A key of the scenario that contradicts what the package states (a toggle naming an effect does not)."""
     if isinstance(stated, Mapping) and isinstance(given, Mapping):
         return [
@@ -128,7 +131,7 @@ def _conflicts(stated, given, origins, path) -> list[str]:
     ]
 
 
-def _project_fmu(fmu, component) -> str | None:
+def _project_fmu(fmu: FMU, component: Component) -> str | None:
     """The name of the project FMU ``fmu`` is (one ``fmus.build`` built), else None.
 
     The run uses the project's build of the current sources, as it does for a scenario naming it;
@@ -151,22 +154,29 @@ def _project_fmu(fmu, component) -> str | None:
 class _Scene:
     """The stated and the suggested mapping of a package's scene, with the origin of each stated key."""
 
-    def __init__(self, system, fmus, chosen, given):
+    def __init__(
+        self,
+        system: SystemStructure,
+        fmus: Mapping[str, FMU],
+        chosen: Mapping[str, str | None],
+        given: Mapping[str, Any],
+    ) -> None:
         self.system, self.fmus, self.chosen, self.given = system, fmus, chosen, given
         self.scene = system.scene
-        self.settings = copy.deepcopy(dict(self.scene.settings)) if self.scene is not None else {}
+        self.settings: dict[str, Any] = copy.deepcopy(dict(self.scene.settings)) if self.scene is not None else {}
         self.problems: list[str] = []
-        self.origins: dict[tuple, str] = {}
+        self.origins: dict[tuple[str, ...], str] = {}
 
-    def state(self, stated, path, value, origin):
+    def state(self, stated: dict[str, Any], path: tuple[str, ...], value: Any, origin: object) -> None:
         node = stated
         for key in path[:-1]:
             node = node.setdefault(key, {})
         node[path[-1]] = value
         self.origins[path] = str(origin)
 
-    def build(self):
-        stated, suggested = {}, self.settings
+    def build(self) -> tuple[dict[str, Any], dict[str, Any]]:
+        stated: dict[str, Any] = {}
+        suggested = self.settings
         fluid, structure = self.parts()
         experiment = self.system.experiment
         for key, value in (("start_time", experiment.start), ("end_time", experiment.stop)):
@@ -176,7 +186,7 @@ class _Scene:
             self.state(stated, ("coupling", "step"), experiment.step, experiment.origin)
         if fluid is not None:
             self.fluid(stated, fluid)
-        roles = {}
+        roles: dict[str, str] = {}
         if structure is not None:
             roles = self.structure(stated, suggested, structure)
         if fluid is not None:
@@ -187,7 +197,7 @@ class _Scene:
 
     # -- the parts ---------------------------------------------------------------------------------
 
-    def parts(self):
+    def parts(self) -> tuple[Component | None, Component | None]:
         components = {c.name: c for c in self.system.components}
         annotation = self.scene or SceneAnnotation()
         fluid = (
@@ -218,7 +228,7 @@ class _Scene:
             )
         return (components.get(fluid) if fluid else None), (components.get(structure) if structure else None)
 
-    def fluid(self, stated, component):
+    def fluid(self, stated: dict[str, Any], component: Component) -> None:
         fmu = self.fmus[component.name]
         if _project_fmu(fmu, component) != FLUID_FMU:
             self.problems.append(
@@ -237,7 +247,7 @@ class _Scene:
             else:
                 self.fluid_config(stated, parameter)
 
-    def fluid_config(self, stated, parameter):
+    def fluid_config(self, stated: dict[str, Any], parameter: Parameter) -> None:
         try:
             config = json.loads(parameter.value)
         except json.JSONDecodeError as exc:
@@ -250,12 +260,13 @@ class _Scene:
         if section:
             self.state(stated, ("fluid",), section, parameter.origin)
 
-    def structure(self, stated, suggested, component) -> dict:
+    def structure(self, stated: dict[str, Any], suggested: dict[str, Any], component: Component) -> dict[str, str]:
         fmu = self.fmus[component.name]
         project = _project_fmu(fmu, component)
         name = (BUILTIN_STRUCTURE if project == STRUCTURE_FMU else project) if project else str(component.path)
         self.state(stated, ("structure", "fmu"), name, component.origin)
-        given = self.given.get("structure") if isinstance(self.given.get("structure"), dict) else {}
+        given_structure = self.given.get("structure")
+        given = given_structure if isinstance(given_structure, dict) else {}
         settings = suggested.setdefault("structure", {})
         roles = dict(BUILTIN_STRUCTURE_VARIABLES) if name == BUILTIN_STRUCTURE else {}
         roles.update(self.scene.roles if self.scene is not None else {})
@@ -269,10 +280,12 @@ class _Scene:
         self.effects(stated, component, names, {**settings.get("effects", {}), **(given.get("effects") or {})})
         return roles
 
-    def effects(self, stated, component, names, named):
+    def effects(
+        self, stated: dict[str, Any], component: Component, names: Mapping[str, str], named: Mapping[str, Any]
+    ) -> None:
         values = component.parameter_values()
         origins = {p.name: p.origin for p in component.parameters}
-        used = set()
+        used: set[str] = set()
         for effect, cls in STRUCTURE_EFFECTS.items():
             found = {option: values[names[role]] for option, role in cls.roles.items() if names.get(role) in values}
             used |= {names[role] for role in cls.roles.values() if names.get(role) in values}
@@ -296,12 +309,16 @@ class _Scene:
 
     # -- the interface -------------------------------------------------------------------------------
 
-    def connections(self, stated, fluid, structure, roles):
-        role_of = {("structure", connector): role for role, connector in roles.items() if connector}
+    def connections(
+        self, stated: dict[str, Any], fluid: Component, structure: Component | None, roles: Mapping[str, str]
+    ) -> None:
+        role_of: dict[tuple[str | None, str], str] = {
+            ("structure", connector): role for role, connector in roles.items() if connector
+        }
         side = {fluid.name: "fluid"}
         if structure is not None:
             side[structure.name] = "structure"
-        rows = {}
+        rows: dict[str, tuple[dict[str, Any], Origin | None]] = {}
         for connection in self.system.connections:
             ends = []
             for element, connector in (
@@ -329,7 +346,7 @@ class _Scene:
             ordered = [rows[target] for target in CONNECTION_TARGETS if target in rows]
             self.state(stated, ("connections",), [row for row, _ in ordered], ordered[0][1])
 
-    def piston(self, stated, suggested):
+    def piston(self, stated: dict[str, Any], suggested: dict[str, Any]) -> None:
         """The piston's area and ambient pressure from the connections, when the annotation does not say."""
         connections = {row["to"]: row for row in stated.get("connections", [])}
         force = connections.get("structure.force")

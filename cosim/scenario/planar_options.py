@@ -14,10 +14,12 @@ Only the declarations of :mod:`fluid.planar` are read here; the run's FMU valida
 
 from __future__ import annotations
 
+from typing import Any
+
 from fluid import ConfigError
 from fluid.planar import PLANAR_EFFECTS, PlanarConfig
 
-from ..spec import Scalar
+from ..spec import Problems, Scalar
 from . import fluid_options
 
 #: the fluid FMU each dimension runs
@@ -47,7 +49,7 @@ CHANNEL_ROWS = Scalar(
 )
 
 
-def planar_config_mapping(fluid: dict) -> dict:
+def planar_config_mapping(fluid: dict[str, Any]) -> dict[str, Any]:
     """The mapping ``PlanarConfig.from_mapping`` reads for a resolved 2D ``fluid`` section."""
     x_left, x_right = fluid["tube"]["x_left"], fluid["tube"]["x_right"]
     spacing = (x_right - x_left) / fluid["n_particles"]
@@ -89,7 +91,7 @@ def planar_config_mapping(fluid: dict) -> dict:
     return config
 
 
-def check_planar(fluid: dict, path: str, problems) -> None:
+def check_planar(fluid: dict[str, Any], path: str, problems: Problems) -> None:
     """What a 2D scene may not state: a piston other than at x_left, a 1D-only effect or option."""
     if fluid["left"] != "piston" or fluid["right"] != "fixed":
         problems.add(
@@ -113,7 +115,7 @@ def check_planar(fluid: dict, path: str, problems) -> None:
             )
 
 
-def check_planar_config(mapping: dict) -> str | None:
+def check_planar_config(mapping: dict[str, Any]) -> str | None:
     """``PlanarConfig.from_mapping``'s own verdict (None when valid)."""
     try:
         PlanarConfig.from_mapping(mapping)

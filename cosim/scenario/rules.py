@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import difflib
 import math
+from typing import Any
 
 from ..scene import COUPLING_MODES, STRUCTURE_EFFECTS
+from ..spec import Problems
 from ..strategies import COUPLED
 from . import fluid_options, gas_rules, planar_options
 from .auto_strategy import AUTO
@@ -42,7 +44,7 @@ MAX_COUPLING_STEPS = 10**9
 _TIME_RESOLUTION = 1e-6
 
 
-def check_scenario(scenario: dict, problems) -> None:
+def check_scenario(scenario: dict[str, Any], problems: Problems) -> None:
     """Every rule, in order; fills the derived defaults in ``scenario`` (a resolved mapping)."""
     fluid = scenario.get("fluid")
     if fluid is None:
@@ -88,7 +90,7 @@ def check_scenario(scenario: dict, problems) -> None:
             problems.add("fluid", f"rejected by fluid.FluidConfig: {verdict}")
 
 
-def resolve_mode(scenario: dict, end: str | None, problems) -> str:
+def resolve_mode(scenario: dict[str, Any], end: str | None, problems: Problems) -> str:
     """``coupling.mode``, defaulted from the tube's ends; a coupled mode needs a piston."""
     coupling = scenario["coupling"]
     mode = coupling.get("mode")
@@ -102,7 +104,7 @@ def resolve_mode(scenario: dict, end: str | None, problems) -> str:
     return mode
 
 
-def check_strategy(scenario: dict, end: str | None, problems) -> None:
+def check_strategy(scenario: dict[str, Any], end: str | None, problems: Problems) -> None:
     """A coupling strategy needs a piston; a piston needs a coupling strategy."""
     strategy = scenario["coupling"]["strategy"]
     coupled = COUPLED + (AUTO,)
@@ -124,7 +126,7 @@ def check_strategy(scenario: dict, end: str | None, problems) -> None:
         )
 
 
-def check_structure(structure: dict, problems) -> None:
+def check_structure(structure: dict[str, Any], problems: Problems) -> None:
     """The FMU's name, its variables (defaults for the builtin FMU), input hold and effects."""
     check_fmu_name(structure, problems)
     builtin = structure["fmu"] == BUILTIN_STRUCTURE
@@ -144,10 +146,10 @@ def check_structure(structure: dict, problems) -> None:
     check_structure_effects(structure, builtin, problems)
 
 
-def check_distinct_variables(variables: dict, problems) -> None:
+def check_distinct_variables(variables: dict[str, Any], problems: Problems) -> None:
     """One FMU variable per role: a variable read as both displacement and velocity is neither.
     Each role sharing a variable is named (which of them is the mistake only the user knows)."""
-    roles_of = {}
+    roles_of: dict[str, list[str]] = {}
     for role, name in variables.items():
         if name is not None:
             roles_of.setdefault(name, []).append(role)
@@ -160,7 +162,7 @@ def check_distinct_variables(variables: dict, problems) -> None:
             )
 
 
-def check_fmu_name(structure: dict, problems) -> None:
+def check_fmu_name(structure: dict[str, Any], problems: Problems) -> None:
     value = structure["fmu"]
     if value == BUILTIN_STRUCTURE or is_fmu_path(value) or value in project_structure_fmus():
         return
@@ -174,7 +176,7 @@ def check_fmu_name(structure: dict, problems) -> None:
     )
 
 
-def check_input_hold(structure: dict, builtin: bool, problems) -> None:
+def check_input_hold(structure: dict[str, Any], builtin: bool, problems: Problems) -> None:
     """``input_hold`` and, for the builtin FMU, its ``force_interpolation`` parameter agree."""
     params = structure["parameters"]
     if not builtin:  # the default depends on the flags the FMU declares: resolved by cosim.plan
@@ -199,7 +201,7 @@ def check_input_hold(structure: dict, builtin: bool, problems) -> None:
     params["force_interpolation"] = _BUILTIN_HOLD[structure["input_hold"]]
 
 
-def check_structure_effects(structure: dict, builtin: bool, problems) -> None:
+def check_structure_effects(structure: dict[str, Any], builtin: bool, problems: Problems) -> None:
     """Structure effects against the parameters (and parameter names against the FMU kind): a value
     named in two places must agree (for the builtin FMU, and for a foreign FMU the roles
     ``structure.parameter_names`` maps to its parameters)."""
@@ -231,7 +233,9 @@ def end_sign(end: str) -> float:
     return -1.0 if end == "left" else 1.0
 
 
-def default_connections(end: str, piston: dict, structure: dict | None = None) -> list[dict]:
+def default_connections(
+    end: str, piston: dict[str, Any], structure: dict[str, Any] | None = None
+) -> list[dict[str, Any]]:
     """The connections of a piston at ``end`` whose structure measures its displacement in m, along
     its ``orientation`` (``a = +1`` along x, ``-1`` against), from its ``rest_position`` ``r``: the
     wall moves by ``a (q - r)`` at the velocity ``a v`` and the structure gets the force ``s a A (p -
@@ -249,7 +253,7 @@ def default_connections(end: str, piston: dict, structure: dict | None = None) -
     ]
 
 
-def check_axis(structure: dict, connections: list, problems) -> None:
+def check_axis(structure: dict[str, Any], connections: list[dict[str, Any]], problems: Problems) -> None:
     """``structure.orientation`` and ``rest_position`` against the fluid.wall_displacement connection
     (the sign of its factor is the axis); fills both when not given.
 
@@ -278,9 +282,9 @@ def check_axis(structure: dict, connections: list, problems) -> None:
         )
 
 
-def check_connections(connections: list, problems) -> None:
+def check_connections(connections: list[dict[str, Any]], problems: Problems) -> None:
     """Each input fed once, from a source that can feed it."""
-    seen = {}
+    seen: dict[str, int] = {}
     for i, conn in enumerate(connections):
         allowed = CONNECTION_TARGETS[conn["to"]]
         if conn["from"] not in allowed:
@@ -301,7 +305,7 @@ def check_connections(connections: list, problems) -> None:
             )
 
 
-def check_interface(connections: list, end: str, piston: dict, problems) -> None:
+def check_interface(connections: list[dict[str, Any]], end: str, piston: dict[str, Any], problems: Problems) -> None:
     """The connections state the piston's area and ambient pressure a second time: they must agree.
 
     With ``a`` the wall-displacement factor (the structure's axis and length unit against the
@@ -367,7 +371,7 @@ def _agree(value: float, expected: float) -> bool:
     return math.isclose(value, expected, rel_tol=_AGREE)
 
 
-def check_step(t0: float, t1: float, step: float, problems) -> None:
+def check_step(t0: float, t1: float, step: float, problems: Problems) -> None:
     """A whole number of coupling steps, at most :data:`MAX_COUPLING_STEPS`, each resolved by the
     floating-point times of the run."""
     n = (t1 - t0) / step
@@ -397,7 +401,7 @@ def check_step(t0: float, t1: float, step: float, problems) -> None:
         )
 
 
-def check_step_control(coupling: dict, problems) -> None:
+def check_step_control(coupling: dict[str, Any], problems: Problems) -> None:
     """The first step within the controller's bounds."""
     control = coupling.get("step_control")
     if not control or not control.get("min_step", 0.0) <= control.get("max_step", math.inf):
@@ -411,7 +415,7 @@ def check_step_control(coupling: dict, problems) -> None:
         )
 
 
-def check_times(scenario: dict, problems) -> None:
+def check_times(scenario: dict[str, Any], problems: Problems) -> None:
     """A whole number of coupling steps, snapshots inside the run; the guard's default displacement."""
     t0, t1 = scenario.get("start_time"), scenario.get("end_time")
     coupling = scenario.get("coupling")

@@ -9,15 +9,16 @@ not ask for.  Inside a map every effect is a :class:`~cosim.spec.Toggle`: absent
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from ..scene import COUPLING_MODES, PARAMETER_ROLES, STRUCTURE_EFFECTS
-from ..spec import ABSENT, Scalar, Section, Toggle
+from ..spec import ABSENT, Absent, Problems, Scalar, Section, Toggle
 
 
 class _MustName:
     """Default of an effect map: not a value, a request to name the effects."""
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return "required (an effect not named is not computed)"
 
 
@@ -30,7 +31,7 @@ class EffectMap(Section):
 
     example: str = ""
 
-    def check(self, value, path, problems):
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | Absent:
         if value is MUST_NAME:
             problems.add(
                 path,

@@ -9,10 +9,12 @@ with the piston, a whole number of coupling steps, ...) live in :mod:`.rules`.
 
 from __future__ import annotations
 
+from typing import Any, Mapping
+
 from fmus.specs import SPECS
 
 from ..guard import BALANCE_EVERY
-from ..spec import ABSENT, REQUIRED, ListOf, MapOf, ParameterValue, Scalar, Section
+from ..spec import ABSENT, REQUIRED, ListOf, MapOf, Node, ParameterValue, Problems, Scalar, Section
 from ..spec import reference_table as spec_reference_table
 from ..step_control import OPTIONS as STEP_CONTROL
 from ..strategies import STRATEGIES
@@ -62,8 +64,8 @@ REGION = Section(
 END = ("piston", "fixed")
 
 
-def _fluid_fields():
-    fields = {
+def _fluid_fields() -> dict[str, Node]:
+    fields: dict[str, Node] = {
         "tube": Section(
             {
                 "x_left": Scalar(float, 0.0, "position of the left end", unit="m"),
@@ -88,7 +90,7 @@ def _fluid_fields():
     return fields
 
 
-def _check_fluid(fluid, path, problems):
+def _check_fluid(fluid: dict[str, Any], path: str, problems: Problems) -> None:
     tube = fluid["tube"]
     x_left, x_right = tube["x_left"], tube["x_right"]
     if not x_right > x_left:
@@ -383,7 +385,7 @@ def is_fmu_path(value: str) -> bool:
     return value.lower().endswith(".fmu") or "/" in value or "\\" in value
 
 
-def piston_end(scenario) -> str | None:
+def piston_end(scenario: Mapping[str, Any]) -> str | None:
     """``'left'``/``'right'`` for the end the structure drives, or ``None`` (rigid tube)."""
     for end in ("left", "right"):
         if scenario["fluid"][end] == "piston":

@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 from dataclasses import dataclass, fields
 from functools import cached_property
 from pathlib import Path
@@ -45,7 +46,7 @@ def whole_steps(t0: float, t1: float, H: float) -> int | None:
     return k
 
 
-def frozen(value):
+def frozen(value: Any) -> Any:
     """``value`` with its mappings read-only and its lists tuples (a frozen value shares nothing)."""
     if isinstance(value, Mapping):
         return MappingProxyType({key: frozen(item) for key, item in value.items()})
@@ -54,7 +55,7 @@ def frozen(value):
     return value
 
 
-def thawed(value):
+def thawed(value: Any) -> Any:
     """The plain ``dict``/``list`` form of a :func:`frozen` value (for JSON and YAML)."""
     if isinstance(value, Mapping):
         return {key: thawed(item) for key, item in value.items()}
@@ -128,7 +129,7 @@ class FluidSetup:
         """The gas region next to the tube end ``end``."""
         return self.regions[0] if end == "left" else self.regions[-1]
 
-    def config(self) -> dict:
+    def config(self) -> dict[str, Any]:
         """A fresh copy of the fluid FMU's configuration mapping."""
         return json.loads(self.config_json)
 
@@ -212,8 +213,9 @@ class StructureSetup:
     def mass(self) -> float | None:
         """The mass parameter's value when the scenario sets it to a positive number, else None."""
         mass = self.parameters.get(self.mass_parameter) if self.mass_parameter is not None else None
-        ok = isinstance(mass, (int, float)) and not isinstance(mass, bool) and mass > 0
-        return float(mass) if ok else None
+        if isinstance(mass, (int, float)) and not isinstance(mass, bool) and mass > 0:
+            return float(mass)
+        return None
 
 
 @dataclass(frozen=True)
@@ -279,7 +281,7 @@ class Scenario:
     coupling: CouplingSetup
     output: OutputSetup
 
-    def mapping(self) -> dict:
+    def mapping(self) -> dict[str, Any]:
         """A plain copy of :attr:`data` (for JSON, YAML, or a new scenario with changes)."""
         return thawed(self.data)
 
@@ -300,18 +302,21 @@ class Scenario:
         return self.coupling.mode.needs_structure
 
 
-def dump_yaml(data) -> str:
+def dump_yaml(data: Any) -> str:
     return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
 
 
-def scenario_hash(data) -> str:
+def scenario_hash(data: Any) -> str:
     """SHA-256 of the canonical JSON of a resolved scenario (studies cache their runs by it)."""
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
 def build_scenario(
-    data: dict, source: str = "scenario", base_dir: Path | None = None, path: Path | None = None
+    data: dict[str, Any],
+    source: str = "scenario",
+    base_dir: str | os.PathLike[str] | None = None,
+    path: Path | None = None,
 ) -> Scenario:
     """The typed :class:`Scenario` of a mapping the schema and the rules have accepted."""
     base_dir = Path(base_dir) if base_dir is not None else Path.cwd()
@@ -335,12 +340,14 @@ def build_scenario(
     )
 
 
-def _timing(data) -> Timing:
+def _timing(data: Mapping[str, Any]) -> Timing:
     t0, t1, H = data["start_time"], data["end_time"], data["coupling"]["step"]
-    return Timing(t0, t1, H, whole_steps(t0, t1, H))
+    n_steps = whole_steps(t0, t1, H)
+    assert n_steps is not None, "the rules refuse a step that does not divide the run"
+    return Timing(t0, t1, H, n_steps)
 
 
-def _fluid(fluid: dict, end: str | None, mode: type[CouplingMode]) -> FluidSetup:
+def _fluid(fluid: dict[str, Any], end: str | None, mode: type[CouplingMode]) -> FluidSetup:
     planar = fluid["dimension"] == 2
     if planar:  # its piston stays at rest when the coupling does not use it: the inputs stay 0
         config = planar_options.planar_config_mapping(fluid)
@@ -364,13 +371,13 @@ def _fluid(fluid: dict, end: str | None, mode: type[CouplingMode]) -> FluidSetup
     )
 
 
-def _connection(data: dict, target: str) -> Transform:
+def _connection(data: dict[str, Any], target: str) -> Transform:
     """The transform of the connection feeding ``target`` in a resolved scenario mapping."""
     conn = next(c for c in data["connections"] if c["to"] == target)
     return Transform(conn["factor"], conn["offset"])
 
 
-def _interface(end: str, data: dict) -> Interface:
+def _interface(end: str, data: dict[str, Any]) -> Interface:
     piston = data["piston"]
     return Interface(
         end=end,
@@ -382,7 +389,7 @@ def _interface(end: str, data: dict) -> Interface:
     )
 
 
-def _structure(structure: dict, base_dir: Path) -> StructureSetup:
+def _structure(structure: dict[str, Any], base_dir: Path) -> StructureSetup:
     fmu = structure["fmu"]
     project = fmu if fmu != BUILTIN_STRUCTURE and not is_fmu_path(fmu) else None
     path = None
@@ -406,7 +413,7 @@ def _structure(structure: dict, base_dir: Path) -> StructureSetup:
     )
 
 
-def _mass_parameter(structure: dict) -> str | None:
+def _mass_parameter(structure: dict[str, Any]) -> str | None:
     """The FMU parameter holding the mass: the builtin FMU's ``mass``; a foreign FMU's
     ``parameter_names.mass``, else ``mass`` when ``structure.parameters`` sets one of that name."""
     if structure["fmu"] == BUILTIN_STRUCTURE:
@@ -414,7 +421,7 @@ def _mass_parameter(structure: dict) -> str | None:
     return structure["parameter_names"].get("mass") or ("mass" if "mass" in structure["parameters"] else None)
 
 
-def parameter_roles(structure: dict) -> tuple[ParameterRole, ...]:
+def parameter_roles(structure: dict[str, Any]) -> tuple[ParameterRole, ...]:
     """Every parameter role of the structure effects: its value and the FMU parameter it sets (the
     builtin FMU's own name; for a foreign FMU the one ``structure.parameter_names`` gives)."""
     builtin = structure["fmu"] == BUILTIN_STRUCTURE
@@ -429,7 +436,7 @@ def parameter_roles(structure: dict) -> tuple[ParameterRole, ...]:
     return tuple(rows)
 
 
-def _coupling(coupling: dict, mode: type[CouplingMode]) -> CouplingSetup:
+def _coupling(coupling: dict[str, Any], mode: type[CouplingMode]) -> CouplingSetup:
     requested = coupling["strategy"]
     strategy = requested if mode.needs_structure else "fluid_only"
     declared = AUTO_OPTIONS if strategy == AUTO else STRATEGIES[strategy].options
@@ -447,7 +454,7 @@ def _coupling(coupling: dict, mode: type[CouplingMode]) -> CouplingSetup:
     )
 
 
-def _output(output: dict) -> OutputSetup:
+def _output(output: dict[str, Any]) -> OutputSetup:
     return OutputSetup(
         file=output.get("file"),
         snapshot_times=tuple(float(t) for t in output["snapshot_times"]),

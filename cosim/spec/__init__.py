@@ -17,6 +17,7 @@ from .nodes import (
     ABSENT,
     MAX_INTEGER,
     REQUIRED,
+    Absent,
     Any_,
     ListOf,
     MapOf,
@@ -37,6 +38,7 @@ from .reference import KIND_WORDS, reference_table, walk_docs
 
 __all__ = [
     "ABSENT",
+    "Absent",
     "KIND_WORDS",
     "MAX_INTEGER",
     "REQUIRED",

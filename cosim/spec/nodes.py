@@ -22,6 +22,7 @@ class _Absent:
 
 REQUIRED = _Required()  #: the key must be given
 ABSENT = _Absent()  #: no default: the key is left out of the resolved dict when not given
+Absent = _Absent  #: the type of :data:`ABSENT` (in annotations: ``dict[str, Any] | Absent``)
 
 _TYPE_NAMES = {float: "a number", int: "an integer", str: "a string", bool: "true or false"}
 #: the largest integer a scenario may give: every integer up to it is exact as a float (JSON, YAML's
@@ -186,7 +187,7 @@ class ListOf:
     max_items: int | None = None
     scalar_ok: bool = False  # a lone scalar is read as a one-element list
 
-    def check(self, value: Any, path: str, problems: Problems) -> list[Any] | _Absent:
+    def check(self, value: Any, path: str, problems: Problems) -> list[Any] | Absent:
         if self.scalar_ok and not isinstance(value, (list, tuple)) and value is not None:
             value = [value]
         if not isinstance(value, (list, tuple)):
@@ -216,9 +217,9 @@ class Section:
     chooser: str | None = None
     variants: Mapping[str, Mapping[str, Node]] = field(default_factory=dict)
 
-    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | _Absent:
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | Absent:
         value = _mapping(value, path, problems)
-        if isinstance(value, _Absent):
+        if isinstance(value, Absent):
             return ABSENT
         out: dict[str, Any] = {}
         problems_before = len(problems)
@@ -276,9 +277,9 @@ class MapOf:
         None  # keys(resolved_parent) -> allowed names, or None for any
     )
 
-    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | _Absent:
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | Absent:
         value = _mapping(value, path, problems)
-        if isinstance(value, _Absent):
+        if isinstance(value, Absent):
             return ABSENT
         out: dict[str, Any] = {}
         for key, item in value.items():
@@ -300,7 +301,7 @@ class Toggle:
     default: Any = ABSENT
     doc: str = ""
 
-    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | _Absent:
+    def check(self, value: Any, path: str, problems: Problems) -> dict[str, Any] | Absent:
         if value is False or value is None:
             return ABSENT
         if value is True:
@@ -330,7 +331,7 @@ class ParameterValue:
 
     ALLOWED = "a finite number, an integer, true or false, or a string"
 
-    def check(self, value: Any, path: str, problems: Problems) -> bool | int | float | str | _Absent:
+    def check(self, value: Any, path: str, problems: Problems) -> bool | int | float | str | Absent:
         if value is None:
             return ABSENT  # not set, as null means for any key
         if isinstance(value, bool):
@@ -347,7 +348,7 @@ class ParameterValue:
         return value
 
 
-def _mapping(value: Any, path: str, problems: Problems) -> Mapping[Any, Any] | _Absent:
+def _mapping(value: Any, path: str, problems: Problems) -> Mapping[Any, Any] | Absent:
     """``value`` as a mapping (``null`` is an empty one), or ``ABSENT`` with the problem added."""
     if value is None:
         return {}
@@ -378,7 +379,7 @@ def check_node(node: Node, value: Any, path: str, problems: Problems) -> Any:
     return node.check(value, path, problems)
 
 
-def resolve(schema: Section, data: Any, source: str = "scenario") -> tuple[dict[str, Any] | _Absent, Problems]:
+def resolve(schema: Section, data: Any, source: str = "scenario") -> tuple[dict[str, Any] | Absent, Problems]:
     """Validate and fill defaults; return ``(resolved_dict, problems)``."""
     problems = Problems()
     out = schema.check(data, "", problems)
