@@ -20,7 +20,11 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
+
+if TYPE_CHECKING:
+    from lxml import etree
+    from lxml.builder import ElementMaker
 
 NAMESPACE = "urn:fsi-fmi:ssp:scene:1"
 SCENE_TYPE = "fsi-fmi.scene"
@@ -43,7 +47,7 @@ class SceneAnnotation:
     roles: Mapping[str, str] = field(default_factory=dict)  #: structure role -> its connector
     settings: Mapping[str, Any] = field(default_factory=dict)  #: scenario keys (a scenario file's shape)
 
-    def write(self, maker) -> Any:
+    def write(self, maker: ElementMaker) -> etree._Element:
         """The ``fsi:Scene`` element (``maker`` is an ``lxml.builder.ElementMaker`` for :data:`NAMESPACE`)."""
         attrs = {key: value for key, value in (("fluid", self.fluid), ("structure", self.structure)) if value}
         children = [maker.Role(name=role, connector=connector) for role, connector in self.roles.items()]
@@ -51,7 +55,7 @@ class SceneAnnotation:
         return maker.Scene(*children, **attrs)
 
     @classmethod
-    def read(cls, element, where: str) -> SceneAnnotation:
+    def read(cls, element: etree._Element, where: str) -> SceneAnnotation:
         """From an ``fsi:Scene`` element; ``where`` names it in messages."""
         q = f"{{{NAMESPACE}}}"
         if element.tag != f"{q}Scene":
@@ -59,7 +63,7 @@ class SceneAnnotation:
                 f"{where}: <{element.tag}> is not allowed in an annotation of type {SCENE_TYPE!r}: "
                 f"allowed is one <Scene> of the namespace {NAMESPACE}"
             )
-        roles = {}
+        roles: dict[str, str] = {}
         for role in element.iterfind(f"{q}Role"):
             name, connector = role.get("name"), role.get("connector")
             if not name or not connector:
@@ -69,7 +73,7 @@ class SceneAnnotation:
                 )
             roles[name] = connector
         settings_elements = list(element.iterfind(f"{q}Settings"))
-        settings = {}
+        settings: dict[str, Any] = {}
         if settings_elements:
             text = settings_elements[0].text or "{}"
             try:
@@ -87,7 +91,7 @@ class SceneAnnotation:
         return cls(element.get("fluid"), element.get("structure"), roles, settings)
 
 
-def coupling_step(element, where: str) -> float:
+def coupling_step(element: etree._Element, where: str) -> float:
     """The step of an ``fsi:CouplingStep`` element."""
     try:
         value = float(element.get("value"))
@@ -101,7 +105,7 @@ def coupling_step(element, where: str) -> float:
     return value
 
 
-def osp_base_step(element) -> float | None:
+def osp_base_step(element: etree._Element) -> float | None:
     """``baseStepSize`` of libcosim's ``osp:Algorithm/osp:FixedStepAlgorithm`` (None: none given)."""
     found = (
         element.find(f"{{{OSP_NAMESPACE}}}FixedStepAlgorithm")

@@ -16,19 +16,24 @@ the element that states it and what is allowed:
 from __future__ import annotations
 
 import difflib
+from typing import Mapping
 
 from ..errors import CosimError, ScenarioError
 from ..fmi import FMU
-from ..fmi.description import BASE_UNIT_EXPONENTS
-from .model import SystemStructure, master_type
+from ..fmi.description import BASE_UNIT_EXPONENTS, Variable
+from .model import Component, Connector, Origin, Parameter, SystemStructure, master_type
 
 _SETTABLE = ("parameter", "input")
 
 
 def read_fmus(system: SystemStructure) -> dict[str, FMU]:
     """Each component's FMU, checked against what the system says of it; raise with every problem."""
-    problems, fmus = [], {}
+    problems: list[str] = []
+    fmus: dict[str, FMU] = {}
     for component in system.components:
+        if component.path is None:  # read_package refuses such a package: a system built otherwise
+            problems.append(f"{component.origin or component.name}: no FMU file for source {component.source!r}")
+            continue
         try:
             fmus[component.name] = FMU(component.path, runnable=False)
         except CosimError as exc:
@@ -44,7 +49,7 @@ def read_fmus(system: SystemStructure) -> dict[str, FMU]:
     return fmus
 
 
-def _variable(fmu, name, origin, what, problems):
+def _variable(fmu: FMU, name: str, origin: Origin | None, what: str, problems: list[str]) -> Variable | None:
     var = fmu.variables.get(name)
     if var is None:
         near = difflib.get_close_matches(name, list(fmu.variables), n=1)
@@ -55,7 +60,7 @@ def _variable(fmu, name, origin, what, problems):
     return var
 
 
-def _typed_problems(item, var, fmu, what) -> list[str]:
+def _typed_problems(item: Connector | Parameter, var: Variable, fmu: FMU, what: str) -> list[str]:
     """A connector's or a parameter value's type and unit against the FMU variable it names."""
     declared = master_type(var.fmi_type or var.type)
     if item.type is not None and item.type != declared:
@@ -71,8 +76,8 @@ def _typed_problems(item, var, fmu, what) -> list[str]:
     return []
 
 
-def _connector_problems(component, fmu) -> list[str]:
-    problems = []
+def _connector_problems(component: Component, fmu: FMU) -> list[str]:
+    problems: list[str] = []
     for connector in component.connectors:
         names = ", ".join(fmu.names(connector.kind)) or "none"
         var = _variable(fmu, connector.name, connector.origin, f"{connector.kind}s: {names}", problems)
@@ -87,8 +92,8 @@ def _connector_problems(component, fmu) -> list[str]:
     return problems
 
 
-def _parameter_problems(component, fmu) -> list[str]:
-    problems = []
+def _parameter_problems(component: Component, fmu: FMU) -> list[str]:
+    problems: list[str] = []
     settable = [n for n, v in fmu.variables.items() if v.causality in _SETTABLE]
     for parameter in component.parameters:
         var = _variable(
@@ -106,18 +111,23 @@ def _parameter_problems(component, fmu) -> list[str]:
     return problems
 
 
-def _unit(system, fmus, element, connector_name):
+def _unit(system: SystemStructure, fmus: Mapping[str, FMU], element: str, connector_name: str) -> str:
+    # read_package refuses a connection between connectors that do not exist
     component = system.component(element)
+    assert component is not None, f"no component {element!r}"
     connector = component.connector(connector_name)
+    assert connector is not None, f"no connector {element}.{connector_name}"
     var = fmus[element].variables.get(connector_name)
     return connector.unit or (var.unit if var is not None else "") or ""
 
 
-def _definition(system, fmus, element, unit):
+def _definition(
+    system: SystemStructure, fmus: Mapping[str, FMU], element: str, unit: str
+) -> Mapping[str, float] | None:
     return system.units.get(unit) or fmus[element].unit_definitions.get(unit)
 
 
-def _same_unit(system, fmus, start, end) -> bool:
+def _same_unit(system: SystemStructure, fmus: Mapping[str, FMU], start: tuple[str, str], end: tuple[str, str]) -> bool:
     (start_element, a), (end_element, b) = start, end
     if not a or not b or a == b:
         return True
@@ -125,7 +135,7 @@ def _same_unit(system, fmus, start, end) -> bool:
     return da is not None and db is not None and _in_si(da) == _in_si(db)
 
 
-def _in_si(definition) -> tuple:
+def _in_si(definition: Mapping[str, float]) -> tuple[float, ...]:
     """A unit definition as (SI exponents..., factor, offset), the defaults filled in."""
     return tuple(float(definition.get(k, 0.0)) for k in BASE_UNIT_EXPONENTS) + (
         float(definition.get("factor", 1.0)),
@@ -133,8 +143,9 @@ def _in_si(definition) -> tuple:
     )
 
 
-def _connection_problems(system, fmus) -> list[str]:
-    problems, fed = [], {}
+def _connection_problems(system: SystemStructure, fmus: Mapping[str, FMU]) -> list[str]:
+    problems: list[str] = []
+    fed: dict[str, str] = {}
     for connection in system.connections:
         if connection.end in fed:
             problems.append(

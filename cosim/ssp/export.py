@@ -23,7 +23,12 @@ connections, so a piston scene is exported in ``two_way`` only; a rigid tube is 
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+from typing import Any, Mapping, Protocol, Sequence
+
 from ..errors import CosimError
+from ..fmi import FMU
 from ..scene import STRUCTURE_EFFECTS
 from .annotation import SceneAnnotation
 from .model import TYPES, Component, Connection, Connector, Experiment, Parameter, SystemStructure, master_type
@@ -39,12 +44,32 @@ STATED_COUPLING = ("step", "wall_motion")
 STATED_STRUCTURE = ("fmu", "variables", "parameters")
 
 
-def export_plan(plan, out, overwrite: bool = False):
+class Side(Protocol):
+    """What the export reads of a side of a plan (:class:`cosim.plan.SidePlan`): its FMU and parameters."""
+
+    @property
+    def fmu(self) -> FMU: ...
+    @property
+    def parameters(self) -> Mapping[str, Any]: ...
+
+
+class PlanView(Protocol):
+    """What the export reads of a plan (:class:`cosim.plan.Plan`, a layer above this package)."""
+
+    @property
+    def scenario(self) -> Any: ...  # a cosim.scenario.Scenario: a layer above, so typed by its use
+    @property
+    def fluid(self) -> Side: ...
+    @property
+    def structure(self) -> Side | None: ...
+
+
+def export_plan(plan: PlanView, out: str | os.PathLike[str], overwrite: bool = False) -> Path:
     """Write ``plan``'s scene as the SSP package ``out`` (see the module docstring)."""
     return write_package(system_of_plan(plan), out, overwrite)
 
 
-def system_of_plan(plan) -> SystemStructure:
+def system_of_plan(plan: PlanView) -> SystemStructure:
     scenario = plan.scenario
     mode = scenario.coupling.mode
     if scenario.interface is not None and (not mode.needs_structure or not mode.moves_wall):
@@ -59,9 +84,12 @@ def system_of_plan(plan) -> SystemStructure:
             "back from a package (its fluid component must be the project's fsi_fluid, whose config "
             "is the scene's fluid section); allowed: fluid.dimension 1"
         )
-    sides = [(FLUID, plan.fluid)] + ([(STRUCTURE, plan.structure)] if plan.structure is not None else [])
+    sides: list[tuple[str, Side]] = [(FLUID, plan.fluid)]
+    if plan.structure is not None:
+        sides.append((STRUCTURE, plan.structure))
     sources = _sources(sides)
-    components, units = [], {}
+    components: list[Component] = []
+    units: dict[str, Mapping[str, float]] = {}
     for name, side in sides:
         fmu = side.fmu
         connectors = tuple(
@@ -90,7 +118,7 @@ def system_of_plan(plan) -> SystemStructure:
     )
 
 
-def _sources(sides) -> dict:
+def _sources(sides: Sequence[tuple[str, Side]]) -> dict[str, str]:
     """``resources/<FMU file>`` per component (prefixed by the component when two files share a name)."""
     names = [side.fmu.path.name for _, side in sides]
     return {
@@ -99,12 +127,12 @@ def _sources(sides) -> dict:
     }
 
 
-def _parameter(fmu, name, value) -> Parameter:
+def _parameter(fmu: FMU, name: str, value: Any) -> Parameter:
     var = fmu.variables[name]
     return Parameter(name, master_type(var.fmi_type or var.type), value, var.unit or None)
 
 
-def _connections(scenario, sides) -> tuple:
+def _connections(scenario: Any, sides: Sequence[tuple[str, Side]]) -> tuple[Connection, ...]:
     interface = scenario.interface
     if interface is None or len(sides) < 2:
         return ()
@@ -116,7 +144,7 @@ def _connections(scenario, sides) -> tuple:
         ((STRUCTURE, roles["velocity"]), (FLUID, "wall_velocity"), interface.wall_velocity),
     ]
     fmus = {FLUID: fluid, STRUCTURE: structure}
-    out = []
+    out: list[Connection] = []
     for (a, a_var), (b, b_var), transform in links:
         ua, ub = fmus[a].variables[a_var].unit, fmus[b].variables[b_var].unit
         out.append(
@@ -133,14 +161,14 @@ def _connections(scenario, sides) -> tuple:
     return tuple(out)
 
 
-def _scene(scenario) -> SceneAnnotation:
+def _scene(scenario: Any) -> SceneAnnotation:
     settings = scenario.mapping()
     for key in STATED:
         settings.pop(key, None)
     for key in STATED_COUPLING:
         settings["coupling"].pop(key, None)
     structure = settings.get("structure")
-    roles = {}
+    roles: dict[str, str] = {}
     if structure is not None:
         roles = {role: name for role, name in structure["variables"].items() if name}
         for key in STATED_STRUCTURE:
@@ -157,5 +185,5 @@ def _scene(scenario) -> SceneAnnotation:
     )
 
 
-def _role(effect, option):
+def _role(effect: str, option: str) -> str:
     return STRUCTURE_EFFECTS[effect].roles[option]

@@ -46,7 +46,7 @@ class Origin:
 class Connector:
     name: str
     kind: str  #: input | output | parameter | calculatedParameter
-    type: str  #: Real | Integer | Boolean | String
+    type: str | None  #: Real | Integer | Boolean | String; None: the connector declares no type
     unit: str | None
     origin: Origin | None = field(default=None, compare=False)
 
@@ -74,7 +74,7 @@ class Component:
     def connector(self, name: str) -> Connector | None:
         return next((c for c in self.connectors if c.name == name), None)
 
-    def parameter_values(self) -> dict:
+    def parameter_values(self) -> dict[str, Any]:
         return {p.name: p.value for p in self.parameters}
 
 

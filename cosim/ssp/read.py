@@ -21,6 +21,7 @@ import os
 import tempfile
 import zipfile
 from pathlib import Path, PurePosixPath
+from typing import Mapping
 
 from lxml import etree
 
@@ -35,7 +36,7 @@ PACKAGE_SUFFIXES = (".ssp", ".ssd")
 _FMU_TYPE = "application/x-fmu-sharedlibrary"
 
 
-def is_package_path(path) -> bool:
+def is_package_path(path: str | os.PathLike[str]) -> bool:
     """A path naming an SSP package: ``*.ssp``, ``*.ssd``, or a folder holding ``SystemStructure.ssd``."""
     path = Path(path)
     return path.suffix.lower() in PACKAGE_SUFFIXES or (path.is_dir() and (path / SSD_FILE).is_file())
@@ -44,9 +45,11 @@ def is_package_path(path) -> bool:
 class _Archive:
     """The files of a package: an ``.ssp`` zip, or the folder of an ``.ssd`` file."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path) -> None:
         self.path = path
         self.label = str(path)
+        self.zip: zipfile.ZipFile | None
+        self.root: Path | None  # the folder of the files (None: they are in the zip)
         if path.is_dir():
             self.zip, self.root, self.ssd = None, path, SSD_FILE
         elif path.suffix.lower() == ".ssd":
@@ -64,20 +67,21 @@ class _Archive:
     def names(self) -> list[str]:
         if self.zip is not None:
             return self.zip.namelist()
-        return [str(p.relative_to(self.root)) for p in self.root.rglob("*") if p.is_file()]
+        root = self._folder()
+        return [str(p.relative_to(root)) for p in root.rglob("*") if p.is_file()]
 
     def exists(self, member: str) -> bool:
         if self.zip is not None:
             return member in self.zip.namelist()
-        return (self.root / member).is_file()
+        return (self._folder() / member).is_file()
 
     def read(self, member: str) -> bytes:
-        return self.zip.read(member) if self.zip is not None else (self.root / member).read_bytes()
+        return self.zip.read(member) if self.zip is not None else (self._folder() / member).read_bytes()
 
     def file(self, member: str) -> Path:
         """The member as a file on disk (extracted once, by content, from an archive)."""
         if self.zip is None:
-            return (self.root / member).resolve()
+            return (self._folder() / member).resolve()
         data = self.zip.read(member)
         folder = default_build_dir() / "ssp_resources" / hashlib.sha256(data).hexdigest()[:24]
         target = folder / PurePosixPath(member).name
@@ -89,7 +93,11 @@ class _Archive:
             os.replace(temporary, target)  # another process extracting the same file writes the same bytes
         return target
 
-    def close(self):
+    def _folder(self) -> Path:
+        assert self.root is not None, "a package read from a zip has no folder"
+        return self.root
+
+    def close(self) -> None:
         if self.zip is not None:
             self.zip.close()
 
@@ -102,7 +110,7 @@ def _member(source: str) -> str | None:
     return None if ".." in parts else str(PurePosixPath(*parts))
 
 
-def read_package(path) -> SystemStructure:
+def read_package(path: str | os.PathLike[str]) -> SystemStructure:
     """Read the package at ``path``; raise :class:`~cosim.errors.ScenarioError` with every problem."""
     path = Path(path).expanduser()
     if not path.exists():
@@ -115,17 +123,17 @@ def read_package(path) -> SystemStructure:
 
 
 class _Reader:
-    def __init__(self, archive: _Archive):
+    def __init__(self, archive: _Archive) -> None:
         self.archive = archive
         self.problems: list[str] = []
 
-    def origin(self, member, element, what) -> Origin:
+    def origin(self, member: str, element: etree._Element, what: str) -> Origin:
         return Origin(self.archive.label, member, element.sourceline, what)
 
-    def problem(self, origin, text):
+    def problem(self, origin: Origin, text: str) -> None:
         self.problems.append(f"{origin}: {text}")
 
-    def parse(self, member, kind):
+    def parse(self, member: str, kind: str) -> etree._Element | None:
         """The root of ``member`` when it exists, parses and validates; else None (problems noted)."""
         where = f"{self.archive.label}: {member}"
         if not self.archive.exists(member):
@@ -180,7 +188,7 @@ class _Reader:
 
     # -- elements ---------------------------------------------------------------------------------
 
-    def component(self, element) -> Component | None:
+    def component(self, element: etree._Element) -> Component | None:
         ssd = self.archive.ssd
         local = etree.QName(element).localname
         name = element.get("name")
@@ -204,12 +212,12 @@ class _Reader:
         else:
             path = self.archive.file(member)
         connectors = tuple(self.connector(c, name) for c in element.iterfind("ssd:Connectors/ssd:Connector", NSMAP))
-        parameters = []
+        parameters: list[Parameter] = []
         for binding in element.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", NSMAP):
             parameters += self.binding(binding, name)
         return Component(name, source, connectors, tuple(parameters), path, origin)
 
-    def connector(self, element, component) -> Connector:
+    def connector(self, element: etree._Element, component: str) -> Connector:
         name = element.get("name")
         origin = self.origin(self.archive.ssd, element, f"<Connector name={name!r}> of component {component!r}")
         kind, unit = element.get("kind"), None
@@ -227,7 +235,7 @@ class _Reader:
             )
         return Connector(name, kind, type_name, unit, origin)
 
-    def binding(self, element, component) -> list[Parameter]:
+    def binding(self, element: etree._Element, component: str) -> list[Parameter]:
         ssd = self.archive.ssd
         origin = self.origin(ssd, element, f"<ParameterBinding> of component {component!r}")
         if element.get("prefix"):
@@ -251,8 +259,8 @@ class _Reader:
         inline = element.find("ssd:ParameterValues/ssv:ParameterSet", NSMAP)
         return [] if inline is None else self.parameters(inline, ssd, component)
 
-    def parameters(self, parameter_set, member, component) -> list[Parameter]:
-        out = []
+    def parameters(self, parameter_set: etree._Element, member: str, component: str) -> list[Parameter]:
+        out: list[Parameter] = []
         for element in parameter_set.iterfind("ssv:Parameters/ssv:Parameter", NSMAP):
             name = element.get("name")
             origin = self.origin(member, element, f"<Parameter name={name!r}> of component {component!r}")
@@ -264,7 +272,7 @@ class _Reader:
             out.append(Parameter(name, kind, _value(kind, typed.get("value")), typed.get("unit"), origin))
         return out
 
-    def connection(self, element, components) -> Connection | None:
+    def connection(self, element: etree._Element, components: Mapping[str, Component]) -> Connection | None:
         ssd = self.archive.ssd
         ends = [(element.get(f"{end}Element"), element.get(f"{end}Connector")) for end in ("start", "end")]
         text = " -> ".join(f"{e}.{c}" if e else c for e, c in ends)
@@ -315,15 +323,15 @@ class _Reader:
         suppress = element.get("suppressUnitConversion") in ("true", "1")
         return Connection(ends[0][0], ends[0][1], ends[1][0], ends[1][1], factor, offset, suppress, origin)
 
-    def units(self, root) -> dict:
-        units = {}
+    def units(self, root: etree._Element) -> dict[str, dict[str, float]]:
+        units: dict[str, dict[str, float]] = {}
         for unit in root.iterfind("ssd:Units/ssc:Unit", NSMAP):
             base = unit.find("ssc:BaseUnit", NSMAP)
             attrs = dict(base.attrib) if base is not None else {}
             units[unit.get("name")] = {key: float(value) for key, value in attrs.items()}
         return units
 
-    def experiment(self, root) -> Experiment:
+    def experiment(self, root: etree._Element) -> Experiment:
         element = root.find("ssd:DefaultExperiment", NSMAP)
         if element is None:
             return Experiment()
@@ -346,7 +354,7 @@ class _Reader:
             origin,
         )
 
-    def scene(self, root) -> SceneAnnotation | None:
+    def scene(self, root: etree._Element) -> SceneAnnotation | None:
         for annotation in root.iterfind("ssd:Annotations/ssc:Annotation", NSMAP):
             if annotation.get("type") != SCENE_TYPE:
                 continue
@@ -361,7 +369,7 @@ class _Reader:
         return None
 
 
-def _value(kind: str, text: str):
+def _value(kind: str, text: str) -> float | int | bool | str:
     if kind == "Real":
         return float(text)
     if kind == "Integer":

@@ -35,7 +35,7 @@ def _schema(file_name: str) -> etree.XMLSchema:
     return etree.XMLSchema(etree.parse(str(ssp_schema_dir() / file_name)))
 
 
-def schema_problems(root, kind: str, where: str) -> list[str]:
+def schema_problems(root: etree._Element, kind: str, where: str) -> list[str]:
     """Why the document ``root`` of ``kind`` (``ssd`` | ``ssv``) is not valid SSP 1.0 ([] when it is)."""
     tag, file_name = DOCUMENTS[kind]
     if root.tag != tag:

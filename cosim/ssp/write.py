@@ -13,13 +13,14 @@ import os
 import tempfile
 import zipfile
 from pathlib import Path
+from typing import Mapping
 
 from lxml import etree
 from lxml.builder import ElementMaker
 
 from ..errors import CosimError
 from .annotation import NAMESPACE, OSP_NAMESPACE, OSP_TYPE, SCENE_TYPE, STEP_TYPE
-from .model import Component, Connector, Parameter, SystemStructure
+from .model import Component, Connection, Connector, Experiment, Parameter, SystemStructure
 from .schemas import NSMAP, RESOURCES, SSC, SSD, SSD_FILE, SSV, VERSION, schema_problems
 
 _SSD = ElementMaker(namespace=SSD, nsmap=NSMAP)
@@ -35,7 +36,7 @@ def parameter_file(component: Component) -> str:
     return f"{RESOURCES}/{component.name}.ssv"
 
 
-def write_package(system: SystemStructure, out, overwrite: bool = False) -> Path:
+def write_package(system: SystemStructure, out: str | os.PathLike[str], overwrite: bool = False) -> Path:
     """Write ``system`` as the SSP package ``out``; every component's ``path`` is its FMU file."""
     out = Path(out)
     if out.exists() and not overwrite:
@@ -62,6 +63,7 @@ def write_package(system: SystemStructure, out, overwrite: bool = False) -> Path
             for name, root in documents.items():
                 archive.writestr(name, etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True))
             for component in system.components:
+                assert component.path is not None  # refused above when missing
                 archive.write(component.path, component.source, compress_type=zipfile.ZIP_STORED)
         os.replace(temporary, out)
     finally:
@@ -70,7 +72,7 @@ def write_package(system: SystemStructure, out, overwrite: bool = False) -> Path
     return out
 
 
-def _ssd(system: SystemStructure):
+def _ssd(system: SystemStructure) -> etree._Element:
     elements = _SSD.Elements(*(_component(c) for c in system.components))
     parts = [elements]
     if system.connections:
@@ -91,19 +93,20 @@ def _ssd(system: SystemStructure):
     return document
 
 
-def _component(component: Component):
+def _component(component: Component) -> etree._Element:
     parts = [_SSD.Connectors(*(_connector(c) for c in component.connectors))]
     if component.parameters:
         parts.append(_SSD.ParameterBindings(_SSD.ParameterBinding(source=parameter_file(component))))
     return _SSD.Component(*parts, name=component.name, source=component.source)
 
 
-def _connector(connector: Connector):
+def _connector(connector: Connector) -> etree._Element:
     attrs = {"unit": connector.unit} if connector.unit and connector.type == "Real" else {}
-    return _SSD.Connector(getattr(_SSC, connector.type)(**attrs), name=connector.name, kind=connector.kind)
+    typed = [getattr(_SSC, connector.type)(**attrs)] if connector.type is not None else []  # SSP: the type is optional
+    return _SSD.Connector(*typed, name=connector.name, kind=connector.kind)
 
 
-def _connection(connection):
+def _connection(connection: Connection) -> etree._Element:
     attrs = {
         "startElement": connection.start_element,
         "startConnector": connection.start_connector,
@@ -120,7 +123,7 @@ def _connection(connection):
     return _SSD.Connection(*children, **attrs)
 
 
-def _unit(name, base):
+def _unit(name: str, base: Mapping[str, float]) -> etree._Element:
     attrs = {key: str(int(value)) for key, value in base.items() if key not in ("factor", "offset") and value}
     for key, neutral in (("factor", 1.0), ("offset", 0.0)):
         if base.get(key, neutral) != neutral:
@@ -128,7 +131,7 @@ def _unit(name, base):
     return _SSC.Unit(_SSC.BaseUnit(**attrs), name=name)
 
 
-def _experiment(experiment):
+def _experiment(experiment: Experiment) -> etree._Element:
     attrs = {
         key: repr(float(value))
         for key, value in (("startTime", experiment.start), ("stopTime", experiment.stop))
@@ -144,13 +147,13 @@ def _experiment(experiment):
     return _SSD.DefaultExperiment(*([_SSD.Annotations(*annotations)] if annotations else []), **attrs)
 
 
-def _ssv(component: Component):
+def _ssv(component: Component) -> etree._Element:
     return _SSV.ParameterSet(
         _SSV.Parameters(*(_parameter(p) for p in component.parameters)), version=VERSION, name=component.name
     )
 
 
-def _parameter(parameter: Parameter):
+def _parameter(parameter: Parameter) -> etree._Element:
     value = parameter.value
     if parameter.type == "Real":
         text = repr(float(value))

@@ -149,3 +149,19 @@ def test_cli_refuses_to_overwrite_unless_told(tmp_path, capsys):
     assert main(["export-ssp", str(SEED), "-o", str(out), "--overwrite", "-q"]) == 0
     assert out.read_bytes()[:2] == b"PK" and capsys.readouterr().out.strip() == str(out)
     assert [p.name for p in tmp_path.iterdir()] == ["seed.ssp"]  # no temporary file left behind
+
+
+def test_a_connector_without_a_type_is_written_as_ssp_allows_it(tmp_path):
+    """SSP 1.0 makes a connector's type optional; one read without a type writes back without it."""
+    from cosim.ssp import Component, Connector, SystemStructure
+    from cosim.ssp.schemas import schema_problems
+    from cosim.ssp.write import _ssd
+
+    untyped = Connector("u", "input", None, None)
+    typed = Connector("y", "output", "Real", "m")
+    system = SystemStructure("s", (Component("c", "resources/c.fmu", (untyped, typed)),))
+    root = _ssd(system)
+    assert schema_problems(root, "ssd", "SystemStructure.ssd") == []
+    connectors = {c.get("name"): c for c in root.iterfind(".//ssd:Connector", NSMAP)}
+    assert len(connectors["u"]) == 0
+    assert [etree.QName(child).localname for child in connectors["y"]] == ["Real"]
