@@ -74,7 +74,7 @@ class Variable:
     causality: str
     variability: str
     unit: str
-    start: object
+    start: Any  #: as fmpy reads it: the attribute's text (None: no start value)
     description: str
     fmi_type: str = ""
     minimum: object = None

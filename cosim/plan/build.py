@@ -18,25 +18,28 @@ table (:mod:`fmus.specs`), which is what its build will write.
 from __future__ import annotations
 
 import difflib
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
 
 from fmus import build as fmu_build
-from fmus.model_description import LOG_CATEGORIES
-from fmus.specs import SPECS
 
+from ..coupled import CoupledSystem
 from ..coupling_error import why_not_estimated
 from ..errors import CapabilityError, ScenarioError
-from ..fmi import CAPABILITIES, FMU
+from ..fmi import FMU
+from ..scenario import Scenario
 from ..scenario.auto_strategy import AUTO
 from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
-from ..strategies import STRATEGIES, Requirements
+from ..strategies import STRATEGIES, Requirements, Strategy
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
 from .energy import mass_of, structure_energy
 from .parameter_values import check_parameter_values
 from .resources import check_memory
 from .strategy_choice import StrategyChoice, choose_strategy
+from .unbuilt import PlanFMU, UnbuiltFMU
 
 FLUID_FMU = "fsi_fluid"
 STRUCTURE_FMU = "fsi_structure"
@@ -47,16 +50,16 @@ class SidePlan:
     """One FMU to load: its file, the interface variables by role, its parameters."""
 
     label: str
-    fmu: object  #: a :class:`cosim.fmi.FMU`, or an :class:`UnbuiltFMU` when planning without building
-    inputs: list
-    outputs: list
-    parameters: dict
-    diagnostics: list = field(default_factory=list)
+    fmu: PlanFMU  #: a :class:`cosim.fmi.FMU`, or an :class:`UnbuiltFMU` when planning without building
+    inputs: list[str]
+    outputs: list[str]
+    parameters: dict[str, Any]
+    diagnostics: list[str] = field(default_factory=list)
     origin: str = ""  #: where the FMU comes from, for ``cosim plan``
     tolerance: float | None = None  #: relative tolerance given at setup (None: toleranceDefined false)
-    interpolated_inputs: list = field(default_factory=list)  #: inputs the master ramps over each step
+    interpolated_inputs: list[str] = field(default_factory=list)  #: inputs the master ramps over each step
     input_hold: str = "constant"  #: how the FMU sees its inputs over a step: 'linear' or 'constant'
-    log_categories: tuple | None = None  #: FMU debug logging: None off (status categories only), () all
+    log_categories: tuple[str, ...] | None = None  #: FMU debug logging: None off (status categories only), () all
 
     def describe(self) -> str:
         return f"{self.label}: {self.fmu.path} ({self.fmu.name})"
@@ -66,17 +69,17 @@ class SidePlan:
 class RunPlan:
     """A scenario's FMUs, checked against it; the strategy that will run."""
 
-    scenario: object  #: the :class:`cosim.scenario.Scenario`
-    strategy: object
+    scenario: Scenario
+    strategy: Strategy
     fluid: SidePlan
     structure: SidePlan | None
-    notes: list = field(default_factory=list)  #: what the scene asked for that an FMU cannot do, unused keys
+    notes: list[str] = field(default_factory=list)  #: what the scene asked for that an FMU cannot do, unused keys
     structure_mass: float | None = None  #: the structure's mass when the scenario or the FMU states it
     structure_energy: StructureEnergy | None = None  #: where the structure's energies come from
     strategy_choice: StrategyChoice | None = None  #: how ``coupling.strategy: auto`` chose (None: named)
 
     @property
-    def sides(self):
+    def sides(self) -> list[SidePlan]:
         return [s for s in (self.fluid, self.structure) if s is not None]
 
     @property
@@ -84,40 +87,13 @@ class RunPlan:
         return self.scenario.timing.n_steps
 
     @property
-    def system_class(self):
+    def system_class(self) -> type[CoupledSystem]:
         """The coupled system the master builds: the coupling mode's."""
         return self.scenario.coupling.mode.system_class
 
-    def close(self):
+    def close(self) -> None:
         for side in self.sides:
             side.fmu.close()
-
-
-class UnbuiltFMU:
-    """A project FMU that is not built yet, described by its interface table (``fmus.specs``)."""
-
-    def __init__(self, name: str, path: Path):
-        spec = SPECS[name]
-        self.path, self.name, self.capabilities = Path(path), spec.name, dict(spec.capabilities)
-        self.fmi_version = spec.fmi_version
-        self.variables = {v.name: v for v in spec.variables}
-        self.log_categories = list(LOG_CATEGORIES)
-        self.default_tolerance = None
-
-    def names(self, causality=None):
-        return [n for n, v in self.variables.items() if causality is None or v.causality == causality]
-
-    def flag_name(self, name):
-        return CAPABILITIES.get(name, {}).get(self.fmi_version) or name
-
-    def interpolation_support(self, input_name):
-        """As :meth:`cosim.fmi.FMU.interpolation_support`, from the spec's flags."""
-        if self.capabilities.get("canInterpolateInputs"):
-            return None
-        return f'{self.flag_name("canInterpolateInputs")}="false"'
-
-    def close(self):
-        pass
 
 
 def builtin_fmu(name: str) -> Path:
@@ -125,7 +101,7 @@ def builtin_fmu(name: str) -> Path:
     return Path(fmu_build.ensure_fmu(name))
 
 
-def project_fmu(name: str, build: bool):
+def project_fmu(name: str, build: bool) -> tuple[PlanFMU, str]:
     """``(FMU, origin)``: built on demand (``build``), or as it stands and what a run would do."""
     if build:
         return FMU(builtin_fmu(name)), "project FMU (built from the current sources)"
@@ -136,7 +112,13 @@ def project_fmu(name: str, build: bool):
     return UnbuiltFMU(name, path), f"project FMU, to be built before the run ({why})"
 
 
-def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=None, build=True) -> RunPlan:
+def build_plan(
+    scenario: Scenario,
+    fluid_fmu: str | os.PathLike[str] | None = None,
+    snapshot_file: str | os.PathLike[str] | None = None,
+    extra_parameters: Mapping[str, Mapping[str, Any]] | None = None,
+    build: bool = True,
+) -> RunPlan:
     """Load the FMUs' descriptions the scene needs and check the scenario against them; raise before
     anything runs.
 
@@ -147,7 +129,9 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     check_memory(scenario)
     coupling = scenario.coupling
     extra = extra_parameters or {}
-    problems, notes = [], []
+    problems: list[str] = []
+    notes: list[str] = []
+    fluid: PlanFMU
     if fluid_fmu is not None:
         fluid, fluid_origin = FMU(fluid_fmu), "given to the master"
     else:
@@ -172,7 +156,8 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     fluid_plan.origin = fluid_origin
     fluid_plan.tolerance = fluid.default_tolerance
 
-    structure_plan, energy = None, None
+    structure_plan: SidePlan | None = None
+    energy: StructureEnergy | None = None
     if scenario.uses_structure:
         structure_plan, energy = _structure_side(scenario, extra, problems, notes, build)
     elif scenario.has_structure:
@@ -188,7 +173,10 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
             "the fluid alone (fluid_only)"
         )
     sides = [p for p in (fluid_plan, structure_plan) if p is not None]
-    mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0] if structure_plan else None
+    mass = None
+    if structure_plan is not None:
+        assert scenario.structure is not None, "a structure side comes from the structure section"
+        mass = mass_of(scenario.structure, structure_plan.fmu, structure_plan.parameters)[0]
     choice = None
     if coupling.strategy == AUTO:
         choice = choose_strategy(scenario, mass, sides)
@@ -218,7 +206,7 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
     return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy, choice)
 
 
-def _wall_motion(fluid, motion, fluid_params, notes):
+def _wall_motion(fluid: PlanFMU, motion: str, fluid_params: dict[str, Any], notes: list[str]) -> None:
     """``coupling.wall_motion`` as the fluid FMU's parameter ``wall_motion``, when it has one."""
     if "wall_motion" in fluid.variables:
         fluid_params["wall_motion"] = motion
@@ -229,8 +217,15 @@ def _wall_motion(fluid, motion, fluid_params, notes):
         )
 
 
-def _structure_side(scenario, extra, problems, notes, build) -> SidePlan:
+def _structure_side(
+    scenario: Scenario,
+    extra: Mapping[str, Mapping[str, Any]],
+    problems: list[str],
+    notes: list[str],
+    build: bool,
+) -> tuple[SidePlan, StructureEnergy]:
     st = scenario.structure
+    assert st is not None, "a scenario whose coupling uses a structure has a structure section"
     if st.project_fmu is not None:
         fmu, origin = project_fmu(st.project_fmu, build)
         origin = f"{origin}, named in structure.fmu; used as a foreign FMU"
@@ -241,7 +236,9 @@ def _structure_side(scenario, extra, problems, notes, build) -> SidePlan:
     else:
         fmu, origin = project_fmu(STRUCTURE_FMU, build)
     roles = st.variables
-    outputs = [roles["displacement"], roles["velocity"]] + ([roles["acceleration"]] if st.has_acceleration else [])
+    force = _required(roles, "force")
+    outputs = [_required(roles, "displacement"), _required(roles, "velocity")]
+    outputs += [_required(roles, "acceleration")] if st.has_acceleration else []
     params = dict(st.parameters)
     settable = _settable(fmu)
     unmapped = [row for row in st.parameter_roles if row.fmu_name is None and row.named]
@@ -278,7 +275,7 @@ def _structure_side(scenario, extra, problems, notes, build) -> SidePlan:
     side = _side(
         fmu,
         "structure",
-        [roles["force"]],
+        [force],
         outputs,
         params,
         problems,
@@ -287,14 +284,21 @@ def _structure_side(scenario, extra, problems, notes, build) -> SidePlan:
     )
     side.origin = origin
     side.tolerance = st.tolerance if st.tolerance is not None else fmu.default_tolerance
-    if roles["force"] in fmu.variables:
-        fmu_settings.input_hold(side, st, fmu, roles["force"], notes)
+    if force in fmu.variables:
+        fmu_settings.input_hold(side, st, fmu, force, notes)
     energy = structure_energy(st, fmu, params, problems)
     side.diagnostics += [name for name in energy.outputs.values() if name not in side.diagnostics + side.outputs]
     return side, energy
 
 
-def initial_wall_problem(scenario, q0: float, where: str) -> str | None:
+def _required(roles: Mapping[str, str | None], role: str) -> str:
+    """The variable of a role the schema requires (only ``acceleration`` may be null)."""
+    name = roles[role]
+    assert name is not None, f"structure.variables.{role} is required"
+    return name
+
+
+def initial_wall_problem(scenario: Scenario, q0: float, where: str) -> str | None:
     """Why a structure starting at displacement ``q0`` cannot run (None when it can).
 
     The fluid's wall starts at its configured tube end whatever the structure does: the fluid is
@@ -303,6 +307,7 @@ def initial_wall_problem(scenario, q0: float, where: str) -> str | None:
     the wall jump over the first step. Refused, with what to say instead: the rest position of an
     FMU that outputs an absolute position, or how to start displaced.
     """
+    assert scenario.interface is not None and scenario.structure is not None, "a scene with a piston and a structure"
     conn = scenario.interface.wall_displacement
     wall = conn(q0)
     fluid = scenario.fluid
@@ -329,7 +334,7 @@ def initial_wall_problem(scenario, q0: float, where: str) -> str | None:
     )
 
 
-def _check_initial_wall(scenario, params, fmu, problems):
+def _check_initial_wall(scenario: Scenario, params: Mapping[str, Any], fmu: PlanFMU, problems: list[str]) -> None:
     """The builtin structure's ``x0`` (scenario or FMU start value) must leave the gas's wall in place."""
     var = fmu.variables.get("x0")
     x0 = params.get("x0", float(var.start) if var is not None and var.start is not None else 0.0)
@@ -339,7 +344,7 @@ def _check_initial_wall(scenario, params, fmu, problems):
             problems.append(problem)
 
 
-def _settable(fmu) -> list:
+def _settable(fmu: PlanFMU) -> list[str]:
     return [
         n
         for n, v in fmu.variables.items()
@@ -347,12 +352,21 @@ def _settable(fmu) -> list:
     ]
 
 
-def _near(name, names) -> str:
+def _near(name: str, names: Sequence[str]) -> str:
     near = difflib.get_close_matches(name, names, n=1)
     return f" (did you mean {near[0]!r}?)" if near else ""
 
 
-def _side(fmu, label, inputs, outputs, parameters, problems, where, set_by=None) -> SidePlan:
+def _side(
+    fmu: PlanFMU,
+    label: str,
+    inputs: list[str],
+    outputs: list[str],
+    parameters: dict[str, Any],
+    problems: list[str],
+    where: Callable[[str], str],
+    set_by: Mapping[str, str] | None = None,
+) -> SidePlan:
     """The plan of one FMU: its interface variables, parameters (names and values against its
     declarations; ``set_by`` names the scenario key of a parameter another key set) and outputs."""
     for names, causality in ((inputs, "input"), (outputs, "output")):
@@ -392,7 +406,7 @@ def _side(fmu, label, inputs, outputs, parameters, problems, where, set_by=None)
     return SidePlan(label, fmu, inputs, outputs, parameters, diagnostics)
 
 
-def _check_capabilities(strategy, sides, step_control=False):
+def _check_capabilities(strategy: Strategy, sides: Sequence[SidePlan], step_control: bool = False) -> None:
     lines = []
     for side in sides:
         missing = strategy.requirements(side.label).missing(side.fmu.capabilities)

@@ -10,7 +10,11 @@ the summary says which key would provide it.
 
 from __future__ import annotations
 
+from typing import Any, Mapping
+
+from ..scenario import StructureSetup
 from ..structure_energy import TERMS, StructureEnergy
+from .unbuilt import PlanFMU
 
 #: the structure-effect role each computed term needs, and the effect that sets it
 _MODEL_ROLES = {"potential": ("stiffness", "spring"), "dissipated": ("damping", "damping")}
@@ -21,13 +25,14 @@ _FORMULAS = {
 }
 
 
-def mass_of(structure, fmu, parameters: dict) -> tuple[float | None, str]:
+def mass_of(structure: StructureSetup, fmu: PlanFMU, parameters: Mapping[str, Any]) -> tuple[float | None, str]:
     """``(m, where it comes from)``: the mass parameter's value in ``parameters`` (what the FMU is
     given), else its start value in the FMU; ``(None, why)`` when neither is a positive number."""
     name = structure.mass_parameter
     if name is None:
         return None, "no mass parameter is mapped (structure.parameter_names.mass)"
-    value, where = parameters.get(name), f"parameter {name}"
+    value: Any = parameters.get(name)
+    where = f"parameter {name}"
     if value is None:
         var = fmu.variables.get(name)
         value, where = (var.start if var is not None else None), f"start value of {name}"
@@ -40,7 +45,9 @@ def mass_of(structure, fmu, parameters: dict) -> tuple[float | None, str]:
     return mass, where
 
 
-def structure_energy(structure, fmu, parameters: dict, problems: list) -> StructureEnergy:
+def structure_energy(
+    structure: StructureSetup, fmu: PlanFMU, parameters: Mapping[str, Any], problems: list[str]
+) -> StructureEnergy:
     """The :class:`StructureEnergy` of ``structure`` (the scenario's :class:`StructureSetup`) with
     ``fmu``, whose parameters the plan sets to ``parameters``; a mapped energy output the FMU
     lacks is a problem (the run stops before it starts)."""

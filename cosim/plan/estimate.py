@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Any, Mapping, TypedDict
 
 import numpy as np
 
@@ -43,6 +44,7 @@ from structure import (
     CubicSpringModel,
     HHTStepper,
     NewtonConvergenceError,
+    StructuralModel,
     StructureInputError,
     kinetic_energy,
     piston_model,
@@ -50,6 +52,7 @@ from structure import (
 )
 
 from ..errors import CosimError
+from .build import RunPlan
 
 #: the master's own cost per coupling step with two trivial pythonfmu FMUs (six FMI calls), measured
 #: by benchmarks/cosim/bench_overhead.py (docs/reference/scenario.md: 13.2 us)
@@ -118,7 +121,7 @@ class Estimate:
         return self.coupling_steps * self.seconds_per_step
 
 
-def estimate_run(plan) -> Estimate:
+def estimate_run(plan: RunPlan) -> Estimate:
     """Probe the plan's fluid (and builtin structure) in-process; see the module docstring."""
     try:
         return _estimate(plan)
@@ -127,7 +130,7 @@ def estimate_run(plan) -> Estimate:
         raise EstimateUnavailable(f"the cost probe could not run this scene ({what}): {exc}") from None
 
 
-def _estimate(plan) -> Estimate:
+def _estimate(plan: RunPlan) -> Estimate:
     tic = time.perf_counter()
     scenario = plan.scenario
     if scenario.fluid.dimension != 1:
@@ -145,7 +148,8 @@ def _estimate(plan) -> Estimate:
     substeps, ran = _coarse_substeps(mapping, coarse, H, n_steps)
     structure = 0.0
     if plan.structure is not None:
-        structure = _probe_structure(plan.structure.parameters, H) if scenario.structure.builtin else math.nan
+        builtin = scenario.structure is not None and scenario.structure.builtin
+        structure = _probe_structure(plan.structure.parameters, H) if builtin else math.nan
     return Estimate(
         coupling_steps=n_steps,
         fluid_substeps=substeps,
@@ -158,7 +162,7 @@ def _estimate(plan) -> Estimate:
     )
 
 
-def _walls(solver, config, t0, t1) -> dict:
+def _walls(solver: fluid.SPHSolver, config: fluid.FluidConfig, t0: float, t1: float) -> dict[str, fluid.WallPath]:
     return {
         side: fluid.WallPath.at_rest(t0, t1, solver.wall_position(side)[0])
         for side in ("left", "right")
@@ -166,7 +170,17 @@ def _walls(solver, config, t0, t1) -> dict:
     }
 
 
-def _cost_probe(config, H: float, max_steps: int) -> dict:
+class _CostProbe(TypedDict):
+    """What the cost probe measured (the :class:`Estimate` fields of that name)."""
+
+    first_cfl_step: float
+    seconds_per_substep: float
+    fluid_outputs_seconds: float
+    probe_steps: float
+    probe_substeps: int
+
+
+def _cost_probe(config: fluid.FluidConfig, H: float, max_steps: int) -> _CostProbe:
     warm = fluid.SPHSolver(config)  # the first solver of a process loads the compiled kernels
     warm.advance(min(H, SLICE_SUBSTEPS * _first_cfl_step(warm)), **_walls(warm, config, 0.0, H))
     solver = fluid.SPHSolver(config)
@@ -197,7 +211,7 @@ def _cost_probe(config, H: float, max_steps: int) -> dict:
     }
 
 
-def _coarse_substeps(mapping: dict, particles: int, H: float, n_steps: int) -> tuple[int, int]:
+def _coarse_substeps(mapping: Mapping[str, Any], particles: int, H: float, n_steps: int) -> tuple[int, int]:
     """The run's CFL sub-steps from a run at ``particles`` (dt scales with the particle spacing),
     and the coupling steps that run covered within :data:`COARSE_BUDGET_SECONDS` (the rest is
     extrapolated at the sub-steps per coupling step so far)."""
@@ -217,7 +231,7 @@ def _coarse_substeps(mapping: dict, particles: int, H: float, n_steps: int) -> t
     return total, k
 
 
-def _first_cfl_step(solver) -> float:
+def _first_cfl_step(solver: fluid.SPHSolver) -> float:
     """The CFL step (26) of the initial state: one right-hand side, nothing advanced."""
     state = solver.save_state()
     solver._particle_set()
@@ -228,10 +242,11 @@ def _first_cfl_step(solver) -> float:
     return dt
 
 
-def _probe_structure(parameters: dict, H: float) -> float:
+def _probe_structure(parameters: Mapping[str, Any], H: float) -> float:
     """Seconds per coupling step of the builtin structure FMU's work: HHT step and its outputs."""
     p = {v.name: v.start for v in STRUCTURE.of_causality("parameter")}
     p.update(parameters)
+    model: StructuralModel
     if p["stiffness_cubic"] == 0.0:
         model = piston_model(p["mass"], p["damping"], p["stiffness"])
     else:

@@ -11,14 +11,22 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Sequence
+
 from ..errors import ScenarioError
+from ..scenario import StructureSetup
+
+if TYPE_CHECKING:  # build imports this module
+    from .build import SidePlan
+    from .unbuilt import PlanFMU
 
 
-def input_hold(side, structure, fmu, force: str, notes: list) -> None:
+def input_hold(side: SidePlan, structure: StructureSetup, fmu: PlanFMU, force: str, notes: list[str]) -> None:
     """``side.input_hold`` and ``side.interpolated_inputs`` for the structure FMU ``fmu``, whose
     force input is ``force``; ``structure`` is the scenario's :class:`StructureSetup`."""
     given = structure.input_hold
     if structure.builtin:
+        assert given is not None, "the scenario rules set input_hold for the builtin FMU"
         side.input_hold = given
         return
     why_not = fmu.interpolation_support(force)
@@ -34,7 +42,7 @@ def input_hold(side, structure, fmu, force: str, notes: list) -> None:
         )
 
 
-def log_categories(requested, sides, notes: list) -> None:
+def log_categories(requested: Sequence[str], sides: Sequence[SidePlan], notes: list[str]) -> None:
     """Each side's ``log_categories`` from ``output.fmu_log`` (``()``: off; ``all``: every category)."""
     if not requested:
         return

@@ -10,8 +10,11 @@ which the model description cannot express.
 from __future__ import annotations
 
 import math
+from typing import Any, Callable, Mapping
 
 from fmus.specs import SPECS
+
+from .unbuilt import PlanFMU
 
 #: the integer types of FMI 2.0 (Integer is 32-bit) and FMI 3.0, with their ranges
 _INTEGER_RANGES = {
@@ -34,14 +37,14 @@ def _integer_range(fmi_type: str) -> tuple[int, int]:
     return (0, 2**-bits - 1) if bits < 0 else (-(2 ** (bits - 1)), 2 ** (bits - 1) - 1)
 
 
-def _number(text):
+def _number(text: Any) -> float | None:
     try:
         return None if text is None else float(text)
     except (TypeError, ValueError):
         return None
 
 
-def value_problem(fmu, name: str, value) -> str | None:
+def value_problem(fmu: PlanFMU, name: str, value: Any) -> str | None:
     """Why ``value`` is not allowed for the FMU's parameter ``name`` (None when it is)."""
     var = fmu.variables[name]
     fmi_type = getattr(var, "fmi_type", "") or var.type
@@ -53,9 +56,9 @@ def value_problem(fmu, name: str, value) -> str | None:
     elif fmi_type in _INTEGER_RANGES:
         if not is_number or (isinstance(value, float) and not value.is_integer()):
             return f"{value!r} is not an integer; allowed: an integer ({fmi_type} parameter)"
-        low, high = _integer_range(fmi_type)
-        if not low <= value <= high:
-            return f"{value!r} is out of the {fmi_type} range; allowed: {low} .. {high}"
+        lowest, highest = _integer_range(fmi_type)
+        if not lowest <= value <= highest:
+            return f"{value!r} is out of the {fmi_type} range; allowed: {lowest} .. {highest}"
         number = float(value)
     elif fmi_type == "Boolean":
         return (
@@ -92,7 +95,13 @@ def value_problem(fmu, name: str, value) -> str | None:
     return None
 
 
-def check_parameter_values(fmu, label: str, parameters: dict, problems: list, where=None) -> None:
+def check_parameter_values(
+    fmu: PlanFMU,
+    label: str,
+    parameters: Mapping[str, Any],
+    problems: list[str],
+    where: Callable[[str], str] | None = None,
+) -> None:
     """One problem per parameter value the FMU's declaration refuses (unknown names are reported
     elsewhere); ``where(name)`` gives the scenario key that set it (default ``<label>.parameters.<name>``)."""
     for name, value in parameters.items():

@@ -3,18 +3,22 @@
 from __future__ import annotations
 
 import math
+from typing import Any, Mapping
 
 import fluid
 
+from ..scenario import ParameterRole
 from ..scene import STRUCTURE_EFFECTS
+from .build import RunPlan
+from .estimate import Estimate
 
 
-def plan_data(plan, estimate=None, unavailable: str | None = None) -> dict:
+def plan_data(plan: RunPlan, estimate: Estimate | None = None, unavailable: str | None = None) -> dict[str, Any]:
     """Plain data (``cosim plan --json``): FMUs, effects per side, strategy, steps, estimate
     (``unavailable``: why there is none, :class:`~cosim.plan.estimate.EstimateUnavailable`)."""
     scenario = plan.scenario
     mode, timing = scenario.coupling.mode, scenario.timing
-    structure_effects = scenario.structure.effects if scenario.uses_structure else {}
+    structure_effects = scenario.structure.effects if scenario.uses_structure and scenario.structure else {}
     out = {
         "scenario": str(scenario.source),
         "coupling": {"mode": mode.name, "summary": mode.summary},
@@ -42,7 +46,9 @@ def plan_data(plan, estimate=None, unavailable: str | None = None) -> dict:
         "notes": list(plan.notes),
     }
     if plan.structure is not None:
-        force, wall = scenario.interface.force, scenario.interface.wall_displacement
+        interface, structure, energy = scenario.interface, scenario.structure, plan.structure_energy
+        assert interface is not None and structure is not None and energy is not None, "a plan with a structure"
+        force, wall = interface.force, interface.wall_displacement
         out["force_connection"] = {
             "from": "fluid.wall_pressure",
             "to": "structure.force",
@@ -50,11 +56,10 @@ def plan_data(plan, estimate=None, unavailable: str | None = None) -> dict:
             "offset": force.offset,
         }
         out["structure_axis"] = {
-            "orientation": scenario.structure.orientation,
-            "rest_position": scenario.structure.rest_position,
+            "orientation": structure.orientation,
+            "rest_position": structure.rest_position,
             "wall_displacement": {"factor": wall.factor, "offset": wall.offset},
         }
-        energy = plan.structure_energy
         out["structure_energy"] = dict(energy.sources) if energy.available else {"not_available": energy.why_not()}
     if estimate is not None:
         out["estimate"] = {
@@ -82,7 +87,7 @@ def plan_data(plan, estimate=None, unavailable: str | None = None) -> dict:
     return out
 
 
-def plan_text(plan, estimate=None, unavailable: str | None = None) -> str:
+def plan_text(plan: RunPlan, estimate: Estimate | None = None, unavailable: str | None = None) -> str:
     """The human-readable plan printed by ``cosim plan``."""
     d = plan_data(plan, estimate, unavailable)
     lines = [
@@ -164,10 +169,12 @@ def plan_text(plan, estimate=None, unavailable: str | None = None) -> str:
     return "\n".join(lines)
 
 
-def _structure_rows(plan, d) -> list:
+def _structure_rows(plan: RunPlan, d: Mapping[str, Any]) -> list[str]:
+    structure, interface = plan.scenario.structure, plan.scenario.interface
+    assert structure is not None, "rows of a plan with a structure"
     rows = []
-    by_effect = {}
-    for row in plan.scenario.structure.parameter_roles:
+    by_effect: dict[str, list[ParameterRole]] = {}
+    for row in structure.parameter_roles:
         by_effect.setdefault(row.effect, []).append(row)
     for name in STRUCTURE_EFFECTS:
         params = d["effects"]["structure"].get(name)
@@ -181,19 +188,19 @@ def _structure_rows(plan, d) -> list:
             else f"{name} not named: {set_ or 'nothing to set'}"
         )
     conn = d.get("force_connection")
-    if conn is not None:
+    if conn is not None and interface is not None:
         rows.append(
-            f"ambient_pressure {{pressure: {plan.scenario.interface.ambient_pressure:g}}} "
+            f"ambient_pressure {{pressure: {interface.ambient_pressure:g}}} "
             f"(piston.ambient_pressure) -> force = {conn['factor']:g} p + {conn['offset']:g} N"
         )
     return rows
 
 
-def _block(title: str, rows: list) -> str:
+def _block(title: str, rows: list[str]) -> str:
     return "\n".join(f"  {title if k == 0 else '':<14} {row}" for k, row in enumerate(rows))
 
 
-def _params(params) -> str:
+def _params(params: Mapping[str, Any] | None) -> str:
     if not params:
         return "{}"
     return "{" + ", ".join(f"{k}: {v:g}" if isinstance(v, float) else f"{k}: {v}" for k, v in params.items()) + "}"

@@ -11,9 +11,14 @@ solver with one saved state from 0.4 to 0.8 and to 1.6 million particles (626 B 
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from ..errors import ScenarioError
 from ..results import ENERGY, ENERGY_DERIVED, INTERFACE, SNAPSHOT_FIELDS
+from ..scenario import Scenario
+
+if TYPE_CHECKING:  # build imports this module
+    from .build import RunPlan
 
 #: resident bytes per fluid particle (solver, work arrays, neighbour lists, one saved state)
 BYTES_PER_PARTICLE = 700
@@ -23,7 +28,7 @@ BYTES_PER_SNAPSHOT_PARTICLE = 5 * 8
 BASE_BYTES = 300 * 2**20
 
 
-def memory_estimate(scenario) -> int:
+def memory_estimate(scenario: Scenario) -> int:
     """Bytes a run of ``scenario`` holds at its peak (see the module docstring)."""
     n = scenario.fluid.particles
     return BASE_BYTES + n * (BYTES_PER_PARTICLE + BYTES_PER_SNAPSHOT_PARTICLE * len(scenario.output.snapshot_times))
@@ -44,7 +49,7 @@ def available_memory() -> int | None:
         return None
 
 
-def check_memory(scenario, available: int | None = None) -> None:
+def check_memory(scenario: Scenario, available: int | None = None) -> None:
     """Raise :class:`ScenarioError` when the run's memory estimate exceeds what is available."""
     available = available_memory() if available is None else available
     if available is None:
@@ -66,7 +71,7 @@ def check_memory(scenario, available: int | None = None) -> None:
     )
 
 
-def results_size(plan) -> int:
+def results_size(plan: RunPlan) -> int:
     """Bytes of a run's results file, estimated: every recorded row of its series, its snapshots."""
     scenario = plan.scenario
     rows = scenario.timing.n_steps // scenario.output.record_every + 2

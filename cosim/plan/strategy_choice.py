@@ -18,11 +18,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Sequence
 
 from ..errors import CapabilityError
+from ..scenario import Scenario
 from ..scenario.setup import frozen, thawed
 from ..stability import STABILITY_LIMITS, AddedMass, StabilityLimit, added_mass
 from ..strategies import STRATEGIES
+
+if TYPE_CHECKING:  # build imports this module
+    from .build import SidePlan
 
 
 @dataclass(frozen=True)
@@ -38,11 +43,11 @@ class StrategyChoice:
     """The strategy ``auto`` chose, the figures it chose by, and the candidates it judged."""
 
     strategy: str
-    options: dict
+    options: dict[str, Any]
     label: str
     figures: AddedMass
     margin: float
-    candidates: tuple
+    candidates: tuple[Candidate, ...]
     moves_wall: bool = True  #: False (coupling.mode one_way): the gas's wall stays put, no added mass
 
     @property
@@ -87,7 +92,7 @@ class StrategyChoice:
             lines.append(f"not {candidate.limit.label}: {candidate.why_not}")
         return "\n".join(lines)
 
-    def data(self) -> dict:
+    def data(self) -> dict[str, Any]:
         """Plain data for ``cosim plan --json``, the run summary and the results attributes."""
         return {
             "requested": "auto",
@@ -101,18 +106,23 @@ class StrategyChoice:
             "passed_over": {c.limit.label: c.why_not for c in self.candidates if c.why_not},
         }
 
-    def applied_to(self, scenario):
+    def applied_to(self, scenario: Scenario) -> Scenario:
         """``scenario`` with the chosen strategy and options in its coupling (its record still says auto)."""
         coupling = dataclasses.replace(scenario.coupling, strategy=self.strategy, options=frozen(self.options))
         return dataclasses.replace(scenario, coupling=coupling)
 
 
-def _options(limit: StabilityLimit) -> dict:
+def _options(limit: StabilityLimit) -> dict[str, Any]:
     return {key: dict(value) if isinstance(value, tuple) else value for key, value in limit.options}
 
 
 def _judge(
-    limit: StabilityLimit, figures: AddedMass, margin: float, sides, has_acceleration: bool, moves_wall: bool
+    limit: StabilityLimit,
+    figures: AddedMass,
+    margin: float,
+    sides: Sequence[SidePlan],
+    has_acceleration: bool,
+    moves_wall: bool,
 ) -> str:
     """Why ``limit``'s strategy cannot run this scene ('' when it can); with a wall that does not
     move there is no added mass to limit it."""
@@ -137,10 +147,12 @@ def _judge(
     return ""
 
 
-def choose_strategy(scenario, mass: float | None, sides) -> StrategyChoice:
+def choose_strategy(scenario: Scenario, mass: float | None, sides: Sequence[SidePlan]) -> StrategyChoice:
     """The strategy for ``coupling.strategy: auto`` (see the module docstring); ``sides``: the plan's
     :class:`~cosim.plan.SidePlan` of each FMU. Raises :class:`CapabilityError` when none qualifies."""
     figures = added_mass(scenario, mass)
+    # auto is chosen for a scene with a structure, whose piston has an interface
+    assert figures is not None and scenario.structure is not None, "auto chooses for a piston and a structure"
     margin = scenario.coupling.options["stability_margin"]
     has_acceleration = scenario.structure.has_acceleration
     ranked = sorted(STABILITY_LIMITS, key=lambda limit: (limit.iterations_per_step, -limit.high))
