@@ -22,13 +22,21 @@ import functools
 import json
 import math
 import traceback
+from typing import TYPE_CHECKING, Any, Callable, Mapping, NoReturn, Protocol, TypeVar
 
-from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
+import numpy as np
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
 from fluid import WallPath
 
 from .interface import FmuSpec, check_value
+
+if TYPE_CHECKING:  # snapshots imports this module; the planar gas is imported by its adapter only
+    from fluid import FluidConfig
+    from fluid.planar import PlanarConfig
+
+    from .snapshots import Snapshot
 
 #: relative tolerance on currentCommunicationPoint against the FMU's own time
 TIME_TOLERANCE = 1e-9
@@ -38,11 +46,28 @@ WALL_PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 _VARIABLE_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 
 
+#: a component's figures: ``{"evaluations": {component: n}, "seconds": {component: s}}``
+Costs = dict[str, dict[str, float]]
+#: a solver's configuration, built from the adapter's JSON parameter ``config``
+Configured = TypeVar("Configured", "FluidConfig", "PlanarConfig")
+
+
+class GasSolver(Protocol):
+    """What the adapter mixins use of a gas solver (:class:`fluid.SPHSolver`, :class:`fluid.planar.PlanarSolver`)."""
+
+    @property
+    def t(self) -> float: ...
+    def fields(self) -> Mapping[str, np.ndarray]: ...
+    def diagnostics(self) -> dict[str, Any]: ...
+    def save_state(self) -> dict[str, Any]: ...
+    def restore_state(self, state: dict[str, Any]) -> None: ...
+
+
 class FmuCallRejected(Exception):
     """An FMI call was refused with fmi2Error; the reason has been logged."""
 
 
-def register_interface(slave, spec: FmuSpec) -> None:
+def register_interface(slave: Fmi2Slave, spec: FmuSpec) -> None:
     """Register every variable of ``spec`` on ``slave`` (value reference = position in the spec),
     each backed by the slave attribute of the same name, which is set to the spec's start value
     (outputs: 0)."""
@@ -59,24 +84,25 @@ def register_interface(slave, spec: FmuSpec) -> None:
         )
 
 
-def _zero(type_name: str):
-    return {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[type_name]
+def _zero(type_name: str) -> float | int | bool | str:
+    zeros: dict[str, float | int | bool | str] = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}
+    return zeros[type_name]
 
 
-def reject(slave, message: str) -> None:
+def reject(slave: Fmi2Slave, message: str) -> NoReturn:
     """Log ``message`` at fmi2Error and refuse the current FMI call (see :func:`fmi_call`)."""
     _log(slave, message, Fmi2Status.error)
     raise FmuCallRejected(message)
 
 
-def check_parameters(slave, spec: FmuSpec, where: str) -> None:
+def check_parameters(slave: Fmi2Slave, spec: FmuSpec, where: str) -> None:
     """Reject the call unless every parameter of ``spec`` holds an allowed value."""
     problems = [p for v in spec.of_causality("parameter") if (p := check_value(v, getattr(slave, v.name)))]
     if problems:
         reject(slave, f"{spec.name}: {where}: " + "; ".join(problems))
 
 
-def fmi_call(failed=None):
+def fmi_call(failed: object = None) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Decorate an FMI entry point of an adapter: exceptions become logged fmi2 statuses.
 
     Parameters
@@ -85,9 +111,9 @@ def fmi_call(failed=None):
         What the method returns when the call is refused (``do_step``: ``False``).
     """
 
-    def decorate(method):
+    def decorate(method: Callable[..., Any]) -> Callable[..., Any]:
         @functools.wraps(method)
-        def wrapper(self, *args, **kwargs):
+        def wrapper(self: Fmi2Slave, *args: Any, **kwargs: Any) -> Any:
             try:
                 return method(self, *args, **kwargs)
             except FmuCallRejected:
@@ -123,34 +149,34 @@ class OutputsInInitialization:
 
     _initializing = False
 
-    def enter_initialization_mode(self):
+    def enter_initialization_mode(self) -> None:
         self._initializing = True
 
     def initial_outputs(self) -> None:
         raise NotImplementedError
 
-    def _refresh_in_initialization(self):
+    def _refresh_in_initialization(self) -> None:
         if self._initializing:
             self.initial_outputs()
 
-    def get_real(self, vrs):
+    def get_real(self, vrs: list[int]) -> list[float]:
         self._refresh_in_initialization()
-        return super().get_real(vrs)
+        return super().get_real(vrs)  # type: ignore[misc]  # Fmi2Slave's: the adapter's next base
 
-    def get_integer(self, vrs):
+    def get_integer(self, vrs: list[int]) -> list[int]:
         self._refresh_in_initialization()
-        return super().get_integer(vrs)
+        return super().get_integer(vrs)  # type: ignore[misc]  # Fmi2Slave's: the adapter's next base
 
-    def get_boolean(self, vrs):
+    def get_boolean(self, vrs: list[int]) -> list[bool]:
         self._refresh_in_initialization()
-        return super().get_boolean(vrs)
+        return super().get_boolean(vrs)  # type: ignore[misc]  # Fmi2Slave's: the adapter's next base
 
-    def get_string(self, vrs):
+    def get_string(self, vrs: list[int]) -> list[str]:
         self._refresh_in_initialization()
-        return super().get_string(vrs)
+        return super().get_string(vrs)  # type: ignore[misc]  # Fmi2Slave's: the adapter's next base
 
 
-def _log(slave, message: str, status: Fmi2Status) -> None:
+def _log(slave: Fmi2Slave, message: str, status: Fmi2Status) -> None:
     # the master's logger treats the message as a printf format
     category = "logStatusError" if status == Fmi2Status.error else "logStatusFatal"
     slave.log(message.replace("%", "%%"), status, category)
@@ -163,8 +189,8 @@ class ComponentCosts:
     compiled kernels), and the work of every rolled-back branch is kept: a restored state takes
     the solver's counters back with it, so the adapter adds what the abandoned branch did."""
 
-    _solver = None
-    _cost_offset = {"evaluations": {}, "seconds": {}}
+    _solver: GasSolver | None = None
+    _cost_offset: Costs = {"evaluations": {}, "seconds": {}}
 
     @property
     def component_costs(self) -> str:
@@ -182,30 +208,34 @@ class ComponentCosts:
         )
 
     @component_costs.setter
-    def component_costs(self, value):
+    def component_costs(self, value: object) -> None:
         """Computed when read, never stored (register_interface sets every variable's start)."""
 
     def _start_cost_report(self) -> None:
         """Count from now on: called once the solver has made its initial particle set."""
+        assert self._solver is not None, "the solver is built"
         initial = self._solver.diagnostics()
         self._cost_offset = {key: subtracted({}, initial[key]) for key in ("evaluations", "seconds")}
 
-    def _keep_abandoned_costs(self, saved_solver_state: dict) -> None:
+    def _keep_abandoned_costs(self, saved_solver_state: Mapping[str, Any]) -> None:
         """Before restoring ``saved_solver_state``: keep the work done since it was saved."""
+        assert self._solver is not None, "a saved solver state is restored into a solver"
         now = self._solver.diagnostics()
         for key in ("evaluations", "seconds"):
             self._cost_offset[key] = added(self._cost_offset[key], subtracted(now[key], saved_solver_state[key]))
 
 
-def added(a: dict, b: dict) -> dict:
+def added(a: Mapping[str, float], b: Mapping[str, float]) -> dict[str, float]:
     return {k: a.get(k, 0) + b.get(k, 0) for k in set(a) | set(b)}
 
 
-def subtracted(a: dict, b: dict) -> dict:
+def subtracted(a: Mapping[str, float], b: Mapping[str, float]) -> dict[str, float]:
     return {k: a.get(k, 0) - b.get(k, 0) for k in set(a) | set(b)}
 
 
-def step_call(slave, name: str, current_time: float, step_size: float, tolerance: float):
+def step_call(
+    slave: Fmi2Slave, name: str, current_time: float, step_size: float, tolerance: float
+) -> tuple[tuple[float, float], float, float]:
     """``(wall inputs at the step's end, solver time now, solver time at the step's end)`` of a
     doStep of a wall-driven solver's adapter, or a rejection: before initialisation, a step size
     that is not > 0 and finite, a communication point other than the FMU's own time (relative
@@ -218,7 +248,9 @@ def step_call(slave, name: str, current_time: float, step_size: float, tolerance
     return wall_end, solver.t, current_time + step_size - slave._start_time
 
 
-def check_step_call(slave, name: str, now: float, current_time: float, step_size: float, tolerance: float) -> None:
+def check_step_call(
+    slave: Fmi2Slave, name: str, now: float, current_time: float, step_size: float, tolerance: float
+) -> None:
     """Reject a doStep with a step size that is not > 0 and finite, or a communication point
     other than the FMU's time ``now`` (relative ``tolerance``)."""
     if not (step_size > 0.0 and math.isfinite(step_size)):
@@ -236,7 +268,7 @@ def check_step_call(slave, name: str, now: float, current_time: float, step_size
         )
 
 
-def checked_wall_inputs(slave, where: str) -> tuple:
+def checked_wall_inputs(slave: Fmi2Slave, where: str) -> tuple[float, float]:
     """The wall inputs ``(wall_displacement, wall_velocity)``, or a rejection if not finite."""
     values = (float(slave.wall_displacement), float(slave.wall_velocity))
     for name, value in zip(("wall_displacement", "wall_velocity"), values):
@@ -245,7 +277,7 @@ def checked_wall_inputs(slave, where: str) -> tuple:
     return values
 
 
-def configured(slave, spec: FmuSpec, config_class, name: str, call: str):
+def configured(slave: Fmi2Slave, spec: FmuSpec, config_class: type[Configured], name: str, call: str) -> Configured:
     """Check every parameter and build ``config_class.from_mapping`` (``name`` in messages) from
     the JSON parameter ``config`` (in FMI call ``call``); a rejection names what is wrong."""
     check_parameters(slave, spec, call)
@@ -267,11 +299,18 @@ class SolverFromConfig(OutputsInInitialization, ComponentCosts):
     ``_build_solver(call)`` builds it (and whatever goes with it), ``_publish()`` sets the outputs
     from it, and its ``exit_initialization_mode`` ends the mode (``self._initializing = False``)."""
 
-    _solver = None
-    _solver_config = None  # the config parameter the solver was built from
+    _solver: GasSolver | None = None
+    _solver_config: str | None = None  # the config parameter the solver was built from
+    config: str  # the adapter's parameter
+
+    def _build_solver(self, call: str) -> None:
+        raise NotImplementedError
+
+    def _publish(self) -> None:
+        raise NotImplementedError
 
     @fmi_call()
-    def initial_outputs(self):
+    def initial_outputs(self) -> None:
         """The outputs of the gas the current ``config`` describes (initialization mode)."""
         self._solver_for_config("fmi2GetReal in initialization mode")
         self._publish()
@@ -295,9 +334,14 @@ class FluidStateSaving:
     snapshots taken (:class:`fmus.snapshots.SnapshotTaking`, whose file follows the restored state)."""
 
     STORED_VARIABLES: tuple[str, ...] = ()
+    _solver: GasSolver | None
+    _wall_start: tuple[float, float]
+    _snapshots: dict[int, Snapshot]
+    _keep_abandoned_costs: Callable[[Mapping[str, Any]], None]  # ComponentCosts'
+    _restore_snapshots: Callable[[Mapping[int, Snapshot]], None]  # SnapshotTaking's
 
     @fmi_call()
-    def _get_fmu_state(self):
+    def _get_fmu_state(self) -> dict[str, Any]:
         return {
             "variables": {name: getattr(self, name) for name in self.STORED_VARIABLES},
             "solver": None if self._solver is None else self._solver.save_state(),
@@ -306,7 +350,7 @@ class FluidStateSaving:
         }
 
     @fmi_call()
-    def _set_fmu_state(self, state):
+    def _set_fmu_state(self, state: Mapping[str, Any]) -> None:
         for name, value in state["variables"].items():
             setattr(self, name, value)
         if state["solver"] is not None and self._solver is not None:
@@ -322,5 +366,7 @@ class SetupExperiment:
     _start_time = 0.0
 
     @fmi_call()
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+    def setup_experiment(
+        self, start_time: float, stop_time: float | None = None, tolerance: float | None = None
+    ) -> None:
         self._start_time = float(start_time)

@@ -39,6 +39,7 @@ import sys
 import tempfile
 import zipfile
 from pathlib import Path
+from typing import Callable, Iterator
 from xml.etree import ElementTree as ET
 
 from . import specs
@@ -196,7 +197,7 @@ def install_shim(entries: dict[str, bytes], model_identifier: str) -> dict[str, 
 
 
 @contextlib.contextmanager
-def _isolated_import(module_name: str):
+def _isolated_import(module_name: str) -> Iterator[None]:
     """pythonfmu's builder imports the script as a top-level module and prepends its folder to
     ``sys.path``; undo both so builds do not see each other's copies."""
     saved_path = list(sys.path)
@@ -236,7 +237,9 @@ def build_c_structure3_fmu(out_dir: Path) -> Path:
     return _build_c_structure(specs.C_STRUCTURE3, out_dir, render3, f"binaries/{fmi3_platform()}")
 
 
-def _build_c_structure(spec, out_dir: Path, render_description, binaries: str) -> Path:
+def _build_c_structure(
+    spec: FmuSpec, out_dir: Path, render_description: Callable[[FmuSpec, str, str], bytes], binaries: str
+) -> Path:
     guid = guid_for(content_hash(spec.name))
     main = Path(_C_STRUCTURE_SOURCES[spec.name]).name
     sources = {
@@ -271,7 +274,7 @@ def _fmu_guid(path: Path) -> str | None:
 
 
 @contextlib.contextmanager
-def _build_lock(build_dir: Path):
+def _build_lock(build_dir: Path) -> Iterator[None]:
     """One builder at a time per folder (parallel workers may ask for the same FMU)."""
     build_dir.mkdir(parents=True, exist_ok=True)
     with open(build_dir / ".build.lock", "w") as lock:

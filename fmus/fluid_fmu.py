@@ -37,6 +37,8 @@ every variable's value.
 
 from __future__ import annotations
 
+from typing import Any
+
 from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
@@ -44,6 +46,7 @@ from fluid import FluidConfig, SimulationError, SPHSolver
 from fmus.adapter_support import (
     TIME_TOLERANCE,
     WALL_PATHS,
+    Costs,
     FluidStateSaving,
     SetupExperiment,
     SolverFromConfig,
@@ -55,7 +58,7 @@ from fmus.adapter_support import (
     step_call,
     stored_variables,
 )
-from fmus.snapshots import SnapshotTaking
+from fmus.snapshots import Snapshot, SnapshotFile, SnapshotTaking
 from fmus.specs import FLUID
 
 
@@ -64,26 +67,28 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
 
     STORED_VARIABLES = stored_variables(FLUID)
 
-    def __init__(self, **kwargs):
+    _solver: SPHSolver | None
+
+    def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.modelName = FLUID.name
         self.description = FLUID.description
         register_interface(self, FLUID)
         self._start_time = 0.0
         self._solver = None
-        self._solver_config = None  # the config parameter the solver was built from
+        self._solver_config: str | None = None  # the config parameter the solver was built from
         self._side = "left"
         self._moving = False
         self._wall_initial_x = 0.0
         self._wall_start = (0.0, 0.0)  # (q, v) at the current communication point
-        self._snapshot_times = ()
-        self._snapshots = {}
-        self._file = None
+        self._snapshot_times: tuple[float, ...] = ()
+        self._snapshots: dict[int, Snapshot] = {}
+        self._file: SnapshotFile | None = None
         # added to the solver's counters: minus the initial particle set, plus abandoned branches
-        self._cost_offset = {"evaluations": {}, "seconds": {}}
+        self._cost_offset: Costs = {"evaluations": {}, "seconds": {}}
 
     @fmi_call()
-    def exit_initialization_mode(self):
+    def exit_initialization_mode(self) -> None:
         self._initializing = False
         where = f"{FLUID.name}: fmi2ExitInitializationMode"
         self._solver_for_config("fmi2ExitInitializationMode")
@@ -98,7 +103,7 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
         self._open_snapshots(where)
         self._publish()
 
-    def _build_solver(self, call):
+    def _build_solver(self, call: str) -> None:
         where = f"{FLUID.name}: {call}"
         config = configured(self, FLUID, FluidConfig, "fluid.FluidConfig", call)
         moving = [side for side in ("left", "right") if getattr(config, f"{side}_wall") == "moving"]
@@ -114,9 +119,10 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
         self._wall_initial_x = config.x_left if self._side == "left" else config.x_right
 
     @fmi_call(failed=False)
-    def do_step(self, current_time, step_size):
+    def do_step(self, current_time: float, step_size: float) -> bool:
         wall_end, t_start, t_end = step_call(self, FLUID.name, current_time, step_size, TIME_TOLERANCE)
         solver = self._solver
+        assert solver is not None  # step_call rejects a step before the solver is built
         path = None
         if self._moving:
             x0 = self._wall_initial_x + self._wall_start[0]
@@ -133,8 +139,9 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
         self._publish()
         return True
 
-    def _publish(self):
+    def _publish(self) -> None:
         solver = self._solver
+        assert solver is not None, "the outputs are published from a built solver"
         d = solver.diagnostics()
         self.wall_pressure = solver.wall_pressure(self._side)
         self.total_energy = d["total_energy"]

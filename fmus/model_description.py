@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import uuid
+from typing import Any
 from xml.etree import ElementTree as ET
 
 from .interface import QUANTITIES, UNITS, FmuSpec, Variable
@@ -33,7 +34,7 @@ def guid_for(content_hash: str) -> str:
     return "{" + str(uuid.uuid5(_GUID_NAMESPACE, content_hash)) + "}"
 
 
-def _format_value(var: Variable, value) -> str:
+def _format_value(var: Variable, value: Any) -> str:
     if var.type == "Real":
         return repr(float(value))
     if var.type == "Integer":
@@ -131,7 +132,8 @@ def check_against_spec(xml_bytes: bytes, spec: FmuSpec) -> None:
         if sv.get("name") != var.name:
             problems.append(f"{where}: registered as {sv.get('name')!r}")
             continue
-        if int(sv.get("valueReference")) != spec.value_reference(var.name):
+        written_vr = sv.get("valueReference")
+        if written_vr is None or int(written_vr) != spec.value_reference(var.name):
             problems.append(f"{where}: valueReference {sv.get('valueReference')}")
         for attr in ("causality", "variability"):
             if sv.get(attr) != getattr(var, attr):

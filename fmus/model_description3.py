@@ -111,7 +111,7 @@ def render3(spec: FmuSpec, token: str, generation_tool: str) -> bytes:
         # co-simulation outputs are computed by doStep: no direct feedthrough from any input
         ET.SubElement(structure, "Output", {"valueReference": str(vrs[var.name]), "dependencies": ""})
     for var in outputs:
-        deps = " ".join(str(vrs[d]) for d in sorted(var.initial_dependencies, key=vrs.get))
+        deps = " ".join(str(vrs[d]) for d in sorted(var.initial_dependencies, key=vrs.__getitem__))
         ET.SubElement(structure, "InitialUnknown", {"valueReference": str(vrs[var.name]), "dependencies": deps})
 
     ET.indent(root, space="  ")

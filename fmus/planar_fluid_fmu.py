@@ -27,6 +27,8 @@ the snapshots taken so far, every variable's value); the cost report ``component
 
 from __future__ import annotations
 
+from typing import Any
+
 from pythonfmu import Fmi2Slave
 
 from fluid import SimulationError
@@ -34,6 +36,7 @@ from fluid.planar import PlanarConfig, PlanarSolver
 from fmus.adapter_support import (
     TIME_TOLERANCE,
     WALL_PATHS,
+    Costs,
     FluidStateSaving,
     SetupExperiment,
     SolverFromConfig,
@@ -55,10 +58,12 @@ class FsiPlanarFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupEx
     """FMI 2.0 co-simulation slave of :mod:`fluid.planar` (interface:
     :data:`fmus.specs.PLANAR_FLUID`)."""
 
-    SNAPSHOT_FIELDS = PLANAR_FIELDS
+    SNAPSHOT_FIELDS: tuple[str, ...] = PLANAR_FIELDS
     STORED_VARIABLES = stored_variables(SPEC)
 
-    def __init__(self, **kwargs):
+    _solver: PlanarSolver | None
+
+    def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.modelName = SPEC.name
         self.description = SPEC.description
@@ -67,10 +72,10 @@ class FsiPlanarFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupEx
         self._solver = None
         self._piston = ""
         self._wall_start = (0.0, 0.0)  # (q, v) at the current communication point
-        self._cost_offset = {"evaluations": {}, "seconds": {}}
+        self._cost_offset: Costs = {"evaluations": {}, "seconds": {}}
 
     @fmi_call()
-    def exit_initialization_mode(self):
+    def exit_initialization_mode(self) -> None:
         self._initializing = False
         self._solver_for_config("fmi2ExitInitializationMode")
         where = f"{SPEC.name}: fmi2ExitInitializationMode"
@@ -78,7 +83,7 @@ class FsiPlanarFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupEx
         self._open_snapshots(where)
         self._publish()
 
-    def _build_solver(self, call):
+    def _build_solver(self, call: str) -> None:
         config = configured(self, SPEC, PlanarConfig, "fluid.planar.PlanarConfig", call)
         moving = [w.name for w in config.walls if w.motion == "moving"]
         if len(moving) != 1:
@@ -91,9 +96,10 @@ class FsiPlanarFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupEx
         self._solver = PlanarSolver(config)
 
     @fmi_call(failed=False)
-    def do_step(self, current_time, step_size):
+    def do_step(self, current_time: float, step_size: float) -> bool:
         wall_end, t_start, t_end = step_call(self, SPEC.name, current_time, step_size, TIME_TOLERANCE)
         solver = self._solver
+        assert solver is not None  # step_call rejects a step before the solver is built
         path = WALL_PATHS[self.wall_motion](
             t_start, t_end, self._wall_start[0], wall_end[0], self._wall_start[1], wall_end[1]
         )
@@ -107,8 +113,9 @@ class FsiPlanarFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupEx
         self._publish()
         return True
 
-    def _publish(self):
+    def _publish(self) -> None:
         solver, piston = self._solver, self._piston
+        assert solver is not None, "the outputs are published from a built solver"
         d = solver.diagnostics()
         length = solver.face_length(piston)
         normal = next(w.normal for w in solver.config.walls if w.name == piston)

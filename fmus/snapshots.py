@@ -28,7 +28,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .adapter_support import fmi_call, reject
+from .adapter_support import GasSolver, fmi_call, reject
 
 FIELDS = ("x", "rho", "u", "p", "e")
 #: the fields of a planar gas (fsi_planar_fluid)
@@ -97,7 +97,7 @@ class SnapshotFile:
         n_particles: int,
         fields: Sequence[str] = FIELDS,
         fmu: str = "fsi_fluid",
-    ):
+    ) -> None:
         import h5py
 
         self.path = Path(path)
@@ -160,10 +160,20 @@ class SnapshotTaking:
     :meth:`_restore_snapshots`.  ``SNAPSHOT_FIELDS`` names the solver's fields it records.
     """
 
-    SNAPSHOT_FIELDS = FIELDS
-    _snapshot_times = ()
-    _snapshots: dict = {}
-    _file = None
+    SNAPSHOT_FIELDS: tuple[str, ...] = FIELDS
+    _snapshot_times: tuple[float, ...] = ()
+    _snapshots: dict[int, Snapshot] = {}
+    _file: SnapshotFile | None = None
+    # the adapter's: its parameters, name, clock and solver
+    snapshot_times: str
+    snapshot_file: str
+    modelName: str
+    _start_time: float
+    _solver: GasSolver | None
+
+    def _built_solver(self) -> GasSolver:
+        assert self._solver is not None, "snapshots are taken of a built solver"
+        return self._solver
 
     def _open_snapshots(self, where: str) -> None:
         self._snapshot_times = parse_snapshot_times(self.snapshot_times, self._start_time)
@@ -174,31 +184,32 @@ class SnapshotTaking:
                 "set: allowed is the path of the HDF5 file to write",
             )
         if self.snapshot_file:
-            n = self._solver.fields()["x"].size
+            n = self._built_solver().fields()["x"].size
             self._file = SnapshotFile(self.snapshot_file, self._snapshot_times, n, self.SNAPSHOT_FIELDS, self.modelName)
         self._snapshots = {}
         self._take_due_snapshots()
 
-    def _stops_within(self, t_start, t_end):
+    def _stops_within(self, t_start: float, t_end: float) -> list[float]:
         """Solver times to integrate to within (t_start, t_end]: the snapshot times, then t_end."""
         inner = [t - self._start_time for t in self._snapshot_times]
         return [t for t in inner if t_start < t < t_end] + [t_end]
 
-    def _take_due_snapshots(self):
-        solver_time = self._solver.t
+    def _take_due_snapshots(self) -> None:
+        solver = self._built_solver()
+        solver_time = solver.t
         for index, t in enumerate(self._snapshot_times):
             if index not in self._snapshots and t - self._start_time == solver_time:
-                self._snapshots[index] = Snapshot.of(t, self._solver.fields(), self.SNAPSHOT_FIELDS)
+                self._snapshots[index] = Snapshot.of(t, solver.fields(), self.SNAPSHOT_FIELDS)
         if self._file is not None:
             self._file.synchronise(self._snapshots)
 
-    def _restore_snapshots(self, snapshots: dict) -> None:
+    def _restore_snapshots(self, snapshots: Mapping[int, Snapshot]) -> None:
         self._snapshots = dict(snapshots)
         if self._file is not None:
             self._file.synchronise(self._snapshots)
 
     @fmi_call()
-    def terminate(self):
+    def terminate(self) -> None:
         if self._file is not None:
             self._file.synchronise(self._snapshots)
             self._file.close()

@@ -31,6 +31,7 @@ at t_n, after a warning naming the step; invalid parameters or inputs return fmi
 from __future__ import annotations
 
 import math
+from typing import Any, Mapping
 
 from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Status
@@ -47,6 +48,8 @@ from structure import (
     CubicSpringModel,
     HHTStepper,
     NewtonConvergenceError,
+    StructuralModel,
+    StructureState,
     kinetic_energy,
     piston_model,
     strain_energy,
@@ -59,49 +62,53 @@ TIME_TOLERANCE = 1e-9
 class FsiStructure(OutputsInInitialization, Fmi2Slave):
     """FMI 2.0 co-simulation slave of :mod:`structure` (interface: :data:`fmus.specs.STRUCTURE`)."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.modelName = STRUCTURE.name
         self.description = STRUCTURE.description
         register_interface(self, STRUCTURE)
         self._start_time = 0.0
-        self._model = None
-        self._stepper = None
-        self._state = None
+        self._model: StructuralModel | None = None
+        self._stepper: HHTStepper | None = None
+        self._state: StructureState | None = None
         self._force_start = 0.0
 
     @fmi_call()
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+    def setup_experiment(
+        self, start_time: float, stop_time: float | None = None, tolerance: float | None = None
+    ) -> None:
         self._start_time = float(start_time)
 
     @fmi_call()
-    def initial_outputs(self):
+    def initial_outputs(self) -> None:
         """The state at the start time from the parameters and the force set so far."""
         self._initial_state("fmi2GetReal in initialization mode")
 
     @fmi_call()
-    def exit_initialization_mode(self):
+    def exit_initialization_mode(self) -> None:
         self._initializing = False
         self._initial_state("fmi2ExitInitializationMode")
 
-    def _initial_state(self, call):
+    def _initial_state(self, call: str) -> None:
         check_parameters(self, STRUCTURE, call)
+        model: StructuralModel
         if self.stiffness_cubic == 0.0:
-            self._model = piston_model(self.mass, self.damping, self.stiffness)  # linear: no Newton
+            model = piston_model(self.mass, self.damping, self.stiffness)  # linear: no Newton
         else:
-            self._model = CubicSpringModel(self.mass, self.damping, self.stiffness, self.stiffness_cubic)
-        self._stepper = HHTStepper(
-            self._model, alpha=self.alpha, newton_tol=self.newton_tol, newton_max_iter=self.newton_max_iter
+            model = CubicSpringModel(self.mass, self.damping, self.stiffness, self.stiffness_cubic)
+        self._model = model
+        self._stepper = stepper = HHTStepper(
+            model, alpha=self.alpha, newton_tol=self.newton_tol, newton_max_iter=self.newton_max_iter
         )
         force = self._checked_force(call)
-        self._state = self._stepper.initial_state(self._start_time, self.x0, self.v0, force)
+        self._state = stepper.initial_state(self._start_time, self.x0, self.v0, force)
         self._force_start = force
         self._publish(force)
 
     @fmi_call(failed=False)
-    def do_step(self, current_time, step_size):
-        state = self._state
-        if state is None or self._initializing:
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        state, stepper = self._state, self._stepper
+        if state is None or stepper is None or self._initializing:
             reject(self, f"{STRUCTURE.name}: fmi2DoStep before fmi2ExitInitializationMode")
         if not (step_size > 0.0 and math.isfinite(step_size)):
             reject(
@@ -119,7 +126,7 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
         force_end = self._checked_force("fmi2DoStep")
         force_start = self._force_start if self.force_interpolation == "linear" else force_end
         try:
-            new_state = self._stepper.advance(state, current_time + step_size, force_start, force_end, self.max_step)
+            new_state = stepper.advance(state, current_time + step_size, force_start, force_end, self.max_step)
         except NewtonConvergenceError as exc:
             self.log(str(exc).replace("%", "%%"), Fmi2Status.warning, "logStatusWarning")
             return False  # fmi2Discard: the state stays at t_n
@@ -128,7 +135,7 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
         self._publish(force_end)
         return True
 
-    def _checked_force(self, where):
+    def _checked_force(self, where: str) -> float:
         force = float(self.force)
         if not math.isfinite(force):
             reject(
@@ -136,8 +143,9 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
             )
         return force
 
-    def _publish(self, load):
+    def _publish(self, load: float) -> None:
         state, model = self._state, self._model
+        assert state is not None and model is not None, "the outputs are published from the initial state on"
         self.displacement = float(state.q[0])
         self.velocity = float(state.v[0])
         # HHT's own a_n approximates q̈(t_n + αΔt): first order as q̈(t_n) for α < 0.  Eq. (28)
@@ -149,14 +157,14 @@ class FsiStructure(OutputsInInitialization, Fmi2Slave):
 
     # Complete state: solver objects are immutable values or pure caches, so references suffice.
     @fmi_call()
-    def _get_fmu_state(self):
+    def _get_fmu_state(self) -> dict[str, Any]:
         return {
             "variables": {v.name: getattr(self, v.name) for v in STRUCTURE.variables},
             "internal": (self._start_time, self._model, self._stepper, self._state, self._force_start),
         }
 
     @fmi_call()
-    def _set_fmu_state(self, state):
+    def _set_fmu_state(self, state: Mapping[str, Any]) -> None:
         for name, value in state["variables"].items():
             setattr(self, name, value)
         self._start_time, self._model, self._stepper, self._state, self._force_start = state["internal"]
