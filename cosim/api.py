@@ -35,8 +35,8 @@ import yaml
 
 from .errors import ScenarioError
 from .master import run
-from .run_report import RunSummary
 from .results import read_results, units_of
+from .run_report import RunSummary
 from .scenario import Scenario, resolve_data
 from .scenario.loader import apply_override, parse_override, read_scenario_file
 

@@ -19,13 +19,17 @@ once): its effects are recorded with the parameters they set.
 from __future__ import annotations
 
 import json
+from typing import Any, Mapping
 
 from .errors import CosimError
+from .fmi.fmi2 import Instance2
+from .fmi.fmi3 import Instance3
+from .results import ResultsWriter
 
 COST_OUTPUT = "component_costs"
 
 
-def read_fluid_costs(instance) -> dict | None:
+def read_fluid_costs(instance: Instance2 | Instance3 | None) -> dict[str, Any] | None:
     """The fluid FMU's counters, or None (an FMU without the output, or one that cannot answer)."""
     if instance is None or COST_OUTPUT not in instance.fmu.variables:
         return None
@@ -36,7 +40,8 @@ def read_fluid_costs(instance) -> dict | None:
     return costs if isinstance(costs, dict) and "seconds" in costs else None
 
 
-def effects_report(scenario, fluid_costs: dict | None) -> dict:
+def effects_report(scenario: Any, fluid_costs: Mapping[str, Any] | None) -> dict[str, Any]:
+    # scenario: a cosim.scenario.Scenario (a layer above this module: typed by its use)
     """Plain data: the mode, each named effect with its parameters and (fluid) its cost."""
     evaluations = (fluid_costs or {}).get("evaluations", {})
     seconds = (fluid_costs or {}).get("seconds", {})
@@ -57,7 +62,7 @@ def effects_report(scenario, fluid_costs: dict | None) -> dict:
         fused = [part for part in core if name in part.split("+")]
         if fused:
             entry["evaluated_in"] = fused[0]
-    structure = {}
+    structure: dict[str, Any] = {}
     if scenario.uses_structure:
         for row in scenario.structure.parameter_roles:
             params = scenario.structure.effects.get(row.effect)
@@ -89,8 +94,9 @@ def effect_names(report: dict) -> list[str]:
     return [f"fluid.{name}" for name in report["fluid"]] + [f"structure.{name}" for name in report["structure"]]
 
 
-def record_effects(writer, report: dict) -> None:
+def record_effects(writer: ResultsWriter, report: Mapping[str, Any]) -> None:
     """``/effects/...`` in the results file (layout in the module docstring)."""
+    assert writer.file is not None, "effects are recorded in the open results file"
     root = writer.file.require_group("effects")
     root.attrs["coupling"] = report["coupling"]
     root.attrs["fluid_seconds"] = report["fluid_seconds"]
@@ -136,5 +142,5 @@ def _share(part: float, total: float) -> str:
     return f"{part / total:.0%}" if total > 0 else "-"
 
 
-def _params(params) -> str:
+def _params(params: Mapping[str, Any]) -> str:
     return "{" + ", ".join(f"{k}: {v:g}" if isinstance(v, float) else f"{k}: {v}" for k, v in params.items()) + "}"

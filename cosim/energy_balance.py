@@ -42,7 +42,12 @@ would hide any error; the net exchange can be near zero while much energy goes b
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+
+#: a term of the balance: one number, or its history (an array)
+Number = float | np.ndarray
 
 #: the FMU outputs the balance needs: (results path, description)
 NEEDED = {
@@ -71,7 +76,16 @@ def missing_outputs(series: dict) -> list[str]:
     return [what for path, what in NEEDED.items() if path not in series]
 
 
-def contributions(d_gas, d_wall, d_structure, dq, dq_fluid, work_fluid, work_structure, ambient_force) -> dict:
+def contributions(
+    d_gas: Number,
+    d_wall: Number,
+    d_structure: Number,
+    dq: Number,
+    dq_fluid: Number,
+    work_fluid: Number,
+    work_structure: Number,
+    ambient_force: float,
+) -> dict[str, Number]:
     """Each term of :data:`CONTRIBUTORS` [J] from the changes since the start (numbers or arrays).
 
     ``d_gas = A (e_gas - e_gas(0))``, ``d_wall = A (w_wall - w_wall(0))``, ``d_structure`` the change of
@@ -112,7 +126,7 @@ def energy_balance(series: dict, area: float, ambient_force: float) -> dict:
         raise KeyError(f"the energy balance needs {', '.join(lacking)}")
     get = {path: np.asarray(series[path], dtype=float) for path in NEEDED}
 
-    def change(path, scale=1.0):
+    def change(path: str, scale: float = 1.0) -> np.ndarray:
         values = scale * get[path]
         return values - values[0]
 
@@ -147,7 +161,7 @@ def summarise(balance: dict, scale: float) -> dict:
     """Final and largest error, relative to ``scale``, and each contributor's final and largest value."""
     error = balance["error"]
     largest = float(np.max(np.abs(error))) if error.size else 0.0
-    out = {
+    out: dict[str, Any] = {
         "scale_J": scale,
         "error_J": float(error[-1]) if error.size else 0.0,
         "max_abs_error_J": largest,

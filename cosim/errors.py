@@ -1,5 +1,9 @@
 """Exceptions of the master; each carries a message a user can act on."""
 
+from __future__ import annotations
+
+from typing import Iterable
+
 
 class CosimError(Exception):
     """Base class: any failure the CLI reports as a one-paragraph message and a non-zero exit."""
@@ -8,7 +12,7 @@ class CosimError(Exception):
 class ScenarioError(CosimError):
     """A scenario has one or more problems; ``problems`` holds one line per problem."""
 
-    def __init__(self, problems, source="scenario"):
+    def __init__(self, problems: Iterable[str], source: str = "scenario") -> None:
         self.problems = list(problems)
         self.source = source
         n = len(self.problems)
@@ -19,7 +23,17 @@ class ScenarioError(CosimError):
 class FMUCallError(CosimError):
     """An FMI call failed (status Discard/Error/Fatal or an exception inside the FMU)."""
 
-    def __init__(self, instance, call, time, status, log_lines, detail="", omitted=0, logging_on=False):
+    def __init__(
+        self,
+        instance: str,
+        call: str,
+        time: float | None,
+        status: str,
+        log_lines: Iterable[str],
+        detail: str = "",
+        omitted: int = 0,
+        logging_on: bool = False,
+    ) -> None:
         self.instance, self.call, self.time, self.status = instance, call, time, status
         self.log_lines = list(log_lines)
         where = f"at t = {time:.9g} s" if time is not None else "before the first step"

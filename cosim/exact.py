@@ -9,21 +9,37 @@ the run itself never calls the fluid package.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol, Sequence
 
 from fluid import riemann
+
+
+class Region(Protocol):
+    """A gas region as the reference reads it (:class:`cosim.scenario.Region`)."""
+
+    @property
+    def rho(self) -> float: ...
+    @property
+    def u(self) -> float: ...
+    @property
+    def p(self) -> float: ...
+    @property
+    def x_end(self) -> float: ...
 
 
 @dataclass(frozen=True)
 class RiemannReference:
     """The exact solution, the membrane's position ``x0`` and the first arrival at an end."""
 
-    solution: object  #: a ``fluid.riemann`` solution: ``sample(x, t, x0=...)``, ``arrival_time(x, x0)``
+    solution: riemann.RiemannSolution  #: ``sample(x, t, x0=...)``, ``arrival_time(x, x0)``
     x0: float
     t_valid: float  #: the first wave reaches a tube end at this time
     x_first: float  #: that tube end
 
 
-def riemann_reference(regions, gamma: float, x_left: float, x_right: float) -> RiemannReference | None:
+def riemann_reference(
+    regions: Sequence[Region], gamma: float, x_left: float, x_right: float
+) -> RiemannReference | None:
     """The exact reference of a tube with exactly two ``regions`` (objects with ``rho, u, p, x_end``),
     else None."""
     if len(regions) != 2:

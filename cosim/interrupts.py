@@ -27,6 +27,8 @@ import os
 import signal
 import threading
 from pathlib import Path
+from types import FrameType
+from typing import Callable, Iterator, NoReturn
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 #: frames of the files of cosim/fmi/ are the master's FMI call sites: a frame outside the master
@@ -39,7 +41,7 @@ _MASTER_DIR = str(Path(__file__).parent) + os.sep
 class Interrupted(KeyboardInterrupt):
     """The process received ``signum``; ``landed_in`` says where the main thread was then."""
 
-    def __init__(self, signum: int, landed_in: str = ""):
+    def __init__(self, signum: int, landed_in: str = "") -> None:
         super().__init__(signum, landed_in)
         self.signum, self.landed_in = int(signum), landed_in
 
@@ -60,12 +62,12 @@ def signal_name_of(exc: BaseException) -> str:
     return exc.signal_name if isinstance(exc, Interrupted) else "SIGINT"
 
 
-def where(frame) -> str:
+def where(frame: FrameType | None) -> str:
     """Where a signal landed: ``FMU <file>:<function> (innermost <file>:<function>)`` when the main
     thread was inside an FMU call (a frame called from ``cosim/fmi/``), else ``master <file>:<function>``."""
     if frame is None:
         return "outside Python code"
-    chain = []  # innermost first
+    chain: list[FrameType] = []  # innermost first
     while frame is not None:
         if (
             frame.f_code.co_filename.startswith(_CALL_SITES)
@@ -79,7 +81,7 @@ def where(frame) -> str:
     return f"master {_label(chain[0])}"
 
 
-def _label(frame) -> str:
+def _label(frame: FrameType) -> str:
     path = Path(frame.f_code.co_filename)
     return f"{path.parent.name}/{path.name}:{frame.f_code.co_name}"
 
@@ -89,12 +91,12 @@ def _in_main_thread() -> bool:
 
 
 @contextlib.contextmanager
-def _handlers(handler):
+def _handlers(handler: Callable[[int, FrameType | None], object]) -> Iterator[bool]:
     """Install ``handler`` for SIGINT and SIGTERM (except where ignored); restore the previous ones."""
     if not _in_main_thread():
         yield False
         return
-    previous = {}
+    previous: dict[signal.Signals, Callable[[int, FrameType | None], object] | int | None] = {}
     try:
         for signum in SIGNALS:
             old = signal.getsignal(signum)
@@ -106,12 +108,12 @@ def _handlers(handler):
             signal.signal(signum, old if old is not None else signal.SIG_DFL)
 
 
-def _raise_interrupted(signum, frame):
+def _raise_interrupted(signum: int, frame: FrameType | None) -> NoReturn:
     raise Interrupted(signum, where(frame))
 
 
 @contextlib.contextmanager
-def stop_on_signals():
+def stop_on_signals() -> Iterator[None]:
     """SIGINT and SIGTERM raise :class:`Interrupted` in the main thread within this block."""
     with _handlers(_raise_interrupted):
         yield
@@ -120,16 +122,16 @@ def stop_on_signals():
 class Deferral:
     """The first signal received in a :func:`deferred` block (``signum`` 0: none)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.signum = 0
         self.landed_in = ""
         self.consumed = False
 
-    def record(self, signum, frame):
+    def record(self, signum: int, frame: FrameType | None) -> None:
         if not self.signum:
             self.signum, self.landed_in = signum, where(frame)
 
-    def check(self):
+    def check(self) -> None:
         """Raise :class:`Interrupted` if a signal was received (the master calls this between FMI calls)."""
         if self.signum:
             self.consumed = True
@@ -137,7 +139,7 @@ class Deferral:
 
 
 @contextlib.contextmanager
-def deferred(deliver: bool = True):
+def deferred(deliver: bool = True) -> Iterator[Deferral]:
     """Within the block SIGINT and SIGTERM only record themselves on the yielded :class:`Deferral`.
 
     With ``deliver``, a signal that no :meth:`Deferral.check` turned into :class:`Interrupted` is

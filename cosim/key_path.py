@@ -17,6 +17,7 @@ reads the same keys: messages name a dotted key in quotes.
 from __future__ import annotations
 
 import re
+from typing import Iterable
 
 _BARE = re.compile(r'[^."\[\]=]+')
 _INDEX = re.compile(r"\[(\d+)\]")
@@ -27,7 +28,7 @@ class KeyPathError(ValueError):
     """A key path that cannot be read; the message says where and what is allowed."""
 
 
-def parse_assignment(text: str) -> tuple[list, str]:
+def parse_assignment(text: str) -> tuple[list[str | int], str]:
     """``'KEY.PATH=VALUE'`` -> (the path's keys and indices, the VALUE text)."""
     parts, end = _parse(text, stop="=")
     if end == len(text):
@@ -38,12 +39,12 @@ def parse_assignment(text: str) -> tuple[list, str]:
     return parts, text[end + 1 :]
 
 
-def parse_path(text: str) -> list:
+def parse_path(text: str) -> list[str | int]:
     """``'a.b[0]."c.d"'`` -> ``['a', 'b', 0, 'c.d']``."""
     return _parse(text, stop="")[0]
 
 
-def quote_key(key) -> str:
+def quote_key(key: object) -> str:
     """``key`` as a path writes it: bare when it can be, else in double quotes."""
     key = str(key)
     if _BARE.fullmatch(key) and key == key.strip() and not (key.isascii() and key.isdigit()):
@@ -51,7 +52,7 @@ def quote_key(key) -> str:
     return '"' + key.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def format_path(parts) -> str:
+def format_path(parts: Iterable[str | int]) -> str:
     """The text of a path of keys and indices (:func:`parse_path` reads it back)."""
     out = ""
     for part in parts:
@@ -62,10 +63,11 @@ def format_path(parts) -> str:
     return out
 
 
-def _parse(text: str, stop: str) -> tuple[list, int]:
+def _parse(text: str, stop: str) -> tuple[list[str | int], int]:
     """The keys and indices of the path at the start of ``text``, and where it ends (at the first
     unquoted character of ``stop``, or the end of ``text``; spaces around the path are dropped)."""
-    parts, i, n = [], _skip_spaces(text, 0), len(text)
+    parts: list[str | int] = []
+    i, n = _skip_spaces(text, 0), len(text)
     while True:
         if i < n and text[i] == '"':
             key, i = _quoted(text, i)

@@ -6,12 +6,14 @@ an image of each field over the plane.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import Any, Mapping
 
 import numpy as np
 import yaml
 
-from .exact import riemann_reference
+from .exact import RiemannReference, riemann_reference
 from .results import read_results
 from .scenario import Region
 
@@ -23,14 +25,14 @@ FIELD_LABELS = (
 )
 
 
-def exact_reference(recorded: dict):
+def exact_reference(recorded: Mapping[str, Any]) -> RiemannReference | None:
     """The exact reference of a scenario as a results file records it (its resolved mapping), or None."""
     fluid = recorded["fluid"]
     regions = tuple(Region(**region) for region in fluid["regions"])
     return riemann_reference(regions, fluid["gamma"], fluid["tube"]["x_left"], fluid["tube"]["x_right"])
 
 
-def plot_results(path, out_dir=None) -> list[Path]:
+def plot_results(path: str | os.PathLike[str], out_dir: str | os.PathLike[str] | None = None) -> list[Path]:
     import matplotlib  # noqa: PLC0415 - heavy; the Agg backend must be chosen before pyplot loads
 
     matplotlib.use("Agg")
@@ -96,7 +98,7 @@ def plot_results(path, out_dir=None) -> list[Path]:
     return written
 
 
-def _planar_snapshot(plt, data, k, title, out) -> None:
+def _planar_snapshot(plt: Any, data: Mapping[str, np.ndarray], k: int, title: str, out: Path) -> None:
     """Snapshot ``k`` of a planar gas: density, velocity along x, pressure and internal energy,
     each particle a dot of its value's colour at its position."""
     x, y = data["fluid/x"][k], data["fluid/y"][k]
@@ -115,7 +117,7 @@ def _planar_snapshot(plt, data, k, title, out) -> None:
     plt.close(fig)
 
 
-def l1_error(x, values, exact_values, x_left, x_right):
+def l1_error(x: np.ndarray, values: np.ndarray, exact_values: np.ndarray, x_left: float, x_right: float) -> float:
     """Mean absolute error over the particles (a particle metric, as studies use)."""
     inside = (x >= x_left) & (x <= x_right)
     return float(np.mean(np.abs(values[inside] - exact_values[inside])))

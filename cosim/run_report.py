@@ -7,6 +7,7 @@ import json
 import platform
 import sys
 from dataclasses import dataclass, field
+from typing import Any, Mapping
 
 import h5py
 import numpy as np
@@ -14,6 +15,8 @@ import numpy as np
 from . import __version__, costs, coupling_error, energy_balance, step_control
 from .errors import CosimError
 from .fmi import fmpy_version
+from .guard import DivergenceGuard
+from .results import ResultsWriter
 
 
 @dataclass
@@ -63,7 +66,7 @@ class RunSummary:
         return "\n".join(lines)
 
 
-def extras_lines(extras) -> list:
+def extras_lines(extras: Mapping[str, Any]) -> list[str]:
     """The summary's lines for the strategy's report, the coupling error, the step control, the
     FMU log and the energy balance, each when the run has it."""
     lines = []
@@ -107,13 +110,16 @@ def extras_lines(extras) -> list:
     return lines
 
 
-def _relative(a, b):
+def _relative(a: float, b: float) -> str:
     return f"{abs(a) / abs(b):.2e}" if b else "n/a"
 
 
-def record_energy_balance(writer, plan, guard) -> dict:
+def record_energy_balance(writer: ResultsWriter, plan: Any, guard: DivergenceGuard | None) -> dict[str, Any]:
+    # plan: a cosim.plan.RunPlan (a sibling layer this module may not import: typed by its use)
     """``/energy/balance/`` from the recorded series; its summary (or why it is not available)."""
     writer.flush()
+    results = writer.file
+    assert results is not None, "the balance is recorded in the open results file"
     energy = plan.structure_energy
     off = (
         "; the divergence guard's energy-balance test was off (its interface-energy test ran)"
@@ -122,7 +128,7 @@ def record_energy_balance(writer, plan, guard) -> dict:
     )
     if energy is not None and not energy.available:
         return {"not_available": f"the structure's energy is not known: {energy.why_not()}{off}"}
-    series = {path: writer.file[path][()] for path in energy_balance.NEEDED if path in writer.file}
+    series = {path: results[path][()] for path in energy_balance.NEEDED if path in results}
     lacking = energy_balance.missing_outputs(series)
     if lacking:
         return {"not_available": f"the FMUs do not report {', '.join(lacking)}{off}"}
@@ -131,7 +137,7 @@ def record_energy_balance(writer, plan, guard) -> dict:
     balance = energy_balance.energy_balance(series, interface.area, ambient)
     names = ("system_energy", "balance_error") + energy_balance.CONTRIBUTORS
     out = writer.add_series("energy/balance", ("time",) + names)
-    columns = [writer.file["interface/time"][()], balance["total"], balance["error"]]
+    columns = [results["interface/time"][()], balance["total"], balance["error"]]
     columns += [balance[name] for name in energy_balance.CONTRIBUTORS]
     out.extend(zip(*columns))
     summary = energy_balance.summarise(balance, energy_balance.gross_wall_work(series, ambient))
@@ -139,13 +145,15 @@ def record_energy_balance(writer, plan, guard) -> dict:
     return summary
 
 
-def max_abs_displacement(writer, rest: float):
+def max_abs_displacement(writer: ResultsWriter, rest: float) -> float:
     """The structure's largest displacement from its rest position (its own units and axis)."""
     try:
         writer.flush()
     except CosimError:
         pass  # the writer's fault is the run's reason already; what reached the file is read
-    ds = writer.file["interface/displacement"] if "interface/displacement" in writer.file else None
+    results = writer.file
+    assert results is not None, "the displacement is read from the open results file"
+    ds = results["interface/displacement"] if "interface/displacement" in results else None
     return float(np.max(np.abs(ds[()] - rest))) if ds is not None and ds.shape[0] else 0.0
 
 

@@ -9,15 +9,16 @@ time and must share a particle count (a rolled-back step rewrites its snapshot, 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from .results import SNAPSHOT_FIELDS
+from .results import SNAPSHOT_FIELDS, ResultsWriter
 
 
-def read_snapshot_file(path) -> tuple[np.ndarray, dict]:
+def read_snapshot_file(path: str | os.PathLike[str]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     with h5py.File(path, "r") as f:
         root = f["snapshots"] if "snapshots" in f else f
         if "time" in root and isinstance(root["time"], h5py.Dataset):
@@ -38,7 +39,7 @@ def read_snapshot_file(path) -> tuple[np.ndarray, dict]:
     return times[order], {k: v[order] for k, v in fields.items()}
 
 
-def merge_snapshots(writer, snapshot_file) -> int:
+def merge_snapshots(writer: ResultsWriter, snapshot_file: str | os.PathLike[str] | None) -> int:
     """Copy the snapshots (if the file exists) into the results; return how many there were."""
     if not snapshot_file or not Path(snapshot_file).is_file():
         return 0

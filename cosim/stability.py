@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -121,7 +122,8 @@ STABILITY_LIMITS = (
 )
 
 
-def added_mass(scenario, mass: float | None = None) -> AddedMass | None:
+def added_mass(scenario: Any, mass: float | None = None) -> AddedMass | None:
+    # scenario: a cosim.scenario.Scenario (a layer above this module: typed by its use)
     """The added-mass figures of a resolved scenario (None for a rigid tube); ``mass``: the
     structure's, when known (:attr:`cosim.plan.RunPlan.structure_mass`)."""
     interface = scenario.interface
@@ -133,12 +135,14 @@ def added_mass(scenario, mass: float | None = None) -> AddedMass | None:
     return AddedMass(region.rho, sound, interface.area, scenario.timing.H, mass)
 
 
-def initial_gas_energy(scenario) -> float:
+def initial_gas_energy(scenario: Any) -> float:
+    # scenario: a cosim.scenario.Scenario (a layer above this module: typed by its use)
     """``E_0 = A sum (p / (gamma - 1) + rho u^2 / 2) (x_end - x_start)`` [J] of the initial regions."""
     return scenario.interface.area * scenario.fluid.energy_per_area()
 
 
-def likely_cause(figures: AddedMass | None, coupling=None) -> str:
+def likely_cause(figures: AddedMass | None, coupling: Any = None) -> str:
+    # coupling: a cosim.scenario.CouplingSetup (a layer above this module: typed by its use)
     """The sentence a divergence message ends with: the added-mass ratio and what to do, leaving out
     the remedies the run's ``coupling`` (a :class:`cosim.scenario.CouplingSetup`) already uses (a
     predictor, implicit coupling)."""

@@ -23,11 +23,23 @@ balance then is not available and the run's summary says why.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Protocol, Sequence
 
 #: the three energies, in the order every series and tuple here holds them
 TERMS = ("kinetic", "potential", "dissipated")
+
+
+class StructureMotion(Protocol):
+    """What :meth:`StructureEnergy.meter` reads of the coupled system (:class:`cosim.coupled.CoupledSystem`)."""
+
+    @property
+    def q(self) -> float: ...
+    @property
+    def v(self) -> float: ...
+    @property
+    def dissipated(self) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -55,17 +67,22 @@ class StructureEnergy:
     def why_not(self) -> str:
         return "; ".join(self.missing)
 
-    def meter(self, names: list[str], values, system) -> Callable[[], tuple[float, float, float]]:
+    def meter(
+        self, names: list[str], values: Sequence[float], system: StructureMotion
+    ) -> Callable[[], tuple[float, float, float]]:
         """``() -> (KE, PE, D)`` now: ``values`` is the array the structure's outputs land in
         (``names`` in its order), ``system`` the coupled system (its ``q``, ``v``, ``dissipated``)."""
         if not self.available:
             raise ValueError(f"the structure's energy is not available: {self.why_not()}")
 
-        def output(name):
+        def output(name: str) -> Callable[[], float]:
             i = names.index(name)
             return lambda: values[i]
 
-        m, k, k3, r = self.mass, self.stiffness, self.stiffness_cubic, self.rest_position
+        # the model's terms are read only for the energies the FMU does not report, whose figures are known
+        m = self.mass if self.mass is not None else math.nan
+        k = self.stiffness if self.stiffness is not None else math.nan
+        k3, r = self.stiffness_cubic, self.rest_position
         model = {
             "kinetic": lambda: 0.5 * m * system.v**2,
             "potential": lambda: 0.5 * k * (system.q - r) ** 2 + 0.25 * k3 * (system.q - r) ** 4,

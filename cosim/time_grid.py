@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from array import array
+from typing import Sequence
 
 from .errors import CosimError
 
@@ -41,7 +42,7 @@ def exact_step(t0: float, t1: float) -> float | None:
     return None
 
 
-def reachable_steps(points) -> list[tuple[float, float]]:
+def reachable_steps(points: Sequence[float]) -> list[tuple[float, float]]:
     """``(t_k, h_k)`` from the first point to the last with ``t_k + h_k == t_{k+1}`` exactly.
 
     An interior point no float step reaches exactly moves to the sum ``t_k + (t_{k+1} - t_k)`` (a
@@ -67,7 +68,7 @@ def reachable_steps(points) -> list[tuple[float, float]]:
 class TimeGrid:
     """The ticks ``t_0 .. t_N`` (``t_N = t_end`` exactly) and the exact steps between them."""
 
-    def __init__(self, t_start: float, H: float, t_end: float | None = None, n_steps: int | None = None):
+    def __init__(self, t_start: float, H: float, t_end: float | None = None, n_steps: int | None = None) -> None:
         self.t_start, self.H = float(t_start), float(H)
         if n_steps is None:
             n_steps = max(1, round((t_end - t_start) / H)) if t_end is not None else 0
@@ -104,7 +105,7 @@ class AdaptiveGrid(TimeGrid):
     the stop time exactly, and no step is a sliver. ``n_steps`` counts the ticks made so far.
     """
 
-    def __init__(self, t_start: float, t_end: float, min_step: float, max_step: float):
+    def __init__(self, t_start: float, t_end: float, min_step: float, max_step: float) -> None:
         super().__init__(t_start, t_end - t_start, t_end, n_steps=0)
         self.min_step, self.max_step = float(min_step), float(max_step)
         self.ticks, self.steps = array("d", [self.t_start]), array("d")

@@ -11,7 +11,7 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from ..coupled import CoupledSystem, Transform
 
@@ -25,7 +25,7 @@ class OneWaySystem(CoupledSystem):
     The wall connections carry nothing, so the master's initial wall inputs are 0 too.
     """
 
-    def __init__(self, *args, **kwargs):
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self.to_wall_q = self.to_wall_v = Transform(0.0, 0.0)
 
@@ -37,7 +37,7 @@ class OneWaySystem(CoupledSystem):
         self.p_end = p
         return p
 
-    def initialise(self, p0, q0, v0, a0, F0):
+    def initialise(self, p0: float, q0: float, v0: float, a0: float, F0: float) -> None:
         super().initialise(p0, q0, v0, a0, F0)
         self.q_fluid = self.v_fluid = 0.0
 
