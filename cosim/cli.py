@@ -15,6 +15,7 @@ import logging
 import signal
 import sys
 from pathlib import Path
+from typing import Sequence, TextIO
 
 from . import __version__
 from .errors import CosimError
@@ -51,7 +52,7 @@ def _cmd_run(args):
     return 0 if summary.complete else 1
 
 
-def _cmd_plan(args):
+def _cmd_plan(args) -> int:
     from .plan import EstimateUnavailable, build_plan, estimate_run, plan_data, plan_text
     from .scenario import load_scenario
 
@@ -85,7 +86,7 @@ it). Builds nothing and runs no FMU.
 """
 
 
-def _cmd_plot(args):
+def _cmd_plot(args) -> int:
     from .plots import plot_results
 
     try:
@@ -99,7 +100,7 @@ def _cmd_plot(args):
     return 0
 
 
-def _cmd_export(args):
+def _cmd_export(args) -> int:
     from .results import export_csv
 
     out = Path(args.output) if args.output else Path(args.results).with_suffix(".csv")
@@ -111,7 +112,7 @@ def _cmd_export(args):
     return 0
 
 
-def _cmd_export_ssp(args):
+def _cmd_export_ssp(args) -> int:
     from .plan import build_plan
     from .scenario import load_scenario
     from .ssp import export_plan
@@ -139,7 +140,7 @@ libcosim runs it as it stands; cosim run reads it back as the same scene.
 """
 
 
-def _cmd_build(args):
+def _cmd_build(args) -> int:
     if args.sanitize:
         import os
 
@@ -153,7 +154,7 @@ def _cmd_build(args):
     return 0
 
 
-def _cmd_inspect(args):
+def _cmd_inspect(args) -> int:
     from .fmi import FMU, describe_fmu
 
     path = Path(args.fmu)
@@ -172,7 +173,7 @@ def _cmd_inspect(args):
     return 0
 
 
-def _cmd_schema(args):
+def _cmd_schema(args) -> int:
     from .scenario import reference_table
 
     print(reference_table())
@@ -251,11 +252,11 @@ class _Stderr(logging.StreamHandler):
     have replaced the one of the moment the handler was made)."""
 
     @property
-    def stream(self):
+    def stream(self) -> TextIO:
         return sys.stderr
 
     @stream.setter
-    def stream(self, value):
+    def stream(self, value: object) -> None:
         pass
 
 
@@ -405,7 +406,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     command = "(starting)"
     try:
         with stop_on_signals():  # first: a signal from here on ends in the exit status below

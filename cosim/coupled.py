@@ -32,6 +32,7 @@ master integrates the damper's energy of an FMU that reports none (``dissipation
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from .time_grid import TimeGrid
 
@@ -45,8 +46,13 @@ class Side:
     """
 
     def __init__(
-        self, instance, inputs: list[str], outputs: list[str], diagnostics: list[str], interpolate: bool = False
-    ):
+        self,
+        instance: Any,  # a cosim.fmi instance (Instance2 | Instance3): a layer above this module
+        inputs: list[str],
+        outputs: list[str],
+        diagnostics: list[str],
+        interpolate: bool = False,
+    ) -> None:
         self.instance = instance
         self.input_names, self.output_names, self.diagnostic_names = list(inputs), list(outputs), list(diagnostics)
         self.set_inputs = instance.real_setter(self.input_names)
@@ -59,7 +65,7 @@ class Side:
             self.input_names, self.output_names + self.diagnostic_names, self.inputs, self.outputs, self.starts
         )
 
-    def diagnostics(self):
+    def diagnostics(self) -> list[float]:
         n = len(self.output_names)
         return [self.outputs[n + i] for i in range(len(self.diagnostic_names))]
 
@@ -71,9 +77,12 @@ class Transform:
     factor: float = 1.0
     offset: float = 0.0
 
-    def __call__(self, x):
+    def __call__(self, x: float) -> float:
         return self.factor * x + self.offset
 
+
+#: what :meth:`CoupledSystem.save` returns: the FMUs' saved states and the bookkeeping
+RollbackToken = tuple[list[Any], dict[str, float]]
 
 _BOOKKEEPING = (
     "q",
@@ -111,7 +120,7 @@ class CoupledSystem:
         has_acceleration: bool = True,
         t_end: float | None = None,
         dissipation: float = 0.0,
-    ):
+    ) -> None:
         self.fluid, self.structure = fluid, structure
         #: c of a structure whose damper's energy the master integrates (``dissipated``); 0: it does not
         self.dissipation = float(dissipation)
@@ -178,7 +187,7 @@ class CoupledSystem:
 
     # -- life cycle used by the master ---------------------------------------------------------
 
-    def initialise(self, p0: float, q0: float, v0: float, a0: float, F0: float):
+    def initialise(self, p0: float, q0: float, v0: float, a0: float, F0: float) -> None:
         """Interface state at t_start from the FMUs' initial outputs."""
         self.p = self.p_end = p0
         self.q = self.q_end = self.q_fluid = q0
@@ -186,7 +195,7 @@ class CoupledSystem:
         self.a = self.a_end = self.a_prev = a0
         self.F = self.F_end = F0
 
-    def commit(self):
+    def commit(self) -> None:
         """The step is accepted: end values become the start values of the next step."""
         self.a_prev, self.v_prev = self.a, self.v
         self.q, self.v, self.a, self.p, self.F = self.q_end, self.v_end, self.a_end, self.p_end, self.F_end
@@ -197,19 +206,19 @@ class CoupledSystem:
 
     # -- rollback ----------------------------------------------------------------------------
 
-    def save(self):
+    def save(self) -> RollbackToken:
         """Save both FMUs and the bookkeeping; the token must be :meth:`free`-d."""
         states = [side.instance.get_state() for side in self._sides()]
         return states, {key: getattr(self, key) for key in _BOOKKEEPING}
 
-    def restore(self, token):
+    def restore(self, token: RollbackToken) -> None:
         states, book = token
         for side, state in zip(self._sides(), states):
             side.instance.set_state(state)
         for key, value in book.items():
             setattr(self, key, value)
 
-    def free(self, token):
+    def free(self, token: RollbackToken) -> None:
         for side, state in zip(self._sides(), token[0]):
             side.instance.free_state(state)
 

@@ -36,13 +36,17 @@ then warns when the balance error exceeds ``warn_energy_error`` of the gross wor
 from __future__ import annotations
 
 import math
+from typing import Any, Callable, Mapping, NoReturn
 
 from . import energy_balance, stability
+from .coupled import CoupledSystem, Side
 from .errors import DivergenceError
 
 #: how often (in steps) the energy balance is evaluated
 BALANCE_EVERY = 64
 _FLUID_ENERGIES = ("total_energy", "wall_work")
+#: the structure's ``() -> (KE, PE, D)`` now (:meth:`cosim.structure_energy.StructureEnergy.meter`)
+EnergyMeter = Callable[[], tuple[float, float, float]]
 
 
 class DivergenceGuard:
@@ -55,7 +59,13 @@ class DivergenceGuard:
     energy-balance test is then off).
     """
 
-    def __init__(self, scenario, sides: dict, mass: float | None = None, structure_energy=None):
+    def __init__(
+        self,
+        scenario: Any,  # a cosim.scenario.Scenario: a layer above this module
+        sides: Mapping[str, Side],
+        mass: float | None = None,
+        structure_energy: EnergyMeter | None = None,
+    ) -> None:
         guard = scenario.coupling.guard
         coupled = "structure" in sides
         self.scenario, self.mass = scenario, mass
@@ -83,7 +93,7 @@ class DivergenceGuard:
         if self._balance is not None and not self._balance.available:
             self._balance = None
 
-    def step_test(self):
+    def step_test(self) -> Callable[[CoupledSystem], bool]:
         """The per-step test as one function of the coupled system, ``passes(system) -> bool``: the
         displacement within its bound, the interface energy within its allowance, and (when bounded)
         the wall pressure and the force within theirs. A NaN anywhere fails a comparison (the works
@@ -92,7 +102,7 @@ class DivergenceGuard:
         e_base, e_fraction, p_max, f_max = self.e_base, self.e_fraction, self.p_max, self.f_max
         if self.check_pressure_and_force:
 
-            def passes(system) -> bool:
+            def passes(system: CoupledSystem) -> bool:
                 return (
                     abs(system.q - q_rest) <= q_max
                     and abs(system.work_structure - system.work_fluid) <= e_base + e_fraction * system.gross_work
@@ -101,7 +111,7 @@ class DivergenceGuard:
                 )
         else:
 
-            def passes(system) -> bool:
+            def passes(system: CoupledSystem) -> bool:
                 return (
                     abs(system.q - q_rest) <= q_max
                     and abs(system.work_structure - system.work_fluid) <= e_base + e_fraction * system.gross_work
@@ -109,14 +119,14 @@ class DivergenceGuard:
 
         return passes
 
-    def start(self, system):
+    def start(self, system: CoupledSystem) -> None:
         """The balance's reference state: the interface and the FMUs' outputs at the start."""
         if self._balance is not None:
             self._balance.start(system)
 
     # -- the tests --------------------------------------------------------------------------
 
-    def check_block(self, system, n: int):
+    def check_block(self, system: CoupledSystem, n: int) -> None:
         """The energy-balance test at step ``n`` (called every :data:`BALANCE_EVERY` steps)."""
         if self._balance is None:
             return
@@ -125,7 +135,7 @@ class DivergenceGuard:
         if not abs(error) <= allowed:
             self._raise_balance(system, n, error, allowed)
 
-    def diverged(self, system, n: int):
+    def diverged(self, system: CoupledSystem, n: int) -> NoReturn:
         """A per-step test failed at step ``n``: raise the :class:`DivergenceError` that says which."""
         t = system.time(n)
         cause = self._cause()
@@ -220,7 +230,12 @@ class DivergenceGuard:
 class _BalanceProbe:
     """The closed system's energy from the FMU outputs the master already reads every step."""
 
-    def __init__(self, interface, sides: dict, structure_energy):
+    def __init__(
+        self,
+        interface: Any,  # a cosim.scenario.Interface: a layer above this module
+        sides: Mapping[str, Side],
+        structure_energy: EnergyMeter | None,
+    ) -> None:
         fluid = sides.get("fluid")
         self.available = False
         if fluid is None or structure_energy is None:
@@ -240,13 +255,13 @@ class _BalanceProbe:
         structure = sum(self._structure_energy())
         return gas, wall, structure, system.q, system.q_fluid, system.work_fluid, system.work_structure
 
-    def start(self, system):
+    def start(self, system: CoupledSystem) -> None:
         self._start = self._state(system)
 
-    def terms(self, system) -> dict:
+    def terms(self, system: CoupledSystem) -> dict[str, float]:
         """Each term of :data:`cosim.energy_balance.CONTRIBUTORS` now [J] (their sum is the error)."""
         changes = (now - then for now, then in zip(self._state(system), self._start))
         return energy_balance.contributions(*changes, self.ambient)
 
-    def error(self, system) -> float:
+    def error(self, system: CoupledSystem) -> float:
         return sum(self.terms(system).values())

@@ -22,6 +22,7 @@ Example
 """
 
 import difflib
+from typing import Any
 
 from .base import Acceleration, check_options
 from .criterion import ConvergenceCheck, ConvergenceCriterion, FixedPointResult, Tolerance, solve_step
@@ -34,7 +35,7 @@ from .scaling import SCALINGS, Scaling
 ACCELERATIONS = {cls.name: cls for cls in (PlainFixedPoint, ConstantRelaxation, Aitken, IQNILS)}
 
 
-def create(name: str, layout: InterfaceLayout | None = None, **options) -> Acceleration:
+def create(name: str, layout: InterfaceLayout | None = None, **options: Any) -> Acceleration:
     """``ACCELERATIONS[name](layout, **options)`` with an error naming the allowed names."""
     if name not in ACCELERATIONS:
         near = difflib.get_close_matches(str(name), list(ACCELERATIONS), n=1)

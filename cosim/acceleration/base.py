@@ -29,9 +29,10 @@ language as the coupling strategies' options, so the scenario schema lists and v
 from __future__ import annotations
 
 import difflib
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..spec import ABSENT, Problems, Scalar
 from .layout import AccelerationInputError, InterfaceLayout
@@ -79,7 +80,7 @@ class Acceleration:
     summary: ClassVar[str] = ""
     options: ClassVar[dict] = {}
 
-    def __init__(self, layout: InterfaceLayout | None = None, **options):
+    def __init__(self, layout: InterfaceLayout | None = None, **options: Any) -> None:
         if layout is not None and not isinstance(layout, InterfaceLayout):
             raise AccelerationInputError(f"{self.name}: layout = {layout!r}; allowed: an InterfaceLayout or None")
         resolved = check_options(f"acceleration {self.name!r}", self.options, options)
@@ -107,7 +108,7 @@ class Acceleration:
     def _begin_step(self) -> None:
         pass
 
-    def _end_step(self, converged: bool, x, x_tilde) -> None:
+    def _end_step(self, converged: bool, x: np.ndarray | None, x_tilde: np.ndarray | None) -> None:
         pass
 
     # --- protocol -------------------------------------------------------------------------
@@ -124,7 +125,7 @@ class Acceleration:
             self._scaling.begin_step()
         self._begin_step()
 
-    def update(self, x, x_tilde) -> np.ndarray:
+    def update(self, x: ArrayLike, x_tilde: ArrayLike) -> np.ndarray:
         """Next input of the fixed-point operator from the input ``x`` and its output ``x~ = H(x)``."""
         if not self._in_step:
             raise RuntimeError(f"acceleration {self.name!r}: update() called outside a step; call begin_step() first")
@@ -138,7 +139,7 @@ class Acceleration:
         self.updates_in_step += 1
         return x_next
 
-    def end_step(self, converged: bool, x=None, x_tilde=None) -> None:
+    def end_step(self, converged: bool, x: ArrayLike | None = None, x_tilde: ArrayLike | None = None) -> None:
         """Close the step. ``converged=False`` means the step was accepted without converging.
 
         ``x, x_tilde``: the last evaluated pair (the one that met the criterion), optional; an
@@ -177,6 +178,6 @@ class Acceleration:
         if "scaling" in self.options:
             self._scaling = SCALINGS[self.scaling](layout)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         opts = ", ".join(f"{k}={v!r}" for k, v in self.settings().items())
         return f"{type(self).__name__}({opts})"

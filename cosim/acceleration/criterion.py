@@ -13,10 +13,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Callable, Iterator, Mapping
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .layout import AccelerationInputError, InterfaceLayout
+
+if TYPE_CHECKING:
+    from .base import Acceleration
 
 
 @dataclass(frozen=True)
@@ -26,7 +31,7 @@ class Tolerance:
     atol: float = 0.0
     rtol: float = 1e-6
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for key in ("atol", "rtol"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
@@ -45,7 +50,7 @@ class ConvergenceCheck:
     residual_norms: dict
     limits: dict
 
-    def __iter__(self):  # ``converged, norms = criterion.check(x, x_tilde)``
+    def __iter__(self) -> Iterator[object]:  # ``converged, norms = criterion.check(x, x_tilde)``
         return iter((self.converged, self.residual_norms))
 
 
@@ -61,7 +66,12 @@ class ConvergenceCriterion:
     default : Tolerance
     """
 
-    def __init__(self, layout: InterfaceLayout, tolerances=None, default: Tolerance = Tolerance()):
+    def __init__(
+        self,
+        layout: InterfaceLayout,
+        tolerances: Tolerance | Mapping[str, Tolerance] | None = None,
+        default: Tolerance = Tolerance(),
+    ) -> None:
         if not isinstance(layout, InterfaceLayout):
             raise AccelerationInputError(f"ConvergenceCriterion layout = {layout!r}; allowed: an InterfaceLayout")
         self.layout = layout
@@ -89,7 +99,7 @@ class ConvergenceCriterion:
         self._atol = np.array([self.tolerances[n].atol for n in layout.names])
         self._rtol = np.array([self.tolerances[n].rtol for n in layout.names])
 
-    def check(self, x, x_tilde) -> ConvergenceCheck:
+    def check(self, x: ArrayLike, x_tilde: ArrayLike) -> ConvergenceCheck:
         """Compare ``||x~_q - x_q||`` with ``atol_q + rtol_q ||x~_q||`` for every quantity."""
         x = self.layout.check_vector(x, "x")
         x_tilde = self.layout.check_vector(x_tilde, "x_tilde")
@@ -117,7 +127,13 @@ class FixedPointResult:
         return self.evaluations - 1 if self.converged else self.evaluations
 
 
-def solve_step(operator, x0, acceleration, criterion: ConvergenceCriterion, max_evaluations: int) -> FixedPointResult:
+def solve_step(
+    operator: Callable[[np.ndarray], ArrayLike],
+    x0: ArrayLike,
+    acceleration: Acceleration,
+    criterion: ConvergenceCriterion,
+    max_evaluations: int,
+) -> FixedPointResult:
     """Iterate ``x = operator(x)`` for one coupling step with ``acceleration`` and ``criterion``.
 
     Follows the protocol the implicit strategy uses (``begin_step``, ``update`` per non-converged

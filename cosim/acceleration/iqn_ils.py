@@ -31,15 +31,17 @@ pair that met the convergence criterion (preCICE does; Kratos does not).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from scipy.linalg import solve_triangular
 
 from ..spec import Scalar
 from .base import SCALING, Acceleration
+from .layout import InterfaceLayout
 
 
-def filtered_qr(columns: np.ndarray, tolerance: float):
+def filtered_qr(columns: np.ndarray, tolerance: float) -> tuple[list[int], np.ndarray, np.ndarray]:
     """QR factors of the columns kept by the relative filter, visiting the columns left to right.
 
     A column is dropped when it is zero or when the norm of its part orthogonal to the kept
@@ -117,14 +119,14 @@ class IQNILS(Acceleration):
         "scaling": SCALING,
     }
 
-    def __init__(self, layout=None, **options):
+    def __init__(self, layout: InterfaceLayout | None = None, **options: Any) -> None:
         super().__init__(layout, **options)
         # newest first: (residual difference, output difference, index of the step it came from)
         self._columns: list[tuple[np.ndarray, np.ndarray, int]] = []
         self._last = None  # (r, x~) of the previous update in this step
         self._diagnostics = {"columns": 0, "filtered": 0, "relaxation": math.nan}
 
-    def _begin_step(self):
+    def _begin_step(self) -> None:
         self._last = None
 
     def _update(self, x, x_tilde, r):
@@ -152,14 +154,14 @@ class IQNILS(Acceleration):
         self._diagnostics = {"columns": W.shape[1], "filtered": filtered, "relaxation": math.nan}
         return x_tilde + W @ c
 
-    def _push_difference(self, r, x_tilde):
+    def _push_difference(self, r, x_tilde) -> None:
         if self._last is not None:
             r_last, x_tilde_last = self._last
             self._columns.insert(0, (r - r_last, x_tilde - x_tilde_last, self.steps_completed))
             del self._columns[self.max_columns :]
         self._last = (r, x_tilde)
 
-    def _end_step(self, converged, x, x_tilde):
+    def _end_step(self, converged, x, x_tilde) -> None:
         step = self.steps_completed
         if converged and self.include_final_iterate and x is not None:
             self._push_difference(x_tilde - x, x_tilde)

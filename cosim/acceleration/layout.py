@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import CosimError, DivergenceError
 
@@ -39,7 +40,7 @@ class Quantity:
     size: int = 1
     scale: float = 1.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise AccelerationInputError(f"Quantity name = {self.name!r}; allowed: a non-empty string")
         if isinstance(self.size, bool) or not isinstance(self.size, (int, np.integer)) or self.size < 1:
@@ -58,7 +59,7 @@ class InterfaceLayout:
 
     quantities: tuple
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         items = tuple(q if isinstance(q, Quantity) else Quantity(*q) for q in self.quantities)
         if not items:
             raise AccelerationInputError("InterfaceLayout quantities = (); allowed: at least one Quantity")
@@ -77,11 +78,11 @@ class InterfaceLayout:
         object.__setattr__(self, "_owner", np.repeat(np.arange(len(items)), [q.size for q in items]))
 
     @classmethod
-    def single(cls, size: int, name: str = "x", scale: float = 1.0) -> "InterfaceLayout":
+    def single(cls, size: int, name: str = "x", scale: float = 1.0) -> InterfaceLayout:
         """A layout of one quantity of ``size`` components (a vector with no physical split)."""
         return cls((Quantity(name, int(size), scale),))
 
-    def __deepcopy__(self, memo):
+    def __deepcopy__(self, memo: dict[int, object]) -> InterfaceLayout:
         return self  # immutable: copies of an accelerator share it
 
     @property
@@ -103,7 +104,7 @@ class InterfaceLayout:
         """Per-quantity nominal magnitudes (``Quantity.scale``)."""
         return np.array([q.scale for q in self.quantities], dtype=float)
 
-    def norms(self, vector) -> np.ndarray:
+    def norms(self, vector: ArrayLike) -> np.ndarray:
         """Euclidean norm of each quantity's slice, in layout order (no overflow below 1.8e308)."""
         v = np.asarray(vector, dtype=float)
         out = []
@@ -114,11 +115,11 @@ class InterfaceLayout:
             out.append(largest * float(np.linalg.norm(part / largest)) if 0.0 < largest < math.inf else largest)
         return np.array(out)
 
-    def per_component(self, per_quantity) -> np.ndarray:
+    def per_component(self, per_quantity: ArrayLike) -> np.ndarray:
         """Expand one value per quantity into one value per component of the flat vector."""
         return np.asarray(per_quantity, dtype=float)[self._owner]
 
-    def check_vector(self, vector, argument: str) -> np.ndarray:
+    def check_vector(self, vector: ArrayLike, argument: str) -> np.ndarray:
         """``vector`` as a fresh 1-D float array of the layout's size; errors name ``argument``.
 
         Raises

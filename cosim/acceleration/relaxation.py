@@ -12,9 +12,11 @@ eigenvalue allows; IQN-ILS (:mod:`.iqn_ils`) removes that limit.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from ..spec import Scalar
 from .base import SCALING, Acceleration
+from .layout import InterfaceLayout
 
 
 class PlainFixedPoint(Acceleration):
@@ -107,7 +109,7 @@ class Aitken(Acceleration):
         "scaling": SCALING,
     }
 
-    def __init__(self, layout=None, **options):
+    def __init__(self, layout: InterfaceLayout | None = None, **options: Any) -> None:
         super().__init__(layout, **options)
         self._omega_carried = self.initial_relaxation  # last factor of the previous step
         self._omega_recurrence = self.initial_relaxation
@@ -120,7 +122,7 @@ class Aitken(Acceleration):
             return [f"relaxation_min = {lo!r} must be < relaxation_max = {hi!r}"]
         return []
 
-    def _begin_step(self):
+    def _begin_step(self) -> None:
         self._r_previous = None
 
     def _update(self, x, x_tilde, r):
@@ -155,7 +157,7 @@ class Aitken(Acceleration):
             self._omega_recurrence = carried
         return omega
 
-    def _end_step(self, converged, x, x_tilde):
+    def _end_step(self, converged, x, x_tilde) -> None:
         self._omega_carried = self._omega_recurrence
         self._r_previous = None
 

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .layout import InterfaceLayout
+
 #: below this a measured norm is treated as "no information" (it would overflow the weights)
 _TINY = 1e-150
 
@@ -33,7 +35,7 @@ class Scaling:
     name = ""
     summary = ""
 
-    def __init__(self, layout):
+    def __init__(self, layout: InterfaceLayout) -> None:
         self.layout = layout
         self.scales = self._initial_scales()
         self._weights = layout.per_component(1.0 / self.scales)
@@ -95,7 +97,7 @@ class ValueScaling(Scaling):
     name = "value"
     summary = "s_q = largest ||x~_q|| met at the first update of a step so far (cf. preCICE 'value'); unit-invariant"
 
-    def __init__(self, layout):
+    def __init__(self, layout: InterfaceLayout) -> None:
         super().__init__(layout)
         self._largest = np.zeros(len(layout.quantities))
 

@@ -10,8 +10,9 @@ master does not change.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
+from ..coupled import CoupledSystem
 from ..spec import Scalar
 
 
@@ -65,7 +66,7 @@ class Strategy:
     summary: ClassVar[str] = ""
     options: ClassVar[dict] = {}
 
-    def __init__(self, **options):
+    def __init__(self, **options: Any) -> None:
         unknown = set(options) - set(self.options)
         if unknown:
             raise TypeError(f"{self.name}: unknown option(s) {sorted(unknown)}; allowed: {sorted(self.options)}")
@@ -76,14 +77,14 @@ class Strategy:
         """Requirements on the FMU of ``side`` (``"fluid"`` or ``"structure"``)."""
         return Requirements()
 
-    def start(self, system) -> None:
+    def start(self, system: CoupledSystem) -> None:
         """Called once after initialisation, before the first step."""
 
-    def step(self, system, n: int) -> dict:
+    def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         """Advance both sides from tick ``n`` to ``n + 1``; return per-step extras to record."""
         raise NotImplementedError
 
-    def interface_defect(self, system) -> InterfaceDefect | None:
+    def interface_defect(self, system: CoupledSystem) -> InterfaceDefect | None:
         """The step's defect, called after :meth:`step` and before the master commits it; None
         for a strategy that couples nothing. This one is an explicit scheme's: the wall velocity the
         fluid was given (the predictor's) against the structure's corrected one, and the force the

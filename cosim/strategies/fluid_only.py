@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from .base import Strategy
+from typing import Any
+
+from ..coupled import CoupledSystem
+from .base import InterfaceDefect, Strategy
 
 
 class FluidOnly(Strategy):
@@ -12,10 +15,10 @@ class FluidOnly(Strategy):
     summary = "rigid walls: only the fluid FMU runs"
     options = {}
 
-    def step(self, system, n):
+    def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         system.advance_fluid(system.time(n), system.step(n), 0.0, 0.0)
         return None
 
-    def interface_defect(self, system):
+    def interface_defect(self, system: CoupledSystem) -> InterfaceDefect | None:
         """None: rigid walls, nothing is coupled."""
         return None

@@ -44,8 +44,10 @@ the run summary. Every evaluation's residuals are logged (``/strategy/history/``
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from ..acceleration import ConvergenceCriterion, InterfaceLayout, Quantity, Tolerance, create
+from ..coupled import CoupledSystem
 from ..errors import CosimError
 from .base import PREDICTOR, InterfaceDefect, Requirements, Strategy
 from .implicit_options import DEFAULT_ACCELERATION, OPTIONS, QUANTITIES, resolved_tolerances
@@ -78,10 +80,10 @@ class Implicit(Strategy):
         "relaxation",
     )
 
-    def requirements(self, side):
+    def requirements(self, side: str) -> Requirements:
         return Requirements(state_saving=True)
 
-    def start(self, system):
+    def start(self, system: CoupledSystem) -> None:
         self._predict = PREDICTORS[self.predictor]
         options = dict(self.acceleration or {})
         method = options.pop("name", DEFAULT_ACCELERATION)
@@ -95,7 +97,7 @@ class Implicit(Strategy):
         self._flagged = 0
         self._flagged_times = []
 
-    def step(self, system, n):
+    def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         t0, h, H = system.time(n), system.step(n), system.H
         accelerator, check = self._accelerator, self._criterion.check
         log = self.iteration_log
@@ -135,7 +137,7 @@ class Implicit(Strategy):
             "residual_force": norms["force"],
         }
 
-    def interface_defect(self, system):
+    def interface_defect(self, system: CoupledSystem) -> InterfaceDefect | None:
         """The last correction: the structure's velocity change over the last evaluation (the
         distance left to the fixed point, to first order) and the force residual, given force
         minus the force the fluid made with the wall following the structure."""

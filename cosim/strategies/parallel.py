@@ -9,6 +9,9 @@ accurate in the force than the serial procedure, which the interface energy show
 
 from __future__ import annotations
 
+from typing import Any
+
+from ..coupled import CoupledSystem
 from .base import PREDICTOR, Strategy
 from .predictors import PREDICTORS
 
@@ -20,10 +23,10 @@ class Parallel(Strategy):
     summary = "explicit parallel (Jacobi): both sides from t_n data, force held over the step"
     options = {"predictor": PREDICTOR}
 
-    def start(self, system):
+    def start(self, system: CoupledSystem) -> None:
         self._predict = PREDICTORS[self.predictor]
 
-    def step(self, system, n):
+    def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         t0, h = system.time(n), system.step(n)
         force_n = system.force(system.p)
         q, v = self._predict(system, system.H)

@@ -8,18 +8,22 @@ one order higher for the displacement than for the velocity so both have the sam
 Each is ``predict(system, tau) -> (q, v)`` in structure coordinates.
 """
 
+from __future__ import annotations
 
-def predict_none(system, tau):
+from ..coupled import CoupledSystem
+
+
+def predict_none(system: CoupledSystem, tau: float) -> tuple[float, float]:
     """Hold: q(t_n + tau) = q_n, v = v_n (the conventional serial staggered procedure, CSS)."""
     return system.q, system.v
 
 
-def predict_first_order(system, tau):
+def predict_first_order(system: CoupledSystem, tau: float) -> tuple[float, float]:
     """q = q_n + tau v_n, v = v_n + tau a_n: local error O(tau^2)."""
     return system.q + tau * system.v, system.v + tau * system.a
 
 
-def predict_second_order(system, tau):
+def predict_second_order(system: CoupledSystem, tau: float) -> tuple[float, float]:
     """q = q_n + tau v_n + tau^2 a_n / 2, v = v_n + tau a_n + tau^2 j_n / 2, j_n = (a_n - a_{n-1}) / H_{n-1}."""
     a = system.a
     jerk = (a - system.a_prev) / system.H_prev

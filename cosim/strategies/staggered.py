@@ -20,6 +20,9 @@ interpolated over the step, not held. With one sub-step each it is CSS.
 
 from __future__ import annotations
 
+from typing import Any
+
+from ..coupled import CoupledSystem
 from ..spec import Scalar
 from .base import PREDICTOR, InterfaceDefect, Strategy
 from .predictors import PREDICTORS
@@ -32,10 +35,10 @@ class SerialStaggered(Strategy):
     summary = "explicit serial staggered (Gauss-Seidel, CSS of Piperno & Farhat) with a structural predictor"
     options = {"predictor": PREDICTOR}
 
-    def start(self, system):
+    def start(self, system: CoupledSystem) -> None:
         self._predict = PREDICTORS[self.predictor]
 
-    def step(self, system, n):
+    def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         H = system.H
         q, v = self._predict(system, H)
         t0, h = system.time(n), system.step(n)
@@ -54,11 +57,11 @@ class SubCycled(Strategy):
         "structure_substeps": Scalar(int, 1, "structure steps per coupling step", low=1),
     }
 
-    def start(self, system):
+    def start(self, system: CoupledSystem) -> None:
         self._predict = PREDICTORS[self.predictor]
         self._chord_bias = chord_bias(self.fluid_substeps, self.structure_substeps)
 
-    def step(self, system, n):
+    def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         t_n, H = system.time(n), system.H
         samples_t, samples_p = [0.0], [system.p]
         grid = system.grid
@@ -73,7 +76,7 @@ class SubCycled(Strategy):
             system.advance_structure(t0, h, system.force(p))
         return None
 
-    def interface_defect(self, system):
+    def interface_defect(self, system: CoupledSystem) -> InterfaceDefect | None:
         """The explicit defect; the structure's force ramps between its sub-steps' ends,
         interpolated between the fluid's sub-step samples (:func:`chord_bias`)."""
         defect = super().interface_defect(system)
