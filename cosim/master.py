@@ -21,11 +21,14 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import Any
 
 from tqdm import tqdm
 
@@ -36,13 +39,18 @@ from .fmi.logs import FMULogFile
 from .guard import BALANCE_EVERY, DivergenceGuard
 from .plan import RunPlan, build_plan, initial_wall_problem, results_size
 from .results import ENERGY, ENERGY_DERIVED, INTERFACE, STRUCTURE_ENERGY, ResultsIOError, ResultsTarget, ResultsWriter
+from .scenario import Scenario
 from .snapshots import merge_snapshots
 from .strategies import Requirements
 
 log = logging.getLogger(__name__)
 
 
-def default_results_path(scenario) -> Path:
+#: called after every committed coupling step with the steps done and the coupled system
+StepCallback = Callable[[int, CoupledSystem], None]
+
+
+def default_results_path(scenario: Scenario) -> Path:
     """``output.file``, else ``results/<scenario file stem>.h5`` (the scenario's name without a file)."""
     if scenario.output.file is not None:
         return Path(scenario.output.file)
@@ -51,7 +59,13 @@ def default_results_path(scenario) -> Path:
 
 
 def run(
-    scenario, output=None, overwrite=False, progress=True, fluid_fmu=None, extra_parameters=None, on_step=None
+    scenario: Scenario,
+    output: str | os.PathLike[str] | None = None,
+    overwrite: bool = False,
+    progress: bool = True,
+    fluid_fmu: str | os.PathLike[str] | None = None,
+    extra_parameters: Mapping[str, Mapping[str, Any]] | None = None,
+    on_step: StepCallback | None = None,
 ) -> run_report.RunSummary:
     """Run a resolved scenario; return its summary. Raises :class:`CosimError` on failure (the
     results file is then left flagged incomplete) and re-raises ``KeyboardInterrupt``.
@@ -92,7 +106,14 @@ def run(
 
 
 class _Runner:
-    def __init__(self, plan: RunPlan, writer: ResultsWriter, progress, on_step, stop=None):
+    def __init__(
+        self,
+        plan: RunPlan,
+        writer: ResultsWriter,
+        progress: bool,
+        on_step: StepCallback | None,
+        stop: interrupts.Deferral | None = None,
+    ) -> None:
         self.plan, self.writer, self.progress, self.on_step = plan, writer, progress, on_step
         self.stop = stop or interrupts.Deferral()  #: polled between FMI calls and steps
         self.instances = {}
@@ -104,7 +125,7 @@ class _Runner:
         self.coupling_error = None  # the run's coupling_error.RunEstimate, once the loop starts
         self.adaptive = None  # the run's step_control.AdaptiveRun with coupling.step_control
 
-    def run(self):
+    def run(self) -> None:
         plan, writer = self.plan, self.writer
         t_wall = time.perf_counter()
         complete, reason, system = False, "running", None

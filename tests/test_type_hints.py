@@ -21,7 +21,6 @@ PACKAGES = ("cosim", "fmus")
 #: is annotated (:func:`test_every_allowed_entry_exists_and_still_needs_it` fails on one that no longer needs it).
 ALLOWED_UNANNOTATED = (
     "cosim/coupling_error.py",
-    "cosim/master.py",
     "cosim/step_control.py",
     "cosim/study/",
 )
