@@ -39,7 +39,8 @@ import numpy as np
 from numba import njit
 
 from ..arrays import FloatArray, Int32Array, IntArray
-from ..kernels import kernel_w_dw
+from ..kernel_functions import exp_negative
+from ..kernels import GAUSSIAN_ID, WIDE_GAUSSIAN_ID, kernel_w_dw
 from ..neighbours import pair_smoothing_length
 from .search import CELL_FACTOR, PERIOD_TOO_SHORT, _wrap, candidate_pairs
 
@@ -48,6 +49,8 @@ INDEX = np.int32
 #: candidates within this many support radii.  Measured on Noh's implosion at 100 x 100
 #: (docs/measurements/planar.md, "Performance"): the search then runs every few steps.
 DEFAULT_SKIN = 1.2
+#: the 2D Gaussian's normalisation for h = 1, 1 / pi
+GAUSSIAN_NORM_2D = 1.0 / math.pi
 
 
 @njit(cache=True)
@@ -63,18 +66,21 @@ def candidates_hold(
     support: float,
     period: FloatArray,
 ) -> bool:
-    """Whether no pair outside the candidates can be within support (module docstring)."""
+    """Whether no pair outside the candidates can be within support: the bound with the
+    largest growth of h, or the one with each particle's own (module docstring)."""
     growth = 0.0
     for k in range(n):
         growth = max(growth, h[k] / h0[k])
-    if growth >= skin:
-        return False
     margin = 0.5 * (skin - growth) * support
+    global_holds = growth < skin
+    own_holds = True
     for k in range(n):
         dx = _wrap(x[k] - x0[k], period[0])
         dy = _wrap(y[k] - y0[k], period[1])
-        limit = margin * h0[k]
-        if dx * dx + dy * dy > limit * limit:
+        d = math.sqrt(dx * dx + dy * dy)
+        global_holds = global_holds and d <= margin * h0[k]
+        own_holds = own_holds and 2.0 * (d + support * max(h[k] - h0[k], 0.0)) <= (skin - 1.0) * support * h0[k]
+        if not (global_holds or own_holds):
             return False
     return True
 
@@ -144,7 +150,11 @@ def filter_pairs(
 ) -> int:
     """The interacting pairs among the candidates (``cand_i/j``, then ``more_i/j``): those
     within support, with their kernel values.  Returns their number, or ``-(needed)`` when the
-    pair arrays are too short."""
+    pair arrays are too short.
+
+    Two loops: the selection (branches) keeps h_ij and r^2 of each pair in its ``w`` and ``f``
+    slots, then :func:`pair_kernel_values` turns them into W and (dW/dr)/r without a branch
+    (a loop the compiler vectorises)."""
     count = 0
     capacity = pair_i.shape[0]
     for part in range(2):
@@ -160,17 +170,39 @@ def filter_pairs(
             if r2 >= radius * radius:
                 continue
             if count < capacity:
-                r = math.sqrt(r2)
-                inv_h = 1.0 / hij
-                w, dw = kernel_w_dw(kernel_id, r * inv_h, 1.0, 2)
                 pair_i[count] = i
                 pair_j[count] = j
                 pair_dx[count] = dx
                 pair_dy[count] = dy
-                pair_w[count] = w * inv_h * inv_h
-                pair_f[count] = dw * inv_h * inv_h * inv_h / r if r > 0.0 else 0.0
+                pair_w[count] = hij
+                pair_f[count] = r2
             count += 1
-    return count if count <= capacity else -count
+    if count > capacity:
+        return -count
+    pair_kernel_values(kernel_id, pair_w[:count], pair_f[:count])
+    return count
+
+
+@njit(cache=True, error_model="numpy")
+def pair_kernel_values(kernel_id: int, w: FloatArray, f: FloatArray) -> None:
+    """In place, from h_ij in ``w`` and r^2 in ``f``: W_ij into ``w`` and (dW/dr)/r into ``f``
+    (2D).  The Gaussian's (dW/dr)/r is -2 W / h^2 (no square root) and its exponential is
+    :func:`fluid.kernel_functions.exp_negative` (within 5e-16 of libm's; a loop of it
+    vectorises); the other kernels by :func:`fluid.kernels.kernel_w_dw`, zero gradient for
+    coincident particles."""
+    if kernel_id == GAUSSIAN_ID or kernel_id == WIDE_GAUSSIAN_ID:
+        for k in range(w.size):
+            inv_h2 = 1.0 / (w[k] * w[k])
+            value = GAUSSIAN_NORM_2D * inv_h2 * exp_negative(f[k] * inv_h2)
+            w[k] = value
+            f[k] = -2.0 * value * inv_h2
+        return
+    for k in range(w.size):
+        inv_h = 1.0 / w[k]
+        r = math.sqrt(f[k])
+        value, slope = kernel_w_dw(kernel_id, r * inv_h, 1.0, 2)
+        w[k] = value * inv_h * inv_h
+        f[k] = slope * inv_h * inv_h * inv_h / r if r > 0.0 else 0.0
 
 
 class PlanarPairList:

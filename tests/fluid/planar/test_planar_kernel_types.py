@@ -21,7 +21,7 @@ EVERY_EFFECT = {
     "body_force": {"gx": 0.5, "gy": -1.0},
 }
 #: the kernels called only from other kernels
-INNER = {"add_wall_load", "_mirror", "_wrap", "_into_period", "_axis_cells", "_cell_index"}
+INNER = {"add_wall_load", "_mirror", "_wrap", "_into_period", "_axis_cells", "_cell_index", "pair_kernel_values"}
 
 
 def annotation(numba_type) -> str:
