@@ -120,6 +120,7 @@ def pair_rates(
     conduct: bool,
     alpha: float,
     alpha_pressure: float,
+    conduction_rate: FloatArray,
     ghost_wall: IntArray,
     ghost_wall2: IntArray,
     walls: FloatArray,
@@ -139,71 +140,89 @@ def pair_rates(
     :func:`fluid.effect_kernels.artificial_conduction`: de_i/dt += sum_j m_j (v_sig,ij /
     rhobar_ij) (e_i - e_j) dW/dr with v_sig,ij = alpha max(0, -v_ij . x_ij / r) +
     alpha_pressure sqrt(|p_i - p_j| / rhobar_ij) (its ghost pairs cancel over a wall: an
-    adiabatic wall), and the signal speed at least c + v_sig.  Sets (not adds) the rates and
-    the wall loads.
+    adiabatic wall).  Its stability limit: ``conduction_rate[i]`` = lambda_i = sum_j m_j
+    v_sig,ij |dW/dr| / rhobar_ij, the weight of e_i in its own rate, so that (Gershgorin) the
+    conduction's linear operator has its eigenvalues in [-2 max lambda, 0] and a step
+    dt <= 1 / max lambda is within the real stability interval [-2, 0] of forward Euler and of
+    the SSP Runge–Kutta methods.  Sets (not adds) the rates and the wall loads.
     """
     for i in range(n_real):
         ax[i] = 0.0
         ay[i] = 0.0
         dedt[i] = 0.0
+    if conduct:
+        for i in range(n_real):
+            conduction_rate[i] = 0.0
     wall_force[:, :] = 0.0
     wall_power[:] = 0.0
     sound_factor = 1.0 + 0.6 * a
     other_share = 1.0 - own_share
-    for k in range(n_pairs):
-        i = pair_i[k]
+    # a run of pairs with the same i (the pair list's order) sums i's rates in registers and
+    # adds them at the run's end: no store and reload of ax[i] ... per pair
+    i = -1
+    vxi = vyi = pi = ci = rhoi = hi = mi = ei = pri = 0.0
+    sum_ax = sum_ay = sum_de = sum_rate = top = 0.0
+    for k in range(n_pairs + 1):
+        if k == n_pairs or pair_i[k] != i:
+            if i >= 0:
+                ax[i] += sum_ax
+                ay[i] += sum_ay
+                dedt[i] += sum_de
+                if conduct:
+                    conduction_rate[i] += sum_rate
+                signal[i] = max(signal[i], top)
+            if k == n_pairs:
+                break
+            i = pair_i[k]
+            vxi, vyi, pi, ci, rhoi, hi, mi, ei, pri = vx[i], vy[i], p_over_rho2[i], c[i], rho[i], h[i], m[i], e[i], p[i]
+            sum_ax = sum_ay = sum_de = sum_rate = top = 0.0
         j = pair_j[k]
         dx = pair_dx[k]
         dy = pair_dy[k]
-        vxij = vx[i] - vx[j]
-        vyij = vy[i] - vy[j]
-        vr = vxij * dx + vyij * dy
-        pi = p_over_rho2[i]
+        vr = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy
         pj = p_over_rho2[j]
+        mj = m[j]
         stress = pi + pj
         share_i = own_share * pi + other_share * pj
         if viscous and vr < 0.0:  # approaching: eqs. (17)-(18)
-            hij = pair_smoothing_length(pair_h_id, h[i], h[j])
+            hij = pair_smoothing_length(pair_h_id, hi, h[j])
             eta = phi_factor * hij
             phi = hij * vr / (dx * dx + dy * dy + eta * eta)
-            theta = (-a * 0.5 * (c[i] + c[j]) * phi + b * phi * phi) / (0.5 * (rho[i] + rho[j]))
+            theta = (-a * 0.5 * (ci + c[j]) * phi + b * phi * phi) / (0.5 * (rhoi + rho[j]))
             stress += theta
             share_i += 0.5 * theta
-            sig = c[i] * sound_factor - 0.6 * b * phi
-            if sig > signal[i]:
-                signal[i] = sig
+            top = max(top, ci * sound_factor - 0.6 * b * phi)
             if j < n_real:
-                sig = c[j] * sound_factor - 0.6 * b * phi
-                if sig > signal[j]:
-                    signal[j] = sig
+                signal[j] = max(signal[j], c[j] * sound_factor - 0.6 * b * phi)
         f = pair_f[k]
-        if conduct and e[i] != e[j]:
-            rhobar = 0.5 * (rho[i] + rho[j])
+        if conduct:
+            rhobar = 0.5 * (rhoi + rho[j])
             r = math.sqrt(dx * dx + dy * dy)
             vsig = alpha * -vr / r if vr < 0.0 else 0.0
             if alpha_pressure > 0.0:
-                vsig += alpha_pressure * math.sqrt(abs(p[i] - p[j]) / rhobar)
+                vsig += alpha_pressure * math.sqrt(abs(pri - p[j]) / rhobar)
             if vsig > 0.0:
-                flux = vsig * (e[i] - e[j]) / rhobar * f * r
-                dedt[i] += m[j] * flux
-                signal[i] = max(signal[i], c[i] + vsig)
+                weight = vsig / rhobar * f * r  # <= 0: dW/dr of a kernel falling with r
+                flux = weight * (ei - e[j])
+                sum_de += mj * flux
+                sum_rate -= mj * weight
                 if j < n_real:
-                    dedt[j] -= m[i] * flux
-                    signal[j] = max(signal[j], c[j] + vsig)
+                    dedt[j] -= mi * flux
+                    conduction_rate[j] -= mi * weight
         push = stress * f
-        coefficient_i = m[j] * share_i * f
-        ax[i] -= m[j] * push * dx
-        ay[i] -= m[j] * push * dy
-        dedt[i] += coefficient_i * vr
+        coefficient_i = mj * share_i * f
+        sum_ax -= mj * push * dx
+        sum_ay -= mj * push * dy
+        sum_de += coefficient_i * vr
         if j < n_real:
-            coefficient_j = m[i] * (stress - share_i) * f
-            ax[j] += m[i] * push * dx
-            ay[j] += m[i] * push * dy
+            coefficient_j = mi * (stress - share_i) * f
+            ax[j] += mi * push * dx
+            ay[j] += mi * push * dy
             dedt[j] += coefficient_j * vr
         else:
-            fx = -m[i] * m[j] * push * dx
-            fy = -m[i] * m[j] * push * dy
-            power = fx * vx[i] + fy * vy[i] + m[i] * coefficient_i * vr
+            fx = -mi * mj * push * dx
+            fy = -mi * mj * push * dy
+            power = fx * vxi + fy * vyi + mi * coefficient_i * vr
             add_wall_load(j - n_real, fx, fy, power, ghost_wall, ghost_wall2, walls, wall_force, wall_power)
 
 

@@ -22,9 +22,14 @@ SEDOV_TIME = 0.1
 COLD = 1e-9
 #: the scheme for Noh's implosion (measured at 100 x 100, docs/measurements/planar.md): artificial
 #: heat conduction against the wall heating at the origin, which with the defaults leaves the
-#: centre at 8.9 instead of 16 and puts the shock 9 % ahead (alpha = 3: 11.6 and 3.5 %)
+#: centre at 8.9 instead of 16 and puts the shock 9 % ahead (alpha = 3: 11.6 and 3.3 %; alpha = 5:
+#: 12.6 and 2.6 % for 6 % more steps, its stability limit seldom the smallest); SSP-RK3 at
+#: Courant 1, as the 1D solver's default: 121 steps instead of SSP-RK2's 373 at Courant 0.3, whose
+#: shock runs 4.4 % ahead
 NOH_SCHEME = {
-    "effects": {"artificial_viscosity": {}, "variable_smoothing_length": {}, "heat_conduction": {"alpha": 3.0}}
+    "integrator": "ssp_rk3",
+    "courant": 1.0,
+    "effects": {"artificial_viscosity": {}, "variable_smoothing_length": {}, "heat_conduction": {"alpha": 5.0}},
 }
 #: the scheme for Sedov's blast (measured at 104 x 104): into a cold square lattice the defaults
 #: shoot rows of particles ahead of the shock along the lattice axes and diagonals (112

@@ -6,7 +6,8 @@ in 2D, the ghost effects (mirror particles across the walls), the pair list with
 the pressure terms of (21) with Monaghan's artificial viscosity (17)–(19) in one pass, then the
 other rate effects.  Time: the SSP Runge–Kutta integrators of :mod:`fluid.integrators`, with
 the step of the CFL condition (26), the energy-step criterion and the approach of a moving wall
-(as in :class:`fluid.SPHSolver`).  Periodic directions wrap the particles after every step.
+(as in :class:`fluid.SPHSolver`), and with heat conduction its stability limit
+(:func:`fluid.planar.kernels.pair_rates`).  Periodic directions wrap the particles after every step.
 """
 
 from __future__ import annotations
@@ -106,6 +107,7 @@ class PlanarSolver:
         }
         fused = [(name, eff) for name, eff in self._phase["rates"] if eff.FUSED]
         self._pressure_pass = pressure_pass_terms(dict(fused))
+        self._conducts = "heat_conduction" in dict(fused)
         self._fused_names = ("pressure",) + tuple(name for name, _ in fused)
         self._separate_rates = [item for item in self._phase["rates"] if item not in fused]
         self.t = 0.0
@@ -214,6 +216,7 @@ class PlanarSolver:
             p.count,
             ws.pair_h_id,
             *self._pressure_pass,
+            ws.conduction_rate,
             ws.ghost_wall,
             ws.ghost_wall2,
             ws.walls,
@@ -333,6 +336,10 @@ class PlanarSolver:
             ws.h, ws.signal, ws.signal, False, ws.e, ws.dedt, ws.n_real, config.courant, 1.0, config.energy_step_factor
         )
         limit = "energy-step criterion" if which == ENERGY_LIMIT else "CFL condition (26)"
+        if self._conducts:
+            i = int(np.argmax(ws.conduction_rate[: ws.n_real]))
+            if ws.conduction_rate[i] * dt > 1.0:
+                dt, limiting, limit = 1.0 / ws.conduction_rate[i], i, "heat conduction's stability"
         for w, speed in closing.items():
             i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls, w)
             if gap <= 0.0:

@@ -11,7 +11,24 @@ from ..core_kernels import largest
 from .pair_list import PlanarPairList
 
 #: per-particle arrays (real particles first, then ghosts)
-PARTICLE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "m", "p", "c", "signal", "ax", "ay", "dedt", "p_over_rho2")
+PARTICLE_ARRAYS = (
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "e",
+    "rho",
+    "h",
+    "m",
+    "p",
+    "c",
+    "signal",
+    "ax",
+    "ay",
+    "dedt",
+    "p_over_rho2",
+    "conduction_rate",
+)
 #: the arrays that make up a particle's state (copied when the ghost capacity grows)
 _STATE = ("x", "y", "vx", "vy", "e", "rho", "h", "m")
 
@@ -24,7 +41,7 @@ class PlanarWorkspace:
     """
 
     # per particle, real then ghosts: position, velocity, internal energy, density, smoothing
-    # length, mass, pressure, sound speed, signal speed, rates and p/rho^2
+    # length, mass, pressure, sound speed, signal speed, rates, p/rho^2 and the conduction's rate
     x: FloatArray
     y: FloatArray
     vx: FloatArray
@@ -40,6 +57,7 @@ class PlanarWorkspace:
     ay: FloatArray
     dedt: FloatArray
     p_over_rho2: FloatArray
+    conduction_rate: FloatArray  # the heat conduction's weight of e_i in its own rate [1/s]
     ghost_src: IntArray  # per ghost: its real source particle
     ghost_wall: IntArray  # per ghost: the wall it is mirrored across
     ghost_wall2: IntArray  # per corner ghost: the second wall, else -1
