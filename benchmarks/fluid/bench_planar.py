@@ -44,7 +44,7 @@ CASES = {
         "exact": NohSolution(),
         "t": NOH_TIME,
         "spacing": 0.02,
-        "sides": (100, 140, 200),
+        "sides": (100, 140, 160, 200),
         "criteria": ("post_shock_error", "shock_radius_error"),
         "report": ("post_shock_error", "wall_heating_error", "shock_radius_error", "l1_rho"),
     },
