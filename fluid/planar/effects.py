@@ -150,7 +150,7 @@ class PlanarBodyForce(PlanarEffect):
         return {"potential_energy": float(-np.dot(ws.m[:n], self.gx * ws.x[:n] + self.gy * ws.y[:n]))}
 
 
-#: the arguments of :func:`fluid.planar.kernels.pair_rates` that switch the fused effects
+#: the arguments of :func:`fluid.planar.pair_kernels.pair_rates` that switch the fused effects
 PressurePassTerms = tuple[bool, float, float, float, bool, float, float]
 
 

@@ -7,7 +7,7 @@ the pressure terms of (21) with Monaghan's artificial viscosity (17)–(19) in o
 other rate effects.  Time: the SSP Runge–Kutta integrators of :mod:`fluid.integrators`, with
 the step of the CFL condition (26), the energy-step criterion and the approach of a moving wall
 (as in :class:`fluid.SPHSolver`), and with heat conduction its stability limit
-(:func:`fluid.planar.kernels.pair_rates`).  Periodic directions wrap the particles after every step.
+(:func:`fluid.planar.pair_kernels.pair_rates`).  Periodic directions wrap the particles after every step.
 """
 
 from __future__ import annotations
@@ -35,7 +35,8 @@ from .effects import PLANAR_EFFECTS, PlanarSetup, pressure_pass_terms
 from .failure import failure_message
 from .geometry import face_lengths, perpendicular_pairs
 from .initial import checked_particles, lattice
-from .kernels import nearest_to_wall, pair_rates, rk_stage, summation_density, wrap_positions
+from .kernels import nearest_to_wall, rk_stage, wrap_positions
+from .pair_kernels import pair_rates, summation_density
 from .search import PERIOD_TOO_SHORT
 from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace

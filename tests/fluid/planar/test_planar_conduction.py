@@ -4,7 +4,7 @@ extremum of e (each new e a convex combination of old ones)."""
 
 import numpy as np
 
-from fluid.planar.kernels import pair_rates
+from fluid.planar.pair_kernels import pair_rates
 from fluid.planar.pair_list import PlanarPairList
 
 SUPPORT = 3.0  # the Gaussian's
