@@ -169,6 +169,10 @@ class PlanarConfig:
         Stop with a :class:`fluid.SimulationError` when a step falls below this fraction of the
         first step (0: never).  The reference is the first step taken, not the initial sound
         speed: a cold gas (Noh's implosion) has no sound speed to take a step from.
+    threads : int
+        numba threads of the pair list's filter, the pair loops and the particle updates
+        (:mod:`fluid.planar.threads`; 1, the default: serial).  The results equal the serial
+        ones to round-off.
     """
 
     blocks: Sequence[GasBlock]
@@ -187,6 +191,7 @@ class PlanarConfig:
     energy_step_factor: float = 0.3
     min_step_fraction: float = 1e-4
     max_substeps: int = 10_000_000
+    threads: int = 1
 
     def __post_init__(self) -> None:
         blocks = tuple(self.blocks)
@@ -207,8 +212,10 @@ class PlanarConfig:
         object.__setattr__(self, "walls", walls)
         for name, (allowed, ok) in _NUMBERS.items():
             object.__setattr__(self, name, _number(name, getattr(self, name), allowed, ok))
-        if isinstance(self.max_substeps, bool) or not isinstance(self.max_substeps, int) or self.max_substeps < 1:
-            raise ConfigError(f"max_substeps = {self.max_substeps!r}: allowed is an integer >= 1")
+        for name in ("max_substeps", "threads"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ConfigError(f"{name} = {value!r}: allowed is an integer >= 1")
         if self.pair_h not in PAIR_SMOOTHING:
             raise ConfigError(f"pair_h = {self.pair_h!r}: allowed are {sorted(PAIR_SMOOTHING)}")
         lookup(KERNELS, "kernel", self.kernel)

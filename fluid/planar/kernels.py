@@ -90,9 +90,31 @@ def rk_stage(
         wall_impulse[w, 0] += weight_dt * wall_force[w, 0]
         wall_impulse[w, 1] += weight_dt * wall_force[w, 1]
         wall_work[w] += weight_dt * wall_power[w]
+    return rk_in(alpha, beta_dt, 0, n, start, x, y, vx, vy, e, ax, ay, dedt, save_start, check)
+
+
+@njit(cache=True)
+def rk_in(
+    alpha: float,
+    beta_dt: float,
+    first: int,
+    last: int,
+    start: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    e: FloatArray,
+    ax: FloatArray,
+    ay: FloatArray,
+    dedt: FloatArray,
+    save_start: bool,
+    check: bool,
+) -> int:
+    """The particle update of :func:`rk_stage` for the particles ``first .. last-1``."""
     keep = 1.0 - alpha
     bad = -1
-    for i in range(n):
+    for i in range(first, last):
         if save_start:
             start[0, i] = x[i]
             start[1, i] = y[i]

@@ -36,173 +36,25 @@ import math
 from typing import Any, Mapping
 
 import numpy as np
-from numba import njit
 
 from ..arrays import FloatArray, Int32Array, IntArray
-from ..kernel_functions import exp_negative
-from ..kernels import GAUSSIAN_ID, WIDE_GAUSSIAN_ID, kernel_w_dw
-from ..neighbours import pair_smoothing_length
-from .search import CELL_FACTOR, PERIOD_TOO_SHORT, _wrap, candidate_pairs
+from .pair_filter import INDEX, candidates_hold, filter_pairs, ghost_candidates
+from .search import CELL_FACTOR, PERIOD_TOO_SHORT, candidate_pairs
+from .threads import filter_pairs as threaded_filter
 
-#: dtype of the pair and candidate indices (half the memory of int64; ample for 2^31 particles)
-INDEX = np.int32
 #: candidates within this many support radii.  Measured on Noh's implosion at 100 x 100
 #: (docs/measurements/planar.md, "Performance"): the search then runs every few steps.
 DEFAULT_SKIN = 1.2
-#: the 2D Gaussian's normalisation for h = 1, 1 / pi
-GAUSSIAN_NORM_2D = 1.0 / math.pi
 
 
-@njit(cache=True)
-def candidates_hold(
-    x: FloatArray,
-    y: FloatArray,
-    h: FloatArray,
-    n: int,
-    x0: FloatArray,
-    y0: FloatArray,
-    h0: FloatArray,
-    skin: float,
-    support: float,
-    period: FloatArray,
-) -> bool:
-    """Whether no pair outside the candidates can be within support: the bound with the
-    largest growth of h, or the one with each particle's own (module docstring)."""
-    growth = 0.0
-    for k in range(n):
-        growth = max(growth, h[k] / h0[k])
-    margin = 0.5 * (skin - growth) * support
-    global_holds = growth < skin
-    own_holds = True
-    for k in range(n):
-        dx = _wrap(x[k] - x0[k], period[0])
-        dy = _wrap(y[k] - y0[k], period[1])
-        d = math.sqrt(dx * dx + dy * dy)
-        global_holds = global_holds and d <= margin * h0[k]
-        own_holds = own_holds and 2.0 * (d + support * max(h[k] - h0[k], 0.0)) <= (skin - 1.0) * support * h0[k]
-        if not (global_holds or own_holds):
-            return False
-    return True
+def _pair_arrays(size: int) -> tuple[Any, ...]:
+    """Empty ``i, j, dx, dy, w, f`` arrays (:attr:`PlanarPairList.ARRAYS`) of ``size`` pairs."""
+    return tuple(np.empty(size, dtype=INDEX if name in "ij" else float) for name in PlanarPairList.ARRAYS)
 
 
-@njit(cache=True)
-def ghost_candidates(
-    n_real: int, n_ghosts: int, ghost_src: IntArray, n_cand: int, cand_i: Int32Array, cand_j: Int32Array
-) -> tuple[Int32Array, Int32Array]:
-    """``(i, j)`` arrays of the pairs of real particles with ghosts that may interact: each
-    ghost with its source, and each candidate's particles with the other one's ghosts."""
-    if n_ghosts == 0:
-        return np.empty(0, dtype=INDEX), np.empty(0, dtype=INDEX)
-    first = np.zeros(n_real + 1, dtype=np.int64)  # the ghosts of source s: by_source[first[s]:]
-    for g in range(n_ghosts):
-        first[ghost_src[g] + 1] += 1
-    for s in range(n_real):
-        first[s + 1] += first[s]
-    by_source = np.empty(n_ghosts, dtype=np.int64)
-    fill = first[:n_real].copy()
-    for g in range(n_ghosts):
-        by_source[fill[ghost_src[g]]] = n_real + g
-        fill[ghost_src[g]] += 1
-    count = n_ghosts
-    for c in range(n_cand):
-        count += first[cand_j[c] + 1] - first[cand_j[c]] + first[cand_i[c] + 1] - first[cand_i[c]]
-    out_i = np.empty(count, dtype=INDEX)
-    out_j = np.empty(count, dtype=INDEX)
-    for g in range(n_ghosts):
-        out_i[g] = ghost_src[g]
-        out_j[g] = n_real + g
-    k = n_ghosts
-    for c in range(n_cand):
-        i = cand_i[c]
-        j = cand_j[c]
-        for q in range(first[j], first[j + 1]):
-            out_i[k] = i
-            out_j[k] = by_source[q]
-            k += 1
-        for q in range(first[i], first[i + 1]):
-            out_i[k] = j
-            out_j[k] = by_source[q]
-            k += 1
-    return out_i, out_j
-
-
-@njit(cache=True)
-def filter_pairs(
-    x: FloatArray,
-    y: FloatArray,
-    h: FloatArray,
-    kernel_id: int,
-    support: float,
-    pair_h_id: int,
-    period: FloatArray,
-    n_cand: int,
-    cand_i: Int32Array,
-    cand_j: Int32Array,
-    n_more: int,
-    more_i: Int32Array,
-    more_j: Int32Array,
-    pair_i: Int32Array,
-    pair_j: Int32Array,
-    pair_dx: FloatArray,
-    pair_dy: FloatArray,
-    pair_w: FloatArray,
-    pair_f: FloatArray,
-) -> int:
-    """The interacting pairs among the candidates (``cand_i/j``, then ``more_i/j``): those
-    within support, with their kernel values.  Returns their number, or ``-(needed)`` when the
-    pair arrays are too short.
-
-    Two loops: the selection (branches) keeps h_ij and r^2 of each pair in its ``w`` and ``f``
-    slots, then :func:`pair_kernel_values` turns them into W and (dW/dr)/r without a branch
-    (a loop the compiler vectorises)."""
-    count = 0
-    capacity = pair_i.shape[0]
-    for part in range(2):
-        first, second, n = (cand_i, cand_j, n_cand) if part == 0 else (more_i, more_j, n_more)
-        for c in range(n):
-            i = first[c]
-            j = second[c]
-            dx = _wrap(x[i] - x[j], period[0])
-            dy = _wrap(y[i] - y[j], period[1])
-            r2 = dx * dx + dy * dy
-            hij = pair_smoothing_length(pair_h_id, h[i], h[j])
-            radius = support * hij
-            if r2 >= radius * radius:
-                continue
-            if count < capacity:
-                pair_i[count] = i
-                pair_j[count] = j
-                pair_dx[count] = dx
-                pair_dy[count] = dy
-                pair_w[count] = hij
-                pair_f[count] = r2
-            count += 1
-    if count > capacity:
-        return -count
-    pair_kernel_values(kernel_id, pair_w[:count], pair_f[:count])
-    return count
-
-
-@njit(cache=True, error_model="numpy")
-def pair_kernel_values(kernel_id: int, w: FloatArray, f: FloatArray) -> None:
-    """In place, from h_ij in ``w`` and r^2 in ``f``: W_ij into ``w`` and (dW/dr)/r into ``f``
-    (2D).  The Gaussian's (dW/dr)/r is -2 W / h^2 (no square root) and its exponential is
-    :func:`fluid.kernel_functions.exp_negative` (within 5e-16 of libm's; a loop of it
-    vectorises); the other kernels by :func:`fluid.kernels.kernel_w_dw`, zero gradient for
-    coincident particles."""
-    if kernel_id == GAUSSIAN_ID or kernel_id == WIDE_GAUSSIAN_ID:
-        for k in range(w.size):
-            inv_h2 = 1.0 / (w[k] * w[k])
-            value = GAUSSIAN_NORM_2D * inv_h2 * exp_negative(f[k] * inv_h2)
-            w[k] = value
-            f[k] = -2.0 * value * inv_h2
-        return
-    for k in range(w.size):
-        inv_h = 1.0 / w[k]
-        r = math.sqrt(f[k])
-        value, slope = kernel_w_dw(kernel_id, r * inv_h, 1.0, 2)
-        w[k] = value * inv_h * inv_h
-        f[k] = slope * inv_h * inv_h * inv_h / r if r > 0.0 else 0.0
+def _extent(coord: FloatArray, n: int, period: float) -> float:
+    """The extent of the particles along an axis (the period, where periodic)."""
+    return period if period > 0.0 else float(np.ptp(coord[:n]))
 
 
 class PlanarPairList:
@@ -218,13 +70,24 @@ class PlanarPairList:
     f: FloatArray
 
     def __init__(
-        self, n_real: int, capacity: int, skin: float = DEFAULT_SKIN, cell_factor: float = CELL_FACTOR
+        self,
+        n_real: int,
+        capacity: int,
+        skin: float = DEFAULT_SKIN,
+        cell_factor: float = CELL_FACTOR,
+        chunks: int = 1,
     ) -> None:
         self.skin, self.cell_factor = skin, cell_factor
         self._allocate(max(int(capacity), 16))
         self.cand_i = np.empty(max(int(skin * skin * capacity), 16), dtype=INDEX)
         self.cand_j = np.empty_like(self.cand_i)
         self.n_cand = 0
+        # bands of candidates for threads (fluid.planar.threads): at most ``chunks`` of them
+        self.threaded = chunks > 1
+        self.chunk_cands = np.zeros(max(chunks, 1) + 1, dtype=np.int64)
+        self.chunk_pairs = np.zeros_like(self.chunk_cands)
+        self.n_chunks = 1
+        self.scratch = _pair_arrays(0)  # the threaded filter's, as long as the candidates
         self.x0, self.y0, self.h0 = np.empty(n_real), np.empty(n_real), np.empty(n_real)
         self.valid = False
         self.search_skin = skin
@@ -232,8 +95,8 @@ class PlanarPairList:
         self.searches = 0
 
     def _allocate(self, capacity: int) -> None:
-        for name in self.ARRAYS:
-            setattr(self, name, np.empty(capacity, dtype=INDEX if name in "ij" else float))
+        for name, values in zip(self.ARRAYS, _pair_arrays(capacity)):
+            setattr(self, name, values)
 
     def _search(
         self,
@@ -252,25 +115,20 @@ class PlanarPairList:
             skin = min(skin, 0.999 * periods.min() / (2.0 * support * h[:n_real].max()))
             if skin < 1.0:
                 return PERIOD_TOO_SHORT
-        n = candidate_pairs(
-            x, y, h, n_real, skin * support, low, period, self.cell_factor, 4 * n_real + 16, self.cand_i, self.cand_j
-        )
-        if n < PERIOD_TOO_SHORT:
+        coords = (x, y, low, period)
+        if self.threaded and _extent(x, n_real, period[0]) > _extent(y, n_real, period[1]):
+            coords = (y, x, low[::-1].copy(), period[::-1].copy())  # bands across the longer side
+        first, second, first_low, first_period = coords
+        chunks = self.chunk_cands if self.threaded else self.chunk_cands[:2]
+        for _ in range(2):  # again with arrays of the size the first search asked for
+            n, self.n_chunks = candidate_pairs(
+                first, second, h, n_real, skin * support, first_low, first_period, self.cell_factor,
+                4 * n_real + 16, self.cand_i, self.cand_j, chunks,
+            )  # fmt: skip
+            if n >= PERIOD_TOO_SHORT:
+                break
             self.cand_i = np.empty(int(math.ceil(1.25 * -n)), dtype=INDEX)
             self.cand_j = np.empty_like(self.cand_i)
-            n = candidate_pairs(
-                x,
-                y,
-                h,
-                n_real,
-                skin * support,
-                low,
-                period,
-                self.cell_factor,
-                4 * n_real + 16,
-                self.cand_i,
-                self.cand_j,
-            )
         if n == PERIOD_TOO_SHORT:
             return n
         self.search_skin = skin
@@ -318,12 +176,23 @@ class PlanarPairList:
             more_i,
             more_j,
         )
-        n = filter_pairs(*args, self.i, self.j, self.dx, self.dy, self.w, self.f)
+        n = self._filter(args)
         if n < 0:
             self._allocate(int(math.ceil(1.25 * -n)))
-            n = filter_pairs(*args, self.i, self.j, self.dx, self.dy, self.w, self.f)
+            n = self._filter(args)
         self.count = n
         return n
+
+    def _filter(self, args: tuple[Any, ...]) -> int:
+        if not self.threaded:
+            return filter_pairs(*args, self.i, self.j, self.dx, self.dy, self.w, self.f)
+        x, y, h, kernel_id, support, pair_h_id, period, _, cand_i, cand_j, n_more, more_i, more_j = args
+        if self.scratch[0].size < self.n_cand:
+            self.scratch = _pair_arrays(self.cand_i.size)
+        return threaded_filter(
+            x, y, h, kernel_id, support, pair_h_id, period, self.chunk_cands, self.n_chunks, cand_i, cand_j, n_more,
+            more_i, more_j, self.i, self.j, self.dx, self.dy, self.w, self.f, self.chunk_pairs, *self.scratch,
+        )  # fmt: skip
 
     def state(self) -> dict[str, Any]:
         """Copies of the candidates and their reference (a saved state holds them)."""
@@ -336,6 +205,7 @@ class PlanarPairList:
             "x0": self.x0.copy(),
             "y0": self.y0.copy(),
             "h0": self.h0.copy(),
+            "chunk_cands": self.chunk_cands[: self.n_chunks + 1].copy(),
         }
 
     def set_state(self, state: Mapping[str, Any]) -> None:
@@ -346,3 +216,11 @@ class PlanarPairList:
         self.cand_i[:n], self.cand_j[:n] = state["cand_i"], state["cand_j"]
         self.n_cand, self.valid, self.search_skin = n, state["valid"], state["search_skin"]
         self.x0[:], self.y0[:], self.h0[:] = state["x0"], state["y0"], state["h0"]
+        chunks = state["chunk_cands"]
+        if chunks.size > self.chunk_cands.size:
+            raise ValueError(
+                f"a state with {chunks.size - 1} bands of candidates: this pair list holds at most "
+                f"{self.chunk_cands.size - 1} (a state of a solver with as many threads)"
+            )
+        self.n_chunks = chunks.size - 1
+        self.chunk_cands[: chunks.size] = chunks

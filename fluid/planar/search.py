@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..arrays import BoolArray, FloatArray, Int32Array
+from ..arrays import BoolArray, FloatArray, Int32Array, IntArray
 from ..neighbours import pair_smoothing_length
 
 #: returned by :func:`candidate_pairs` when a particle's support reaches half a period or more
@@ -83,13 +83,22 @@ def candidate_pairs(
     max_cells: int,
     cand_i: Int32Array,
     cand_j: Int32Array,
-) -> int:
+    chunks: IntArray,
+) -> tuple[int, int]:
     """Fill ``cand_i``/``cand_j`` with the pairs of the first ``n`` particles within
-    ``radius_factor`` times the larger h; return their number, ``-(needed)`` when the arrays are
-    too short, or :data:`PERIOD_TOO_SHORT` when a search radius reaches half a period.
+    ``radius_factor`` times the larger h; return ``(their number, chunks)``, the number being
+    ``-(needed)`` when the arrays are too short, or :data:`PERIOD_TOO_SHORT` when a search
+    radius reaches half a period.
 
     ``low``/``period`` (2 each): the periodic directions' lower bound and period (period 0:
     not periodic).  At most ``max_cells`` cells are used (the cell size grows instead).
+
+    Chunks (for threads): bands of whole rows of cells, each at least twice as high as the
+    farthest any owner scans (``2 k_y`` rows), at most ``chunks.size - 1`` of them (an even
+    number when y is periodic); ``chunks[c]`` is the first candidate of band c (``chunks[0]`` =
+    0, ``chunks[bands]`` = the number).  So a pair's particles lie in its owner's band or a
+    neighbouring one, and the bands of one parity, with a band between any two, write into
+    disjoint sets of particles.  One chunk where the bands would not fit.
     """
     n_total = n
     h_min = h[0]
@@ -99,7 +108,7 @@ def candidate_pairs(
         h_max = max(h_max, h[k])
     for axis in range(2):
         if period[axis] > 0.0 and 2.0 * radius_factor * h_max >= period[axis]:
-            return PERIOD_TOO_SHORT
+            return PERIOD_TOO_SHORT, 1
     cell = cell_factor * radius_factor * h_min
     ox, nx, sx = _axis_cells(x, n_total, low[0], period[0], cell)
     oy, ny, sy = _axis_cells(y, n_total, low[1], period[1], cell)
@@ -127,9 +136,18 @@ def candidate_pairs(
         xs[s] = _into_period(x[members[s]], low[0], period[0])
         ys[s] = _into_period(y[members[s]], low[1], period[1])
         hs[s] = h[members[s]]
+    band = 2 * int(math.ceil(radius_factor * h_max / sy))  # rows of cells per chunk, at least
+    n_bands = max(1, min(ny // max(band, 1), chunks.size - 1))
+    if period[1] > 0.0 and (n_bands % 2 == 1 or 2 * (band // 2) + 1 >= ny):
+        n_bands = n_bands - 1 if n_bands > 2 and 2 * (band // 2) + 1 < ny else 1
+    chunks[0] = 0
+    next_band = 1
     count = 0
     capacity = cand_i.shape[0]
     for a in range(n_total):  # owners in cell order: memory locality of the neighbours
+        while next_band < n_bands and cell_of[members[a]] >= (next_band * ny // n_bands) * nx:
+            chunks[next_band] = count
+            next_band += 1
         ia = members[a]
         ha = hs[a]
         reach = radius_factor * ha
@@ -193,9 +211,12 @@ def candidate_pairs(
                         cand_i[count] = ia
                         cand_j[count] = members[b]
                     count += 1
+    while next_band <= n_bands:
+        chunks[next_band] = count
+        next_band += 1
     if count > capacity:
-        return -count
-    return count
+        return -count, n_bands
+    return count, n_bands
 
 
 @njit(cache=True)

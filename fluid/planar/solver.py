@@ -36,8 +36,8 @@ from .failure import failure_message
 from .geometry import face_lengths, perpendicular_pairs
 from .initial import checked_particles, lattice
 from .kernels import nearest_to_wall, rk_stage, wrap_positions
-from .pair_kernels import pair_rates, summation_density
 from .search import PERIOD_TOO_SHORT
+from .threads import CHUNKS_PER_THREAD, SerialKernels, ThreadedKernels
 from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
@@ -76,8 +76,9 @@ class PlanarSolver:
         self._base = np.array([w.point for w in walls], dtype=float).reshape(len(walls), 2)
         low = [config.periodic.get(a, (0.0, 0.0))[0] for a in AXES]
         period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0 for a in AXES]
+        chunks = CHUNKS_PER_THREAD * config.threads if config.threads > 1 else 1
         ws = PlanarWorkspace(
-            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period
+            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period, chunks
         )
         kernel = KERNELS[config.kernel]
         ws.kernel_id, ws.support = kernel.KERNEL_ID, kernel.SUPPORT
@@ -95,6 +96,8 @@ class PlanarSolver:
             getattr(ws, target)[:n] = init[source]
         ws.h0, ws.rho0 = ws.h[:n].copy(), ws.rho[:n].copy()
         self._ws = ws
+        self._kernels = SerialKernels() if config.threads == 1 else ThreadedKernels(config.threads, ws.pairs)
+        self._kernels.use_threads()
         self._integrator = INTEGRATORS[config.integrator]({})
         self._own_share = ENERGY_EQUATIONS[config.energy_equation]({}).OWN_SHARE
         self.face_lengths = face_lengths(config, init)
@@ -171,7 +174,7 @@ class PlanarSolver:
         p = ws.pairs
         self._timed(
             ("density",),
-            summation_density,
+            self._kernels.summation_density,
             ws.rho,
             ws.m,
             ws.h,
@@ -193,7 +196,7 @@ class PlanarSolver:
         ws, p = self._ws, self._ws.pairs
         self._timed(
             self._fused_names,
-            pair_rates,
+            self._kernels.pair_rates,
             ws.ax,
             ws.ay,
             ws.dedt,
@@ -276,6 +279,7 @@ class PlanarSolver:
         if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) or not math.isfinite(t_end) or t_end < self.t:
             raise ConfigError(f"t_end = {t_end!r}: allowed is a finite number >= the current time {self.t!r}")
         paths = self._checked_paths(t_end, walls)
+        self._kernels.use_threads()
         closing = {w: paths[w].velocity_range()[1] if w in paths else 0.0 for w in range(len(self._wall_names))}
         ws, config, n = self._ws, self.config, self._ws.n_real
         stages = self._integrator.stages

@@ -83,6 +83,7 @@ class PlanarWorkspace:
         corners: Sequence[tuple[int, int]],
         low: Sequence[float],
         period: Sequence[float],
+        chunks: int = 1,
     ) -> None:
         self.n_real = n_real
         self.n_total = n_real
@@ -95,7 +96,7 @@ class PlanarWorkspace:
         self.wall_power = np.zeros(n_walls)
         self.low = np.asarray(low, dtype=float)
         self.period = np.asarray(period, dtype=float)
-        self.pairs = PlanarPairList(n_real, 26 * n_real)  # ~23 pairs a particle at h = 1.3 dx
+        self.pairs = PlanarPairList(n_real, 26 * n_real, chunks=chunks)  # ~23 pairs a particle at h = 1.3 dx
 
     def _allocate(self, ghost_capacity: int) -> None:
         size = self.n_real + ghost_capacity
@@ -140,8 +141,10 @@ class PlanarWorkspace:
         return self.support * largest(self.h, self.n_real)
 
     def nbytes(self) -> int:
-        """Bytes held by the workspace's arrays (particles, ghosts, pairs)."""
+        """Bytes held by the workspace's arrays (particles, ghosts, pairs, the threaded filter's
+        scratch)."""
         arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
         arrays += [getattr(self.pairs, name) for name in self.pairs.ARRAYS]
         arrays += [self.pairs.cand_i, self.pairs.cand_j, self.pairs.x0, self.pairs.y0, self.pairs.h0]
+        arrays += [*self.pairs.scratch, self.pairs.chunk_cands, self.pairs.chunk_pairs]
         return sum(a.nbytes for a in arrays)

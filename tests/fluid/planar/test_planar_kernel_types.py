@@ -6,7 +6,16 @@ import numba
 import numpy as np
 
 from fluid import WallPath
-from fluid.planar import PLANAR_WALL_PRESSURES, PlanarSolver, effect_kernels, kernels, pair_kernels, pair_list, search
+from fluid.planar import (
+    PLANAR_WALL_PRESSURES,
+    PlanarSolver,
+    effect_kernels,
+    kernels,
+    pair_filter,
+    pair_kernels,
+    search,
+    threads,
+)
 from fluid.planar.problems import closed_box, end_walls
 
 #: the annotation of each numba type the planar kernels take or return
@@ -33,6 +42,8 @@ INNER = {
     "density_in",
     "reset_rates",
     "pair_rates_in",
+    "select_pairs",
+    "rk_in",
 }
 
 
@@ -46,9 +57,10 @@ def annotation(numba_type) -> str:
 
 def run_every_kernel() -> None:
     """A closed box with a moving wall and every effect (perpendicular walls: corner ghosts) under
-    every wall-load estimate, and the brute-force reference search."""
-    for load in PLANAR_WALL_PRESSURES:
-        config = closed_box(10, effects=EVERY_EFFECT, wall_pressure=load)
+    every wall-load estimate, once with threads, and the brute-force reference search."""
+    runs = [(load, 1) for load in PLANAR_WALL_PRESSURES] + [("ghost_pressure", 2)]
+    for load, count in runs:
+        config = closed_box(10, effects=EVERY_EFFECT, wall_pressure=load, threads=count)
         walls = end_walls(0.0, 1.0, moving_left=True) + config.walls[2:]
         solver = PlanarSolver(type(config)(**{**vars(config), "walls": walls}))
         solver.advance(0.01, {"left": WallPath.linear(0.0, 0.01, 0.0, 0.001, 0.1, 0.1)})
@@ -60,7 +72,7 @@ def run_every_kernel() -> None:
 def test_every_planar_kernel_is_annotated_with_the_types_it_is_compiled_for():
     run_every_kernel()
     problems = []
-    for module in (kernels, pair_kernels, effect_kernels, search, pair_list):
+    for module in (kernels, pair_kernels, effect_kernels, search, pair_filter, threads):
         for name, kernel in vars(module).items():
             if (
                 not isinstance(kernel, numba.core.registry.CPUDispatcher)

@@ -27,11 +27,13 @@ def test_candidates_are_the_pairs_within_the_larger_radius(period):
     y = rng.uniform(0.0, 0.35, n) + 0.35 * rng.integers(-1, 2, n)  # unwrapped positions
     h = rng.uniform(0.004, 0.04, n)  # a factor 10 between neighbours
     period = np.array(period)
-    cand_i, cand_j = np.empty(4, dtype=np.int64), np.empty(4, dtype=np.int64)
-    needed = candidate_pairs(x, y, h, n, 3.0, np.zeros(2), period, 0.5, 4 * n, cand_i, cand_j)
+    cand_i, cand_j = np.empty(4, dtype=np.int32), np.empty(4, dtype=np.int32)
+    chunks = np.zeros(2, dtype=np.int64)
+    needed, _ = candidate_pairs(x, y, h, n, 3.0, np.zeros(2), period, 0.5, 4 * n, cand_i, cand_j, chunks)
     assert needed < -16  # the arrays are too short: the search says how long they must be
-    cand_i, cand_j = np.empty(-needed, dtype=np.int64), np.empty(-needed, dtype=np.int64)
-    count = candidate_pairs(x, y, h, n, 3.0, np.zeros(2), period, 0.5, 4 * n, cand_i, cand_j)
+    cand_i, cand_j = np.empty(-needed, dtype=np.int32), np.empty(-needed, dtype=np.int32)
+    count, bands = candidate_pairs(x, y, h, n, 3.0, np.zeros(2), period, 0.5, 4 * n, cand_i, cand_j, chunks)
+    assert bands == 1 and list(chunks) == [0, count]  # one chunk unless asked for more
     assert count == -needed
     dx = np.array([[_wrap(a - b, period[0]) for b in x] for a in x])
     dy = np.array([[_wrap(a - b, period[1]) for b in y] for a in y])
@@ -125,6 +127,7 @@ def test_pair_list_matches_brute_force_with_ghosts_when_reused_and_searched_agai
 
 def test_a_search_radius_reaching_half_a_period_is_refused():
     x, y, h = np.array([0.0, 0.1]), np.array([0.0, 0.0]), np.array([0.1, 0.1])
-    cand = np.empty(16, dtype=np.int64)
-    n = candidate_pairs(x, y, h, 2, 3.0, np.zeros(2), np.array([0.0, 0.5]), 0.5, 16, cand, cand.copy())
+    cand = np.empty(16, dtype=np.int32)
+    chunks = np.zeros(2, dtype=np.int64)
+    n, _ = candidate_pairs(x, y, h, 2, 3.0, np.zeros(2), np.array([0.0, 0.5]), 0.5, 16, cand, cand.copy(), chunks)
     assert n == PERIOD_TOO_SHORT
