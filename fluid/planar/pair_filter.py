@@ -156,7 +156,12 @@ def select_pairs(
 ) -> int:
     """How many of the candidates ``first .. last-1`` are within support; with ``write``, they
     go from place ``offset`` on (as far as the arrays hold) with h_ij and r^2 in their ``w``
-    and ``f`` slots (for :func:`pair_kernel_values`)."""
+    and ``f`` slots (for :func:`pair_kernel_values`).
+
+    Without a branch on the distance (one in three candidates is out: a branch the processor
+    mispredicts): every candidate is written at the next place, which only a pair within
+    support takes; so the place after the last pair may be written too (never beyond
+    ``offset + last - first`` nor the arrays' end)."""
     count = offset
     capacity = pair_i.shape[0]
     for c in range(first, last):
@@ -167,8 +172,6 @@ def select_pairs(
         r2 = dx * dx + dy * dy
         hij = pair_smoothing_length(pair_h_id, h[i], h[j])
         radius = support * hij
-        if r2 >= radius * radius:
-            continue
         if write and count < capacity:
             pair_i[count] = i
             pair_j[count] = j
@@ -176,7 +179,7 @@ def select_pairs(
             pair_dy[count] = dy
             pair_w[count] = hij
             pair_f[count] = r2
-        count += 1
+        count += 1 if r2 < radius * radius else 0
     return count - offset
 
 
