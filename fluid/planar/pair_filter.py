@@ -54,11 +54,41 @@ def candidates_hold(
 
 
 @njit(cache=True)
+def candidates_by_particle(
+    n_real: int, n_cand: int, cand_i: Int32Array, cand_j: Int32Array
+) -> tuple[IntArray, Int32Array]:
+    """``(start, index)``: the candidates of particle k (as i or j) are ``index[start[k] :
+    start[k + 1]]``, in increasing order."""
+    start = np.zeros(n_real + 1, dtype=np.int64)
+    for c in range(n_cand):
+        start[cand_i[c] + 1] += 1
+        start[cand_j[c] + 1] += 1
+    for k in range(n_real):
+        start[k + 1] += start[k]
+    index = np.empty(2 * n_cand, dtype=INDEX)
+    fill = start[:n_real].copy()
+    for c in range(n_cand):
+        index[fill[cand_i[c]]] = c
+        fill[cand_i[c]] += 1
+        index[fill[cand_j[c]]] = c
+        fill[cand_j[c]] += 1
+    return start, index
+
+
+@njit(cache=True)
 def ghost_candidates(
-    n_real: int, n_ghosts: int, ghost_src: IntArray, n_cand: int, cand_i: Int32Array, cand_j: Int32Array
+    n_real: int,
+    n_ghosts: int,
+    ghost_src: IntArray,
+    cand_i: Int32Array,
+    cand_j: Int32Array,
+    by_particle_start: IntArray,
+    by_particle: Int32Array,
 ) -> tuple[Int32Array, Int32Array]:
     """``(i, j)`` arrays of the pairs of real particles with ghosts that may interact: each
-    ghost with its source, and each candidate's particles with the other one's ghosts."""
+    ghost with its source, then, source by source, each particle of a candidate with the source
+    and the source's ghosts.  Only the candidates of the ghosts' sources are read
+    (:func:`candidates_by_particle`): a wall's ghosts come from a thin layer of the gas."""
     if n_ghosts == 0:
         return np.empty(0, dtype=INDEX), np.empty(0, dtype=INDEX)
     first = np.zeros(n_real + 1, dtype=np.int64)  # the ghosts of source s: by_source[first[s]:]
@@ -72,25 +102,24 @@ def ghost_candidates(
         by_source[fill[ghost_src[g]]] = n_real + g
         fill[ghost_src[g]] += 1
     count = n_ghosts
-    for c in range(n_cand):
-        count += first[cand_j[c] + 1] - first[cand_j[c]] + first[cand_i[c] + 1] - first[cand_i[c]]
+    for s in range(n_real):
+        count += (first[s + 1] - first[s]) * (by_particle_start[s + 1] - by_particle_start[s])
     out_i = np.empty(count, dtype=INDEX)
     out_j = np.empty(count, dtype=INDEX)
     for g in range(n_ghosts):
         out_i[g] = ghost_src[g]
         out_j[g] = n_real + g
     k = n_ghosts
-    for c in range(n_cand):
-        i = cand_i[c]
-        j = cand_j[c]
-        for q in range(first[j], first[j + 1]):
-            out_i[k] = i
-            out_j[k] = by_source[q]
-            k += 1
-        for q in range(first[i], first[i + 1]):
-            out_i[k] = j
-            out_j[k] = by_source[q]
-            k += 1
+    for s in range(n_real):
+        if first[s + 1] == first[s]:
+            continue
+        for q in range(by_particle_start[s], by_particle_start[s + 1]):
+            c = by_particle[q]
+            other = cand_j[c] if cand_i[c] == s else cand_i[c]
+            for g in range(first[s], first[s + 1]):
+                out_i[k] = other
+                out_j[k] = by_source[g]
+                k += 1
     return out_i, out_j
 
 

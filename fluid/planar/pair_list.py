@@ -38,13 +38,17 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..arrays import FloatArray, Int32Array, IntArray
-from .pair_filter import INDEX, candidates_hold, filter_pairs, ghost_candidates
+from .pair_filter import INDEX, candidates_by_particle, candidates_hold, filter_pairs, ghost_candidates
 from .search import CELL_FACTOR, PERIOD_TOO_SHORT, candidate_pairs
 from .threads import filter_pairs as threaded_filter
 
 #: candidates within this many support radii.  Measured on Noh's implosion at 100 x 100
 #: (docs/measurements/planar.md, "Performance"): the search then runs every few steps.
 DEFAULT_SKIN = 1.2
+
+
+#: no candidates by particle (no ghosts)
+_NO_LISTS = (np.zeros(1, dtype=np.int64), np.zeros(0, dtype=INDEX))
 
 
 def _pair_arrays(size: int) -> tuple[Any, ...]:
@@ -88,6 +92,8 @@ class PlanarPairList:
         self.chunk_pairs = np.zeros_like(self.chunk_cands)
         self.n_chunks = 1
         self.scratch = _pair_arrays(0)  # the threaded filter's, as long as the candidates
+        # each particle's candidates (for the ghosts' pairs), made after a search when needed
+        self._by_particle: tuple[IntArray, Int32Array] | None = None
         self.x0, self.y0, self.h0 = np.empty(n_real), np.empty(n_real), np.empty(n_real)
         self.valid = False
         self.search_skin = skin
@@ -133,6 +139,7 @@ class PlanarPairList:
             return n
         self.search_skin = skin
         self.n_cand = n
+        self._by_particle = None
         self.x0[:], self.y0[:], self.h0[:] = x[:n_real], y[:n_real], h[:n_real]
         self.valid = True
         self.searches += 1
@@ -160,7 +167,10 @@ class PlanarPairList:
         ):
             if self._search(x, y, h, n_real, support, low, period) == PERIOD_TOO_SHORT:
                 return PERIOD_TOO_SHORT
-        more_i, more_j = ghost_candidates(n_real, n_total - n_real, ghost_src, self.n_cand, self.cand_i, self.cand_j)
+        if n_total > n_real and self._by_particle is None:
+            self._by_particle = candidates_by_particle(n_real, self.n_cand, self.cand_i, self.cand_j)
+        start, index = self._by_particle if self._by_particle is not None else _NO_LISTS
+        more_i, more_j = ghost_candidates(n_real, n_total - n_real, ghost_src, self.cand_i, self.cand_j, start, index)
         args = (
             x,
             y,
@@ -224,3 +234,4 @@ class PlanarPairList:
             )
         self.n_chunks = chunks.size - 1
         self.chunk_cands[: chunks.size] = chunks
+        self._by_particle = None
