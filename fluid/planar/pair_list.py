@@ -42,9 +42,10 @@ from .pair_filter import INDEX, candidates_by_particle, candidates_hold, filter_
 from .search import CELL_FACTOR, PERIOD_TOO_SHORT, candidate_pairs
 from .threads import filter_pairs as threaded_filter
 
-#: candidates within this many support radii.  Measured on Noh's implosion at 100 x 100
-#: (docs/measurements/planar.md, "Performance"): the search then runs every few steps.
-DEFAULT_SKIN = 1.2
+#: candidates within this many support radii: the search then runs every other step or so.
+#: Measured (CPU time, best of 3): Noh's implosion at 100 x 100 with its scheme 3.49, 3.27,
+#: 3.60 s and a Sod channel of 200 x 24 to t = 0.1 1.44, 1.41, 1.62 s at skins 1.2, 1.3, 1.4
+DEFAULT_SKIN = 1.3
 
 
 #: no candidates by particle (no ghosts)
