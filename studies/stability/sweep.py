@@ -8,6 +8,11 @@ tables of ``docs/measurements/hard.md``:
            then, for each explicit strategy, a bisection in log(ratio) between its largest stable
            and smallest unstable ratio: the stability limit.
 ``cases``  every hard case (``scenarios/hard/*.yaml``) with the strategies of :data:`CASE_STRATEGIES`.
+``light2d``, ``cases2d``  the same in the plane (``fluid.dimension: 2``, :data:`PLANAR_ROWS` rows of
+           particles across a periodic channel): the light piston over :data:`RATIOS_2D` with
+           :data:`STRATEGIES_2D` (three bisection steps), and the light piston and the strong
+           shock with :data:`CASE_STRATEGIES` — the rows of the 2D tables, short enough to run
+           (~5 minutes on two workers).
 
 A run is **stable** when it finishes and its energy balance (:mod:`cosim.energy_balance`) is
 within the hard cases' tolerance (2 % of the gross work of the gas on the piston);
@@ -19,6 +24,8 @@ Usage::
 
     python studies/stability/sweep.py light [--workers 2]
     python studies/stability/sweep.py cases [--workers 2]
+    python studies/stability/sweep.py light2d [--workers 2]
+    python studies/stability/sweep.py cases2d [--workers 2]
     python studies/stability/sweep.py tables          # print the tables from the JSON files
 """
 
@@ -61,6 +68,17 @@ BISECTION_STEPS = 5
 #: CFL sub-steps per coupling step (a sound run takes 2-10): without a cap, CSS with the first-order
 #: predictor at ratio 2 runs for hours (its saturated oscillation slams the piston, the SPH step collapses)
 MAX_SUBSTEPS = 1000
+#: the 2D rows: rows of particles across the channel per case (the period must hold twice the
+#: kernel support of the most expanded gas), the ratios, the light piston's strategies
+PLANAR_ROWS = {"light_piston": 12, "strong_shock": 16}
+RATIOS_2D = (0.1, 0.5, 1.0, 2.0, 5.0, 10.0)
+STRATEGIES_2D = (*EXPLICIT, "implicit, aitken", "implicit, iqn-ils")
+BISECTION_STEPS_2D = 3
+
+
+def planar(case: str) -> tuple:
+    """The overrides that run ``case`` in the plane."""
+    return ("fluid.dimension=2", f"fluid.channel_rows={PLANAR_ROWS[case]}")
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
@@ -89,7 +107,7 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
         except DivergenceError as exc:
             summary, row["outcome"], row["reason"] = None, "stopped", str(exc).split(".")[0]
         except Exception as exc:  # noqa: BLE001 - a study records every way a run ends
-            summary, row["outcome"], row["reason"] = None, "failed", f"{type(exc).__name__}: {str(exc)[:160]}"
+            summary, row["outcome"], row["reason"] = None, "failed", failure_reason(exc)
         res = read_results(out)
         row["wall_time_s"] = time.perf_counter() - start
         attrs = res["attrs"]
@@ -120,36 +138,46 @@ def run_one(case: str, label: str, overrides: tuple) -> dict:
     return row
 
 
+def failure_reason(exc: Exception) -> str:
+    """The exception's first line, and an FMU's own error message where it logged one."""
+    text = str(exc)
+    reason = f"{type(exc).__name__}: {text.splitlines()[0][:160]}"
+    logged = text.split("logStatusError: ", 1)
+    return reason if len(logged) == 1 else f"{reason} | {logged[1].splitlines()[0][:300]}"
+
+
 def verdict(row: dict) -> str:
     if row["outcome"] == "stopped":
         return f"stopped at step {row['steps_done']}"
     if row["outcome"] == "failed":
-        return "failed"
+        return f"failed at step {row['steps_done']}"
     return "stable" if row.get("balance_error", math.inf) <= TOLERANCE else "inaccurate"
 
 
-def light_overrides(label: str, ratio: float) -> tuple:
-    return STRATEGIES[label] + (f"structure.parameters.mass={RHO_C_A_H / ratio!r}",)
+def light_overrides(label: str, ratio: float, plane: bool = False) -> tuple:
+    mass = (f"structure.parameters.mass={RHO_C_A_H / ratio!r}",)
+    return STRATEGIES[label] + mass + (planar("light_piston") if plane else ())
 
 
-def sweep_light(workers: int) -> list[dict]:
-    jobs = [(label, ratio) for label in STRATEGIES for ratio in RATIOS]
+def sweep_light(workers: int, plane: bool = False) -> list[dict]:
+    labels, ratios = (STRATEGIES_2D, RATIOS_2D) if plane else (tuple(STRATEGIES), RATIOS)
+    jobs = [(label, ratio) for label in labels for ratio in ratios]
     with _pool(workers) as pool:
         rows = list(
             pool.map(
                 run_one,
                 ["light_piston"] * len(jobs),
                 [label for label, _ in jobs],
-                [light_overrides(label, ratio) for label, ratio in jobs],
+                [light_overrides(label, ratio, plane) for label, ratio in jobs],
             )
         )
     for row, (_, ratio) in zip(rows, jobs):
         row["ratio"] = ratio
-    rows += bisect_limits(rows, workers)
+    rows += bisect_limits(rows, workers, plane)
     return rows
 
 
-def bisect_limits(rows: list[dict], workers: int) -> list[dict]:
+def bisect_limits(rows: list[dict], workers: int, plane: bool = False) -> list[dict]:
     """For each explicit strategy, refine between its largest stable and next ratio, in parallel."""
     brackets = {}
     for label in EXPLICIT:
@@ -160,14 +188,14 @@ def bisect_limits(rows: list[dict], workers: int) -> list[dict]:
             brackets[label] = [stable[-1], above[0]]
     refined = []
     with _pool(workers) as pool:
-        for _ in range(BISECTION_STEPS):
+        for _ in range(BISECTION_STEPS_2D if plane else BISECTION_STEPS):
             labels = list(brackets)
             mids = [math.sqrt(brackets[label][0] * brackets[label][1]) for label in labels]
             found = pool.map(
                 run_one,
                 ["light_piston"] * len(labels),
                 labels,
-                [light_overrides(label, mid) for label, mid in zip(labels, mids)],
+                [light_overrides(label, mid, plane) for label, mid in zip(labels, mids)],
             )
             for label, mid, row in zip(labels, mids, found):
                 row["ratio"], row["bisection"] = mid, True
@@ -178,10 +206,12 @@ def bisect_limits(rows: list[dict], workers: int) -> list[dict]:
     return refined
 
 
-def sweep_cases(workers: int) -> list[dict]:
-    jobs = [(case, label) for case in CASES for label in CASE_STRATEGIES]
+def sweep_cases(workers: int, plane: bool = False) -> list[dict]:
+    cases = tuple(PLANAR_ROWS) if plane else CASES
+    jobs = [(case, label) for case in cases for label in CASE_STRATEGIES]
+    overrides = [STRATEGIES[s] + (planar(c) if plane else ()) for c, s in jobs]
     with _pool(workers) as pool:
-        return list(pool.map(run_one, [c for c, _ in jobs], [s for _, s in jobs], [STRATEGIES[s] for _, s in jobs]))
+        return list(pool.map(run_one, [c for c, _ in jobs], [s for _, s in jobs], overrides))
 
 
 def _cell(row: dict) -> str:
@@ -195,10 +225,12 @@ def _cell(row: dict) -> str:
 
 def light_tables(rows: list[dict]) -> str:
     grid = {(r["strategy"], r["ratio"]): r for r in rows if "ratio" in r and not r.get("bisection")}
-    lines = ["| strategy | " + " | ".join(f"{x:g}" for x in RATIOS) + " |", "|---|" + "---|" * len(RATIOS)]
-    for label in STRATEGIES:
+    ratios = sorted({ratio for _, ratio in grid})
+    labels = [label for label in STRATEGIES if any(key[0] == label for key in grid)]
+    lines = ["| strategy | " + " | ".join(f"{x:g}" for x in ratios) + " |", "|---|" + "---|" * len(ratios)]
+    for label in labels:
         cells = []
-        for ratio in RATIOS:
+        for ratio in ratios:
             r = grid.get((label, ratio))
             cells.append("—" if r is None else _cell(r).replace("stopped at step", "stopped, step"))
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
@@ -212,7 +244,7 @@ def light_tables(rows: list[dict]) -> str:
 def case_tables(rows: list[dict]) -> str:
     lines = ["| case | " + " | ".join(CASE_STRATEGIES) + " |", "|---|" + "---|" * len(CASE_STRATEGIES)]
     grid = {(r["case"], r["strategy"]): r for r in rows}
-    for case in CASES:
+    for case in [c for c in CASES if any(key[0] == c for key in grid)]:
         cells = [_cell(grid[(case, label)]) if (case, label) in grid else "—" for label in CASE_STRATEGIES]
         lines.append(f"| {case} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -237,22 +269,31 @@ def term_table(rows: list[dict]) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("what", choices=("light", "cases", "tables"))
+    parser.add_argument("what", choices=("light", "cases", "light2d", "cases2d", "tables"))
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args(argv)
     RESULTS.mkdir(parents=True, exist_ok=True)
-    files = {"light": RESULTS / "light_piston.json", "cases": RESULTS / "hard_cases.json"}
+    files = {
+        "light": RESULTS / "light_piston.json",
+        "cases": RESULTS / "hard_cases.json",
+        "light2d": RESULTS / "light_piston_2d.json",
+        "cases2d": RESULTS / "hard_cases_2d.json",
+    }
     if args.what in files:
         start = time.perf_counter()
-        rows = sweep_light(args.workers) if args.what == "light" else sweep_cases(args.workers)
+        plane = args.what.endswith("2d")
+        sweep = sweep_light if args.what.startswith("light") else sweep_cases
+        rows = sweep(args.workers, plane)
         files[args.what].write_text(json.dumps(rows, indent=1))
         print(f"{len(rows)} rows in {time.perf_counter() - start:.0f} s -> {files[args.what]}", file=sys.stderr)
-    if files["light"].exists() and args.what in ("light", "tables"):
-        print(light_tables(json.loads(files["light"].read_text())), end="\n\n")
-    if files["cases"].exists() and args.what in ("cases", "tables"):
-        rows = json.loads(files["cases"].read_text())
-        print(case_tables(rows), end="\n\n")
-        print(term_table(rows))
+    for name in files:
+        if files[name].exists() and args.what in (name, "tables"):
+            rows = json.loads(files[name].read_text())
+            if name.startswith("light"):
+                print(light_tables(rows), end="\n\n")
+            else:
+                print(case_tables(rows), end="\n\n")
+                print(term_table(rows), end="\n\n")
     return 0
 
 
