@@ -2,7 +2,8 @@
 particle-step from 1e3 to 1e6 particles.
 
 Run:  .venv/bin/python benchmarks/fluid/bench_planar.py [--peer-python PATH]
-          [--record-peer FILE | --reuse-peer FILE] [--repeats 3] [--part noh|sedov|scaling|all]
+          [--record-peer FILE | --reuse-peer FILE] [--repeats 3]
+          [--part noh|sedov|scaling|threads|all] [--threads 2] [--sizes 100000 1000000]
 
 The peers are ``pysph.examples.gas_dynamics.noh`` (its default CRKSPH scheme, 100 x 100 on
 [-1, 1]^2, dt = 1e-3 to t = 0.6) and ``sedov`` (its default MPM scheme, its 10 816-particle
@@ -16,12 +17,20 @@ resolution and finer; "equal or better" is the coarsest of ours whose every crit
 post-shock density and shock radius; Sedov: peak density, shock radius and L1(rho)) is at
 least as close to the exact value as the peer's.  Times are time to solution (set-up +
 integration, a warm process) against the peer's own "Run took"; CPU times beside them.
+
+``--part threads`` (not in ``all``): a Sod channel of each size advanced over the same span
+serially and with ``--threads``, alternately, from one saved state, after an untimed advance of
+each (compiles the parallel kernels, grows the arrays): wall and CPU time per step (median
+[min, max]), the speed-up pair by pair, CPU / (wall x threads), the load average during the
+runs, and how far the threaded fields end from the serial ones.  On a shared machine a thread
+that waits for a core shows as wall time above CPU / threads.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -156,13 +165,62 @@ def scaling(repeats: int) -> None:
     )
 
 
+def spread(values: list[float]) -> str:
+    return f"{statistics.median(values):.3g} [{min(values):.3g}, {max(values):.3g}]"
+
+
+def threads(count: int, repeats: int, sizes: list[int]) -> None:
+    print(f"\n## Threads: Sod channel, serial against {count} threads, {repeats} alternating repeats")
+    print(
+        "| particles | steps | serial s/step | threads s/step | speed-up | serial CPU/step | threads CPU/step "
+        "| CPU / (wall x threads) | load | max relative difference |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n in sizes:
+        cells = int(round(np.sqrt(2.5 * n)))  # a channel 2.5 times as long as high
+        rows = max(n // cells, 1)
+        solvers = {t: PlanarSolver(sod_channel(cells, height_cells=rows, threads=t)) for t in (1, count)}
+        for solver in solvers.values():
+            solver.advance(2e-4)
+        state = solvers[1].save_state()
+        t_end = 2e-4 + max(3, 1_000_000 // n) * 0.3 * 1.3 / cells / 2.0
+        wall, cpu, loads, fields = {1: [], count: []}, {1: [], count: []}, [], {}
+        for _ in range(repeats):
+            for t, solver in solvers.items():
+                solver.restore_state(state)
+                solver._ws.pairs.valid = False  # each searches its own bands
+                loads.append(os.getloadavg()[0])
+                start, cpu_start = time.perf_counter(), time.process_time()
+                taken = solver.advance(t_end)
+                wall[t].append((time.perf_counter() - start) / taken)
+                cpu[t].append((time.process_time() - cpu_start) / taken)
+                fields[t] = solver.fields()
+        ratios = [a / b for a, b in zip(wall[1], wall[count])]
+        speed = max(np.max(np.abs(fields[1]["u"])), np.max(np.abs(fields[1]["v"])))
+        difference = max(
+            float(
+                np.max(np.abs(fields[count][k] - fields[1][k])) / (speed if k in "uv" else np.max(np.abs(fields[1][k])))
+            )
+            for k in ("x", "y", "u", "v", "rho", "e")
+        )
+        efficiency = statistics.median(cpu[count]) / (statistics.median(wall[count]) * count)
+        print(
+            f"| {n:,} | {taken} | {spread(wall[1])} | {spread(wall[count])} | {spread(ratios)} | "
+            f"{statistics.median(cpu[1]):.3g} | {statistics.median(cpu[count]):.3g} | {efficiency:.2f} | "
+            f"{min(loads):.1f}-{max(loads):.1f} | {difference:.1e} |",
+            flush=True,
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--peer-python", default=os.environ.get("PYSPH_PYTHON"))
     parser.add_argument("--record-peer", default="", help="save the peer's results (JSON)")
     parser.add_argument("--reuse-peer", default="", help="read recorded peer results (JSON)")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--part", default="all", choices=("noh", "sedov", "scaling", "all"))
+    parser.add_argument("--part", default="all", choices=("noh", "sedov", "scaling", "threads", "all"))
+    parser.add_argument("--threads", type=int, default=2, help="threads of --part threads")
+    parser.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000], help="particles, --part threads")
     args = parser.parse_args()
     if args.repeats < 1:
         sys.exit(f"--repeats {args.repeats}: allowed is an integer >= 1")
@@ -177,6 +235,9 @@ def main() -> None:
             "PySPH peer skipped: give --peer-python or set PYSPH_PYTHON (the docstring of "
             "benchmarks/fluid/bench_sph.py says how to install it)"
         )
+    if args.part == "threads":
+        threads(args.threads, args.repeats, args.sizes)
+        return
     ours(CASES["sedov"], 26)  # load the compiled kernels from numba's cache
     for name in ("noh", "sedov"):
         if args.part in (name, "all"):

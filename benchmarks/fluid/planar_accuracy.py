@@ -68,22 +68,24 @@ def sod_table() -> None:
 
 def blast_table(name, slug, build, measure, exact, t_end, sides, keys, figures) -> None:
     print(f"\n## {name}, t = {t_end}: the problem's scheme (fluid.planar.problems)")
-    print("| per side | particles | " + " | ".join(keys) + " | steps | s |")
-    print("|---|---|" + "---|" * len(keys) + "---|---|")
+    print("| per side | particles | " + " | ".join(keys) + " | energy change | steps | s |")
+    print("|---|---|" + "---|" * len(keys) + "---|---|---|")
     rows, profiles = [], []
     for side in sides:
         config, particles = build(side)
         start = time.perf_counter()
         solver = PlanarSolver(config, particles)
+        energy = solver.diagnostics()["total_energy"]
         steps = solver.advance(t_end)
         seconds = time.perf_counter() - start
+        energy = solver.diagnostics()["total_energy"] / energy - 1.0
         f = solver.fields()
         errors = measure(f["x"], f["y"], f["rho"], t_end, exact, config.spacing)
         rows.append(errors)
         r = np.hypot(f["x"], f["y"])
         profiles.append((side, *radial_profile(r, f["rho"], config.spacing, 2.0 * exact.shock_radius(t_end))))
         cells = " | ".join(f"{errors[k]:+.2%}" if k.endswith("error") else f"{errors[k]:.4g}" for k in keys)
-        print(f"| {side} | {f['x'].size} | {cells} | {steps} | {seconds:.1f} |", flush=True)
+        print(f"| {side} | {f['x'].size} | {cells} | {energy:+.1e} | {steps} | {seconds:.1f} |", flush=True)
     for k in keys:
         if k.endswith("error") or k == "l1_rho":
             print(f"observed order of {k}: {order([r[k] for r in rows], sides)}")
