@@ -33,7 +33,7 @@ holds them (:meth:`PlanarPairList.state`): a restored run repeats bit for bit.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
@@ -196,7 +196,8 @@ class PlanarPairList:
 
     def _filter(self, args: tuple[Any, ...]) -> int:
         if not self.threaded:
-            return filter_pairs(*args, self.i, self.j, self.dx, self.dy, self.w, self.f)
+            serial: Callable[..., int] = filter_pairs
+            return serial(*args, self.i, self.j, self.dx, self.dy, self.w, self.f)
         x, y, h, kernel_id, support, pair_h_id, period, _, cand_i, cand_j, n_more, more_i, more_j = args
         if self.scratch[0].size < self.n_cand:
             self.scratch = _pair_arrays(self.cand_i.size)

@@ -18,7 +18,7 @@ serial kernels).  Each runs the serial kernel's own loop (the ``*_in`` range fun
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable
 
 import numba
 import numpy as np
@@ -224,8 +224,10 @@ class ThreadedKernels(SerialKernels):
         """numba's thread count is per calling thread: set it before advancing."""
         numba.set_num_threads(self.threads)
 
-    def summation_density(self, *args: Any) -> None:  # type: ignore[override]
-        summation_density(*args, self._pairs.chunk_pairs, self._pairs.n_chunks)
+    def summation_density(self, *args: Any) -> None:
+        threaded: Callable[..., None] = summation_density
+        threaded(*args, self._pairs.chunk_pairs, self._pairs.n_chunks)
 
-    def pair_rates(self, *args: Any) -> None:  # type: ignore[override]
-        pair_rates(*args, self._pairs.chunk_pairs, self._pairs.n_chunks)
+    def pair_rates(self, *args: Any) -> None:
+        threaded: Callable[..., None] = pair_rates
+        threaded(*args, self._pairs.chunk_pairs, self._pairs.n_chunks)
