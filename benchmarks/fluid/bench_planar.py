@@ -177,7 +177,7 @@ def threads(count: int, repeats: int, sizes: list[int]) -> None:
     )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for n in sizes:
-        cells = int(round(np.sqrt(2.5 * n)))  # a channel 2.5 times as long as high
+        cells = 2 * int(round(np.sqrt(2.5 * n) / 2))  # 2.5 times as long as high, even: whole blocks
         rows = max(n // cells, 1)
         solvers = {t: PlanarSolver(sod_channel(cells, height_cells=rows, threads=t)) for t in (1, count)}
         for solver in solvers.values():
