@@ -35,7 +35,7 @@ def candidates_hold(
     period: FloatArray,
 ) -> bool:
     """Whether no pair outside the candidates can be within support: the bound with the
-    largest growth of h, or the one with each particle's own (module docstring)."""
+    largest growth of h, or the one with each particle's own (:mod:`fluid.planar.pair_list`)."""
     growth = 0.0
     for k in range(n):
         growth = max(growth, h[k] / h0[k])

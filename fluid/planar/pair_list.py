@@ -13,8 +13,14 @@ h_ij <= max(h_i, h_j) <= G h0_owner; so the candidates hold while, for every par
 
     2 d_k <= (skin - G) * support * h0_k,
 
-and the search is redone when they do not.  ``skin`` only sets how often that happens, never
-which pairs are found: the candidates are filtered exactly (r < support * h_ij) at every stage.
+or, with each particle's own growth instead of the largest (r >= r0 - d_i - d_j, and
+max(h_i, h_j) - h0_owner <= the larger of h_i - h0_i, h_j - h0_j), while for every particle
+
+    2 (d_k + support * max(0, h_k - h0_k)) <= (skin - 1) * support * h0_k
+
+(a few expanding particles at a free edge then leave the rest their margin), and the search is
+redone when neither holds.  ``skin`` only sets how often that happens, never which pairs are
+found: the candidates are filtered exactly (r < support * h_ij) at every stage.
 (In a periodic direction the skin shrinks, not below 1, where the search radius would reach
 half the period.)
 
@@ -22,7 +28,12 @@ Ghost pairs (real particle i, mirror ghost g of source s) need no search: reflec
 wall moves a point of the gas side away from every other point of it, |x_i - M x_s| >= |x_i -
 x_s| (and so does the point reflection of a corner ghost), so every interacting ghost pair comes
 from a real pair within support, a candidate, or from i's own mirror.  Ghosts are made anew
-every stage; their pairs are found from the candidates and the ghosts' sources.
+every stage; their pairs are found from the candidates of the ghosts' sources (each particle's
+candidates are listed once per search).
+
+With threads (``chunks`` > 1) the search cuts the candidates into bands of rows of cells
+(:func:`fluid.planar.search.candidate_pairs`) across the longer side of the gas, and the filter
+runs by bands (:mod:`fluid.planar.threads`): the same pairs, in the bands' order.
 
 Pair arrays: ``i``, ``j`` (a ghost, index >= ``n_real``, is always ``j``), ``dx``, ``dy`` =
 x_i - x_j (minimum image), ``w`` = W_ij and ``f`` = (dW/dr)/r, so that grad_i W_ij = f x_ij; all
