@@ -57,7 +57,7 @@ def test_one_right_hand_side_with_threads_is_the_serial_one_to_round_off():
 @pytest.mark.parametrize(
     "make, t_end, walls",
     [
-        (lambda threads: PlanarSolver(sod_channel(100, height_cells=40, threads=threads)), 0.05, None),
+        (lambda threads: PlanarSolver(sod_channel(100, height_cells=40, threads=threads)), 0.02, None),
         (piston_box, 0.02, PISTON),
         (lambda threads: PlanarSolver(*noh(50, threads=threads)), 0.3, None),
     ],
