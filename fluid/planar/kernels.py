@@ -1,5 +1,6 @@
-"""Compiled kernels of the planar solver's always-present terms: density, pressure force with
-Monaghan's artificial viscosity, the Runge–Kutta stage.
+"""Compiled kernels of the planar solver's per-particle steps (the pair loops are in
+:mod:`fluid.planar.pair_kernels`): the wall's pressure push, the Runge–Kutta stage, the periodic
+wrap, the particle nearest to a wall.
 
 Array conventions (those of :mod:`fluid.core_kernels`, in the plane): particles
 ``0 .. n_real-1`` are real, ``n_real .. n_total-1`` ghosts; ghost ``n_real + g`` is the mirror of
@@ -20,191 +21,6 @@ import math
 from numba import njit
 
 from ..arrays import FloatArray, Int32Array, IntArray
-from ..kernels import kernel_w_dw
-from ..neighbours import pair_smoothing_length
-
-
-@njit(cache=True)
-def add_wall_load(
-    g: int,
-    fx: float,
-    fy: float,
-    power: float,
-    ghost_wall: IntArray,
-    ghost_wall2: IntArray,
-    walls: FloatArray,
-    wall_force: FloatArray,
-    wall_power: FloatArray,
-) -> None:
-    """Give the force (fx, fy) and power a ghost pair exerts on its real particle to the ghost's
-    wall(s)."""
-    a = ghost_wall[g]
-    b = ghost_wall2[g]
-    if b < 0:
-        wall_force[a, 0] += fx
-        wall_force[a, 1] += fy
-        wall_power[a] += power
-        return
-    fa = fx * walls[a, 2] + fy * walls[a, 3]
-    fb = fx * walls[b, 2] + fy * walls[b, 3]
-    total = fa * fa + fb * fb
-    share = fa * fa / total if total > 0.0 else 0.5
-    wall_force[a, 0] += fa * walls[a, 2]
-    wall_force[a, 1] += fa * walls[a, 3]
-    wall_force[b, 0] += fb * walls[b, 2]
-    wall_force[b, 1] += fb * walls[b, 3]
-    wall_power[a] += share * power
-    wall_power[b] += (1.0 - share) * power
-
-
-@njit(cache=True, error_model="numpy")
-def summation_density(
-    rho: FloatArray,
-    m: FloatArray,
-    h: FloatArray,
-    ghost_src: IntArray,
-    n_real: int,
-    n_total: int,
-    kernel_id: int,
-    pair_h_id: int,
-    pair_i: Int32Array,
-    pair_j: Int32Array,
-    pair_w: FloatArray,
-    n_pairs: int,
-) -> None:
-    """Density by summation, eq. (10), with the self term W(0, h_ii) = W(0, 1)/h_ii^2; ghosts
-    get their sources' density."""
-    w0, _ = kernel_w_dw(kernel_id, 0.0, 1.0, 2)
-    for i in range(n_real):
-        hii = pair_smoothing_length(pair_h_id, h[i], h[i])
-        rho[i] = m[i] * w0 / (hii * hii)
-    for k in range(n_pairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        w = pair_w[k]
-        rho[i] += m[j] * w
-        if j < n_real:
-            rho[j] += m[i] * w
-    for g in range(n_total - n_real):
-        rho[n_real + g] = rho[ghost_src[g]]
-
-
-@njit(cache=True, error_model="numpy")
-def pair_rates(
-    ax: FloatArray,
-    ay: FloatArray,
-    dedt: FloatArray,
-    signal: FloatArray,
-    m: FloatArray,
-    vx: FloatArray,
-    vy: FloatArray,
-    rho: FloatArray,
-    c: FloatArray,
-    h: FloatArray,
-    e: FloatArray,
-    p: FloatArray,
-    p_over_rho2: FloatArray,
-    own_share: float,
-    n_real: int,
-    pair_i: Int32Array,
-    pair_j: Int32Array,
-    pair_dx: FloatArray,
-    pair_dy: FloatArray,
-    pair_f: FloatArray,
-    n_pairs: int,
-    pair_h_id: int,
-    viscous: bool,
-    a: float,
-    b: float,
-    phi_factor: float,
-    conduct: bool,
-    alpha: float,
-    alpha_pressure: float,
-    ghost_wall: IntArray,
-    ghost_wall2: IntArray,
-    walls: FloatArray,
-    wall_force: FloatArray,
-    wall_power: FloatArray,
-) -> None:
-    """Momentum (21) with sigma = -p and the energy equation, with Monaghan's artificial
-    viscosity (17)–(19) when ``viscous`` and artificial heat conduction when ``conduct``, in one
-    pass over the pairs.
-
-    dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Theta_ij) grad_i W_ij,
-    de_i/dt = sum_j m_j (s p_i/rho_i^2 + (1 - s) p_j/rho_j^2 + Theta_ij/2) v_ij . grad_i W_ij
-    with s = ``own_share`` (:mod:`fluid.energy`), Theta_ij = (-a cbar phi + b phi^2)/rhobar for
-    approaching pairs, phi = h_ij v_ij . x_ij / (r^2 + (phi_factor h_ij)^2).  The signal speed
-    of the CFL condition (26) becomes c_i (1 + 0.6 a) + 0.6 b max_j |phi_ij|.  The conduction
-    (Monaghan 1997; Price 2008) is the planar form of
-    :func:`fluid.effect_kernels.artificial_conduction`: de_i/dt += sum_j m_j (v_sig,ij /
-    rhobar_ij) (e_i - e_j) dW/dr with v_sig,ij = alpha max(0, -v_ij . x_ij / r) +
-    alpha_pressure sqrt(|p_i - p_j| / rhobar_ij) (its ghost pairs cancel over a wall: an
-    adiabatic wall), and the signal speed at least c + v_sig.  Sets (not adds) the rates and
-    the wall loads.
-    """
-    for i in range(n_real):
-        ax[i] = 0.0
-        ay[i] = 0.0
-        dedt[i] = 0.0
-    wall_force[:, :] = 0.0
-    wall_power[:] = 0.0
-    sound_factor = 1.0 + 0.6 * a
-    other_share = 1.0 - own_share
-    for k in range(n_pairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        dx = pair_dx[k]
-        dy = pair_dy[k]
-        vxij = vx[i] - vx[j]
-        vyij = vy[i] - vy[j]
-        vr = vxij * dx + vyij * dy
-        pi = p_over_rho2[i]
-        pj = p_over_rho2[j]
-        stress = pi + pj
-        share_i = own_share * pi + other_share * pj
-        if viscous and vr < 0.0:  # approaching: eqs. (17)-(18)
-            hij = pair_smoothing_length(pair_h_id, h[i], h[j])
-            eta = phi_factor * hij
-            phi = hij * vr / (dx * dx + dy * dy + eta * eta)
-            theta = (-a * 0.5 * (c[i] + c[j]) * phi + b * phi * phi) / (0.5 * (rho[i] + rho[j]))
-            stress += theta
-            share_i += 0.5 * theta
-            sig = c[i] * sound_factor - 0.6 * b * phi
-            if sig > signal[i]:
-                signal[i] = sig
-            if j < n_real:
-                sig = c[j] * sound_factor - 0.6 * b * phi
-                if sig > signal[j]:
-                    signal[j] = sig
-        f = pair_f[k]
-        if conduct and e[i] != e[j]:
-            rhobar = 0.5 * (rho[i] + rho[j])
-            r = math.sqrt(dx * dx + dy * dy)
-            vsig = alpha * -vr / r if vr < 0.0 else 0.0
-            if alpha_pressure > 0.0:
-                vsig += alpha_pressure * math.sqrt(abs(p[i] - p[j]) / rhobar)
-            if vsig > 0.0:
-                flux = vsig * (e[i] - e[j]) / rhobar * f * r
-                dedt[i] += m[j] * flux
-                signal[i] = max(signal[i], c[i] + vsig)
-                if j < n_real:
-                    dedt[j] -= m[i] * flux
-                    signal[j] = max(signal[j], c[j] + vsig)
-        push = stress * f
-        coefficient_i = m[j] * share_i * f
-        ax[i] -= m[j] * push * dx
-        ay[i] -= m[j] * push * dy
-        dedt[i] += coefficient_i * vr
-        if j < n_real:
-            coefficient_j = m[i] * (stress - share_i) * f
-            ax[j] += m[i] * push * dx
-            ay[j] += m[i] * push * dy
-            dedt[j] += coefficient_j * vr
-        else:
-            fx = -m[i] * m[j] * push * dx
-            fy = -m[i] * m[j] * push * dy
-            power = fx * vx[i] + fy * vy[i] + m[i] * coefficient_i * vr
-            add_wall_load(j - n_real, fx, fy, power, ghost_wall, ghost_wall2, walls, wall_force, wall_power)
 
 
 @njit(cache=True)
@@ -274,9 +90,31 @@ def rk_stage(
         wall_impulse[w, 0] += weight_dt * wall_force[w, 0]
         wall_impulse[w, 1] += weight_dt * wall_force[w, 1]
         wall_work[w] += weight_dt * wall_power[w]
+    return rk_in(alpha, beta_dt, 0, n, start, x, y, vx, vy, e, ax, ay, dedt, save_start, check)
+
+
+@njit(cache=True)
+def rk_in(
+    alpha: float,
+    beta_dt: float,
+    first: int,
+    last: int,
+    start: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    vx: FloatArray,
+    vy: FloatArray,
+    e: FloatArray,
+    ax: FloatArray,
+    ay: FloatArray,
+    dedt: FloatArray,
+    save_start: bool,
+    check: bool,
+) -> int:
+    """The particle update of :func:`rk_stage` for the particles ``first .. last-1``."""
     keep = 1.0 - alpha
     bad = -1
-    for i in range(n):
+    for i in range(first, last):
         if save_start:
             start[0, i] = x[i]
             start[1, i] = y[i]

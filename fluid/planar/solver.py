@@ -6,7 +6,8 @@ in 2D, the ghost effects (mirror particles across the walls), the pair list with
 the pressure terms of (21) with Monaghan's artificial viscosity (17)–(19) in one pass, then the
 other rate effects.  Time: the SSP Runge–Kutta integrators of :mod:`fluid.integrators`, with
 the step of the CFL condition (26), the energy-step criterion and the approach of a moving wall
-(as in :class:`fluid.SPHSolver`).  Periodic directions wrap the particles after every step.
+(as in :class:`fluid.SPHSolver`), and with heat conduction its stability limit
+(:func:`fluid.planar.pair_kernels.pair_rates`).  Periodic directions wrap the particles after every step.
 """
 
 from __future__ import annotations
@@ -34,8 +35,9 @@ from .effects import PLANAR_EFFECTS, PlanarSetup, pressure_pass_terms
 from .failure import failure_message
 from .geometry import face_lengths, perpendicular_pairs
 from .initial import checked_particles, lattice
-from .kernels import nearest_to_wall, pair_rates, rk_stage, summation_density, wrap_positions
+from .kernels import nearest_to_wall, rk_stage, wrap_positions
 from .search import PERIOD_TOO_SHORT
+from .threads import CHUNKS_PER_THREAD, SerialKernels, ThreadedKernels
 from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
@@ -74,8 +76,9 @@ class PlanarSolver:
         self._base = np.array([w.point for w in walls], dtype=float).reshape(len(walls), 2)
         low = [config.periodic.get(a, (0.0, 0.0))[0] for a in AXES]
         period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0 for a in AXES]
+        chunks = CHUNKS_PER_THREAD * config.threads if config.threads > 1 else 1
         ws = PlanarWorkspace(
-            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period
+            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period, chunks
         )
         kernel = KERNELS[config.kernel]
         ws.kernel_id, ws.support = kernel.KERNEL_ID, kernel.SUPPORT
@@ -93,6 +96,8 @@ class PlanarSolver:
             getattr(ws, target)[:n] = init[source]
         ws.h0, ws.rho0 = ws.h[:n].copy(), ws.rho[:n].copy()
         self._ws = ws
+        self._kernels = SerialKernels() if config.threads == 1 else ThreadedKernels(config.threads, ws.pairs)
+        self._kernels.use_threads()
         self._integrator = INTEGRATORS[config.integrator]({})
         self._own_share = ENERGY_EQUATIONS[config.energy_equation]({}).OWN_SHARE
         self.face_lengths = face_lengths(config, init)
@@ -106,6 +111,7 @@ class PlanarSolver:
         }
         fused = [(name, eff) for name, eff in self._phase["rates"] if eff.FUSED]
         self._pressure_pass = pressure_pass_terms(dict(fused))
+        self._conducts = "heat_conduction" in dict(fused)
         self._fused_names = ("pressure",) + tuple(name for name, _ in fused)
         self._separate_rates = [item for item in self._phase["rates"] if item not in fused]
         self.t = 0.0
@@ -168,7 +174,7 @@ class PlanarSolver:
         p = ws.pairs
         self._timed(
             ("density",),
-            summation_density,
+            self._kernels.summation_density,
             ws.rho,
             ws.m,
             ws.h,
@@ -190,7 +196,7 @@ class PlanarSolver:
         ws, p = self._ws, self._ws.pairs
         self._timed(
             self._fused_names,
-            pair_rates,
+            self._kernels.pair_rates,
             ws.ax,
             ws.ay,
             ws.dedt,
@@ -214,6 +220,7 @@ class PlanarSolver:
             p.count,
             ws.pair_h_id,
             *self._pressure_pass,
+            ws.conduction_rate,
             ws.ghost_wall,
             ws.ghost_wall2,
             ws.walls,
@@ -272,6 +279,7 @@ class PlanarSolver:
         if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) or not math.isfinite(t_end) or t_end < self.t:
             raise ConfigError(f"t_end = {t_end!r}: allowed is a finite number >= the current time {self.t!r}")
         paths = self._checked_paths(t_end, walls)
+        self._kernels.use_threads()
         closing = {w: paths[w].velocity_range()[1] if w in paths else 0.0 for w in range(len(self._wall_names))}
         ws, config, n = self._ws, self.config, self._ws.n_real
         stages = self._integrator.stages
@@ -333,6 +341,10 @@ class PlanarSolver:
             ws.h, ws.signal, ws.signal, False, ws.e, ws.dedt, ws.n_real, config.courant, 1.0, config.energy_step_factor
         )
         limit = "energy-step criterion" if which == ENERGY_LIMIT else "CFL condition (26)"
+        if self._conducts:
+            i = int(np.argmax(ws.conduction_rate[: ws.n_real]))
+            if ws.conduction_rate[i] * dt > 1.0:
+                dt, limiting, limit = 1.0 / ws.conduction_rate[i], i, "heat conduction's stability"
         for w, speed in closing.items():
             i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls, w)
             if gap <= 0.0:

@@ -11,7 +11,24 @@ from ..core_kernels import largest
 from .pair_list import PlanarPairList
 
 #: per-particle arrays (real particles first, then ghosts)
-PARTICLE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "m", "p", "c", "signal", "ax", "ay", "dedt", "p_over_rho2")
+PARTICLE_ARRAYS = (
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "e",
+    "rho",
+    "h",
+    "m",
+    "p",
+    "c",
+    "signal",
+    "ax",
+    "ay",
+    "dedt",
+    "p_over_rho2",
+    "conduction_rate",
+)
 #: the arrays that make up a particle's state (copied when the ghost capacity grows)
 _STATE = ("x", "y", "vx", "vy", "e", "rho", "h", "m")
 
@@ -24,7 +41,7 @@ class PlanarWorkspace:
     """
 
     # per particle, real then ghosts: position, velocity, internal energy, density, smoothing
-    # length, mass, pressure, sound speed, signal speed, rates and p/rho^2
+    # length, mass, pressure, sound speed, signal speed, rates, p/rho^2 and the conduction's rate
     x: FloatArray
     y: FloatArray
     vx: FloatArray
@@ -40,6 +57,7 @@ class PlanarWorkspace:
     ay: FloatArray
     dedt: FloatArray
     p_over_rho2: FloatArray
+    conduction_rate: FloatArray  # the heat conduction's weight of e_i in its own rate [1/s]
     ghost_src: IntArray  # per ghost: its real source particle
     ghost_wall: IntArray  # per ghost: the wall it is mirrored across
     ghost_wall2: IntArray  # per corner ghost: the second wall, else -1
@@ -65,6 +83,7 @@ class PlanarWorkspace:
         corners: Sequence[tuple[int, int]],
         low: Sequence[float],
         period: Sequence[float],
+        chunks: int = 1,
     ) -> None:
         self.n_real = n_real
         self.n_total = n_real
@@ -77,7 +96,7 @@ class PlanarWorkspace:
         self.wall_power = np.zeros(n_walls)
         self.low = np.asarray(low, dtype=float)
         self.period = np.asarray(period, dtype=float)
-        self.pairs = PlanarPairList(n_real, 26 * n_real)  # ~23 pairs a particle at h = 1.3 dx
+        self.pairs = PlanarPairList(n_real, 26 * n_real, chunks=chunks)  # ~23 pairs a particle at h = 1.3 dx
 
     def _allocate(self, ghost_capacity: int) -> None:
         size = self.n_real + ghost_capacity
@@ -122,8 +141,10 @@ class PlanarWorkspace:
         return self.support * largest(self.h, self.n_real)
 
     def nbytes(self) -> int:
-        """Bytes held by the workspace's arrays (particles, ghosts, pairs)."""
+        """Bytes held by the workspace's arrays (particles, ghosts, pairs, the threaded filter's
+        scratch)."""
         arrays = [v for v in vars(self).values() if isinstance(v, np.ndarray)]
         arrays += [getattr(self.pairs, name) for name in self.pairs.ARRAYS]
         arrays += [self.pairs.cand_i, self.pairs.cand_j, self.pairs.x0, self.pairs.y0, self.pairs.h0]
+        arrays += [*self.pairs.scratch, self.pairs.chunk_cands, self.pairs.chunk_pairs]
         return sum(a.nbytes for a in arrays)
