@@ -55,21 +55,34 @@ def test_closed_channel_conserves_mass_and_energy_through_reflections():
     assert end["particles_outside"] == 0
 
 
-@pytest.mark.slow
-def test_noh_implosion_against_the_exact_solution():
+@pytest.fixture(scope="module")
+def noh_run():
     config, particles = noh(50)
     solver = PlanarSolver(config, particles)
     solver.advance(NOH_TIME)
-    f, d = solver.fields(), solver.diagnostics()
+    return config, solver.fields(), solver.diagnostics()
+
+
+@pytest.mark.slow
+def test_noh_implosion_against_the_exact_solution(noh_run):
+    config, f, d = noh_run
     errors = noh_errors(f["x"], f["y"], f["rho"], NOH_TIME, NohSolution(), config.spacing)
     assert abs(errors["post_shock_error"]) < 0.12  # measured -10.3 % at 50 x 50
     # measured 0.25 spacings ahead (the wall-heated centre holds too little mass)
     assert abs(errors["shock_radius"] - NohSolution().shock_radius(NOH_TIME)) < 0.5 * config.spacing
     assert errors["centre_density"] < errors["post_shock_density"]  # wall heating, reported
     assert abs(d["momentum_x"]) < 1e-12 and abs(d["momentum_y"]) < 1e-12  # symmetric lattice
-    # the stream's kinetic energy, m/2: measured -8.1e-4, SSP-RK3's error at Courant 1 where the
-    # shock stops the stream within a few steps (no conservative energy step in the plane)
-    assert abs(d["total_energy"] / 2.0 - 1.0) < 1e-3
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured -8.1e-4: SSP-RK3's energy error at Courant 1 where the shock stops the stream "
+    "within a few steps; the planar solver has no conservative energy step (the 1D solver's keeps 3e-15)",
+)
+def test_noh_implosion_keeps_the_streams_kinetic_energy(noh_run):
+    _, _, d = noh_run
+    assert abs(d["total_energy"] / 2.0 - 1.0) < 1e-4  # the stream's kinetic energy, m/2
 
 
 @pytest.mark.slow
