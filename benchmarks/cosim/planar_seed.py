@@ -2,7 +2,7 @@
 
 Run:  .venv/bin/python benchmarks/cosim/planar_seed.py [--folder results/planar_seed]
           [--planar 50 100 200] [--line 50 100 200 400 1000] [--end-time 0.03]
-          [--planar-wall-pressure ghost_mean_pressure]
+          [--planar-wall-pressure ghost_mean_pressure] [--planar-set fluid.h_factor=1.8 ...]
 
 Runs (or reuses, when its file is in ``--folder``) ``scenarios/seed_piston_2d.yaml`` at each
 ``--planar`` number of particles along the tube, the 1D seed run ``scenarios/seed_piston.yaml``
@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from cosim.api import load_results
 from cosim.master import run
@@ -64,6 +65,14 @@ def main() -> None:
         help="the planar fluid's wall-load estimate (fluid.planar.PLANAR_WALL_PRESSURES); "
         "its runs are named planar_<estimate>_<n>",
     )
+    parser.add_argument(
+        "--planar-set",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="scenario overrides of the planar runs (YAML values); their runs are named "
+        "planar_<key>_<value>_<n>",
+    )
     args = parser.parse_args()
     folder = Path(args.folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -83,13 +92,16 @@ def main() -> None:
         for n in args.line
     ]
     estimate = args.planar_wall_pressure
-    prefix = f"planar_{estimate}" if estimate else "planar"
+    settings = dict(setting.split("=", 1) for setting in args.planar_set)
+    tags = ([estimate] if estimate else []) + [f"{key.split('.')[-1]}_{value}" for key, value in settings.items()]
+    prefix = "_".join(["planar"] + tags)
+    planar = {key: yaml.safe_load(value) for key, value in settings.items()}
     runs += [
         (
             f"{prefix}_{n}",
             PLANAR,
-            {**common, "fluid.n_particles": n},
-            f"2D, {n} along x{f', {estimate}' if estimate else ''}",
+            {**common, **planar, "fluid.n_particles": n},
+            f"2D, {n} along x{''.join(f', {tag}' for tag in tags)}",
         )
         for n in args.planar
     ]

@@ -37,6 +37,22 @@ _NUMBERS = {
 }
 
 
+def rectangles_overlap(a: Sequence[tuple[float, float]], b: Sequence[tuple[float, float]], slack: float) -> bool:
+    """Whether two rectangles (their four corners each, any orientation) overlap by more than
+    ``slack`` (separating axes: the sides' directions of both)."""
+    axes = []
+    for corners in (a, b):
+        for (x0, y0), (x1, y1) in ((corners[0], corners[1]), (corners[0], corners[2])):
+            length = math.hypot(x1 - x0, y1 - y0)
+            axes.append(((x1 - x0) / length, (y1 - y0) / length))
+    for ax, ay in axes:
+        pa = [x * ax + y * ay for x, y in a]
+        pb = [x * ax + y * ay for x, y in b]
+        if min(max(pa), max(pb)) - max(min(pa), min(pb)) <= slack:
+            return False
+    return True
+
+
 def _finite(name: str, value: Any) -> float:
     return _number(name, value, "a finite number", lambda v: True)
 
@@ -103,12 +119,21 @@ class GasBlock:
 class PlanarWall:
     """A straight wall: the line through ``point`` with the unit ``normal`` pointing into the
     gas.  A ``"moving"`` wall moves along its normal, by the displacement (positive into the
-    gas) a :class:`fluid.WallPath` gives to ``PlanarSolver.advance``."""
+    gas) a :class:`fluid.WallPath` gives to ``PlanarSolver.advance``.
+
+    With ``span = (s0, s1)`` the wall is finite (fixed only): the segment of the line at the
+    tangent coordinates s0 <= s <= s1 from ``point`` along t = (-normal_y, normal_x), the face of
+    the solid rectangle ``depth`` deep behind it (:mod:`fluid.planar.segments`;
+    :func:`fluid.planar.obstacle_walls` makes the four faces of a rectangular obstacle).
+    Without a span the wall is the whole line and the solid the half-plane behind it.
+    """
 
     name: str
     point: tuple[float, float]
     normal: tuple[float, float]
     motion: str = "fixed"
+    span: tuple[float, float] | None = None
+    depth: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -125,18 +150,49 @@ class PlanarWall:
         object.__setattr__(self, "normal", (self.normal[0] / length, self.normal[1] / length))
         if self.motion not in WALL_MOTIONS:
             raise ConfigError(f"{where}.motion = {self.motion!r}: allowed are {list(WALL_MOTIONS)}")
+        if self.span is None:
+            if self.depth is not None:
+                raise ConfigError(f"{where}.depth = {self.depth!r}: allowed only with a span (a finite wall)")
+            return
+        span = self.span
+        if isinstance(span, (str, bytes)) or not hasattr(span, "__len__") or len(span) != 2:
+            raise ConfigError(f"{where}.span = {span!r}: allowed is a pair of numbers [s0, s1] with s0 < s1")
+        s0, s1 = (_finite(f"{where}.span", c) for c in span)
+        if s1 <= s0:
+            raise ConfigError(f"{where}.span = {list(span)!r}: allowed is [s0, s1] with s0 < s1")
+        object.__setattr__(self, "span", (s0, s1))
+        object.__setattr__(
+            self,
+            "depth",
+            _number(f"{where}.depth", self.depth, "a finite number > 0 (the solid behind the segment)", lambda v: v > 0),
+        )
+        if self.motion != "fixed":
+            raise ConfigError(f"{where}.motion = {self.motion!r} with a span: allowed is 'fixed' (a finite wall)")
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> "PlanarWall":
-        data = _keys("walls entry", data, ("name", "point", "normal"), ("motion",))
+        data = _keys("walls entry", data, ("name", "point", "normal"), ("motion", "span", "depth"))
         return cls(**dict(data))
 
     def to_mapping(self) -> dict[str, Any]:
-        return {"name": self.name, "point": list(self.point), "normal": list(self.normal), "motion": self.motion}
+        out = {"name": self.name, "point": list(self.point), "normal": list(self.normal), "motion": self.motion}
+        if self.span is not None:
+            out.update(span=list(self.span), depth=self.depth)
+        return out
 
     def distance(self, x: FloatT, y: FloatT) -> FloatT:
-        """Signed distance of (x, y) from the wall, positive on the gas side."""
+        """Signed distance of (x, y) from the wall's line, positive on the gas side."""
         return (x - self.point[0]) * self.normal[0] + (y - self.point[1]) * self.normal[1]
+
+    def solid_corners(self) -> tuple[tuple[float, float], ...]:
+        """The corners of a finite wall's solid: the segment's ends and those ``depth`` behind."""
+        if self.span is None or self.depth is None:
+            raise ValueError(f"wall {self.name!r} is a whole line: its solid is a half-plane")
+        (px, py), (nx, ny) = self.point, self.normal
+        tx, ty = -ny, nx
+        return tuple(
+            (px + s * tx - r * nx, py + s * ty - r * ny) for s in self.span for r in (0.0, self.depth)
+        )
 
 
 @dataclass(frozen=True)
@@ -263,10 +319,15 @@ class PlanarConfig:
                             f"[{p_low!r}, {p_high!r}]"
                         )
             for wall in self.walls:
-                if any(wall.distance(*c) < -_INSIDE_SLACK * dx for c in block.corners()):
+                if wall.span is None:
+                    inside = any(wall.distance(*c) < -_INSIDE_SLACK * dx for c in block.corners())
+                else:
+                    inside = rectangles_overlap(block.corners(), wall.solid_corners(), _INSIDE_SLACK * dx)
+                if inside:
                     raise ConfigError(
                         f"blocks[{k}] = {block.to_mapping()!r}: allowed is a block "
                         f"on the gas side of wall {wall.name!r}"
+                        + ("" if wall.span is None else " (outside the solid behind its segment)")
                     )
             for m in range(k):
                 other = self.blocks[m]
@@ -275,6 +336,13 @@ class PlanarConfig:
                     and min(block.y_end, other.y_end) - max(block.y_start, other.y_start) > 1e-9 * dx
                 ):
                     raise ConfigError(f"blocks[{k}] overlaps blocks[{m}]: allowed are non-overlapping blocks")
+        for segment in (w for w in self.walls if w.span is not None):
+            for wall in (w for w in self.walls if w.span is None):
+                if any(wall.distance(*c) < -_INSIDE_SLACK * dx for c in segment.solid_corners()):
+                    raise ConfigError(
+                        f"walls[{segment.name!r}]: its solid reaches behind wall {wall.name!r}: allowed "
+                        "is a finite wall whose solid lies on the gas side of every whole wall"
+                    )
         for axis, (low, high) in self.periodic.items():
             cells = (high - low) / dx
             if abs(cells - round(cells)) > 1e-6:

@@ -9,6 +9,7 @@ from numba import njit
 
 from ..arrays import BoolArray, FloatArray, IntArray
 from ..effect_kernels import APPROACH
+from .segments import is_finite, nearest_image, nearest_point, tangent_coordinate
 
 
 @njit(cache=True)
@@ -25,13 +26,18 @@ def _mirror(
     rho: FloatArray,
     walls: FloatArray,
     w: int,
+    shift_x: float = 0.0,
+    shift_y: float = 0.0,
 ) -> None:
-    """Write the mirror image across wall ``w`` of particle ``src`` into slot ``k``: position
-    reflected, normal velocity reflected in the wall's frame (free slip)."""
+    """Write the mirror image across wall ``w`` of particle ``src`` (at its periodic image
+    shifted by (shift_x, shift_y)) into slot ``k``: position reflected, normal velocity
+    reflected in the wall's frame (free slip)."""
     px, py, nx, ny, vn = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3], walls[w, 4]
-    d = (x[src] - px) * nx + (y[src] - py) * ny
-    x[k] = x[src] - 2.0 * d * nx
-    y[k] = y[src] - 2.0 * d * ny
+    xs = x[src] + shift_x
+    ys = y[src] + shift_y
+    d = (xs - px) * nx + (ys - py) * ny
+    x[k] = xs - 2.0 * d * nx
+    y[k] = ys - 2.0 * d * ny
     un = vx[src] * nx + vy[src] * ny - vn
     vx[k] = vx[src] - 2.0 * un * nx
     vy[k] = vy[src] - 2.0 * un * ny
@@ -53,6 +59,8 @@ def make_mirror_ghosts(
     rho: FloatArray,
     n_real: int,
     walls: FloatArray,
+    segments: FloatArray,
+    period: FloatArray,
     corners: IntArray,
     reach: float,
     ghost_src: IntArray,
@@ -62,20 +70,38 @@ def make_mirror_ghosts(
     """Type-2 virtual particles: every real particle within ``reach`` of a wall is mirrored
     across it; near a corner of two perpendicular walls (``corners``: their index pairs) the
     mirror is mirrored again across the other wall, so a particle in the corner sees a complete
-    support.  Returns the number of ghosts, or ``-(needed)`` when the arrays are too short."""
+    support.  Across a finite wall (``segments``, :mod:`fluid.planar.segments`) the particles
+    in front of its line within ``reach`` of it whose tangent coordinate lies within ``reach``
+    of its span are mirrored (each periodic image of them, ``period``: per axis, 0 when not
+    periodic): the particles a mirror seen through the segment can come from.  Returns the
+    number of ghosts, or ``-(needed)`` when the arrays are too short."""
     capacity = ghost_src.shape[0]
     g = 0
     for w in range(walls.shape[0]):
         px, py, nx, ny = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3]
+        finite = is_finite(segments, w)
+        images_x = 1 if finite and period[0] > 0.0 else 0
+        images_y = 1 if finite and period[1] > 0.0 else 0
         for i in range(n_real):
-            if (x[i] - px) * nx + (y[i] - py) * ny >= reach:
-                continue
-            if g < capacity:
-                _mirror(n_real + g, i, x, y, vx, vy, m, e, h, rho, walls, w)
-                ghost_src[g] = i
-                ghost_wall[g] = w
-                ghost_wall2[g] = -1
-            g += 1
+            for image_x in range(-images_x, images_x + 1):
+                for image_y in range(-images_y, images_y + 1):
+                    shift_x = image_x * period[0]
+                    shift_y = image_y * period[1]
+                    xs = x[i] + shift_x
+                    ys = y[i] + shift_y
+                    d = (xs - px) * nx + (ys - py) * ny
+                    if d >= reach:
+                        continue
+                    if finite:
+                        s = tangent_coordinate(xs, ys, walls, w)
+                        if d <= 0.0 or s < segments[w, 0] - reach or s > segments[w, 1] + reach:
+                            continue
+                    if g < capacity:
+                        _mirror(n_real + g, i, x, y, vx, vy, m, e, h, rho, walls, w, shift_x, shift_y)
+                        ghost_src[g] = i
+                        ghost_wall[g] = w
+                        ghost_wall2[g] = -1
+                    g += 1
     first = min(g, capacity)
     for q in range(corners.shape[0]):  # a source near both walls: its mirror across a, again
         a = corners[q, 0]
@@ -110,6 +136,8 @@ def wall_repulsion(
     h: FloatArray,
     n_real: int,
     walls: FloatArray,
+    segments: FloatArray,
+    period: FloatArray,
     active: BoolArray,
     r0: FloatArray,
     strength: float,
@@ -120,18 +148,32 @@ def wall_repulsion(
 ) -> None:
     """Repulsive force of the type-1 wall particle, eq. (27), per unit mass, for straight walls:
     a_i = D [(r0/r)^n1 - (r0/r)^n2] n / r for the distance r < r0 along the wall's normal n
-    (x_iw / r^2 = n / r).  Time-step limits as in :func:`fluid.effect_kernels.wall_repulsion`:
-    the force criterion sqrt(h |a|) and the contact limit of a particle approaching within
-    r0 + h."""
+    (x_iw / r^2 = n / r).  A finite wall repels from its nearest point
+    (:func:`fluid.planar.segments.nearest_point`, of the particle's periodic image nearest to
+    it: n is then the direction from that point, a start vertex repels radially).  Time-step limits as in
+    :func:`fluid.effect_kernels.wall_repulsion`: the force criterion sqrt(h |a|) and the contact
+    limit of a particle approaching within r0 + h."""
     for w in range(walls.shape[0]):
         if not active[w]:
             continue
-        px, py, nx, ny, vn = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3], walls[w, 4]
+        px, py, wall_nx, wall_ny, vn = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3], walls[w, 4]
+        finite = is_finite(segments, w)
         r0w = r0[w]
         for i in range(n_real):
-            r = (x[i] - px) * nx + (y[i] - py) * ny
-            if r >= r0w + h[i] or r <= 0.0:
-                continue
+            nx, ny = wall_nx, wall_ny
+            if finite:
+                xi, yi = nearest_image(x[i], y[i], walls, segments, w, period)
+                qx, qy, found = nearest_point(xi, yi, walls, segments, w)
+                if not found:
+                    continue
+                r = math.hypot(xi - qx, yi - qy)
+                if r >= r0w + h[i] or r <= 0.0:
+                    continue
+                nx, ny = (xi - qx) / r, (yi - qy) / r
+            else:
+                r = (x[i] - px) * nx + (y[i] - py) * ny
+                if r >= r0w + h[i] or r <= 0.0:
+                    continue
             approach = vn - (vx[i] * nx + vy[i] * ny)
             if approach > 0.0:
                 sig = approach * h[i] / (APPROACH * r0w)

@@ -101,6 +101,8 @@ class PlanarWallRepulsion(PlanarEffect):
             ws.h,
             ws.n_real,
             ws.walls,
+            ws.segments,
+            ws.period,
             ws.wall_active,
             self.r0,
             self.strength,

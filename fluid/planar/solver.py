@@ -32,10 +32,11 @@ from ..walls import WallPath
 from .config import AXES, PlanarConfig
 from .effects import PLANAR_EFFECTS, PlanarSetup, pressure_pass_terms
 from .failure import failure_message
-from .geometry import face_lengths, perpendicular_pairs
+from .geometry import face_lengths, perpendicular_pairs, segment_arrays
 from .initial import checked_particles, lattice
 from .kernels import nearest_to_wall, pair_rates, rk_stage, summation_density, wrap_positions
 from .search import PERIOD_TOO_SHORT
+from .segments import drop_pairs_out_of_sight, inside_solids, solid_intruder
 from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
@@ -75,8 +76,15 @@ class PlanarSolver:
         low = [config.periodic.get(a, (0.0, 0.0))[0] for a in AXES]
         period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0 for a in AXES]
         ws = PlanarWorkspace(
-            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period
+            n,
+            64,
+            [(*w.point, *w.normal, 0.0) for w in walls],
+            perpendicular_pairs(walls),
+            low,
+            period,
+            segment_arrays(walls),
         )
+        self._finite_walls = any(w.span is not None for w in walls)
         kernel = KERNELS[config.kernel]
         ws.kernel_id, ws.support = kernel.KERNEL_ID, kernel.SUPPORT
         ws.pair_h_id = PAIR_SMOOTHING[config.pair_h]
@@ -166,6 +174,26 @@ class PlanarSolver:
                 "far for the period; use a longer period"
             )
         p = ws.pairs
+        if self._finite_walls:  # line of sight across the segments
+            p.count = self._timed(
+                ("finite_walls",),
+                drop_pairs_out_of_sight,
+                ws.x,
+                ws.y,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.dx,
+                p.dy,
+                p.w,
+                p.f,
+                p.count,
+                ws.ghost_wall,
+                ws.ghost_wall2,
+                ws.walls,
+                ws.segments,
+                ws.period,
+            )
         self._timed(
             ("density",),
             summation_density,
@@ -333,7 +361,19 @@ class PlanarSolver:
             ws.h, ws.signal, ws.signal, False, ws.e, ws.dedt, ws.n_real, config.courant, 1.0, config.energy_step_factor
         )
         limit = "energy-step criterion" if which == ENERGY_LIMIT else "CFL condition (26)"
+        if self._finite_walls:
+            i, w = solid_intruder(ws.x, ws.y, ws.n_real, ws.walls, ws.segments)
+            if i >= 0:
+                raise SimulationError(
+                    self._failure(
+                        f"impermeability lost: a particle is inside the solid behind wall {self._wall_names[w]!r}",
+                        t0,
+                        i,
+                    )
+                )
         for w, speed in closing.items():
+            if self.config.walls[w].span is not None:
+                continue
             i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls, w)
             if gap <= 0.0:
                 raise SimulationError(
@@ -434,7 +474,7 @@ class PlanarSolver:
         m, vx, vy, e = ws.m[:n], ws.vx[:n], ws.vy[:n], ws.e[:n]
         kinetic = float(0.5 * np.sum(m * (vx * vx + vy * vy)))
         internal = float(np.sum(m * e))
-        depth = [(ws.x[:n] - px) * nx + (ws.y[:n] - py) * ny for px, py, nx, ny, _ in ws.walls]
+        depth = [-inside_solids(ws.x[:n], ws.y[:n], ws.walls, ws.segments, w) for w in range(len(ws.walls))]
         outside = int(sum(np.sum(d <= 0.0) for d in depth))
         penetration = max([0.0] + [float(-d.min()) for d in depth])
         out = {

@@ -44,6 +44,7 @@ class PlanarWorkspace:
     ghost_wall: IntArray  # per ghost: the wall it is mirrored across
     ghost_wall2: IntArray  # per corner ghost: the second wall, else -1
     walls: FloatArray  # per wall: (px, py, nx, ny, vn)
+    segments: FloatArray  # per wall: a finite wall's span, depth, previous face (fluid.planar.segments)
     corners: IntArray  # per corner of perpendicular walls: their two indices
     wall_active: BoolArray
     wall_force: FloatArray  # per wall: (fx, fy) and the power it gives the gas
@@ -65,12 +66,15 @@ class PlanarWorkspace:
         corners: Sequence[tuple[int, int]],
         low: Sequence[float],
         period: Sequence[float],
+        segments: Sequence[Sequence[float]] | None = None,
     ) -> None:
         self.n_real = n_real
         self.n_total = n_real
         self._allocate(ghost_capacity)
         n_walls = len(walls)
         self.walls = np.array(walls, dtype=float).reshape(n_walls, 5)
+        whole = [(-np.inf, np.inf, np.inf, np.nan, np.nan)] * n_walls
+        self.segments = np.array(whole if segments is None else segments, dtype=float).reshape(n_walls, 5)
         self.corners = np.array(corners, dtype=np.int64).reshape(len(corners), 2)
         self.wall_active = np.ones(n_walls, dtype=np.bool_)
         self.wall_force = np.zeros((n_walls, 2))
@@ -104,6 +108,8 @@ class PlanarWorkspace:
                 self.rho,
                 self.n_real,
                 self.walls,
+                self.segments,
+                self.period,
                 self.corners,
                 self.ghost_reach,
                 self.ghost_src,

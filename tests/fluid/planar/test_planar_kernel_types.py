@@ -6,7 +6,17 @@ import numba
 import numpy as np
 
 from fluid import WallPath
-from fluid.planar import PLANAR_WALL_PRESSURES, PlanarSolver, effect_kernels, kernels, pair_list, search
+from fluid.planar import (
+    PLANAR_WALL_PRESSURES,
+    GasBlock,
+    PlanarSolver,
+    effect_kernels,
+    kernels,
+    obstacle_walls,
+    pair_list,
+    search,
+    segments,
+)
 from fluid.planar.problems import closed_box, end_walls
 
 #: the annotation of each numba type the planar kernels take or return
@@ -21,7 +31,22 @@ EVERY_EFFECT = {
     "body_force": {"gx": 0.5, "gy": -1.0},
 }
 #: the kernels called only from other kernels
-INNER = {"add_wall_load", "_mirror", "_wrap", "_into_period", "_axis_cells", "_cell_index"}
+INNER = {
+    "add_wall_load",
+    "_mirror",
+    "_wrap",
+    "_into_period",
+    "_axis_cells",
+    "_cell_index",
+    "is_finite",
+    "tangent_coordinate",
+    "nearest_image",
+    "segment_distance",
+    "inside_solid",
+    "crosses",
+    "hidden",
+    "nearest_point",
+}
 
 
 def annotation(numba_type) -> str:
@@ -33,14 +58,19 @@ def annotation(numba_type) -> str:
 
 
 def run_every_kernel() -> None:
-    """A closed box with a moving wall and every effect (perpendicular walls: corner ghosts) under
-    every wall-load estimate, and the brute-force reference search."""
+    """A closed box with a moving wall, an obstacle (finite walls) and every effect
+    (perpendicular walls: corner ghosts) under every wall-load estimate, and the brute-force
+    reference search."""
     for load in PLANAR_WALL_PRESSURES:
         config = closed_box(10, effects=EVERY_EFFECT, wall_pressure=load)
-        walls = end_walls(0.0, 1.0, moving_left=True) + config.walls[2:]
-        solver = PlanarSolver(type(config)(**{**vars(config), "walls": walls}))
+        walls = end_walls(0.0, 1.0, moving_left=True) + config.walls[2:] + obstacle_walls("b", 0.4, 0.6, 0.4, 0.6)
+        gas = {"rho": 1.0, "p": 1.0}
+        blocks = [(0.0, 0.4, 0.0, 1.0), (0.6, 1.0, 0.0, 1.0), (0.4, 0.6, 0.0, 0.4), (0.4, 0.6, 0.6, 1.0)]
+        blocks = tuple(GasBlock(*b, **gas) for b in blocks)
+        solver = PlanarSolver(type(config)(**{**vars(config), "walls": walls, "blocks": blocks}))
         solver.advance(0.01, {"left": WallPath.linear(0.0, 0.01, 0.0, 0.001, 0.1, 0.1)})
         solver.wall_load("left")
+        solver.diagnostics()
     x = np.linspace(0.0, 1.0, 8)
     search.brute_force_pairs(x, x.copy(), np.full(8, 0.2), 8, 8, 3.0, 0, np.zeros(2))
 
@@ -48,7 +78,7 @@ def run_every_kernel() -> None:
 def test_every_planar_kernel_is_annotated_with_the_types_it_is_compiled_for():
     run_every_kernel()
     problems = []
-    for module in (kernels, effect_kernels, search, pair_list):
+    for module in (kernels, effect_kernels, search, pair_list, segments):
         for name, kernel in vars(module).items():
             if (
                 not isinstance(kernel, numba.core.registry.CPUDispatcher)

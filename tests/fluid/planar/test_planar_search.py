@@ -71,6 +71,8 @@ def make_ghosts(arrays, walls, corners, n_real, capacity):
         arrays["rho"],
         n_real,
         walls,
+        np.array([(-np.inf, np.inf, np.inf, np.nan, np.nan)] * len(walls)),  # whole walls
+        np.zeros(2),
         corners,
         reach,
         src,
