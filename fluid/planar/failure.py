@@ -9,6 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from ..failure import CLOSE
+from .segments import inside_solid, is_finite, nearest_image, segment_distance
 from .workspace import PlanarWorkspace
 
 
@@ -43,21 +44,42 @@ def likely_causes(ws: PlanarWorkspace, i: int, wall_names: Sequence[str], by_ene
             f"it has collapsed onto particle {j} (distance {gaps[j]:.3g} m = "
             f"{gaps[j] / h:.2g} h): a compression the particle resolution cannot carry"
         )
-    for w, name in enumerate(wall_names):
-        px, py, nx, ny, vn = ws.walls[w]
-        inside = (ws.x[i] - px) * nx + (ws.y[i] - py) * ny
-        if inside < CLOSE * h:
-            where = "behind" if inside <= 0.0 else "pressed against"
-            causes.append(
-                f"it is {where} wall {name!r} (moving at {vn:.4g} m/s along its "
-                f"normal; gap {inside:.3g} m): the wall is driven into the gas faster "
-                "than the gas can respond"
-            )
+    causes += wall_causes(ws, i, wall_names, h)
     if not causes:
         causes.append(
             f"its sound speed is {ws.c[i]:.4g} m/s over h = {h:.3g} m and its signal "
             f"speed {ws.signal[i]:.4g} m/s: the gas is heated or compressed far beyond "
             "its initial state"
+        )
+    return causes
+
+
+def wall_causes(ws: PlanarWorkspace, i: int, wall_names: Sequence[str], h: float) -> list[str]:
+    """The walls particle ``i`` is pressed against or behind; of the finite walls, the face of
+    the solid it is nearest to (the one it came through)."""
+    causes = []
+    face, face_gap = "", math.inf
+    x, y = float(ws.x[i]), float(ws.y[i])
+    for w, name in enumerate(wall_names):
+        if not is_finite(ws.segments, w):
+            inside = -inside_solid(x, y, ws.walls, ws.segments, w)
+            if inside < CLOSE * h:
+                causes.append(
+                    f"it is {'behind' if inside <= 0.0 else 'pressed against'} wall {name!r} (moving at "
+                    f"{ws.walls[w, 4]:.4g} m/s along its normal; gap {inside:.3g} m): the wall is driven "
+                    "into the gas faster than the gas can respond"
+                )
+            continue
+        xi, yi = nearest_image(x, y, ws.walls, ws.segments, w, ws.period)
+        depth = inside_solid(xi, yi, ws.walls, ws.segments, w)
+        gap = -depth if depth >= 0.0 else segment_distance(xi, yi, ws.walls, ws.segments, w)
+        if abs(gap) < abs(face_gap):
+            face, face_gap = name, gap
+    if face_gap < CLOSE * h:  # inside the solid, or close to its face
+        causes.append(
+            f"it is {'inside the solid behind' if face_gap <= 0.0 else 'pressed against'} the fixed wall "
+            f"{face!r} (gap {face_gap:.3g} m): the gas's pressure there ({ws.p[i]:.4g} Pa) cannot hold it "
+            "off; the repulsive force (27) (effect wall_repulsion) does"
         )
     return causes
 

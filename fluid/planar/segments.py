@@ -182,14 +182,18 @@ def drop_pairs_out_of_sight(
 
 @njit(cache=True)
 def solid_intruder(x: FloatArray, y: FloatArray, n_real: int, walls: FloatArray, segments: FloatArray) -> tuple[int, int]:
-    """``(particle, wall)``: the first real particle inside the solid behind a finite wall, or
-    (-1, -1)."""
-    for w in range(walls.shape[0]):
-        if not is_finite(segments, w):
-            continue
-        for i in range(n_real):
-            if inside_solid(x[i], y[i], walls, segments, w) >= 0.0:
-                return i, w
+    """``(particle, wall)``: the first real particle inside the solid behind a finite wall and
+    the face it is least deep behind (the one it came through), or (-1, -1)."""
+    for i in range(n_real):
+        face = -1
+        least = math.inf
+        for w in range(walls.shape[0]):
+            if is_finite(segments, w):
+                depth = inside_solid(x[i], y[i], walls, segments, w)
+                if 0.0 <= depth < least:
+                    face, least = w, depth
+        if face >= 0:
+            return i, face
     return -1, -1
 
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from fluid import ConfigError
+from fluid import ConfigError, SimulationError
 from fluid.planar import GasBlock, PlanarConfig, PlanarSolver, PlanarWall, obstacle_walls
 from fluid.planar.geometry import segment_arrays
 from fluid.planar.problems import end_walls
@@ -183,3 +183,18 @@ def test_finite_walls_round_trip_through_plain_data():
     data = json.loads(json.dumps(config.to_mapping()))
     assert PlanarConfig.from_mapping(data) == config
     assert "span" not in data["walls"][0] and data["walls"][-1]["span"] == [0.0, 0.1]
+
+
+def test_a_particle_reaching_into_an_obstacle_stops_the_run_naming_the_face_and_cause():
+    config = PlanarConfig(
+        blocks=blocks_around(OBSTACLE, 0.4, right={"rho": 1.0, "p": 1.0, "u": -2.0}),
+        spacing=0.025,
+        walls=BOX_WALLS[2:] + obstacle_walls("block", *OBSTACLE),  # free at both ends
+        effects={"variable_smoothing_length": {}},  # no mirror ghosts, no repulsion: nothing holds the gas
+    )
+    with pytest.raises(
+        SimulationError,
+        match=r"impermeability lost: a particle is inside the solid behind wall 'block_right' .* "
+        r"Likely cause: it is inside the solid behind the fixed wall 'block_right' .*effect wall_repulsion",
+    ):
+        PlanarSolver(config).advance(0.05)
