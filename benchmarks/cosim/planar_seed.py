@@ -70,8 +70,7 @@ def main() -> None:
         nargs="*",
         default=[],
         metavar="KEY=VALUE",
-        help="scenario overrides of the planar runs (YAML values); their runs are named "
-        "planar_<key>_<value>_<n>",
+        help="scenario overrides of the planar runs (YAML values); their runs are named planar_<key>_<value>_<n>",
     )
     args = parser.parse_args()
     folder = Path(args.folder)

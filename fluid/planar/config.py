@@ -164,7 +164,9 @@ class PlanarWall:
         object.__setattr__(
             self,
             "depth",
-            _number(f"{where}.depth", self.depth, "a finite number > 0 (the solid behind the segment)", lambda v: v > 0),
+            _number(
+                f"{where}.depth", self.depth, "a finite number > 0 (the solid behind the segment)", lambda v: v > 0
+            ),
         )
         if self.motion != "fixed":
             raise ConfigError(f"{where}.motion = {self.motion!r} with a span: allowed is 'fixed' (a finite wall)")
@@ -175,7 +177,12 @@ class PlanarWall:
         return cls(**dict(data))
 
     def to_mapping(self) -> dict[str, Any]:
-        out = {"name": self.name, "point": list(self.point), "normal": list(self.normal), "motion": self.motion}
+        out: dict[str, Any] = {
+            "name": self.name,
+            "point": list(self.point),
+            "normal": list(self.normal),
+            "motion": self.motion,
+        }
         if self.span is not None:
             out.update(span=list(self.span), depth=self.depth)
         return out
@@ -190,9 +197,7 @@ class PlanarWall:
             raise ValueError(f"wall {self.name!r} is a whole line: its solid is a half-plane")
         (px, py), (nx, ny) = self.point, self.normal
         tx, ty = -ny, nx
-        return tuple(
-            (px + s * tx - r * nx, py + s * ty - r * ny) for s in self.span for r in (0.0, self.depth)
-        )
+        return tuple((px + s * tx - r * nx, py + s * ty - r * ny) for s in self.span for r in (0.0, self.depth))
 
 
 @dataclass(frozen=True)

@@ -98,7 +98,5 @@ def obstacle_walls(name: str, x_start: float, x_end: float, y_start: float, y_en
     walls = []
     for suffix, (cx, cy), normal in _FACES:
         along, across = (width, height) if normal[0] == 0.0 else (height, width)
-        walls.append(
-            PlanarWall(f"{name}_{suffix}", (xs[cx], ys[cy]), normal, "fixed", span=(0.0, along), depth=across)
-        )
+        walls.append(PlanarWall(f"{name}_{suffix}", (xs[cx], ys[cy]), normal, "fixed", span=(0.0, along), depth=across))
     return tuple(walls)

@@ -55,7 +55,9 @@ def tangent_coordinate(x: float, y: float, walls: FloatArray, w: int) -> float:
 
 
 @njit(cache=True)
-def nearest_image(x: float, y: float, walls: FloatArray, segments: FloatArray, w: int, period: FloatArray) -> tuple[float, float]:
+def nearest_image(
+    x: float, y: float, walls: FloatArray, segments: FloatArray, w: int, period: FloatArray
+) -> tuple[float, float]:
     """The periodic image of (x, y) nearest to the middle of wall ``w``'s segment (``period``: per
     axis, 0 when not periodic)."""
     middle = 0.5 * (segments[w, 0] + segments[w, 1])
@@ -181,7 +183,9 @@ def drop_pairs_out_of_sight(
 
 
 @njit(cache=True)
-def solid_intruder(x: FloatArray, y: FloatArray, n_real: int, walls: FloatArray, segments: FloatArray) -> tuple[int, int]:
+def solid_intruder(
+    x: FloatArray, y: FloatArray, n_real: int, walls: FloatArray, segments: FloatArray
+) -> tuple[int, int]:
     """``(particle, wall)``: the first real particle inside the solid behind a finite wall and
     the face it is least deep behind (the one it came through), or (-1, -1)."""
     for i in range(n_real):

@@ -106,7 +106,9 @@ def test_no_particle_enters_an_obstacle_a_gas_is_thrown_at():
     for k in range(1, 11):
         solver.advance(0.01 * k)  # each step checks that no particle is inside a solid
         f = solver.fields()
-        gap = np.hypot(np.maximum(0.0, np.maximum(x0 - f["x"], f["x"] - x1)), np.maximum(0.0, np.maximum(y0 - f["y"], f["y"] - y1)))
+        gap = np.hypot(
+            np.maximum(0.0, np.maximum(x0 - f["x"], f["x"] - x1)), np.maximum(0.0, np.maximum(y0 - f["y"], f["y"] - y1))
+        )
         closest = min(closest, float(gap.min()))
     d = solver.diagnostics()
     assert d["particles_outside"] == 0 and closest > 0.0
