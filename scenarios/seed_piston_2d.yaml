@@ -17,6 +17,10 @@ fluid:
   n_particles: 200       # along the tube: spacing 5 mm
   channel_rows: 24       # across the channel (periodic): 12 cm; h grows to 2.1 h0 in the expanded gas
   gamma: 1.4
+  # h = 1.5 spacings, not the 1D scene's 1.3: the gas this scene squeezes or stretches along x only
+  # (the dense gas expands 2.6 times, h/dx along x falls to 0.81 at 1.3) would carry 4 % less
+  # pressure across the channel than its own (docs/measurements/planar.md, "The 2D seed scene")
+  h_factor: 1.5
   # kernel and density: the fluid package's measured defaults (Gaussian kernel, summation
   # density); see docs/measurements/fluid.md. Only the effects named here are computed.
   effects:

@@ -11,46 +11,21 @@ planar gas's spacing rule, so the 1D solver's own resolution error at each spaci
 equal-mass particles (the finest reference). Prints, for each run, the largest piston excursion
 and the largest difference of its displacement history from the 1D seed run's, from the finest
 run's and from the next finer run of its kind (2D or 1D at equal spacing: its own resolution
-error), relative to the seed run's largest excursion.
+error), relative to the seed run's largest excursion, and the energy balance's largest error over
+the gas's gross work on the piston.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import time
 from pathlib import Path
 
 import numpy as np
 import yaml
-
-from cosim.api import load_results
-from cosim.master import run
-from cosim.scenario import load_scenario
+from piston_runs import history
 
 PLANAR = "scenarios/seed_piston_2d.yaml"
 LINE = "scenarios/seed_piston.yaml"
-
-
-def history(
-    folder: Path, name: str, scenario: str, overrides: dict, wall_pressure: str | None = None
-) -> tuple[np.ndarray, np.ndarray, str]:
-    """(time, piston displacement, where it came from) of one run, run unless its file exists;
-    ``wall_pressure`` replaces the planar fluid's wall-load estimate (``PlanarConfig.wall_pressure``)."""
-    path = folder / f"{name}.h5"
-    if path.is_file():
-        results, origin = load_results(path), f"reused {path}"
-    else:
-        tic = time.perf_counter()
-        resolved = load_scenario(scenario, [f"{key}={json.dumps(value)}" for key, value in overrides.items()])
-        extra = None
-        if wall_pressure is not None:
-            config = dict(resolved.fluid.config(), wall_pressure=wall_pressure)
-            extra = {"fluid": {"config": json.dumps(config, sort_keys=True)}}
-        run(resolved, output=path, progress=False, extra_parameters=extra)
-        results = load_results(path)
-        origin = f"ran in {time.perf_counter() - tic:.0f} s"
-    return results.arrays["interface/time"], results.arrays["interface/displacement"], origin
 
 
 def main() -> None:
@@ -108,7 +83,7 @@ def main() -> None:
         name: history(folder, name, scenario, overrides, estimate if name.startswith("planar") else None)
         for name, scenario, overrides, _ in runs
     }
-    t_ref, seed, _ = histories["line_seed"]
+    t_ref, seed, *_ = histories["line_seed"]
     finest = histories["line_seed2000"][1]
     scale = np.abs(seed).max()
     print(
@@ -116,12 +91,13 @@ def main() -> None:
         f"max |q_seed| (max |q_seed| = {scale:.5f} m)"
     )
     print(
-        "| run | spacing [mm] | max abs(q) [m] | vs 1D seed run | vs 1D finest | vs the next finer of its kind | run |"
+        "| run | spacing [mm] | max abs(q) [m] | vs 1D seed run | vs 1D finest | vs the next finer of its kind "
+        "| energy balance | run |"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|")
     kinds = {name: name.split("_")[0] for name, *_ in runs if name[-1].isdigit() and "seed" not in name}
     for index, (name, _, overrides, label) in enumerate(runs):
-        t, q, origin = histories[name]
+        t, q, origin, balance = histories[name]
         if t.shape != t_ref.shape or np.abs(t - t_ref).max() > 1e-12:
             raise SystemExit(f"{name}: its recorded times differ from the seed run's")
         equal_spacing = name.startswith("planar") or overrides.get("fluid.spacing") == "equal_spacing"
@@ -132,7 +108,7 @@ def main() -> None:
         step = f"{np.abs(q - histories[finer][1]).max() / scale:.2%}" if finer else "-"
         print(
             f"| {label} | {spacing} | {np.abs(q).max():.5f} | {np.abs(q - seed).max() / scale:.2%} | "
-            f"{np.abs(q - finest).max() / scale:.2%} | {step} | {origin} |",
+            f"{np.abs(q - finest).max() / scale:.2%} | {step} | {balance:.1e} | {origin} |",
             flush=True,
         )
 

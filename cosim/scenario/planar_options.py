@@ -14,10 +14,11 @@ Only the declarations of :mod:`fluid.planar` are read here; the run's FMU valida
 
 from __future__ import annotations
 
+import fluid as fluid_package
 from fluid import ConfigError
-from fluid.planar import PLANAR_EFFECTS, PlanarConfig
+from fluid.planar import PLANAR_EFFECTS, PlanarConfig, obstacle_walls
 
-from ..spec import Scalar
+from ..spec import REQUIRED, ListOf, Scalar, Section
 from . import fluid_options
 
 #: the fluid FMU each dimension runs
@@ -37,33 +38,82 @@ DIMENSION = Scalar(
     "load the pressure integrated over its face",
     choices=tuple(FLUID_FMUS),
 )
+#: rows across the channel when neither channel_rows nor channel_height is given
+DEFAULT_ROWS = 24
 CHANNEL_ROWS = Scalar(
     int,
-    24,
+    None,
     "dimension 2: rows of particles across the channel (its height: channel_rows "
-    "spacings, periodic); the period must hold twice the kernel support of the most "
-    "expanded gas (2 x 3 h with the Gaussian)",
+    f"spacings, periodic; default {DEFAULT_ROWS}, or channel_height / spacing); the period must hold "
+    "twice the kernel support of the most expanded gas (2 x 3 h with the Gaussian)",
     low=1,
+    nullable=True,
 )
+CHANNEL_HEIGHT = Scalar(
+    float,
+    None,
+    "dimension 2: the channel's height (its period across) whatever the resolution, instead "
+    "of channel_rows: a whole number of spacings (x_right - x_left) / n_particles",
+    low=0.0,
+    low_open=True,
+    unit="m",
+    nullable=True,
+)
+OBSTACLE = Section(
+    {
+        "x_start": Scalar(float, REQUIRED, "left side", unit="m"),
+        "x_end": Scalar(float, REQUIRED, "right side", unit="m"),
+        "y_start": Scalar(float, REQUIRED, "lower side (the channel spans y in [0, its height])", unit="m"),
+        "y_end": Scalar(float, REQUIRED, "upper side", unit="m"),
+    },
+    doc="a fixed solid rectangle in the channel, its sides on the lattice (whole spacings)",
+)
+OBSTACLES = ListOf(
+    OBSTACLE,
+    [],
+    "dimension 2: fixed rectangular obstacles in the channel (fluid.planar.obstacle_walls: "
+    "finite walls, mirror ghosts seen through their faces; add wall_repulsion to keep a "
+    "rarefied wake off their corners); the gas fills the channel around them",
+)
+
+
+def channel_rows(fluid: dict) -> int:
+    """The rows across a 2D scene's channel (``channel_rows``, from ``channel_height``, or the
+    default)."""
+    if fluid.get("channel_height") is not None:
+        return int(round(fluid["channel_height"] / spacing_of(fluid)))
+    return DEFAULT_ROWS if fluid.get("channel_rows") is None else fluid["channel_rows"]
+
+
+def spacing_of(fluid: dict) -> float:
+    return (fluid["tube"]["x_right"] - fluid["tube"]["x_left"]) / fluid["n_particles"]
+
+
+def _around(x_start: float, x_end: float, height: float, obstacles: list[dict]) -> list[tuple[float, ...]]:
+    """Rectangles (x0, x1, y0, y1) tiling [x_start, x_end] x [0, height] outside the obstacles."""
+    edges = sorted({x_start, x_end} | {e for o in obstacles for e in (o["x_start"], o["x_end"]) if x_start < e < x_end})
+    tiles = []
+    for x0, x1 in zip(edges, edges[1:]):
+        covered = sorted((o["y_start"], o["y_end"]) for o in obstacles if o["x_start"] < x1 and o["x_end"] > x0)
+        y = 0.0
+        for y0, y1 in covered + [(height, height)]:
+            if y0 > y:
+                tiles.append((x0, x1, y, y0))
+            y = max(y, y1)
+    return tiles
 
 
 def planar_config_mapping(fluid: dict) -> dict:
     """The mapping ``PlanarConfig.from_mapping`` reads for a resolved 2D ``fluid`` section."""
     x_left, x_right = fluid["tube"]["x_left"], fluid["tube"]["x_right"]
-    spacing = (x_right - x_left) / fluid["n_particles"]
-    height = fluid["channel_rows"] * spacing
+    spacing = spacing_of(fluid)
+    height = channel_rows(fluid) * spacing
     line = fluid_options.fluid_config_mapping(fluid)  # region edges made exact
+    obstacles = fluid.get("obstacles", [])
     blocks = [
-        {
-            "x_start": r["x_start"],
-            "x_end": r["x_end"],
-            "y_start": 0.0,
-            "y_end": height,
-            "rho": r["rho"],
-            "p": r["p"],
-            "u": r["u"],
-        }
+        {"x_start": x0, "x_end": x1, "y_start": y0, "y_end": y1, "rho": r["rho"], "p": r["p"], "u": r["u"]}
         for r in line["regions"]
+        for x0, x1, y0, y1 in _around(r["x_start"], r["x_end"], height, obstacles)
     ]
     walls = [
         {
@@ -74,6 +124,9 @@ def planar_config_mapping(fluid: dict) -> dict:
         },
         {"name": "right", "point": [x_right, 0.0], "normal": [-1.0, 0.0], "motion": "fixed"},
     ]
+    for k, o in enumerate(obstacles):
+        faces = obstacle_walls(f"obstacle{k}", o["x_start"], o["x_end"], o["y_start"], o["y_end"])
+        walls += [face.to_mapping() for face in faces]
     effects = {name: dict(params) for name, params in fluid["effects"].items()}
     if "body_force" in effects:  # the tube's g is along x
         effects["body_force"] = {"gx": effects["body_force"].get("g", 0.0), "gy": 0.0}
@@ -87,6 +140,56 @@ def planar_config_mapping(fluid: dict) -> dict:
     }
     config.update({key: fluid[key] for key in SHARED_OPTIONS})
     return config
+
+
+def check_line(fluid: dict, path: str, problems) -> None:
+    """What a 1D scene may not state: the 2D channel's keys, a planar-only effect."""
+    for name in fluid["effects"]:
+        if name not in fluid_package.EFFECTS:
+            problems.add(
+                f"{path}.effects.{name}",
+                f"not available with dimension 1; allowed: {', '.join(fluid_package.EFFECTS)} (fluid.EFFECTS)",
+            )
+    for key in ("channel_rows", "channel_height"):
+        if fluid.get(key) is not None:
+            problems.add(f"{path}.{key}", f"{fluid[key]!r} with dimension 1; allowed only with dimension 2")
+    if fluid.get("obstacles"):
+        problems.add(f"{path}.obstacles", "obstacles with dimension 1; allowed only with dimension 2 (a channel)")
+
+
+def check_channel(fluid: dict, path: str, problems) -> None:
+    """The channel's height and its obstacles: on the lattice, inside the channel, apart."""
+    spacing = spacing_of(fluid)
+    if fluid.get("channel_height") is not None:
+        if fluid.get("channel_rows") is not None:
+            problems.add(f"{path}.channel_height", "given with channel_rows; allowed: one of the two")
+        rows = fluid["channel_height"] / spacing
+        if abs(rows - round(rows)) > 1e-6 or round(rows) < 1:
+            problems.add(
+                f"{path}.channel_height",
+                f"{fluid['channel_height']!r} is {rows:.6g} spacings of {spacing:.6g} m; allowed: a whole number",
+            )
+            return
+    height = channel_rows(fluid) * spacing
+    x_left, x_right = fluid["tube"]["x_left"], fluid["tube"]["x_right"]
+    obstacles = fluid.get("obstacles", [])
+    for k, o in enumerate(obstacles):
+        where = f"{path}.obstacles[{k}]"
+        for key, low, high in (("x", x_left, x_right), ("y", 0.0, height)):
+            start, end = o[f"{key}_start"], o[f"{key}_end"]
+            if not low < start < end < high:
+                problems.add(
+                    f"{where}.{key}_start",
+                    f"[{start!r}, {end!r}]; allowed: {low!r} < {key}_start < {key}_end < {high!r} (inside the channel)",
+                )
+            for name, value in ((f"{key}_start", start), (f"{key}_end", end)):
+                cells = value / spacing
+                if abs(cells - round(cells)) > 1e-6:
+                    problems.add(f"{where}.{name}", f"{value!r}; allowed: a multiple of the spacing {spacing:.6g} m")
+        for m in range(k):
+            other = obstacles[m]
+            if all(o[f"{a}_start"] < other[f"{a}_end"] and other[f"{a}_start"] < o[f"{a}_end"] for a in "xy"):
+                problems.add(where, f"overlaps obstacles[{m}]; allowed: obstacles apart")
 
 
 def check_planar(fluid: dict, path: str, problems) -> None:

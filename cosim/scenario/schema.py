@@ -84,7 +84,12 @@ def _fluid_fields():
         ),
     }
     fields.update(fluid_options.OPTIONS)
-    fields.update(dimension=planar_options.DIMENSION, channel_rows=planar_options.CHANNEL_ROWS)
+    fields.update(
+        dimension=planar_options.DIMENSION,
+        channel_rows=planar_options.CHANNEL_ROWS,
+        channel_height=planar_options.CHANNEL_HEIGHT,
+        obstacles=planar_options.OBSTACLES,
+    )
     return fields
 
 
@@ -117,6 +122,9 @@ def _check_fluid(fluid, path, problems):
         problems.add(f"{path}.right", "'piston' at both ends; allowed: one piston (the other end 'fixed')")
     if fluid["dimension"] == 2:
         planar_options.check_planar(fluid, path, problems)
+        planar_options.check_channel(fluid, path, problems)
+    else:
+        planar_options.check_line(fluid, path, problems)
     gas_rules.check_gas(fluid, path, problems)
 
 

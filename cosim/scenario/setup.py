@@ -360,7 +360,7 @@ def _fluid(fluid: dict, end: str | None, mode: type[CouplingMode]) -> FluidSetup
         effects=frozen(fluid["effects"]),
         config_json=json.dumps(config, sort_keys=True),
         dimension=fluid["dimension"],
-        channel_rows=fluid["channel_rows"] if planar else 1,
+        channel_rows=planar_options.channel_rows(fluid) if planar else 1,
     )
 
 

@@ -124,6 +124,24 @@ def make_mirror_ghosts(
 
 
 @njit(cache=True)
+def _wall_gap(
+    x: float, y: float, walls: FloatArray, segments: FloatArray, period: FloatArray, w: int
+) -> tuple[float, float, float]:
+    """``(r, nx, ny)``: the distance of (x, y) from the point of wall ``w`` that repels it and the
+    direction from there (r = inf: none; on a whole line the foot of the normal, on a segment
+    :func:`fluid.planar.segments.nearest_point` of the periodic image nearest to it)."""
+    nx, ny = walls[w, 2], walls[w, 3]
+    if not is_finite(segments, w):
+        return (x - walls[w, 0]) * nx + (y - walls[w, 1]) * ny, nx, ny
+    xi, yi = nearest_image(x, y, walls, segments, w, period)
+    qx, qy, found = nearest_point(xi, yi, walls, segments, w)
+    r = math.hypot(xi - qx, yi - qy)
+    if not found or r <= 0.0:
+        return math.inf, nx, ny
+    return r, (xi - qx) / r, (yi - qy) / r
+
+
+@njit(cache=True)
 def wall_repulsion(
     ax: FloatArray,
     ay: FloatArray,
@@ -148,35 +166,25 @@ def wall_repulsion(
 ) -> None:
     """Repulsive force of the type-1 wall particle, eq. (27), per unit mass, for straight walls:
     a_i = D [(r0/r)^n1 - (r0/r)^n2] n / r for the distance r < r0 along the wall's normal n
-    (x_iw / r^2 = n / r).  A finite wall repels from its nearest point
-    (:func:`fluid.planar.segments.nearest_point`, of the particle's periodic image nearest to
-    it: n is then the direction from that point, a start vertex repels radially).  Time-step limits as in
-    :func:`fluid.effect_kernels.wall_repulsion`: the force criterion sqrt(h |a|) and the contact
-    limit of a particle approaching within r0 + h."""
+    (x_iw / r^2 = n / r).  A finite wall repels from its nearest point (:func:`_wall_gap`: n is
+    then the direction from that point, a start vertex repels radially).  The force is
+    conservative (:func:`repulsion_energy`); the wall's power is the force times the wall's own
+    velocity (what a wall moving along its normal gives the gas and the potential together, 0
+    for a fixed wall).  Time-step limits as in :func:`fluid.effect_kernels.wall_repulsion`: the
+    force criterion sqrt(h |a|) and the contact limit of a particle approaching within r0 + h,
+    its gap to r0 credited."""
     for w in range(walls.shape[0]):
         if not active[w]:
             continue
-        px, py, wall_nx, wall_ny, vn = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3], walls[w, 4]
-        finite = is_finite(segments, w)
+        vn = walls[w, 4]
         r0w = r0[w]
         for i in range(n_real):
-            nx, ny = wall_nx, wall_ny
-            if finite:
-                xi, yi = nearest_image(x[i], y[i], walls, segments, w, period)
-                qx, qy, found = nearest_point(xi, yi, walls, segments, w)
-                if not found:
-                    continue
-                r = math.hypot(xi - qx, yi - qy)
-                if r >= r0w + h[i] or r <= 0.0:
-                    continue
-                nx, ny = (xi - qx) / r, (yi - qy) / r
-            else:
-                r = (x[i] - px) * nx + (y[i] - py) * ny
-                if r >= r0w + h[i] or r <= 0.0:
-                    continue
-            approach = vn - (vx[i] * nx + vy[i] * ny)
-            if approach > 0.0:
-                sig = approach * h[i] / (APPROACH * r0w)
+            r, nx, ny = _wall_gap(x[i], y[i], walls, segments, period, w)
+            if r >= r0w + h[i] or r <= 0.0:
+                continue
+            approach = vn * (nx * walls[w, 2] + ny * walls[w, 3]) - (vx[i] * nx + vy[i] * ny)
+            if approach > 0.0:  # it may close its gap to r0 and then APPROACH r0 of the spring
+                sig = approach * h[i] / (max(r - r0w, 0.0) + APPROACH * r0w)
                 if sig > signal[i]:
                     signal[i] = sig
             if r >= r0w:
@@ -187,10 +195,42 @@ def wall_repulsion(
             ay[i] += acc * ny
             wall_force[w, 0] += m[i] * acc * nx
             wall_force[w, 1] += m[i] * acc * ny
-            wall_power[w] += m[i] * acc * (vx[i] * nx + vy[i] * ny)
+            wall_power[w] += m[i] * acc * vn * (nx * walls[w, 2] + ny * walls[w, 3])
             sig = math.sqrt(h[i] * abs(acc))
             if sig > signal[i]:
                 signal[i] = sig
+
+
+@njit(cache=True)
+def repulsion_energy(
+    m: FloatArray,
+    x: FloatArray,
+    y: FloatArray,
+    n_real: int,
+    walls: FloatArray,
+    segments: FloatArray,
+    period: FloatArray,
+    active: BoolArray,
+    r0: FloatArray,
+    strength: float,
+    n1: float,
+    n2: float,
+) -> float:
+    """The potential of :func:`wall_repulsion`'s force, sum_i m_i D int_r^r0 [(r0/s)^n1 -
+    (r0/s)^n2] / s ds = m_i D [((r0/r)^n1 - 1)/n1 - ((r0/r)^n2 - 1)/n2] (ln(r0/r) for n2 = 0)."""
+    total = 0.0
+    for w in range(walls.shape[0]):
+        if not active[w]:
+            continue
+        r0w = r0[w]
+        for i in range(n_real):
+            r, _, _ = _wall_gap(x[i], y[i], walls, segments, period, w)
+            if r >= r0w or r <= 0.0:
+                continue
+            q = r0w / r
+            attract = (q**n2 - 1.0) / n2 if n2 > 0.0 else math.log(q)
+            total += m[i] * strength * ((q**n1 - 1.0) / n1 - attract)
+    return total
 
 
 @njit(cache=True)

@@ -17,7 +17,7 @@ import numpy as np
 from ..effect_kernels import variable_smoothing_length
 from ..effects import ArtificialViscosity, BaseEffect, HeatConduction, WallRepulsion, repulsion_exponents
 from ..params import Param
-from .effect_kernels import body_force, make_mirror_ghosts, wall_repulsion
+from .effect_kernels import body_force, make_mirror_ghosts, repulsion_energy, wall_repulsion
 from .workspace import PlanarWorkspace
 
 
@@ -28,6 +28,7 @@ class PlanarSetup:
     spacing: float  # lattice spacing [m]
     sound_speed_max: float  # largest initial sound speed [m/s]
     n_walls: int
+    finite_walls: tuple[bool, ...] = ()  # per wall: a finite one (the face of an obstacle)
 
 
 class PlanarEffect(BaseEffect[PlanarWorkspace, PlanarSetup]):
@@ -77,16 +78,23 @@ class PlanarWallRepulsion(PlanarEffect):
     """Repulsive force of the type-1 wall particles, eq. (27), for every wall (n1 = 12, n2 = 4).
 
     r0 = ``r0_factor`` times the lattice spacing (0.5: the lattice's own gap to a wall, so a
-    gas at rest feels nothing); D = ``strength_factor`` times the largest initial c^2.
+    gas at rest feels nothing); D = ``strength_factor`` times the largest initial c^2.  Its
+    potential is ``repulsion_energy``, part of the gas's ``total_energy``.
     """
 
     PARAMS = WallRepulsion.PARAMS
+    ENERGY_KEY = "repulsion_energy"
 
     def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
         super().__init__(params, setup)
         self.n1, self.n2 = repulsion_exponents(params)
         self.r0 = np.full(setup.n_walls, params["r0_factor"] * setup.spacing)
         self.strength: float = params["strength_factor"] * setup.sound_speed_max**2
+        self.active = self.repelling(setup)
+
+    def repelling(self, setup: PlanarSetup) -> np.ndarray:
+        """Per wall, whether it repels: every wall."""
+        return np.ones(setup.n_walls, dtype=np.bool_)
 
     def apply(self, ws: PlanarWorkspace) -> None:
         wall_repulsion(
@@ -103,7 +111,7 @@ class PlanarWallRepulsion(PlanarEffect):
             ws.walls,
             ws.segments,
             ws.period,
-            ws.wall_active,
+            self.active,
             self.r0,
             self.strength,
             self.n1,
@@ -111,6 +119,36 @@ class PlanarWallRepulsion(PlanarEffect):
             ws.wall_force,
             ws.wall_power,
         )
+
+    def energy(self, ws: PlanarWorkspace) -> dict[str, float]:
+        energy = repulsion_energy(
+            ws.m,
+            ws.x,
+            ws.y,
+            ws.n_real,
+            ws.walls,
+            ws.segments,
+            ws.period,
+            self.active,
+            self.r0,
+            self.strength,
+            self.n1,
+            self.n2,
+        )
+        return {self.ENERGY_KEY: float(energy)}
+
+
+class PlanarObstacleRepulsion(PlanarWallRepulsion):
+    """The repulsive force (27) of the finite walls only (the faces of obstacles: it keeps a gas
+    flowing along a face or round a corner out of the solid, where the mirrors' push vanishes at
+    the face), the whole walls left to their mirrors (a piston's load is then all the pressure
+    term's push).  Parameters as ``wall_repulsion``; its potential is
+    ``obstacle_repulsion_energy``."""
+
+    ENERGY_KEY = "obstacle_repulsion_energy"
+
+    def repelling(self, setup: PlanarSetup) -> np.ndarray:
+        return np.array(setup.finite_walls, dtype=np.bool_).reshape(setup.n_walls)
 
 
 class PlanarHeatConduction(PlanarEffect):
@@ -175,6 +213,7 @@ PLANAR_EFFECTS: dict[str, type[PlanarEffect]] = {
     "mirror_particles": PlanarMirrorParticles,
     "variable_smoothing_length": PlanarVariableSmoothingLength,
     "wall_repulsion": PlanarWallRepulsion,
+    "obstacle_repulsion": PlanarObstacleRepulsion,
     "heat_conduction": PlanarHeatConduction,
     "body_force": PlanarBodyForce,
 }

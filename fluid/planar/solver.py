@@ -41,6 +41,8 @@ from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
 _STATE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "p", "c")
+#: the walls' repulsion potentials (27): part of the gas's total energy
+REPULSION_ENERGIES = ("repulsion_energy", "obstacle_repulsion_energy")
 Result = TypeVar("Result")
 
 
@@ -106,7 +108,7 @@ class PlanarSolver:
         self.face_lengths = face_lengths(config, init)
         self._load = PLANAR_WALL_PRESSURES[config.wall_pressure]({}, self.face_lengths)
         sound = np.sqrt(config.gamma * (config.gamma - 1.0) * init["e"])
-        setup = PlanarSetup(spacing, float(sound.max()), len(walls))
+        setup = PlanarSetup(spacing, float(sound.max()), len(walls), tuple(w.span is not None for w in walls))
         effects = [(name, PLANAR_EFFECTS[name](params, setup)) for name, params in config.effects.items()]
         self._phase = {
             phase: [(name, eff) for name, eff in effects if eff.PHASE == phase]
@@ -463,12 +465,14 @@ class PlanarSolver:
     def diagnostics(self) -> dict[str, Any]:
         """Conserved sums, extrema, steps, wall exchanges and per-component evaluations.
 
-        Per wall ``<name>``: ``wall_work_<name>`` and ``wall_impulse_x/y_<name>`` [J/m, N s/m]
-        are what the wall gave the gas (ghost pairs, repulsion), so that the change of
-        ``total_energy`` is the sum of the walls' works up to time integration error;
-        ``wall_load_work_<name>`` is the integral of the wall's load times its velocity into
-        the gas (the interface's view of the same work).  ``particles_outside`` counts real particles
-        at or beyond a wall, ``max_penetration`` [m] the deepest.  Per unit depth.
+        ``total_energy`` is kinetic + internal + the walls' repulsion potentials (27), when
+        configured.  Per wall ``<name>``: ``wall_work_<name>`` and ``wall_impulse_x/y_<name>``
+        [J/m, N s/m] are what the wall gave the gas (ghost pairs; the repulsion's force times
+        the wall's velocity), so that the change of ``total_energy`` is the sum of the walls'
+        works up to time integration error; ``wall_load_work_<name>`` is the integral of the
+        wall's load times its velocity into the gas (the interface's view of the same work).
+        ``particles_outside`` counts real particles at or beyond a wall (inside a finite wall's
+        solid), ``max_penetration`` [m] the deepest.  Per unit depth.
         """
         ws, n = self._ws, self._ws.n_real
         m, vx, vy, e = ws.m[:n], ws.vx[:n], ws.vy[:n], ws.e[:n]
@@ -503,6 +507,7 @@ class PlanarSolver:
         for phase in self._phase.values():
             for _, effect in phase:
                 out.update(effect.energy(ws))
+        out["total_energy"] += sum(out.get(key, 0.0) for key in REPULSION_ENERGIES)
         for w, name in enumerate(self._wall_names):
             out[f"wall_work_{name}"] = float(self._wall_work[w])
             out[f"wall_impulse_x_{name}"] = float(self._wall_impulse[w, 0])

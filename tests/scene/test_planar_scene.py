@@ -64,7 +64,7 @@ def test_what_a_2d_scene_cannot_state_is_refused_naming_the_key(overrides, key):
 def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_error(tmp_path):
     """30 particles along the tube (33 mm), to 1.5 ms: the shock has reflected at the piston and
     pushed it 2.6 mm. The 2D history is closer to the 1D seed run (500 particles) than the 1D
-    solver at the same spacing is (measured: 3.1 % against 10.8 % of the largest excursion)."""
+    solver at the same spacing is (measured: 1.3 % against 10.9 % of the largest excursion)."""
     end = {"end_time": 1.5e-3}
     planar = simulate(
         PLANAR_SEED, {**end, "fluid.n_particles": 30, "output.snapshot_times": [1.0e-3]}, output=tmp_path / "planar.h5"
@@ -78,7 +78,7 @@ def test_the_2d_seed_scene_follows_the_1d_seed_run_within_the_1d_resolution_erro
     assert scale > 2e-3
     planar_error, line_error = np.abs(q2 - q).max() / scale, np.abs(q1 - q).max() / scale
     assert planar_error <= line_error
-    assert planar_error < 0.05
+    assert planar_error < 0.02
     # the load is the pressure integrated over the face: face length x depth = the piston area
     face = planar.arrays["diagnostics/fluid/face_length"]
     assert np.allclose(face, 24 * 1.0 / 30)
