@@ -481,14 +481,18 @@ class PlanarSolver:
         depth = [-inside_solids(ws.x[:n], ws.y[:n], ws.walls, ws.segments, w) for w in range(len(ws.walls))]
         outside = int(sum(np.sum(d <= 0.0) for d in depth))
         penetration = max([0.0] + [float(-d.min()) for d in depth])
-        out = {
+        energies: dict[str, float] = {}
+        for phase in self._phase.values():
+            for _, effect in phase:
+                energies.update(effect.energy(ws))
+        out: dict[str, Any] = {
             "t": self.t,
             "mass": float(m.sum()),
             "momentum_x": float(np.dot(m, vx)),
             "momentum_y": float(np.dot(m, vy)),
             "kinetic": kinetic,
             "internal": internal,
-            "total_energy": kinetic + internal,
+            "total_energy": kinetic + internal + sum(energies.get(key, 0.0) for key in REPULSION_ENERGIES),
             "min_rho": float(ws.rho[:n].min()),
             "min_p": float(ws.p[:n].min()),
             "min_e": float(e.min()),
@@ -504,10 +508,7 @@ class PlanarSolver:
             "evaluations": dict(self._evaluations),
             "seconds": dict(self._seconds),
         }
-        for phase in self._phase.values():
-            for _, effect in phase:
-                out.update(effect.energy(ws))
-        out["total_energy"] += sum(out.get(key, 0.0) for key in REPULSION_ENERGIES)
+        out.update(energies)
         for w, name in enumerate(self._wall_names):
             out[f"wall_work_{name}"] = float(self._wall_work[w])
             out[f"wall_impulse_x_{name}"] = float(self._wall_impulse[w, 0])
