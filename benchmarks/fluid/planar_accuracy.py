@@ -1,6 +1,6 @@
 """Convergence tables of the planar solver (docs/measurements/planar.md) and its radial profiles.
 
-Run:  .venv/bin/python benchmarks/fluid/planar_accuracy.py [--part sod|noh|sedov|energy|reflection|all]
+Run:  .venv/bin/python benchmarks/fluid/planar_accuracy.py [--part sod|noh|sedov|energy|all]
           [--figures docs/figures]
 
 - Sod's tube in a periodic channel at three spacings against the exact solution, beside the 1D
@@ -8,8 +8,8 @@ Run:  .venv/bin/python benchmarks/fluid/planar_accuracy.py [--part sod|noh|sedov
 - Noh's implosion at 50, 100, 200 particles a side: post-shock density, wall heating, shock
   radius, L1(rho) (fluid.planar.measures.noh_errors);
 - Sedov's blast at 52, 104, 208 a side: peak density, shock radius, L1(rho);
-- energy of a closed channel with Sod's waves reflecting to t = 0.6;
-- the seed case's reflected shock at a held piston: the piston pressure against the exact one.
+- energy of a closed channel with Sod's waves reflecting to t = 0.6 (the seed case's reflection
+  at a held piston: ``planar_reflection.py``).
 Figures: the radial density profiles of Noh and Sedov at each resolution against the exact one.
 """
 
@@ -21,12 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from fluid import FluidConfig, GasRegion, SPHSolver, WallPath
+from fluid import SPHSolver
 from fluid.noh import NohSolution
-from fluid.planar import PLANAR_WALL_PRESSURES, GasBlock, PlanarConfig, PlanarSolver
+from fluid.planar import PlanarSolver
 from fluid.planar.measures import noh_errors, radial_profile, sedov_errors
-from fluid.planar.problems import NOH_TIME, SEDOV_TIME, SOD_TIME, end_walls, noh, sedov, sod_channel, sod_line
-from fluid.riemann import GasState, reflected_shock, solve_riemann
+from fluid.planar.problems import NOH_TIME, SEDOV_TIME, SOD_TIME, noh, sedov, sod_channel, sod_line
+from fluid.riemann import solve_riemann
 from fluid.sedov import SedovSolution
 from fluid.verification import l1_error
 
@@ -130,60 +130,9 @@ def energy_table() -> None:
         )
 
 
-def reflection_table() -> None:
-    print(
-        "\n## The seed case's reflection at a held piston (channel 16 spacings high, periodic across): "
-        "piston pressure, mean over 1.1-1.3 ms, against the exact reflected shock"
-    )
-    loads = tuple(PLANAR_WALL_PRESSURES)
-    columns = [f"planar, {name}" for name in loads] + ["planar gas within 5 cm", "1D, same spacing"]
-    print("| 1/dx | " + " | ".join(columns) + " |")
-    print("|---|" + "---|" * (len(loads) + 2))
-    star = solve_riemann((1.0, 0.0, 1e5), (10.0, 0.0, 1e6), gamma=1.4)
-    exact = reflected_shock(
-        GasState(1.0, 0.0, 1e5), GasState(star.rho_star_left, star.u_star, star.p_star), gamma=1.4
-    ).behind.p
-    for cells in (50, 100, 200):
-        dx, regions = 1.0 / cells, ((0.0, 0.5, 1.0, 1e5), (0.5, 1.0, 10.0, 1e6))
-        height = 16 * dx
-        blocks = tuple(GasBlock(a, b, 0.0, height, rho, p) for a, b, rho, p in regions)
-        planar = {
-            name: PlanarSolver(
-                PlanarConfig(
-                    blocks=blocks,
-                    spacing=dx,
-                    periodic={"y": (0.0, height)},
-                    walls=end_walls(0.0, 1.0, moving_left=True),
-                    wall_pressure=name,
-                )
-            )
-            for name in loads
-        }
-        line = SPHSolver(
-            FluidConfig(
-                regions=tuple(GasRegion(a, b, rho, 0.0, p) for a, b, rho, p in regions),
-                n_particles=cells,
-                spacing="equal_spacing",
-                left_wall="moving",
-            )
-        )
-        late = []
-        for k in range(1, 131):
-            t = k * 1e-5
-            for solver in planar.values():
-                solver.advance(t, walls={"left": WallPath.at_rest(solver.t, t, 0.0)})
-            line.advance(t, left=WallPath.at_rest(line.t, t, 0.0))
-            if k > 110:
-                f = planar[loads[0]].fields()
-                gas = f["p"][f["x"] < 0.05].mean()
-                late.append([s.wall_pressure("left") for s in planar.values()] + [gas, line.wall_pressure("left")])
-        mean = np.mean(late, axis=0) / exact - 1.0
-        print(f"| {cells} | " + " | ".join(f"{v:+.2%}" for v in mean) + " |", flush=True)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--part", default="all", choices=("sod", "noh", "sedov", "energy", "reflection", "all"))
+    parser.add_argument("--part", default="all", choices=("sod", "noh", "sedov", "energy", "all"))
     parser.add_argument("--figures", default="", help="folder for the profile figures")
     args = parser.parse_args()
     if args.part in ("sod", "all"):
@@ -214,8 +163,6 @@ def main() -> None:
         )
     if args.part in ("energy", "all"):
         energy_table()
-    if args.part in ("reflection", "all"):
-        reflection_table()
 
 
 if __name__ == "__main__":
