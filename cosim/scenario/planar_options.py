@@ -72,8 +72,8 @@ OBSTACLES = ListOf(
     OBSTACLE,
     [],
     "dimension 2: fixed rectangular obstacles in the channel (fluid.planar.obstacle_walls: "
-    "finite walls, mirror ghosts seen through their faces; add wall_repulsion to keep a "
-    "rarefied wake off their corners); the gas fills the channel around them",
+    "finite walls, mirror ghosts seen through their faces; the effect obstacle_repulsion keeps "
+    "the gas flowing along them out); the gas fills the channel around them",
 )
 
 

@@ -139,10 +139,11 @@ class PlanarWallRepulsion(PlanarEffect):
 
 
 class PlanarObstacleRepulsion(PlanarWallRepulsion):
-    """The repulsive force (27) of the finite walls only (the faces of obstacles: it keeps a gas
-    flowing along a face or round a corner out of the solid, where the mirrors' push vanishes at
-    the face), the whole walls left to their mirrors (a piston's load is then all the pressure
-    term's push).  Parameters as ``wall_repulsion``; its potential is
+    """The repulsive force (27) of the finite walls only, the faces of obstacles (dimension 2).
+
+    It keeps a gas flowing along a face or round a corner out of the solid, where the mirrors'
+    push vanishes at the face; the whole walls are left to their mirrors (a piston's load is then
+    all the pressure term's push).  Parameters as ``wall_repulsion``; its potential is
     ``obstacle_repulsion_energy``."""
 
     ENERGY_KEY = "obstacle_repulsion_energy"
