@@ -8,13 +8,17 @@ A load is the normal force per unit depth [N/m] with which the gas pushes a wall
   mirror ghosts on the gas, sum m_i m_g (p_i/rho_i^2 + p_g/rho_g^2) |f_ig| (x_ig . n), divided by
   the same sum for a unit pressure on the initial particle set, B, and times the face length L:
   in the continuum B = L (the push of a uniform gas is p L), on a lattice B carries the kernel's
-  bias, so a uniform gas gets its pressure exactly.  The planar form of
-  :mod:`fluid.wall_pressure`'s default (why this estimate: see there).
+  bias, so a uniform gas gets its pressure exactly.  The pairs of the mirrors are the pairs across
+  the wall's line, so the push is also the pressure the gas carries across a line parallel to the
+  wall: at rest, what momentum balance leaves for any load the particles exchange with the wall.
+  The planar form of :mod:`fluid.wall_pressure`'s default (why this estimate: see there).
 - ``"ghost_mean_pressure"``: the same push divided by the unit push of the current particles,
-  times L: the mean pressure of the gas the ghosts mirror, weighted as the push weights it.  Exact
-  for a uniform gas on any lattice, also one a 1D compression has squeezed along the wall's normal
-  only, where the initial B no longer holds (the seed case's reflected shock at a held piston);
-  not the momentum the particles exchange with the wall.
+  times L: the mean pressure of the gas the ghosts mirror, weighted as the push weights it: its
+  summation-density pressure.  On a lattice squeezed along the wall's normal only (the seed case's
+  reflected shock at a held piston, 3.8 times) that reads above what the gas carries across the
+  lattice and pushes the wall with (the summation density 2.5 % above the nominal one at h =
+  1.3 dx, the push 2.5 % below; docs/measurements/planar.md): not the momentum the particles
+  exchange with the wall, and its work is not the wall's.
 - ``"wall_force"``: the normal component of the whole force the wall exerts on the gas (ghost
   pairs with the artificial viscosity, and the repulsion (27)): its work is the wall's work.
 
