@@ -18,19 +18,20 @@ fluid:
     - {x_start: 0.5, x_end: 1.0, rho: 10.0, u: 0.0, p: 1.0e6}    # beyond the membrane
   dimension: 2
   n_particles: 50        # along the tube: spacing 20 mm (1170 particles: 24 rows less the block)
-  channel_height: 0.48   # m, periodic across: at 20 mm twice the kernel support of gas expanded to 3 h0
+  channel_height: 0.48   # m, periodic across: at 20 mm twice the kernel support of gas expanded to 2.6 h0
   obstacles:
     - {x_start: 0.2, x_end: 0.3, y_start: 0.18, y_end: 0.3}
+  # the repulsive force (27) of the block's faces within 0.1 spacing: it keeps the gas that flows
+  # along them and round the corners out of the block (the mirrors' push vanishes at a face), and
+  # leaves alone the gas the shock's reflection squeezes against the block's face (3.8 times: 0.13
+  # spacing); the piston keeps its mirrors only (its load is all their push)
+  obstacle_repulsion: {r0_factor: 0.1}
   gamma: 1.4
+  h_factor: 1.5          # as seed_piston_2d.yaml: the gas squeezed or stretched along x carries its pressure
   effects:
     artificial_viscosity: {a: 1.0, b: 1.0}   # Monaghan's, eqs. (17)-(19): the shocks need it
     mirror_particles: {}                      # type-2 wall particles: the piston, the end, the block
     variable_smoothing_length: {}             # h from the density, eq. (24)
-    # the repulsive force (27) of the block's faces within 0.1 spacing: it keeps the gas that
-    # flows along them and round the corners out of the block (the mirrors' push vanishes at a
-    # face), and leaves alone the gas the shock's reflection squeezes against the block's face
-    # (3.8 times: 0.13 spacing); the piston keeps its mirrors only (its load is all their push)
-    obstacle_repulsion: {r0_factor: 0.1}
 piston:
   area: 0.01             # m^2, as in the seed case
   ambient_pressure: 1.0e5

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import fluid
 from fluid import config as fluid_config
-from fluid.planar import PLANAR_EFFECTS
 
 from ..spec import REQUIRED, Scalar, Section, Toggle
 
@@ -51,14 +50,11 @@ DEFAULT_EFFECTS = {name: dict(params) for name, params in fluid_config.DEFAULT_E
 
 
 def effects_section() -> Section:
-    """Schema of ``fluid.effects``: one :class:`Toggle` per effect of ``fluid.EFFECTS``, then
-    those only the planar solver has (``fluid.planar.PLANAR_EFFECTS``, ``fluid.dimension: 2``)."""
-    registry = dict(fluid.EFFECTS)
-    registry.update({name: cls for name, cls in PLANAR_EFFECTS.items() if name not in registry})
+    """Schema of ``fluid.effects``: one :class:`Toggle` per effect of ``fluid.EFFECTS``."""
     return Section(
         {
             name: Toggle(Section({p.name: scalar(p) for p in cls.PARAMS}, doc=_first_line(cls)), doc=_first_line(cls))
-            for name, cls in registry.items()
+            for name, cls in fluid.EFFECTS.items()
         },
         default=DEFAULT_EFFECTS,
         doc="effects to compute (fluid.EFFECTS); one left out is not computed",

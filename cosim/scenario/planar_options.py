@@ -14,11 +14,10 @@ Only the declarations of :mod:`fluid.planar` are read here; the run's FMU valida
 
 from __future__ import annotations
 
-import fluid as fluid_package
 from fluid import ConfigError
 from fluid.planar import PLANAR_EFFECTS, PlanarConfig, obstacle_walls
 
-from ..spec import REQUIRED, ListOf, Scalar, Section
+from ..spec import REQUIRED, ListOf, Scalar, Section, Toggle
 from . import fluid_options
 
 #: the fluid FMU each dimension runs
@@ -68,12 +67,21 @@ OBSTACLE = Section(
     },
     doc="a fixed solid rectangle in the channel, its sides on the lattice (whole spacings)",
 )
+OBSTACLE_REPULSION = Toggle(
+    Section(
+        {p.name: fluid_options.scalar(p) for p in PLANAR_EFFECTS["obstacle_repulsion"].PARAMS},
+        doc="the parameters of (27), as fluid.effects.wall_repulsion's",
+    ),
+    doc="dimension 2: the repulsive force (27) of the obstacles' faces only (the planar effect "
+    "obstacle_repulsion): it keeps the gas flowing along a face or round a corner out of the "
+    "block, where the mirrors' push vanishes; off when left out",
+)
 OBSTACLES = ListOf(
     OBSTACLE,
     [],
     "dimension 2: fixed rectangular obstacles in the channel (fluid.planar.obstacle_walls: "
-    "finite walls, mirror ghosts seen through their faces; the effect obstacle_repulsion keeps "
-    "the gas flowing along them out); the gas fills the channel around them",
+    "finite walls, mirror ghosts seen through their faces; fluid.obstacle_repulsion keeps the "
+    "gas flowing along them out); the gas fills the channel around them",
 )
 
 
@@ -128,6 +136,8 @@ def planar_config_mapping(fluid: dict) -> dict:
         faces = obstacle_walls(f"obstacle{k}", o["x_start"], o["x_end"], o["y_start"], o["y_end"])
         walls += [face.to_mapping() for face in faces]
     effects = {name: dict(params) for name, params in fluid["effects"].items()}
+    if fluid.get("obstacle_repulsion") is not None:
+        effects["obstacle_repulsion"] = dict(fluid["obstacle_repulsion"])
     if "body_force" in effects:  # the tube's g is along x
         effects["body_force"] = {"gx": effects["body_force"].get("g", 0.0), "gy": 0.0}
     config = {
@@ -143,14 +153,8 @@ def planar_config_mapping(fluid: dict) -> dict:
 
 
 def check_line(fluid: dict, path: str, problems) -> None:
-    """What a 1D scene may not state: the 2D channel's keys, a planar-only effect."""
-    for name in fluid["effects"]:
-        if name not in fluid_package.EFFECTS:
-            problems.add(
-                f"{path}.effects.{name}",
-                f"not available with dimension 1; allowed: {', '.join(fluid_package.EFFECTS)} (fluid.EFFECTS)",
-            )
-    for key in ("channel_rows", "channel_height"):
+    """What a 1D scene may not state: the 2D channel's keys."""
+    for key in ("channel_rows", "channel_height", "obstacle_repulsion"):
         if fluid.get(key) is not None:
             problems.add(f"{path}.{key}", f"{fluid[key]!r} with dimension 1; allowed only with dimension 2")
     if fluid.get("obstacles"):

@@ -89,6 +89,7 @@ def _fluid_fields():
         channel_rows=planar_options.CHANNEL_ROWS,
         channel_height=planar_options.CHANNEL_HEIGHT,
         obstacles=planar_options.OBSTACLES,
+        obstacle_repulsion=planar_options.OBSTACLE_REPULSION,
     )
     return fields
 

@@ -219,9 +219,8 @@ def test_effect_missing_required_parameter_and_unknown_effect():
 def test_fluid_schema_is_derived_from_the_fluid_registries():
     import fluid
     from cosim.scenario.schema import FLUID
-    from fluid.planar import PLANAR_EFFECTS
 
-    assert set(FLUID.fields["effects"].fields) == set(fluid.EFFECTS) | set(PLANAR_EFFECTS)
+    assert set(FLUID.fields["effects"].fields) == set(fluid.EFFECTS)
     assert FLUID.fields["kernel"].choices == tuple(fluid.KERNELS)
     seed = load_scenario(SEED, ["fluid.effects.physical_viscosity=true"])
     assert seed.fluid.effects["physical_viscosity"] == {"mu": fluid.EFFECTS["physical_viscosity"].PARAMS[0].default}

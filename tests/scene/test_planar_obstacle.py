@@ -15,10 +15,7 @@ from cosim.scenario import load_scenario, reference_table
 from fluid.planar import PlanarConfig
 
 OBSTACLE_SCENE = ROOT / "scenarios" / "shock_obstacle_2d.yaml"
-NO_BLOCK = {
-    "fluid.obstacles": [],
-    "fluid.effects": {"artificial_viscosity": {}, "mirror_particles": {}, "variable_smoothing_length": {}},
-}
+NO_BLOCK = {"fluid.obstacles": [], "fluid.obstacle_repulsion": None}
 
 
 def problems_of(*overrides, path=OBSTACLE_SCENE):
@@ -29,7 +26,7 @@ def problems_of(*overrides, path=OBSTACLE_SCENE):
 
 def test_the_reference_documents_the_obstacles_and_the_channel_height():
     table = reference_table()
-    assert "fluid.obstacles" in table and "fluid.channel_height" in table and "obstacle_repulsion" in table
+    assert "fluid.obstacles" in table and "fluid.channel_height" in table and "fluid.obstacle_repulsion" in table
 
 
 def test_the_plan_tiles_the_channel_round_the_block_and_gives_it_four_fixed_faces():
@@ -72,7 +69,7 @@ def test_what_an_obstacle_scene_cannot_state_is_refused_naming_the_key(overrides
     [
         (("fluid.obstacles=[{x_start: 0.2, x_end: 0.3, y_start: 0.1, y_end: 0.2}]",), "fluid.obstacles"),
         (("fluid.channel_height=0.2",), "fluid.channel_height"),
-        (("fluid.effects.obstacle_repulsion={}",), "fluid.effects.obstacle_repulsion"),
+        (("fluid.obstacle_repulsion={}",), "fluid.obstacle_repulsion"),
     ],
 )
 def test_a_1d_scene_refuses_the_channel_keys(overrides, key):
