@@ -14,10 +14,12 @@ Only the declarations of :mod:`fluid.planar` are read here; the run's FMU valida
 
 from __future__ import annotations
 
+from typing import Any
+
 from fluid import ConfigError
 from fluid.planar import PLANAR_EFFECTS, PlanarConfig, obstacle_walls
 
-from ..spec import REQUIRED, ListOf, Scalar, Section, Toggle
+from ..spec import REQUIRED, ListOf, Problems, Scalar, Section, Toggle
 from . import fluid_options
 
 #: the fluid FMU each dimension runs
@@ -85,7 +87,7 @@ OBSTACLES = ListOf(
 )
 
 
-def channel_rows(fluid: dict) -> int:
+def channel_rows(fluid: dict[str, Any]) -> int:
     """The rows across a 2D scene's channel (``channel_rows``, from ``channel_height``, or the
     default)."""
     if fluid.get("channel_height") is not None:
@@ -93,11 +95,13 @@ def channel_rows(fluid: dict) -> int:
     return DEFAULT_ROWS if fluid.get("channel_rows") is None else fluid["channel_rows"]
 
 
-def spacing_of(fluid: dict) -> float:
+def spacing_of(fluid: dict[str, Any]) -> float:
     return (fluid["tube"]["x_right"] - fluid["tube"]["x_left"]) / fluid["n_particles"]
 
 
-def _around(x_start: float, x_end: float, height: float, obstacles: list[dict]) -> list[tuple[float, ...]]:
+def _around(
+    x_start: float, x_end: float, height: float, obstacles: list[dict[str, Any]]
+) -> list[tuple[float, float, float, float]]:
     """Rectangles (x0, x1, y0, y1) tiling [x_start, x_end] x [0, height] outside the obstacles."""
     edges = sorted({x_start, x_end} | {e for o in obstacles for e in (o["x_start"], o["x_end"]) if x_start < e < x_end})
     tiles = []
@@ -111,7 +115,7 @@ def _around(x_start: float, x_end: float, height: float, obstacles: list[dict]) 
     return tiles
 
 
-def planar_config_mapping(fluid: dict) -> dict:
+def planar_config_mapping(fluid: dict[str, Any]) -> dict[str, Any]:
     """The mapping ``PlanarConfig.from_mapping`` reads for a resolved 2D ``fluid`` section."""
     x_left, x_right = fluid["tube"]["x_left"], fluid["tube"]["x_right"]
     spacing = spacing_of(fluid)
@@ -152,7 +156,7 @@ def planar_config_mapping(fluid: dict) -> dict:
     return config
 
 
-def check_line(fluid: dict, path: str, problems) -> None:
+def check_line(fluid: dict[str, Any], path: str, problems: Problems) -> None:
     """What a 1D scene may not state: the 2D channel's keys."""
     for key in ("channel_rows", "channel_height", "obstacle_repulsion"):
         if fluid.get(key) is not None:
@@ -161,7 +165,7 @@ def check_line(fluid: dict, path: str, problems) -> None:
         problems.add(f"{path}.obstacles", "obstacles with dimension 1; allowed only with dimension 2 (a channel)")
 
 
-def check_channel(fluid: dict, path: str, problems) -> None:
+def check_channel(fluid: dict[str, Any], path: str, problems: Problems) -> None:
     """The channel's height and its obstacles: on the lattice, inside the channel, apart."""
     spacing = spacing_of(fluid)
     if fluid.get("channel_height") is not None:
@@ -196,7 +200,7 @@ def check_channel(fluid: dict, path: str, problems) -> None:
                 problems.add(where, f"overlaps obstacles[{m}]; allowed: obstacles apart")
 
 
-def check_planar(fluid: dict, path: str, problems) -> None:
+def check_planar(fluid: dict[str, Any], path: str, problems: Problems) -> None:
     """What a 2D scene may not state: a piston other than at x_left, a 1D-only effect or option."""
     if fluid["left"] != "piston" or fluid["right"] != "fixed":
         problems.add(
@@ -220,7 +224,7 @@ def check_planar(fluid: dict, path: str, problems) -> None:
             )
 
 
-def check_planar_config(mapping: dict) -> str | None:
+def check_planar_config(mapping: dict[str, Any]) -> str | None:
     """``PlanarConfig.from_mapping``'s own verdict (None when valid)."""
     try:
         PlanarConfig.from_mapping(mapping)
