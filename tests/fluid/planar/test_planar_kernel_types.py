@@ -46,6 +46,7 @@ INNER = {
     "crosses",
     "hidden",
     "nearest_point",
+    "_wall_gap",
 }
 
 
