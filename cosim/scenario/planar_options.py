@@ -17,9 +17,9 @@ from __future__ import annotations
 from typing import Any
 
 from fluid import ConfigError
-from fluid.planar import PLANAR_EFFECTS, PlanarConfig
+from fluid.planar import PLANAR_EFFECTS, PlanarConfig, obstacle_walls
 
-from ..spec import Problems, Scalar
+from ..spec import REQUIRED, ListOf, Problems, Scalar, Section, Toggle
 from . import fluid_options
 
 #: the fluid FMU each dimension runs
@@ -39,33 +39,93 @@ DIMENSION = Scalar(
     "load the pressure integrated over its face",
     choices=tuple(FLUID_FMUS),
 )
+#: rows across the channel when neither channel_rows nor channel_height is given
+DEFAULT_ROWS = 24
 CHANNEL_ROWS = Scalar(
     int,
-    24,
+    None,
     "dimension 2: rows of particles across the channel (its height: channel_rows "
-    "spacings, periodic); the period must hold twice the kernel support of the most "
-    "expanded gas (2 x 3 h with the Gaussian)",
+    f"spacings, periodic; default {DEFAULT_ROWS}, or channel_height / spacing); the period must hold "
+    "twice the kernel support of the most expanded gas (2 x 3 h with the Gaussian)",
     low=1,
+    nullable=True,
 )
+CHANNEL_HEIGHT = Scalar(
+    float,
+    None,
+    "dimension 2: the channel's height (its period across) whatever the resolution, instead "
+    "of channel_rows: a whole number of spacings (x_right - x_left) / n_particles",
+    low=0.0,
+    low_open=True,
+    unit="m",
+    nullable=True,
+)
+OBSTACLE = Section(
+    {
+        "x_start": Scalar(float, REQUIRED, "left side", unit="m"),
+        "x_end": Scalar(float, REQUIRED, "right side", unit="m"),
+        "y_start": Scalar(float, REQUIRED, "lower side (the channel spans y in [0, its height])", unit="m"),
+        "y_end": Scalar(float, REQUIRED, "upper side", unit="m"),
+    },
+    doc="a fixed solid rectangle in the channel, its sides on the lattice (whole spacings)",
+)
+OBSTACLE_REPULSION = Toggle(
+    Section(
+        {p.name: fluid_options.scalar(p) for p in PLANAR_EFFECTS["obstacle_repulsion"].PARAMS},
+        doc="the parameters of (27), as fluid.effects.wall_repulsion's",
+    ),
+    doc="dimension 2: the repulsive force (27) of the obstacles' faces only (the planar effect "
+    "obstacle_repulsion): it keeps the gas flowing along a face or round a corner out of the "
+    "block, where the mirrors' push vanishes; off when left out",
+)
+OBSTACLES = ListOf(
+    OBSTACLE,
+    [],
+    "dimension 2: fixed rectangular obstacles in the channel (fluid.planar.obstacle_walls: "
+    "finite walls, mirror ghosts seen through their faces; fluid.obstacle_repulsion keeps the "
+    "gas flowing along them out); the gas fills the channel around them",
+)
+
+
+def channel_rows(fluid: dict[str, Any]) -> int:
+    """The rows across a 2D scene's channel (``channel_rows``, from ``channel_height``, or the
+    default)."""
+    if fluid.get("channel_height") is not None:
+        return int(round(fluid["channel_height"] / spacing_of(fluid)))
+    return DEFAULT_ROWS if fluid.get("channel_rows") is None else fluid["channel_rows"]
+
+
+def spacing_of(fluid: dict[str, Any]) -> float:
+    return (fluid["tube"]["x_right"] - fluid["tube"]["x_left"]) / fluid["n_particles"]
+
+
+def _around(
+    x_start: float, x_end: float, height: float, obstacles: list[dict[str, Any]]
+) -> list[tuple[float, float, float, float]]:
+    """Rectangles (x0, x1, y0, y1) tiling [x_start, x_end] x [0, height] outside the obstacles."""
+    edges = sorted({x_start, x_end} | {e for o in obstacles for e in (o["x_start"], o["x_end"]) if x_start < e < x_end})
+    tiles = []
+    for x0, x1 in zip(edges, edges[1:]):
+        covered = sorted((o["y_start"], o["y_end"]) for o in obstacles if o["x_start"] < x1 and o["x_end"] > x0)
+        y = 0.0
+        for y0, y1 in covered + [(height, height)]:
+            if y0 > y:
+                tiles.append((x0, x1, y, y0))
+            y = max(y, y1)
+    return tiles
 
 
 def planar_config_mapping(fluid: dict[str, Any]) -> dict[str, Any]:
     """The mapping ``PlanarConfig.from_mapping`` reads for a resolved 2D ``fluid`` section."""
     x_left, x_right = fluid["tube"]["x_left"], fluid["tube"]["x_right"]
-    spacing = (x_right - x_left) / fluid["n_particles"]
-    height = fluid["channel_rows"] * spacing
+    spacing = spacing_of(fluid)
+    height = channel_rows(fluid) * spacing
     line = fluid_options.fluid_config_mapping(fluid)  # region edges made exact
+    obstacles = fluid.get("obstacles", [])
     blocks = [
-        {
-            "x_start": r["x_start"],
-            "x_end": r["x_end"],
-            "y_start": 0.0,
-            "y_end": height,
-            "rho": r["rho"],
-            "p": r["p"],
-            "u": r["u"],
-        }
+        {"x_start": x0, "x_end": x1, "y_start": y0, "y_end": y1, "rho": r["rho"], "p": r["p"], "u": r["u"]}
         for r in line["regions"]
+        for x0, x1, y0, y1 in _around(r["x_start"], r["x_end"], height, obstacles)
     ]
     walls = [
         {
@@ -76,7 +136,12 @@ def planar_config_mapping(fluid: dict[str, Any]) -> dict[str, Any]:
         },
         {"name": "right", "point": [x_right, 0.0], "normal": [-1.0, 0.0], "motion": "fixed"},
     ]
+    for k, o in enumerate(obstacles):
+        faces = obstacle_walls(f"obstacle{k}", o["x_start"], o["x_end"], o["y_start"], o["y_end"])
+        walls += [face.to_mapping() for face in faces]
     effects = {name: dict(params) for name, params in fluid["effects"].items()}
+    if fluid.get("obstacle_repulsion") is not None:
+        effects["obstacle_repulsion"] = dict(fluid["obstacle_repulsion"])
     if "body_force" in effects:  # the tube's g is along x
         effects["body_force"] = {"gx": effects["body_force"].get("g", 0.0), "gy": 0.0}
     config = {
@@ -89,6 +154,50 @@ def planar_config_mapping(fluid: dict[str, Any]) -> dict[str, Any]:
     }
     config.update({key: fluid[key] for key in SHARED_OPTIONS})
     return config
+
+
+def check_line(fluid: dict[str, Any], path: str, problems: Problems) -> None:
+    """What a 1D scene may not state: the 2D channel's keys."""
+    for key in ("channel_rows", "channel_height", "obstacle_repulsion"):
+        if fluid.get(key) is not None:
+            problems.add(f"{path}.{key}", f"{fluid[key]!r} with dimension 1; allowed only with dimension 2")
+    if fluid.get("obstacles"):
+        problems.add(f"{path}.obstacles", "obstacles with dimension 1; allowed only with dimension 2 (a channel)")
+
+
+def check_channel(fluid: dict[str, Any], path: str, problems: Problems) -> None:
+    """The channel's height and its obstacles: on the lattice, inside the channel, apart."""
+    spacing = spacing_of(fluid)
+    if fluid.get("channel_height") is not None:
+        if fluid.get("channel_rows") is not None:
+            problems.add(f"{path}.channel_height", "given with channel_rows; allowed: one of the two")
+        rows = fluid["channel_height"] / spacing
+        if abs(rows - round(rows)) > 1e-6 or round(rows) < 1:
+            problems.add(
+                f"{path}.channel_height",
+                f"{fluid['channel_height']!r} is {rows:.6g} spacings of {spacing:.6g} m; allowed: a whole number",
+            )
+            return
+    height = channel_rows(fluid) * spacing
+    x_left, x_right = fluid["tube"]["x_left"], fluid["tube"]["x_right"]
+    obstacles = fluid.get("obstacles", [])
+    for k, o in enumerate(obstacles):
+        where = f"{path}.obstacles[{k}]"
+        for key, low, high in (("x", x_left, x_right), ("y", 0.0, height)):
+            start, end = o[f"{key}_start"], o[f"{key}_end"]
+            if not low < start < end < high:
+                problems.add(
+                    f"{where}.{key}_start",
+                    f"[{start!r}, {end!r}]; allowed: {low!r} < {key}_start < {key}_end < {high!r} (inside the channel)",
+                )
+            for name, value in ((f"{key}_start", start), (f"{key}_end", end)):
+                cells = value / spacing
+                if abs(cells - round(cells)) > 1e-6:
+                    problems.add(f"{where}.{name}", f"{value!r}; allowed: a multiple of the spacing {spacing:.6g} m")
+        for m in range(k):
+            other = obstacles[m]
+            if all(o[f"{a}_start"] < other[f"{a}_end"] and other[f"{a}_start"] < o[f"{a}_end"] for a in "xy"):
+                problems.add(where, f"overlaps obstacles[{m}]; allowed: obstacles apart")
 
 
 def check_planar(fluid: dict[str, Any], path: str, problems: Problems) -> None:

@@ -33,15 +33,18 @@ from ..walls import WallPath
 from .config import AXES, PlanarConfig
 from .effects import PLANAR_EFFECTS, PlanarSetup, pressure_pass_terms
 from .failure import failure_message
-from .geometry import face_lengths, perpendicular_pairs
+from .geometry import face_lengths, perpendicular_pairs, segment_arrays
 from .initial import checked_particles, lattice
 from .kernels import nearest_to_wall, rk_stage, wrap_positions
 from .search import PERIOD_TOO_SHORT
+from .segments import drop_pairs_out_of_sight, inside_solids, solid_intruder
 from .threads import CHUNKS_PER_THREAD, SerialKernels, ThreadedKernels
 from .wall_load import PLANAR_WALL_PRESSURES
 from .workspace import PlanarWorkspace
 
 _STATE_ARRAYS = ("x", "y", "vx", "vy", "e", "rho", "h", "p", "c")
+#: the walls' repulsion potentials (27): part of the gas's total energy
+REPULSION_ENERGIES = ("repulsion_energy", "obstacle_repulsion_energy")
 Result = TypeVar("Result")
 
 
@@ -78,8 +81,16 @@ class PlanarSolver:
         period = [config.periodic[a][1] - config.periodic[a][0] if a in config.periodic else 0.0 for a in AXES]
         chunks = CHUNKS_PER_THREAD * config.threads if config.threads > 1 else 1
         ws = PlanarWorkspace(
-            n, 64, [(*w.point, *w.normal, 0.0) for w in walls], perpendicular_pairs(walls), low, period, chunks
+            n,
+            64,
+            [(*w.point, *w.normal, 0.0) for w in walls],
+            perpendicular_pairs(walls),
+            low,
+            period,
+            chunks,
+            segment_arrays(walls),
         )
+        self._finite_walls = any(w.span is not None for w in walls)
         kernel = KERNELS[config.kernel]
         ws.kernel_id, ws.support = kernel.KERNEL_ID, kernel.SUPPORT
         ws.pair_h_id = PAIR_SMOOTHING[config.pair_h]
@@ -103,7 +114,7 @@ class PlanarSolver:
         self.face_lengths = face_lengths(config, init)
         self._load = PLANAR_WALL_PRESSURES[config.wall_pressure]({}, self.face_lengths)
         sound = np.sqrt(config.gamma * (config.gamma - 1.0) * init["e"])
-        setup = PlanarSetup(spacing, float(sound.max()), len(walls))
+        setup = PlanarSetup(spacing, float(sound.max()), len(walls), tuple(w.span is not None for w in walls))
         effects = [(name, PLANAR_EFFECTS[name](params, setup)) for name, params in config.effects.items()]
         self._phase = {
             phase: [(name, eff) for name, eff in effects if eff.PHASE == phase]
@@ -172,6 +183,26 @@ class PlanarSolver:
                 "far for the period; use a longer period"
             )
         p = ws.pairs
+        if self._finite_walls:  # line of sight across the segments
+            p.count = self._timed(
+                ("finite_walls",),
+                drop_pairs_out_of_sight,
+                ws.x,
+                ws.y,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.dx,
+                p.dy,
+                p.w,
+                p.f,
+                p.count,
+                ws.ghost_wall,
+                ws.ghost_wall2,
+                ws.walls,
+                ws.segments,
+                ws.period,
+            )
         self._timed(
             ("density",),
             self._kernels.summation_density,
@@ -345,7 +376,19 @@ class PlanarSolver:
             i = int(np.argmax(ws.conduction_rate[: ws.n_real]))
             if ws.conduction_rate[i] * dt > 1.0:
                 dt, limiting, limit = 1.0 / ws.conduction_rate[i], i, "heat conduction's stability"
+        if self._finite_walls:
+            i, w = solid_intruder(ws.x, ws.y, ws.n_real, ws.walls, ws.segments)
+            if i >= 0:
+                raise SimulationError(
+                    self._failure(
+                        f"impermeability lost: a particle is inside the solid behind wall {self._wall_names[w]!r}",
+                        t0,
+                        i,
+                    )
+                )
         for w, speed in closing.items():
+            if self.config.walls[w].span is not None:
+                continue
             i, gap, normal_speed = nearest_to_wall(ws.x, ws.y, ws.vx, ws.vy, ws.n_real, ws.walls, w)
             if gap <= 0.0:
                 raise SimulationError(
@@ -435,28 +478,34 @@ class PlanarSolver:
     def diagnostics(self) -> dict[str, Any]:
         """Conserved sums, extrema, steps, wall exchanges and per-component evaluations.
 
-        Per wall ``<name>``: ``wall_work_<name>`` and ``wall_impulse_x/y_<name>`` [J/m, N s/m]
-        are what the wall gave the gas (ghost pairs, repulsion), so that the change of
-        ``total_energy`` is the sum of the walls' works up to time integration error;
-        ``wall_load_work_<name>`` is the integral of the wall's load times its velocity into
-        the gas (the interface's view of the same work).  ``particles_outside`` counts real particles
-        at or beyond a wall, ``max_penetration`` [m] the deepest.  Per unit depth.
+        ``total_energy`` is kinetic + internal + the walls' repulsion potentials (27), when
+        configured.  Per wall ``<name>``: ``wall_work_<name>`` and ``wall_impulse_x/y_<name>``
+        [J/m, N s/m] are what the wall gave the gas (ghost pairs; the repulsion's force times
+        the wall's velocity), so that the change of ``total_energy`` is the sum of the walls'
+        works up to time integration error; ``wall_load_work_<name>`` is the integral of the
+        wall's load times its velocity into the gas (the interface's view of the same work).
+        ``particles_outside`` counts real particles at or beyond a wall (inside a finite wall's
+        solid), ``max_penetration`` [m] the deepest.  Per unit depth.
         """
         ws, n = self._ws, self._ws.n_real
         m, vx, vy, e = ws.m[:n], ws.vx[:n], ws.vy[:n], ws.e[:n]
         kinetic = float(0.5 * np.sum(m * (vx * vx + vy * vy)))
         internal = float(np.sum(m * e))
-        depth = [(ws.x[:n] - px) * nx + (ws.y[:n] - py) * ny for px, py, nx, ny, _ in ws.walls]
+        depth = [-inside_solids(ws.x[:n], ws.y[:n], ws.walls, ws.segments, w) for w in range(len(ws.walls))]
         outside = int(sum(np.sum(d <= 0.0) for d in depth))
         penetration = max([0.0] + [float(-d.min()) for d in depth])
-        out = {
+        energies: dict[str, float] = {}
+        for phase in self._phase.values():
+            for _, effect in phase:
+                energies.update(effect.energy(ws))
+        out: dict[str, Any] = {
             "t": self.t,
             "mass": float(m.sum()),
             "momentum_x": float(np.dot(m, vx)),
             "momentum_y": float(np.dot(m, vy)),
             "kinetic": kinetic,
             "internal": internal,
-            "total_energy": kinetic + internal,
+            "total_energy": kinetic + internal + sum(energies.get(key, 0.0) for key in REPULSION_ENERGIES),
             "min_rho": float(ws.rho[:n].min()),
             "min_p": float(ws.p[:n].min()),
             "min_e": float(e.min()),
@@ -472,9 +521,7 @@ class PlanarSolver:
             "evaluations": dict(self._evaluations),
             "seconds": dict(self._seconds),
         }
-        for phase in self._phase.values():
-            for _, effect in phase:
-                out.update(effect.energy(ws))
+        out.update(energies)
         for w, name in enumerate(self._wall_names):
             out[f"wall_work_{name}"] = float(self._wall_work[w])
             out[f"wall_impulse_x_{name}"] = float(self._wall_impulse[w, 0])

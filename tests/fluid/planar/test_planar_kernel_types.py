@@ -8,12 +8,16 @@ import numpy as np
 from fluid import WallPath
 from fluid.planar import (
     PLANAR_WALL_PRESSURES,
+    GasBlock,
     PlanarSolver,
     effect_kernels,
     kernels,
+    obstacle_walls,
     pair_filter,
     pair_kernels,
+    pair_list,
     search,
+    segments,
     threads,
 )
 from fluid.planar.problems import closed_box, end_walls
@@ -44,6 +48,15 @@ INNER = {
     "pair_rates_in",
     "select_pairs",
     "rk_in",
+    "is_finite",
+    "tangent_coordinate",
+    "nearest_image",
+    "segment_distance",
+    "inside_solid",
+    "crosses",
+    "hidden",
+    "nearest_point",
+    "_wall_gap",
 }
 
 
@@ -57,14 +70,23 @@ def annotation(numba_type) -> str:
 
 def run_every_kernel() -> None:
     """A closed box with a moving wall and every effect (perpendicular walls: corner ghosts) under
-    every wall-load estimate, once with threads, and the brute-force reference search."""
-    runs = [(load, 1) for load in PLANAR_WALL_PRESSURES] + [("ghost_pressure", 2)]
-    for load, count in runs:
+    every wall-load estimate, once with an obstacle (finite walls), once with threads, and the
+    brute-force reference search."""
+    gas = {"rho": 1.0, "p": 1.0}
+    around = [(0.0, 0.4, 0.0, 1.0), (0.6, 1.0, 0.0, 1.0), (0.4, 0.6, 0.0, 0.4), (0.4, 0.6, 0.6, 1.0)]
+    runs = [(load, 1, False) for load in PLANAR_WALL_PRESSURES]
+    runs += [("ghost_pressure", 1, True), ("ghost_pressure", 2, False)]
+    for load, count, obstacle in runs:
         config = closed_box(10, effects=EVERY_EFFECT, wall_pressure=load, threads=count)
         walls = end_walls(0.0, 1.0, moving_left=True) + config.walls[2:]
-        solver = PlanarSolver(type(config)(**{**vars(config), "walls": walls}))
+        changes = {"walls": walls}
+        if obstacle:
+            changes["walls"] = walls + obstacle_walls("b", 0.4, 0.6, 0.4, 0.6)
+            changes["blocks"] = tuple(GasBlock(*b, **gas) for b in around)
+        solver = PlanarSolver(type(config)(**{**vars(config), **changes}))
         solver.advance(0.01, {"left": WallPath.linear(0.0, 0.01, 0.0, 0.001, 0.1, 0.1)})
         solver.wall_load("left")
+        solver.diagnostics()
     x = np.linspace(0.0, 1.0, 8)
     search.brute_force_pairs(x, x.copy(), np.full(8, 0.2), 8, 8, 3.0, 0, np.zeros(2))
 
@@ -72,7 +94,7 @@ def run_every_kernel() -> None:
 def test_every_planar_kernel_is_annotated_with_the_types_it_is_compiled_for():
     run_every_kernel()
     problems = []
-    for module in (kernels, pair_kernels, effect_kernels, search, pair_filter, threads):
+    for module in (kernels, pair_kernels, effect_kernels, search, pair_filter, threads, pair_list, segments):
         for name, kernel in vars(module).items():
             if (
                 not isinstance(kernel, numba.core.registry.CPUDispatcher)
