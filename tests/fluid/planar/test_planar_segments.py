@@ -178,6 +178,16 @@ def test_a_block_inside_an_obstacle_or_an_obstacle_behind_a_wall_is_refused():
         obstacle_walls("b", 0.6, 0.5, 0.0, 1.0)
 
 
+def test_threads_with_finite_walls_are_refused_naming_both():
+    with pytest.raises(ConfigError, match=r"threads = 2 with finite walls \['b_.*allowed is threads = 1"):
+        PlanarConfig(
+            blocks=blocks_around(OBSTACLE, 0.4),
+            spacing=0.025,
+            walls=BOX_WALLS + obstacle_walls("b", *OBSTACLE),
+            threads=2,
+        )
+
+
 def test_finite_walls_round_trip_through_plain_data():
     config = PlanarConfig(
         blocks=blocks_around(OBSTACLE, 0.4), spacing=0.025, walls=BOX_WALLS + obstacle_walls("block", *OBSTACLE)
