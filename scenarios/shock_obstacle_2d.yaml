@@ -18,7 +18,7 @@ fluid:
     - {x_start: 0.5, x_end: 1.0, rho: 10.0, u: 0.0, p: 1.0e6}    # beyond the membrane
   dimension: 2
   n_particles: 50        # along the tube: spacing 20 mm (1170 particles: 24 rows less the block)
-  channel_height: 0.48   # m, periodic across: at 20 mm twice the kernel support of gas expanded to 2.6 h0
+  channel_height: 0.48   # m, periodic across: at 20 mm twice the kernel support of gas expanded to 3 h0
   obstacles:
     - {x_start: 0.2, x_end: 0.3, y_start: 0.18, y_end: 0.3}
   # the repulsive force (27) of the block's faces within 0.1 spacing: it keeps the gas that flows
@@ -27,7 +27,10 @@ fluid:
   # spacing); the piston keeps its mirrors only (its load is all their push)
   obstacle_repulsion: {r0_factor: 0.1}
   gamma: 1.4
-  h_factor: 1.5          # as seed_piston_2d.yaml: the gas squeezed or stretched along x carries its pressure
+  # h = 1.3 spacings (the fluid's default), not seed_piston_2d.yaml's 1.5: at 1.5 the 5 mm run
+  # stopped at 5.7 ms with a particle pressed against the retreating piston (its mirrors' push
+  # vanishes at the wall); the runs compared against each other all carry the stretched lattice's
+  # bias (docs/measurements/planar.md)
   effects:
     artificial_viscosity: {a: 1.0, b: 1.0}   # Monaghan's, eqs. (17)-(19): the shocks need it
     mirror_particles: {}                      # type-2 wall particles: the piston, the end, the block
