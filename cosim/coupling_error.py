@@ -44,6 +44,8 @@ import json
 import math
 from dataclasses import dataclass
 
+from .force_trend import JUMP_IMPULSE, ForceTrend, cutoff
+
 #: columns of the per-step series ``/coupling_error``
 COLUMNS = ("time", "force_defect", "displacement", "force")
 UNITS = {"force_defect": "N", "displacement": "m", "force": "N"}
@@ -127,8 +129,14 @@ class CouplingErrorEstimator:
         self.t_max_displacement = self.t_max_force = system.time(0)
         self._defect_start = 0.0  #: D at t_n from the end of the step before
         self._fluid_forces = [system.force(system.p)]  #: F(p_{n-1}), F(p_n)
+        self._previous_step = system.H  #: h_{n-1}
         self.impedance_range = [math.inf, -math.inf]
-        self.local_error = 0.0  #: the displacement amplitude the last step's defect adds [m]
+        self.duration = system.grid.t_end - system.grid.t_start
+        self.trend = ForceTrend(self._fluid_forces[0])  #: the force on the structure's time scale
+        #: the displacement amplitude the last step's defect adds, the force on its trend [m]
+        self.local_error = 0.0
+        #: the mean displacement amplitude of the impulse error of the last step's unresolved force change [m]
+        self.unresolved_error = 0.0
 
     def step(
         self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
@@ -143,9 +151,10 @@ class CouplingErrorEstimator:
         self.impedance_range = [min(self.impedance_range[0], zmag), max(self.impedance_range[1], zmag)]
         f_end = self.force(system.p_end)
         forces = self._fluid_forces
-        bias = chord_bias * (f_end - 2.0 * forces[-1] + forces[-2]) if len(forces) > 1 else 0.0
+        bias = chord_bias * self._second_difference(f_end, h) if len(forces) > 1 else 0.0
         forces.append(f_end)
         del forces[:-2]
+        self._previous_step = h
         d_end = force_defect + z * velocity_defect
         d_start = self._defect_start
         if not self.linear_hold:  # the structure held the step's end force from its start
@@ -155,9 +164,14 @@ class CouplingErrorEstimator:
         damping = model.damping - z
         self._integrate(h, model.mass, damping, stiffness, d_start + bias, d_end + bias)
         # the displacement amplitude this step's defect alone adds: its impulse over m and the
-        # error's fastest rate (its frequency, or its decay rate when the gas damps it faster)
+        # error's fastest rate (its frequency, or its decay rate when the gas damps it faster);
+        # the force's curvature taken on its trend, what is left as the unresolved change
         rate = max(math.sqrt(max(stiffness, 0.0) / model.mass), damping / model.mass, 1e-300)
-        self.local_error = abs(0.5 * (d_start + d_end) + bias) * h / (model.mass * rate)
+        unresolved = self.trend.advance(h, f_end, cutoff(model.mass, stiffness, rate, self.duration))
+        trend_bias = chord_bias * self.trend.curvature * h * h
+        per_impulse = h / (model.mass * rate)
+        self.local_error = abs(0.5 * (d_start + d_end) + trend_bias) * per_impulse
+        self.unresolved_error = JUMP_IMPULSE * unresolved * per_impulse
         self._defect_start = d_end
         t1 = system.time(n + 1)
         force_error = d_end + z * self.w
@@ -167,6 +181,15 @@ class CouplingErrorEstimator:
             self.max_force, self.t_max_force = abs(force_error), t1
         self.max_defect = max(self.max_defect, abs(d_end))
         return (t1, d_end, self.e, force_error)
+
+    def _second_difference(self, f_end: float, h: float) -> float:
+        """``F'' h^2`` over the step from the fluid's forces at ``t_{n-1}, t_n, t_{n+1}``: the
+        divided difference of unequal steps (``h_{n-1}`` the step before), which is
+        ``F_{n+1} - 2 F_n + F_{n-1}`` when they are equal."""
+        before, now = self._fluid_forces
+        previous = self._previous_step
+        curvature = 2.0 * ((f_end - now) / h - (now - before) / previous) / (h + previous)
+        return curvature * h * h
 
     def _integrate(self, h, m, c, k, d0, d1):
         """Crank–Nicolson on ``m w' = D - c w - k e``, ``e' = w``, with ``D`` linear from d0 to d1."""
@@ -190,10 +213,10 @@ class CouplingErrorEstimator:
 
     def state(self) -> dict:
         """The estimator's running values, for a rolled-back step (:meth:`set_state`)."""
-        return {key: copy.copy(value) for key, value in vars(self).items() if key not in ("model", "force")}
+        return {key: copy.deepcopy(value) for key, value in vars(self).items() if key not in ("model", "force")}
 
     def set_state(self, state: dict) -> None:
-        vars(self).update({key: copy.copy(value) for key, value in state.items()})
+        vars(self).update({key: copy.deepcopy(value) for key, value in state.items()})
 
     def totals(self, max_abs_displacement: float | None = None) -> dict:
         """The run's figures, for the summary and the results file's attributes."""

@@ -363,7 +363,8 @@ class _Runner:
                 if adaptive is not None:
                     while adaptive.retry(n):  # rejected and rolled back: redo it, smaller
                         extras = step(system, n)
-                        error_row = estimate.after_step(system, n)
+                        if estimate is not None:
+                            error_row = estimate.after_step(system, n)
                     adaptive.end_step(n)
                 commit()
                 done = n + 1  # a local: self.steps_done is set once, below
@@ -413,7 +414,7 @@ class _Runner:
         settings = self.plan.scenario.coupling.step_control
         if settings is None:
             return None
-        if estimate is None:
+        if estimate is None and "displacement" in step_control.criteria(settings):
             raise CosimError(
                 "coupling.step_control needs the coupling error estimate, which this run cannot "
                 f"make: {self.coupling_error.why_not}; allowed: no coupling.step_control (a fixed step)"

@@ -1,23 +1,37 @@
-"""Adaptive coupling step: a PI controller on the run's coupling error estimate.
+"""Adaptive coupling step: a PI controller on the run's coupling error.
 
-``coupling.step_control`` sets a tolerance on the piston's displacement error due to coupling:
-``tol = tolerance * max |q - r| so far + absolute`` (``r`` the rest position). After every step the
-estimate (:mod:`cosim.coupling_error`) gives the displacement amplitude that step's defect adds to
-the run's error, ``l_n``; the run stays within ``tol`` when every step spends at most its share of
-it, ``b_n = tol h_n / (t_end - t_0)``. With the error ratio ``r_n = l_n / b_n`` the next step is the
-PI controller's (Gustafsson 1991; Hairer & Wanner, Solving ODEs II, IV.2)
+``coupling.step_control`` sets a tolerance on one or both of two errors of the coupling:
 
-    h_{n+1} = h_n * safety * r_n^(-k_I) * (r_{n-1} / r_n)^(k_P),
+- **displacement** (``tolerance``, ``absolute``): the piston's displacement error due to coupling,
+  ``tol = tolerance * max |q - r| so far + absolute`` (``r`` the rest position). After every step
+  the estimate (:mod:`cosim.coupling_error`) gives the displacement amplitude that step's defect
+  adds to the run's error, ``l_n`` (the force's curvature taken on its trend,
+  :mod:`cosim.force_trend`); the run stays within ``tol`` when every step spends at most its share
+  of it, ``b_n = tol h_n / (t_end - t_0)``. A force change the step does not resolve (a shock
+  reaching the piston inside the step) adds an impulse error no smaller step after it undoes: its
+  mean displacement amplitude ``u_n`` may spend at most ``EVENT_SHARE * tol`` at once.
+- **energy** (``energy_tolerance``, ``energy_absolute``): the interface energy the step creates or
+  destroys (Piperno & Farhat 2001; :mod:`cosim.coupled`), ``|E_{n+1} - E_n|``, against its share
+  of ``energy_tolerance * W + energy_absolute``, ``W`` the work exchanged so far (the gross work of
+  the gas on the piston, ``sum |F dq|``); no model of the structure is needed.
+
+With the error ratio ``r_n`` (the largest of the criteria's: ``l_n / b_n``, ``u_n / (EVENT_SHARE
+tol)``, the energy's) the next step is the PI controller's (Gustafsson 1991; Hairer & Wanner,
+Solving ODEs II, IV.2)
+
+    h_{n+1} = h_n * (safety / r_n)^(k_I) * (r_{n-1} / r_n)^(k_P),
 
 its factor kept within ``[1/MAX_GROWTH, MAX_GROWTH]`` and the step within ``[min_step,
-max_step]``. ``k_I = 0.3``, ``k_P = 0.4``: the gains for an error per unit step of first order in
-``h`` (explicit staggering without a predictor); for a second-order scheme they respond less
-than they could, which is stable.
+max_step]``: steady, the ratio is ``safety`` whatever the order of the error in ``h``. ``k_I =
+0.3``, ``k_P = 0.4``: the gains for an error per unit step of first order in ``h`` (explicit
+staggering without a predictor); for a second-order scheme they respond less than they could,
+which is stable.
 
 A step over its share (``r_n > 1``) is rejected when both FMUs can save their state
 (fmi2GetFMUstate / fmi2SetFMUstate and the FMI 3.0 equivalents, through
 :meth:`cosim.coupled.CoupledSystem.save`): it is redone from the state saved before it with the
-step ``h safety r_n^(-k_I)``, until it is within its share or at ``min_step``. With FMUs that
+step ``h safety / r_n`` (at least ``h / MAX_GROWTH``), until it is within its share or at
+``min_step``. With FMUs that
 cannot, the controller adapts forward only: the step is kept and counted, and the next one is
 smaller; the summary says which.
 """
@@ -26,16 +40,26 @@ from __future__ import annotations
 
 import copy
 import math
+from dataclasses import dataclass
 
-from .spec import ABSENT, REQUIRED, Scalar, Section
+from .spec import ABSENT, Scalar, Section
 from .time_grid import AdaptiveGrid
 
 #: the factor of one step change is kept within [1 / MAX_GROWTH, MAX_GROWTH]
 MAX_GROWTH = 5.0
 K_I, K_P = 0.3, 0.4
+#: the share of the displacement tolerance one step's unresolved force change may spend at once
+EVENT_SHARE = 0.5
 #: columns of the per-step series ``/step_control``
 COLUMNS = ("time", "step", "error_ratio", "rejected")
 UNITS = {"step": "s", "error_ratio": "1", "rejected": "1"}
+#: criterion -> the keys that set it (the relative tolerance first)
+CRITERIA = {"displacement": ("tolerance", "absolute"), "energy": ("energy_tolerance", "energy_absolute")}
+
+
+def criteria(settings) -> list[str]:
+    """The criteria a ``coupling.step_control`` section sets: those whose tolerance it gives."""
+    return [name for name, (key, _) in CRITERIA.items() if settings.get(key) is not None]
 
 
 def _check(section: dict, path: str, problems) -> None:
@@ -44,20 +68,47 @@ def _check(section: dict, path: str, problems) -> None:
             f"{path}.min_step",
             f"{section['min_step']!r} is above max_step ({section['max_step']!r}); allowed: min_step <= max_step",
         )
+    if not criteria(section):
+        problems.add(
+            path,
+            "sets no tolerance; allowed: tolerance (the displacement error), energy_tolerance (the "
+            "interface energy), or both",
+        )
+    for name, (relative, absolute) in CRITERIA.items():
+        if section.get(relative) is None and section.get(absolute):
+            problems.add(
+                f"{path}.{absolute}",
+                f"{section[absolute]!r} is given without {relative}; allowed: {absolute} only with {relative} "
+                f"(the {name} criterion)",
+            )
 
 
 OPTIONS = Section(
     {
         "tolerance": Scalar(
             float,
-            REQUIRED,
-            "largest coupling error of the piston's displacement (the estimate of "
-            "cosim.coupling_error), relative to its largest |displacement| so far",
+            None,
+            "displacement criterion: the largest coupling error of the piston's displacement (the estimate "
+            "of cosim.coupling_error), relative to its largest |displacement| so far; null: no displacement "
+            "criterion",
             low=0.0,
             low_open=True,
+            nullable=True,
         ),
         "absolute": Scalar(
             float, 0.0, "absolute floor of the displacement tolerance, added to the relative part", low=0.0, unit="m"
+        ),
+        "energy_tolerance": Scalar(
+            float,
+            None,
+            "energy criterion: the largest interface energy the coupling creates or destroys (cosim.coupled), "
+            "relative to the work the gas and the piston have exchanged so far; null: no energy criterion",
+            low=0.0,
+            low_open=True,
+            nullable=True,
+        ),
+        "energy_absolute": Scalar(
+            float, 0.0, "absolute floor of the energy tolerance, added to the relative part", low=0.0, unit="J"
         ),
         "min_step": Scalar(float, 1.0e-7, "smallest coupling step", low=0.0, low_open=True, unit="s"),
         "max_step": Scalar(float, 1.0e-3, "largest coupling step", low=0.0, low_open=True, unit="s"),
@@ -65,11 +116,43 @@ OPTIONS = Section(
     },
     default=ABSENT,
     doc="adaptive coupling step (cosim.step_control): coupling.step is the first step; a PI "
-    "controller keeps the estimated displacement error within the tolerance; a step over its "
-    "share is redone from the FMUs' saved state when both can save it, else kept (forward "
-    "only); absent: the step is fixed",
+    "controller keeps the estimated displacement error, the interface energy, or both within their "
+    "tolerances (at least one given); a step over its share is redone from the FMUs' saved state "
+    "when both can save it, else kept (forward only); absent: the step is fixed",
     post=_check,
 )
+
+
+@dataclass(frozen=True)
+class StepErrors:
+    """What one coupling step adds to the run's error, as the criteria read it."""
+
+    local: float = 0.0  #: the displacement amplitude its defect adds [m] (cosim.coupling_error)
+    unresolved: float = 0.0  #: that of the impulse error of its unresolved force change [m]
+    displacement: float = 0.0  #: the piston's displacement from rest at its end [m]
+    energy: float = 0.0  #: the interface energy it created (negative: destroyed) [J]
+    exchanged: float = 0.0  #: the work exchanged so far, sum |F dq| [J]
+
+
+def _over(error: float, allowed: float) -> float:
+    if error <= 0.0:
+        return 0.0
+    return error / allowed if allowed > 0.0 else math.inf
+
+
+def describe(settings) -> str:
+    """The tolerances of a ``coupling.step_control`` section in words."""
+    parts = []
+    if settings.get("tolerance") is not None:
+        parts.append(
+            f"a displacement error of {settings['tolerance']:g} x max |displacement| + {settings['absolute']:g} m"
+        )
+    if settings.get("energy_tolerance") is not None:
+        parts.append(
+            f"an interface energy of {settings['energy_tolerance']:g} x the work exchanged + "
+            f"{settings['energy_absolute']:g} J"
+        )
+    return " and ".join(parts)
 
 
 class StepController:
@@ -78,6 +161,7 @@ class StepController:
 
     def __init__(self, settings: dict, t_start: float, t_end: float):
         self.tolerance, self.absolute = settings["tolerance"], settings["absolute"]
+        self.energy_tolerance, self.energy_absolute = settings["energy_tolerance"], settings["energy_absolute"]
         self.min_step, self.max_step = settings["min_step"], settings["max_step"]
         self.safety = settings["safety"]
         self.duration = t_end - t_start
@@ -86,33 +170,41 @@ class StepController:
         self.over_tolerance = 0  #: steps kept over their share of the tolerance
         self.steps = []
 
-    def ratio(self, h: float, local_error: float, displacement: float) -> float:
-        """The step's local error over its share of the tolerance (0: none; inf: no tolerance yet)."""
-        self.scale = max(self.scale, abs(displacement))
-        budget = (self.tolerance * self.scale + self.absolute) * h / self.duration
-        if local_error <= 0.0:
-            return 0.0
-        return local_error / budget if budget > 0.0 else math.inf
+    def ratio(self, h: float, errors: StepErrors) -> float:
+        """The step's error over its share of the tolerance, the largest of the criteria's (0: none;
+        inf: no tolerance yet)."""
+        share = h / self.duration
+        ratios = []
+        if self.tolerance is not None:
+            self.scale = max(self.scale, abs(errors.displacement))
+            allowed = self.tolerance * self.scale + self.absolute
+            ratios += [_over(errors.local, allowed * share), _over(errors.unresolved, allowed * EVENT_SHARE)]
+        if self.energy_tolerance is not None:
+            allowed = self.energy_tolerance * errors.exchanged + self.energy_absolute
+            ratios.append(_over(abs(errors.energy), allowed * share))
+        return max(ratios)
 
-    def accept(self, h: float, ratio: float) -> float:
-        """The step is kept: the next step (the PI controller)."""
+    def accept(self, h: float, ratio: float, rejected: bool = False) -> float:
+        """The step is kept: the next step (the PI controller; no larger than this one when this
+        one was redone after a rejection, Hairer & Wanner IV.2)."""
         if ratio == 0.0:
             factor = MAX_GROWTH
         elif ratio == math.inf:
             factor = 1.0 / MAX_GROWTH
         else:
-            factor = self.safety * ratio**-K_I
+            factor = (self.safety / ratio) ** K_I
             if self._previous_ratio:
                 factor *= (self._previous_ratio / ratio) ** K_P
         if ratio > 1.0:
             self.over_tolerance += 1
         self._previous_ratio = ratio if 0.0 < ratio < math.inf else None
         self.steps.append(h)
-        return self._bounded(h * min(MAX_GROWTH, max(1.0 / MAX_GROWTH, factor)))
+        return self._bounded(h * min(1.0 if rejected else MAX_GROWTH, max(1.0 / MAX_GROWTH, factor)))
 
     def smaller(self, h: float, ratio: float) -> float:
-        """The step is rejected: the step to redo it with (the integral part alone)."""
-        factor = self.safety * ratio**-K_I if ratio < math.inf else 0.0
+        """The step is rejected: the step to redo it with, ``h safety / ratio`` (within a factor
+        ``1 / MAX_GROWTH``): within its share at once for an error of first order or higher in h."""
+        factor = self.safety / ratio if ratio < math.inf else 0.0
         return self._bounded(h * max(1.0 / MAX_GROWTH, factor))
 
     def _bounded(self, h: float) -> float:
@@ -156,8 +248,9 @@ def summary_line(report: dict) -> str:
 class AdaptiveRun:
     """A run's adaptive stepping: its grid made as it goes, the controller, ``/step_control``.
 
-    ``estimate``: the run's :class:`cosim.coupling_error.RunEstimate` (active); ``system``: its
-    coupled system, whose grid is replaced by an :class:`~cosim.time_grid.AdaptiveGrid`.
+    ``estimate``: the run's :class:`cosim.coupling_error.RunEstimate` (active; None without a
+    displacement criterion and no estimate); ``system``: its coupled system, whose grid is
+    replaced by an :class:`~cosim.time_grid.AdaptiveGrid`.
     ``why_forward_only``: why a step over its share cannot be rolled back ("" when it can: both
     FMUs save their state; the step is then redone, smaller, from the state saved before it,
     with the strategy's, the estimator's and the controller's own state as they were).
@@ -167,12 +260,13 @@ class AdaptiveRun:
         grid = system.grid
         self.grid = system.grid = AdaptiveGrid(grid.t_start, grid.t_end, settings["min_step"], settings["max_step"])
         self.controller = StepController(settings, grid.t_start, grid.t_end)
-        self.system, self.strategy, self.estimator, self.rest = system, strategy, estimate.estimator, rest_position
+        self.system, self.strategy, self.rest = system, strategy, rest_position
+        self.estimator = estimate.estimator if estimate is not None else _NoEstimate()
         self.why_forward_only = why_forward_only
         self.series = writer.add_series("step_control", COLUMNS, units=UNITS)
         self.next = system.H
         self.rejected = 0
-        self._ratio, self._rejected_here, self._saved = 0.0, 0, None
+        self._ratio, self._rejected_here, self._saved, self._energy = 0.0, 0, None, 0.0
 
     @property
     def finished(self) -> bool:
@@ -187,6 +281,7 @@ class AdaptiveRun:
         system = self.system
         h = self.grid.advance(self.next)
         system.H_prev, system.H = (system.H if n else h), h
+        self._energy = system.interface_energy
         if self.rollback:
             self._saved = (
                 system.save(),
@@ -200,7 +295,15 @@ class AdaptiveRun:
         and has been undone (FMUs, strategy, estimator, controller) with a smaller step to redo."""
         system = self.system
         h = system.H
-        self._ratio = ratio = self.controller.ratio(h, self.estimator.local_error, system.q_end - self.rest)
+        estimator = self.estimator
+        errors = StepErrors(
+            estimator.local_error,
+            estimator.unresolved_error,
+            system.q_end - self.rest,
+            system.interface_energy - self._energy,
+            system.gross_work,
+        )
+        self._ratio = ratio = self.controller.ratio(h, errors)
         if not self.rollback or ratio <= 1.0:
             return False
         grid = self.grid
@@ -224,7 +327,7 @@ class AdaptiveRun:
             self.system.free(self._saved[0])
             self._saved = None
         h = self.system.H
-        self.next = self.controller.accept(h, self._ratio)
+        self.next = self.controller.accept(h, self._ratio, self._rejected_here > 0)
         self.series.append((self.grid.time(n + 1), h, self._ratio, float(self._rejected_here)))
         self._rejected_here = 0
 
@@ -247,3 +350,15 @@ def _set_strategy_state(strategy, state: dict) -> None:
     log = getattr(strategy, "iteration_log", None)
     if log is not None:
         log.clear()  # the rejected attempt's evaluations
+
+
+class _NoEstimate:
+    """The estimator of a run controlled on the interface energy alone, without a displacement estimate."""
+
+    local_error = unresolved_error = 0.0
+
+    def state(self) -> None:
+        return None
+
+    def set_state(self, state) -> None:
+        pass

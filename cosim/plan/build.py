@@ -25,6 +25,7 @@ from fmus import build as fmu_build
 from fmus.model_description import LOG_CATEGORIES
 from fmus.specs import SPECS
 
+from .. import step_control
 from ..coupling_error import why_not_estimated
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import CAPABILITIES, FMU
@@ -199,19 +200,20 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
         control = coupling.step_control
         notes.append(
             f"coupling.step_control: the step adapts from {scenario.timing.H:g} s within "
-            f"[{control['min_step']:g}, {control['max_step']:g}] s to a displacement error of "
-            f"{control['tolerance']:g} x max |displacement| + {control['absolute']:g} m (a step over its share "
-            "is redone from the FMUs' saved state when both can save it, else kept); the step counts and "
-            "costs planned are those of the first step"
+            f"[{control['min_step']:g}, {control['max_step']:g}] s to {step_control.describe(control)} (a step "
+            "over its share is redone from the FMUs' saved state when both can save it, else kept); the step "
+            "counts and costs planned are those of the first step"
         )
     _check_capabilities(strategy, sides, coupling.step_control is not None)
     fmu_settings.log_categories(scenario.output.fmu_log, sides, notes)
-    unestimated = why_not_estimated(scenario, mass) if coupling.step_control is not None else ""
+    displacement = coupling.step_control is not None and "displacement" in step_control.criteria(coupling.step_control)
+    unestimated = why_not_estimated(scenario, mass) if displacement else ""
     if unestimated:
         raise ScenarioError(
             [
-                f"coupling.step_control: needs the coupling error estimate, which this run cannot make: "
-                f"{unestimated}; allowed: no coupling.step_control (a fixed step)"
+                f"coupling.step_control.tolerance: the displacement criterion needs the coupling error estimate, "
+                f"which this run cannot make: {unestimated}; allowed: energy_tolerance alone (it needs no "
+                "model of the structure), or no coupling.step_control (a fixed step)"
             ],
             f"{scenario.source} against its FMUs",
         )

@@ -6,6 +6,8 @@ coupling's, and the exact solution of the monolithic problem is known
 The scene's gas next to the piston is given the stand-in's impedance, rho c = 400 kg/(m2 s).
 """
 
+from types import SimpleNamespace
+
 import h5py
 import numpy as np
 import pytest
@@ -84,6 +86,7 @@ class _Stub:
 
     def __init__(self, H):
         self.H = H
+        self.grid = SimpleNamespace(t_start=0.0, t_end=1.0)
 
     def force(self, p):
         return 0.0

@@ -12,7 +12,7 @@ from test_master_exact import END, max_error, standin_run
 
 from cosim.errors import CapabilityError, ScenarioError
 from cosim.plan.build import _check_capabilities
-from cosim.step_control import StepController
+from cosim.step_control import EVENT_SHARE, StepController, StepErrors
 from cosim.strategies import COUPLED, STRATEGIES
 from cosim.time_grid import AdaptiveGrid
 
@@ -77,18 +77,50 @@ def test_adaptive_grid_lands_on_the_stop_time_without_a_sliver():
     assert subs[0][0] == grid.time(3) and subs[-1][0] + subs[-1][1] == grid.time(4)
 
 
+SETTINGS = {
+    "tolerance": 1e-3,
+    "absolute": 0.0,
+    "energy_tolerance": None,
+    "energy_absolute": 0.0,
+    "min_step": 1e-7,
+    "max_step": 1e-3,
+    "safety": 0.9,
+}
+
+
 def test_controller_shrinks_on_a_large_error_and_grows_on_none():
-    settings = {"tolerance": 1e-3, "absolute": 0.0, "min_step": 1e-7, "max_step": 1e-3, "safety": 0.9}
-    controller = StepController(settings, 0.0, 1.0)
-    ratio = controller.ratio(1e-5, 1.0, 1.0)  # budget 1e-3 * 1e-5
+    controller = StepController(SETTINGS, 0.0, 1.0)
+    ratio = controller.ratio(1e-5, StepErrors(local=1.0, displacement=1.0))  # budget 1e-3 * 1e-5
     assert ratio == pytest.approx(1e8)
     assert controller.smaller(1e-5, ratio) == pytest.approx(1e-5 / 5)
     assert controller.accept(1e-5, ratio) == pytest.approx(1e-5 / 5) and controller.over_tolerance == 1
-    assert controller.ratio(1e-5, 0.0, 1.0) == 0.0 and controller.accept(1e-5, 0.0) == pytest.approx(5e-5)
+    assert controller.ratio(1e-5, StepErrors(displacement=1.0)) == 0.0
+    assert controller.accept(1e-5, 0.0) == pytest.approx(5e-5)
     state = controller.state()
     controller.accept(1e-5, 0.5)
     controller.set_state(state)
     assert controller.state() == state and len(controller.steps) == 2
+
+
+def test_each_criterion_against_its_own_budget():
+    """The displacement amplitude per unit step, an unresolved change against a share of the whole
+    tolerance, the interface energy per unit step against the work exchanged; the largest ratio."""
+    both = dict(SETTINGS, energy_tolerance=1e-2, energy_absolute=1e-3)
+    h, scale = 1e-4, 0.5  # a step of 1e-4 of the run
+    allowed = 1e-3 * scale
+    cases = [
+        (StepErrors(local=2 * allowed * h, displacement=scale), 2.0),
+        (StepErrors(unresolved=3 * EVENT_SHARE * allowed, displacement=scale), 3.0),
+        (StepErrors(energy=-4 * (1e-2 * 10.0 + 1e-3) * h, exchanged=10.0, displacement=scale), 4.0),
+    ]
+    for errors, expected in cases:
+        assert StepController(both, 0.0, 1.0).ratio(h, errors) == pytest.approx(expected)
+    energy_only = dict(both, tolerance=None)
+    assert StepController(energy_only, 0.0, 1.0).ratio(h, cases[0][0]) == 0.0  # the displacement is not its
+    assert StepController(SETTINGS, 0.0, 1.0).ratio(h, cases[2][0]) == 0.0  # nor the energy this one's
+    energy = 4 * (1e-2 * 10.0 + 1e-3) * h
+    combined = StepErrors(local=2 * allowed * h, energy=energy, exchanged=10.0, displacement=scale)
+    assert StepController(both, 0.0, 1.0).ratio(h, combined) == pytest.approx(4.0)
 
 
 @pytest.mark.parametrize("structure,rollback", [("oscillator", True), ("oscillator_nostate", False)])
@@ -150,7 +182,9 @@ def test_without_an_estimate_the_plan_refuses_it(standins, tmp_path):
     with pytest.raises(ScenarioError) as info:
         standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3), name="never.h5")
     assert any(
-        "coupling.step_control: needs the coupling error estimate" in p and "structure.parameter_names.stiffness" in p
+        "coupling.step_control.tolerance: the displacement criterion needs the coupling error estimate" in p
+        and "structure.parameter_names.stiffness" in p
+        and "energy_tolerance alone" in p
         for p in info.value.problems
     )
     assert not (tmp_path / "never.h5").exists()
