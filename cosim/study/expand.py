@@ -38,12 +38,14 @@ class RunSpec:
     """One run of a study: its coordinates on the axes, its overrides, its resolved scenario."""
 
     labels: dict  #: axis name -> label (text)
-    values: dict  #: axis name -> the axis value (a number for one-key axes; the label otherwise)
+    values: dict  #: axis name -> the axis value (a number for one-key and series axes; the label otherwise)
     overrides: list
     scenario: object  #: cosim.scenario.Scenario
     key: str = ""  #: cache key: see :func:`run_key`
     role: str = "run"  #: "run" or "reference"
     name: str = ""  #: a reference run's name
+    series: dict = field(default_factory=dict)  #: series axis name -> the label of the run's family
+    keys: dict = field(default_factory=dict)  #: one-key or series axis name -> the key path its value sets
 
     @property
     def title(self) -> str:
@@ -111,12 +113,25 @@ def _fixed(study) -> list[Override]:
     return [Override(k, v, "set") for k, v in study.data["set"].items()]
 
 
-def axis_points(axis: dict) -> list[tuple[str, object, list[Override]]]:
-    """``(label, value, overrides)`` for every point of one axis."""
+@dataclass
+class AxisPoint:
+    """One point of an axis: its label, its value, its overrides; a series point also names its
+    family and every point of a one-key or series axis the key its value sets."""
+
+    label: str
+    value: object
+    overrides: list
+    series: str | None = None
+    key: str | None = None
+
+
+def axis_points(axis: dict) -> list[AxisPoint]:
+    """Every point of one axis (a series axis: the points of every family, family by family)."""
     where = f"axes[{axis['_index']}]"
     if "key" in axis:
         return [
-            (_label(v), v, [Override(axis["key"], v, f"{where}.values[{i}]")]) for i, v in enumerate(axis["values"])
+            AxisPoint(_label(v), v, [Override(axis["key"], v, f"{where}.values[{i}]")], key=axis["key"])
+            for i, v in enumerate(axis["values"])
         ]
     if "zip" in axis:
         keys = list(axis["zip"])
@@ -125,10 +140,21 @@ def axis_points(axis: dict) -> list[tuple[str, object, list[Override]]]:
         for i in range(count):
             values = [axis["zip"][k][i] for k in keys]
             label = ", ".join(_label(v) for v in values)
-            points.append((label, label, [Override(k, axis["zip"][k][i], f"{where}.zip.{k}[{i}]") for k in keys]))
+            points.append(AxisPoint(label, label, [Override(k, axis["zip"][k][i], f"{where}.zip.{k}[{i}]") for k in keys]))
+        return points
+    if "series" in axis:
+        points = []
+        for i, family in enumerate(axis["series"]):
+            fixed = [Override(k, v, f"{where}.series[{i}].set") for k, v in family["set"].items()]
+            for j, value in enumerate(family["values"]):
+                varied = [Override(family["key"], value, f"{where}.series[{i}].values[{j}]")] + [
+                    Override(k, values[j], f"{where}.series[{i}].zip.{k}[{j}]") for k, values in family["zip"].items()
+                ]
+                label = f"{family['label']}: {_label(value)}"
+                points.append(AxisPoint(label, value, fixed + varied, family["label"], family["key"]))
         return points
     return [
-        (case["label"], case["label"], [Override(k, v, f"{where}.cases[{i}].set") for k, v in case["set"].items()])
+        AxisPoint(case["label"], case["label"], [Override(k, v, f"{where}.cases[{i}].set") for k, v in case["set"].items()])
         for i, case in enumerate(axis["cases"])
     ]
 
@@ -148,11 +174,14 @@ def _expand(study, problems) -> list[RunSpec]:
         del axis["_index"]
     runs = []
     for combination in itertools.product(*per_axis):
-        labels = {axis["name"]: point[0] for axis, point in zip(axes, combination)}
-        values = {axis["name"]: point[1] for axis, point in zip(axes, combination)}
-        overrides = _fixed(study) + [o for point in combination for o in point[2]]
+        named = list(zip((axis["name"] for axis in axes), combination))
+        labels = {name: point.label for name, point in named}
+        values = {name: point.value for name, point in named}
+        overrides = _fixed(study) + [o for point in combination for o in point.overrides]
         run = _resolve_run(study, labels, values, overrides, problems)
         if run is not None:
+            run.series = {name: point.series for name, point in named if point.series is not None}
+            run.keys = {name: point.key for name, point in named if point.key is not None}
             runs.append(run)
     return runs
 

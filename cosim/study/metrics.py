@@ -12,7 +12,9 @@ Definitions (the study's README section states the same):
   ``t_k = t_start + k H_max`` (H_max the largest coupling step of the study, so every run's own
   ticks contain it when the steps divide each other and no run is interpolated), ``e_k = q(t_k) -
   q_ref(t_k)``; ``piston_max_m = max_k |e_k|``, ``piston_l2_m = sqrt(mean_k e_k^2)`` — the
-  discrete L2 norm over time normalised by the duration (an RMS, in metres).
+  discrete L2 norm over time normalised by the duration (an RMS, in metres). An adaptive run
+  (``coupling.step_control``) is compared at its own communication points instead, the reference
+  interpolated there (:func:`_own_points_error`).
 - **Interface energy error**: the energy the coupling created at the interface by the end of the
   run, ``|W_S - W_F|`` (Piperno & Farhat 2001; ``cosim.coupled``). An exact coupling creates none,
   so its reference value is 0 whatever the study's reference; ``interface_energy_rel`` divides it
@@ -43,6 +45,21 @@ def snapshot_label(time: float) -> str:
     return f"@{time * 1e3:.6g}ms"
 
 
+def _own_points_error(t, q, reference, t_grid) -> dict:
+    """An adaptive run's displacement error at its own communication points inside the grid's span
+    (the reference interpolated there), as a fixed-step run's is at the grid's, which are its own:
+    interpolating a run with steps longer than the grid's would count the interpolation as error.
+    The RMS is over time (trapezoids on the run's unequal steps)."""
+    inside = (t >= t_grid[0] - 1e-15) & (t <= t_grid[-1] + 1e-15)
+    t, q = t[inside], q[inside]
+    q_ref = reference.displacement(t)
+    keep = np.isfinite(q_ref)
+    t, e = t[keep], q[keep] - q_ref[keep]
+    duration = t[-1] - t[0]
+    mean_square = float(np.sum(0.5 * (e[1:] ** 2 + e[:-1] ** 2) * np.diff(t)) / duration) if duration > 0 else 0.0
+    return {"piston_max_m": float(np.max(np.abs(e))), "piston_l2_m": math.sqrt(mean_square)}
+
+
 def run_errors(data: dict, reference, t_grid) -> dict:
     """Errors of one run (a :func:`cosim.results.read_results` dict) against ``reference``."""
     out = {}
@@ -58,9 +75,12 @@ def run_errors(data: dict, reference, t_grid) -> dict:
         t, q = data["interface/time"], data["interface/displacement"]
         inside = (t_grid <= t[-1] + 1e-15) & np.isfinite(q_ref)
         if inside.any() and t[-1] >= t_grid[-1] - 1e-15:
-            e = np.interp(t_grid[inside], t, q) - q_ref[inside]
-            out["piston_max_m"] = float(np.max(np.abs(e)))
-            out["piston_l2_m"] = float(math.sqrt(np.mean(e**2)))
+            if "step_control/step" in data:
+                out.update(_own_points_error(t, q, reference, t_grid))
+            else:
+                e = np.interp(t_grid[inside], t, q) - q_ref[inside]
+                out["piston_max_m"] = float(np.max(np.abs(e)))
+                out["piston_l2_m"] = float(math.sqrt(np.mean(e**2)))
             scale = float(np.max(np.abs(q_ref[inside])))
             out["piston_max_rel"] = out["piston_max_m"] / scale if scale > 0 else math.nan
     if "fluid/time" in data:

@@ -48,10 +48,11 @@ def cost_label(column: str, concurrency) -> str:
 
 
 def point_labels(members, refine, varying) -> list[str]:
-    """Each run's label on the Pareto plot: its refine-axis value (``H = 1.2e-05 s``), else the
-    values of the axes that vary within its curve."""
+    """Each run's label on the Pareto plot: its refine-axis value (``H = 1.2e-05 s``, ``tol =
+    0.001``: named by the key the value sets), else the values of the axes that vary within its
+    curve."""
     if refine:
-        return [words.value_text(refine, run.values[refine]) for run, _ in members]
+        return [words.value_text(run.keys.get(refine, refine), run.values[refine]) for run, _ in members]
     return [", ".join(run.labels[name] for name in varying) for run, _ in members]
 
 
@@ -97,7 +98,7 @@ def _finite_positive(value) -> bool:
 def _groups(points, group_by, refine):
     groups = {}
     for run, row in points:
-        groups.setdefault(group_label(run, group_by), []).append((run, row))
+        groups.setdefault(group_label(run, group_by, refine), []).append((run, row))
     if refine:
         for members in groups.values():
             members.sort(key=lambda item: float(item[0].values[refine]), reverse=True)
@@ -137,18 +138,21 @@ def pareto_title(study, report, error) -> str:
 
 def order_title(study, report, error, refine) -> str:
     what = study.data.get("description") or study.name
+    keys = dict.fromkeys(fit.get("key", refine) for fit in report.orders.get(error, {}).values()) or {refine: None}
+    along = " and the ".join(words.axis_words(key)[0] for key in keys)
     return (
-        f"How {words.ERROR_WORDS[error]} falls with the {words.axis_words(refine)[0]}\n{_short(what)}\n"
+        f"How {words.ERROR_WORDS[error]} falls with the {along}\n{_short(what)}\n"
         f"against {_short(report.reference)}\nthe order is fitted over the asymptotic range only (dashed)"
     )
 
 
-def order_legend(label: str, asymptotic: dict, refine: str, resolution: str) -> str:
-    """A curve's legend: its order over the asymptotic range, or why it has none."""
+def order_legend(label: str, asymptotic: dict, key: str, resolution: str) -> str:
+    """A curve's legend: its order over the asymptotic range (``key``: what its values set), or why
+    it has none."""
     name = label or "runs"
     if not asymptotic["h"]:
         return f"{name}: no order ({asymptotic['why_none']})"
-    ends = [words.resolution_text(refine, h, resolution) for h in (asymptotic["h"][0], asymptotic["h"][-1])]
+    ends = [words.resolution_text(key, h, resolution) for h in (asymptotic["h"][0], asymptotic["h"][-1])]
     floor = f"; {asymptotic['floor']}" if asymptotic["floor"] else ""
     return f"{name}: p = {asymptotic['order']:.2f} from {ends[0]} to {ends[1]}{floor}"
 
@@ -163,23 +167,25 @@ def _orders(study, report, error, group_by, refine, out_dir):
         if not keep.any():
             continue
         asymptotic = fit["asymptotic"]
-        (line,) = ax.loglog(h[keep], e[keep], "o-", ms=4, label=order_legend(label, asymptotic, refine, resolution))
+        legend = order_legend(label, asymptotic, fit.get("key", refine), resolution)
+        (line,) = ax.loglog(h[keep], e[keep], "o-", ms=4, label=legend)
         if asymptotic["h"]:
             hh = np.array([min(asymptotic["h"]), max(asymptotic["h"])])
             ax.loglog(
                 hh, np.exp(asymptotic["log_constant"]) * hh ** asymptotic["order"], "--", color=line.get_color(), lw=1.2
             )
-    axis, symbol, unit = words.axis_words(refine)
-    ax.set_xlabel(
-        f"{axis} {symbol} [{unit}]"
-        if resolution == "step" and unit
-        else f"{axis} {symbol}"
-        if resolution == "step"
-        else f"1 / {symbol} ({axis})"
-    )
+    keys = list(dict.fromkeys(fit.get("key", refine) for fit in report.orders[error].values()))
+    ax.set_xlabel("; ".join(_resolution_label(key, resolution) for key in keys))
     ax.set_ylabel(ERROR_LABELS[error])
     ax.set_title(order_title(study, report, error, refine), fontsize=8)
     return _save(plt, fig, ax, out_dir / f"{study.name}_order_{error}.png")
+
+
+def _resolution_label(key: str, resolution: str) -> str:
+    axis, symbol, unit = words.axis_words(key)
+    if resolution != "step":
+        return f"1 / {symbol} ({axis})"
+    return f"{axis} {symbol} [{unit}]" if unit else f"{axis} {symbol}"
 
 
 def _save(plt, fig, ax, path):

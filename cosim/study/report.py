@@ -41,6 +41,7 @@ TRAILING = (
     "piston_max_m",
     "piston_l2_m",
     "piston_max_rel",
+    "tolerance_ratio",
     "rho_l1",
     "u_l1",
     "p_l1",
@@ -101,8 +102,21 @@ def h_of(value, resolution: str) -> float:
     return value if resolution == "step" else 1.0 / value
 
 
-def group_label(run, group_by) -> str:
-    return ", ".join(run.labels[name] for name in group_by)
+def group_label(run, group_by, refine=None) -> str:
+    """The curve a run belongs to: the labels of the ``group_by`` axes, after the run's family when
+    ``refine`` is a series axis (each family its own curve)."""
+    family = [run.series[refine]] if refine in run.series else []
+    return ", ".join(family + [run.labels[name] for name in group_by])
+
+
+def tolerance_ratio(scenario, piston_max_m, piston_max_rel) -> float:
+    """An adaptive run's largest displacement error over the displacement tolerance it was given,
+    ``tolerance * max |q_ref| + absolute`` (NaN: a fixed step, or no displacement tolerance)."""
+    control = scenario.coupling.step_control
+    if control is None or control.get("tolerance") is None or not piston_max_rel > 0:
+        return math.nan
+    scale = piston_max_m / piston_max_rel
+    return piston_max_m / (control["tolerance"] * scale + control["absolute"])
 
 
 def build_report(study, outcomes: dict, cache) -> StudyReport:
@@ -152,6 +166,8 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         )
         if m.get("status") == "ok":
             row.update(errors.get(run.key, {}))
+            if "piston_max_m" in row:
+                row["tolerance_ratio"] = tolerance_ratio(run.scenario, row["piston_max_m"], row["piston_max_rel"])
         row["key"] = run.key
         rows.append(row)
 
@@ -303,25 +319,27 @@ def _asymptotic(h, e, floor_cause, at) -> dict:
 
 
 def _orders(ok, column, group_by, refine, resolution, floor_cause):
-    groups = {}
+    groups, keys = {}, {}
     for run, row in ok:
-        groups.setdefault(group_label(run, group_by), []).append(
-            (h_of(run.values[refine], resolution), _num(row.get(column)))
-        )
+        label = group_label(run, group_by, refine)
+        keys[label] = run.keys.get(refine, refine)
+        groups.setdefault(label, []).append((h_of(run.values[refine], resolution), _num(row.get(column))))
     out = {}
     for label, points in groups.items():
         points.sort()
         h = [p[0] for p in points]
         e = [p[1] for p in points]
         fit = analysis.observed_order(h, e)
+        key = keys[label]
         out[label] = {
+            "key": key,
             "order": fit.order,
             "log_constant": fit.log_constant,
             "points": fit.points,
             "local": analysis.local_orders(h, e),
             "h": h,
             "e": e,
-            "asymptotic": _asymptotic(h, e, floor_cause, lambda x: words.resolution_text(refine, x, resolution)),
+            "asymptotic": _asymptotic(h, e, floor_cause, lambda x, key=key: words.resolution_text(key, x, resolution)),
         }
     return out
 

@@ -14,6 +14,11 @@ what to analyse. Example (``studies/coupling_over_H.yaml`` is a complete one)::
       - key: coupling.step                      # a one-key axis
         values: [4.0e-5, 2.0e-5, 1.0e-5]
       - zip: {fluid.n_particles: [500, 1000], fluid.courant: [0.3, 0.2]}   # keys zipped together
+      - name: stepping                          # a "series" axis: the union of run families,
+        series:                                 # each with its own overrides and its own key
+          - {label: fixed H, key: coupling.step, values: [4.0e-5, 2.0e-5]}
+          - {label: adaptive, set: {coupling.step_control.max_step: 1.0e-4},
+             key: coupling.step_control.tolerance, values: [1.0e-3, 1.0e-4]}
     repeats: 3
     reference:
       run: {name: fine implicit, set: {coupling.strategy: implicit, coupling.step: 2.5e-6}}
@@ -54,6 +59,22 @@ CASE = Section(
     doc="one named combination of overrides",
 )
 
+SERIES = Section(
+    {
+        "label": Scalar(str, REQUIRED, "the family's name in tables and plots"),
+        "set": MapOf(Any_(), {}, "key path -> value on every run of the family"),
+        "key": Scalar(str, REQUIRED, "the key path the family varies"),
+        "values": ListOf(Any_(), REQUIRED, "the values of `key`", min_items=1),
+        "zip": MapOf(
+            ListOf(Any_(), REQUIRED, "", min_items=1),
+            {},
+            "key path -> values that vary together with `key` (as long as `values`; e.g. an absolute "
+            "floor that follows the tolerance)",
+        ),
+    },
+    doc="one family of runs: overrides and a one-key sub-axis",
+)
+
 AXIS_FIELDS = {
     "name": Scalar(
         str, ABSENT, "the axis' name in tables and plots (default: its key, the zipped keys joined by '+', or 'case')"
@@ -68,6 +89,14 @@ AXIS_FIELDS = {
     ),
     "cases": ListOf(
         CASE, ABSENT, "named cases, each a set of overrides (e.g. a strategy with its own options)", min_items=1
+    ),
+    "series": ListOf(
+        SERIES,
+        ABSENT,
+        "named run families, each its own overrides and its own one-key sub-axis (e.g. fixed steps "
+        "over coupling.step beside adaptive ones over coupling.step_control.tolerance): the axis' runs "
+        "are the union of the families, each family a curve of its own",
+        min_items=1,
     ),
 }
 
@@ -154,7 +183,7 @@ STUDY = Section(
         "axes": ListOf(
             Section(
                 AXIS_FIELDS,
-                doc="one axis of the study: `key` + `values`, or `zip`, or `cases`",
+                doc="one axis of the study: `key` + `values`, or `zip`, or `cases`, or `series`",
                 post=lambda axis, path, problems: _axis_form(axis, path, problems),
             ),  # defined below
             [],
@@ -169,21 +198,26 @@ STUDY = Section(
 )
 
 
+FORMS = ("key", "zip", "cases", "series")
+
+
 def axis_keys(axis: dict) -> list[str]:
     """The key paths an axis varies."""
     if "key" in axis:
         return [axis["key"]]
     if "zip" in axis:
         return list(axis["zip"])
+    if "series" in axis:
+        return sorted({key for family in axis["series"] for key in [family["key"], *family["zip"], *family["set"]]})
     return sorted({key for case in axis.get("cases", []) for key in case["set"]})
 
 
 def _axis_form(axis, path, problems) -> bool:
     """One axis form, complete; fills the axis' ``name``."""
-    forms = [form for form in ("key", "zip", "cases") if form in axis]
+    forms = [form for form in FORMS if form in axis]
     if len(forms) != 1:
         given = ", ".join(forms) or "none"
-        problems.add(path, f"gives {given}; allowed: exactly one of `key` (with `values`), `zip`, `cases`")
+        problems.add(path, f"gives {given}; allowed: exactly one of `key` (with `values`), `zip`, `cases`, `series`")
         return False
     if "key" in axis and "values" not in axis:
         problems.add(f"{path}.values", "missing; `key` needs a list of values")
@@ -204,11 +238,29 @@ def _axis_form(axis, path, problems) -> bool:
                 + "); allowed: equal lengths",
             )
             return False
-    if "cases" in axis:
-        labels = [case["label"] for case in axis["cases"]]
+    for form in ("cases", "series"):
+        labels = [entry["label"] for entry in axis.get(form, [])]
         twice = sorted({label for label in labels if labels.count(label) > 1})
         if twice:
-            problems.add(f"{path}.cases", f"labels {twice} appear more than once; allowed: unique labels")
+            problems.add(f"{path}.{form}", f"labels {twice} appear more than once; allowed: unique labels")
+            return False
+    for i, family in enumerate(axis.get("series", [])):
+        varied = [family["key"], *family["zip"]]
+        if set(varied) & set(family["set"]):
+            problems.add(
+                f"{path}.series[{i}].set",
+                f"sets {sorted(set(varied) & set(family['set']))}, which the family varies; allowed: other keys "
+                "(the values go in `values` and `zip`)",
+            )
+            return False
+        lengths = {key: len(values) for key, values in family["zip"].items() if len(values) != len(family["values"])}
+        if lengths:
+            problems.add(
+                f"{path}.series[{i}].zip",
+                f"lists of other lengths than values ({len(family['values'])}): "
+                + ", ".join(f"{k}: {n}" for k, n in lengths.items())
+                + "; allowed: as long as values",
+            )
             return False
     axis["name"] = axis_name(axis)
     return True
@@ -221,7 +273,7 @@ def axis_name(axis: dict) -> str:
         return axis["key"]
     if "zip" in axis:
         return "+".join(axis["zip"])
-    return "case"
+    return "series" if "series" in axis else "case"
 
 
 def check_study(study: dict, problems) -> None:
@@ -238,7 +290,13 @@ def check_study(study: dict, problems) -> None:
     if richardson is not None:
         _check_axis_name("reference.richardson.axis", richardson["axis"], names, problems)
         axis = next((a for a in study["axes"] if a["name"] == richardson["axis"]), None)
-        if axis is not None:
+        if axis is not None and "series" in axis:
+            problems.add(
+                "reference.richardson.axis",
+                f"{axis['name']!r} is a series axis; allowed: a one-key axis (`key` + `values`): Richardson "
+                "extrapolates along one key",
+            )
+        elif axis is not None:
             _check_refinement(axis, "reference.richardson.axis", 3 if richardson["order"] is None else 2, problems)
     analysis = study["analysis"]
     if "refine" in analysis:
@@ -262,14 +320,23 @@ def _check_axis_name(path, name, names, problems):
 
 
 def _check_refinement(axis, path, at_least, problems):
-    if "key" not in axis:
-        problems.add(path, f"{axis['name']!r} is a zip/cases axis; allowed: a one-key axis (`key` + `values`)")
+    if "series" in axis:
+        for family in axis["series"]:
+            _check_values(f"{axis['name']!r} (series {family['label']!r})", family["values"], path, at_least, problems)
         return
-    values = axis["values"]
+    if "key" not in axis:
+        problems.add(
+            path, f"{axis['name']!r} is a zip/cases axis; allowed: a one-key axis (`key` + `values`) or a series axis"
+        )
+        return
+    _check_values(repr(axis["name"]), axis["values"], path, at_least, problems)
+
+
+def _check_values(what, values, path, at_least, problems):
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 for v in values):
-        problems.add(path, f"{axis['name']!r} has values {values!r}; allowed: numbers > 0")
+        problems.add(path, f"{what} has values {values!r}; allowed: numbers > 0")
     elif len(set(values)) < at_least:
-        problems.add(path, f"{axis['name']!r} has {len(set(values))} distinct value(s); allowed: at least {at_least}")
+        problems.add(path, f"{what} has {len(set(values))} distinct value(s); allowed: at least {at_least}")
 
 
 def reference_table() -> str:

@@ -100,6 +100,8 @@ def _study_and_report(e_css, e_p2, concurrency=2):
                 SimpleNamespace(
                     values={"scheme": scheme, "coupling.step": float(h)},
                     labels={"scheme": scheme, "coupling.step": f"{h:g}"},
+                    series={},
+                    keys={"coupling.step": "coupling.step"},
                 )
             )
             rows.append(

@@ -6,6 +6,7 @@ from study_testing import RIGID, SEED
 from cosim.cli import main
 from cosim.errors import ScenarioError
 from cosim.study import load_study
+from cosim.study.report import group_label
 
 
 def test_axes_expand_to_their_cartesian_product_with_labels_and_values(study_file):
@@ -90,7 +91,7 @@ def test_study_file_mistakes_are_all_reported_at_once(study_file):
         "axes, repeats, warmup, reference, analysis" in problems
     )
     assert "axes[0].values: missing; `key` needs a list of values" in problems
-    assert "axes[1]: gives key, zip; allowed: exactly one of `key` (with `values`), `zip`, `cases`" in problems
+    assert "axes[1]: gives key, zip; allowed: exactly one of `key` (with `values`), `zip`, `cases`, `series`" in problems
     assert (
         "axes[2].zip: lists of unequal lengths (fluid.n_particles: 2, fluid.courant: 1); allowed: equal lengths"
         in problems
@@ -120,7 +121,7 @@ def test_cross_key_rules(study_file):
         "reference.richardson.axis: 'coupling.stepp' is not an axis of this study; did you mean 'coupling.step'?; "
         "allowed: 'coupling.step', 'scheme'" in problems
     )
-    assert "analysis.refine: 'scheme' is a zip/cases axis; allowed: a one-key axis (`key` + `values`)" in problems
+    assert "analysis.refine: 'scheme' is a zip/cases axis; allowed: a one-key axis (`key` + `values`) or a series axis" in problems
     assert any(p.startswith("analysis.group_by: 'schem' is not an axis") for p in problems)
     problems = problems_of(
         study_file(
@@ -195,3 +196,121 @@ def test_cli_reports_problems_and_lists_runs(study_file, capsys, tmp_path):
     assert not (tmp_path / "out").exists()
     assert main(["study", "--schema"]) == 0
     assert "| `reference.richardson.order` |" in capsys.readouterr().out
+
+
+SERIES_AXIS = """
+          - name: stepping
+            series:
+              - {label: fixed H, key: coupling.step, values: [4.0e-5, 2.0e-5]}
+              - label: adaptive
+                set: {coupling.step_control: {max_step: 1.0e-4}}
+                key: coupling.step_control.tolerance
+                values: [1.0e-3, 1.0e-4, 1.0e-5]
+                zip: {coupling.step_control.absolute: [1.0e-6, 1.0e-7, 1.0e-8]}
+"""
+
+
+def test_a_series_axis_is_the_union_of_its_families(study_file):
+    """Fixed steps over H beside adaptive runs over the tolerance: each family its own key, its
+    own overrides, its own curve; the other axes multiply the union."""
+    study = load_study(
+        study_file(
+            f"""
+        scenario: {SEED}
+        set: {{end_time: 2.0e-3}}
+        axes:{SERIES_AXIS}
+          - {{name: scheme, cases: [{{label: CSS, set: {{coupling.predictor: none}}}}, {{label: P2, set: {{}}}}]}}
+        analysis: {{refine: stepping}}
+        """
+        )
+    )
+    assert len(study.runs) == (2 + 3) * 2
+    fixed, adaptive = study.runs[0], study.runs[2 * 2]
+    assert fixed.labels["stepping"] == "fixed H: 4e-05" and fixed.values["stepping"] == 4e-5
+    assert fixed.series == {"stepping": "fixed H"} and fixed.keys == {"stepping": "coupling.step"}
+    assert fixed.scenario.coupling.step_control is None and fixed.scenario.timing.H == 4e-5
+    assert adaptive.labels == {"stepping": "adaptive: 0.001", "scheme": "CSS"}
+    assert adaptive.keys["stepping"] == "coupling.step_control.tolerance"
+    control = adaptive.scenario.coupling.step_control
+    assert (control["tolerance"], control["absolute"], control["max_step"]) == (1e-3, 1e-6, 1e-4)
+    assert adaptive.scenario.timing.H == 1e-5  # the base's step: the first step
+    assert len({r.key for r in study.runs}) == len(study.runs)
+    # one curve per family and scheme
+    curves = {group_label(run, ["scheme"], "stepping") for run in study.runs}
+    assert curves == {"fixed H, CSS", "fixed H, P2", "adaptive, CSS", "adaptive, P2"}
+
+
+def test_series_mistakes_are_refused_with_what_is_allowed(study_file):
+    problems = problems_of(
+        study_file(f"""
+        scenario: {SEED}
+        axes:
+          - name: stepping
+            series:
+              - {{label: a, key: coupling.step, values: [2.0e-5], set: {{coupling.step: 1.0e-5}}}}
+          - series: [{{label: z, key: coupling.step, values: [2.0e-5, 1.0e-5], zip: {{end_time: [1.0]}}}}]
+          - series: [{{label: b, key: coupling.step, values: [1]}}, {{label: b, key: end_time, values: [1]}}]
+          - series: [{{label: c, values: [1]}}]
+        """)
+    )
+    assert (
+        "axes[0].series[0].set: sets ['coupling.step'], which the family varies; allowed: other keys (the "
+        "values go in `values` and `zip`)" in problems
+    )
+    assert (
+        "axes[1].series[0].zip: lists of other lengths than values (2): end_time: 1; allowed: as long as values"
+        in problems
+    )
+    assert "axes[2].series: labels ['b'] appear more than once; allowed: unique labels" in problems
+    assert any(p.startswith("axes[3].series[0].key: missing") for p in problems), problems
+    problems = problems_of(
+        study_file(
+            f"""
+        scenario: {SEED}
+        axes:{SERIES_AXIS}
+        reference: {{richardson: {{axis: stepping}}}}
+        analysis: {{refine: stepping}}
+        """,
+            "r.yaml",
+        )
+    )
+    assert problems == [
+        "reference.richardson.axis: 'stepping' is a series axis; allowed: a one-key axis (`key` + `values`): "
+        "Richardson extrapolates along one key"
+    ]
+    problems = problems_of(
+        study_file(
+            f"""
+        scenario: {SEED}
+        axes:
+          - name: stepping
+            series:
+              - {{label: fixed H, key: coupling.step, values: [2.0e-5]}}
+              - {{label: adaptive, key: coupling.step_control.tolerance, values: [0.0, 1.0e-3]}}
+        analysis: {{refine: stepping}}
+        """,
+            "v.yaml",
+        )
+    )
+    assert (
+        "analysis.refine: 'stepping' (series 'fixed H') has 1 distinct value(s); allowed: at least 2" in problems
+    )
+    problems = problems_of(
+        study_file(
+            f"""
+        scenario: {SEED}
+        axes:
+          - name: stepping
+            series:
+              - {{label: adaptive, key: coupling.step_control.tolerance, values: [0.0, 1.0e-3]}}
+        """,
+            "w.yaml",
+        )
+    )
+    assert any(
+        p.startswith(
+            "axes[0].series[0].values[0] (coupling.step_control.tolerance = 0.0): "
+            "coupling.step_control.tolerance: 0.0 is out of range"
+        )
+        for p in problems
+    ), problems
