@@ -10,10 +10,16 @@
   of it, ``b_n = tol h_n / (t_end - t_0)``. A force change the step does not resolve (a shock
   reaching the piston inside the step) adds an impulse error no smaller step after it undoes: its
   mean displacement amplitude ``u_n`` may spend at most ``EVENT_SHARE * tol`` at once.
-- **energy** (``energy_tolerance``, ``energy_absolute``): the interface energy the step creates or
-  destroys (Piperno & Farhat 2001; :mod:`cosim.coupled`), ``|E_{n+1} - E_n|``, against its share
-  of ``energy_tolerance * W + energy_absolute``, ``W`` the work exchanged so far (the gross work of
-  the gas on the piston, ``sum |F dq|``); no model of the structure is needed.
+- **energy** (``energy_tolerance``, ``energy_absolute``): the interface energy (Piperno & Farhat
+  2001; :mod:`cosim.coupled`) against ``energy_tolerance * W + energy_absolute``, ``W`` the work
+  exchanged so far (the gross work of the gas on the piston, ``sum |F dq|``); no model of the
+  structure is needed. ``E = W_S - W_F`` is the energy of the present mismatch of the structure and
+  the fluid's wall, ``F (q - q_F)``, which the next steps exchange back, plus what the steps added
+  for good, ``-int (q - q_F) dF`` (:func:`_settled_energy`): a step may add for good at most its
+  share of the tolerance (that of the work it exchanged, at least the tolerance's per unit step),
+  and the mismatch at its end may hold at most the tolerance. The
+  per-step ``E_{n+1} - E_n`` itself would not do: whenever the step changes, the mismatch's change
+  dominates it, and that falls no faster than the mismatch.
 
 With the error ratio ``r_n`` (the largest of the criteria's: ``l_n / b_n``, ``u_n / (EVENT_SHARE
 tol)``, the energy's) the next step is the PI controller's (Gustafsson 1991; Hairer & Wanner,
@@ -130,8 +136,10 @@ class StepErrors:
     local: float = 0.0  #: the displacement amplitude its defect adds [m] (cosim.coupling_error)
     unresolved: float = 0.0  #: that of the impulse error of its unresolved force change [m]
     displacement: float = 0.0  #: the piston's displacement from rest at its end [m]
-    energy: float = 0.0  #: the interface energy it created (negative: destroyed) [J]
+    energy: float = 0.0  #: the interface energy it added for good (negative: took) [J] (:func:`_settled_energy`)
     exchanged: float = 0.0  #: the work exchanged so far, sum |F dq| [J]
+    mismatch: float = 0.0  #: the energy of the wall mismatch at its end, F (q - q_F) [J]
+    exchanged_in_step: float = 0.0  #: the work it exchanged, |F dq| over the step [J]
 
 
 def _over(error: float, allowed: float) -> float:
@@ -181,7 +189,10 @@ class StepController:
             ratios += [_over(errors.local, allowed * share), _over(errors.unresolved, allowed * EVENT_SHARE)]
         if self.energy_tolerance is not None:
             allowed = self.energy_tolerance * errors.exchanged + self.energy_absolute
-            ratios.append(_over(abs(errors.energy), allowed * share))
+            # the step's own share: of the work it exchanged, or of the work so far per unit step
+            # (at a turning point a step exchanges none)
+            step_share = max(self.energy_tolerance * errors.exchanged_in_step, allowed * share)
+            ratios += [_over(abs(errors.energy), step_share), _over(abs(errors.mismatch), allowed)]
         return max(ratios)
 
     def accept(self, h: float, ratio: float, rejected: bool = False) -> float:
@@ -266,7 +277,7 @@ class AdaptiveRun:
         self.series = writer.add_series("step_control", COLUMNS, units=UNITS)
         self.next = system.H
         self.rejected = 0
-        self._ratio, self._rejected_here, self._saved, self._energy = 0.0, 0, None, 0.0
+        self._ratio, self._rejected_here, self._saved, self._energy, self._work = 0.0, 0, None, 0.0, 0.0
 
     @property
     def finished(self) -> bool:
@@ -281,7 +292,7 @@ class AdaptiveRun:
         system = self.system
         h = self.grid.advance(self.next)
         system.H_prev, system.H = (system.H if n else h), h
-        self._energy = system.interface_energy
+        self._energy, self._work = _settled_energy(system, system.p, system.q), system.gross_work
         if self.rollback:
             self._saved = (
                 system.save(),
@@ -300,8 +311,10 @@ class AdaptiveRun:
             estimator.local_error,
             estimator.unresolved_error,
             system.q_end - self.rest,
-            system.interface_energy - self._energy,
+            _settled_energy(system, system.p_end, system.q_end) - self._energy,
             system.gross_work,
+            system.force(system.p_end) * (system.q_end - system.q_fluid),
+            system.gross_work - self._work,
         )
         self._ratio = ratio = self.controller.ratio(h, errors)
         if not self.rollback or ratio <= 1.0:
@@ -334,10 +347,21 @@ class AdaptiveRun:
     def report(self) -> dict:
         return dict(
             self.controller.report(),
+            work_exchanged_J=self.system.gross_work,
             rejected=self.rejected,
             rollback=self.rollback,
             why_forward_only=self.why_forward_only,
         )
+
+
+def _settled_energy(system, p: float, q: float) -> float:
+    """The interface energy less the energy of the present wall mismatch, ``F (q - q_F)``: the
+    mismatch of the structure's displacement ``q`` and the fluid's wall ``q_F`` under the fluid's
+    force ``F``, which the next steps exchange back (``E = W_S - W_F = F (q - q_F) - int (q - q_F)
+    dF``). Its change over a step is what the step added for good, ``-dF`` times the mean mismatch
+    (and a held force's error): the per-step interface energy itself is dominated, whenever the
+    step changes, by the mismatch's change, which falls no faster than the mismatch."""
+    return system.interface_energy - system.force(p) * (q - system.q_fluid)
 
 
 def _strategy_state(strategy) -> dict:

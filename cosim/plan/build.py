@@ -204,6 +204,12 @@ def build_plan(scenario, fluid_fmu=None, snapshot_file=None, extra_parameters=No
             "over its share is redone from the FMUs' saved state when both can save it, else kept); the step "
             "counts and costs planned are those of the first step"
         )
+        if getattr(strategy, "predictor", None) == "none" and coupling.strategy != "implicit":
+            notes.append(
+                "coupling.step_control with coupling.predictor none: the fluid's wall lags the structure by one "
+                "step, and every change of the step compresses or stretches the lagged wall path in time, an error "
+                "a smaller step does not reduce; a predictor (first_order, second_order) has none"
+            )
     _check_capabilities(strategy, sides, coupling.step_control is not None)
     fmu_settings.log_categories(scenario.output.fmu_log, sides, notes)
     displacement = coupling.step_control is not None and "displacement" in step_control.criteria(coupling.step_control)

@@ -140,7 +140,9 @@ def axis_points(axis: dict) -> list[AxisPoint]:
         for i in range(count):
             values = [axis["zip"][k][i] for k in keys]
             label = ", ".join(_label(v) for v in values)
-            points.append(AxisPoint(label, label, [Override(k, axis["zip"][k][i], f"{where}.zip.{k}[{i}]") for k in keys]))
+            points.append(
+                AxisPoint(label, label, [Override(k, axis["zip"][k][i], f"{where}.zip.{k}[{i}]") for k in keys])
+            )
         return points
     if "series" in axis:
         points = []
@@ -154,7 +156,9 @@ def axis_points(axis: dict) -> list[AxisPoint]:
                 points.append(AxisPoint(label, value, fixed + varied, family["label"], family["key"]))
         return points
     return [
-        AxisPoint(case["label"], case["label"], [Override(k, v, f"{where}.cases[{i}].set") for k, v in case["set"].items()])
+        AxisPoint(
+            case["label"], case["label"], [Override(k, v, f"{where}.cases[{i}].set") for k, v in case["set"].items()]
+        )
         for i, case in enumerate(axis["cases"])
     ]
 

@@ -1,7 +1,8 @@
 # What a tolerance costs on the seed case: adaptive coupling steps (coupling.step_control over its
 # tolerance) beside fixed steps H, serial staggered with the 2nd-order predictor (the seed file's
 # strategy), 10 ms (the shock's arrival at 0.83 ms, its reflections, most of a spring period),
-# against a finer implicit run; the adaptive runs within the fixed runs' range of steps. One run at a time, CPU time as the cost (the machine is shared):
+# against a finer implicit run; the adaptive runs within the fixed runs' range of steps. One
+# run at a time, CPU time as the cost (the machine is shared):
 #   cosim study studies/tolerance/seed.yaml            (~3 min on 2 shared cores)
 name: tolerance_seed
 description: seed case, CSS + 2nd-order predictor, 10 ms - adaptive coupling step over its tolerance beside fixed H

@@ -1,7 +1,8 @@
 # What a tolerance costs on the strong shock (scenarios/hard/strong_shock.yaml: a pressure ratio
 # of 1e4, the shock reaching the piston at 0.67 ms): adaptive coupling steps over their tolerance
 # beside fixed steps H, the scene's implicit coupling, 1.2 ms, against a finer implicit run. One
-# run at a time, the adaptive runs within the fixed runs' range of steps, CPU time as the cost (the machine is shared):
+# run at a time, the adaptive runs within the fixed runs' range of steps, CPU time as the cost
+# (the machine is shared):
 #   cosim study studies/tolerance/strong_shock.yaml    (~3 min on 2 shared cores)
 name: tolerance_strong_shock
 description: strong shock, implicit coupling, 1.2 ms - adaptive coupling step over its tolerance beside fixed H

@@ -6,10 +6,11 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from cosim_testing import rigid, seed
+from cosim_testing import SEED, rigid, seed
 from test_coupling_error import GAS, KNOWN, OPTIONS
 from test_master_exact import END, max_error, standin_run
 
+from cosim.api import simulate
 from cosim.errors import CapabilityError, ScenarioError
 from cosim.plan.build import _check_capabilities
 from cosim.step_control import EVENT_SHARE, StepController, StepErrors
@@ -28,6 +29,23 @@ def control(tolerance, absolute=0.0, min_step=1e-7, max_step=1e-3):
     "overrides,key,text",
     [
         ((control(0.0),), "coupling.step_control.tolerance", "out of range"),
+        (
+            ("coupling.step_control={min_step: 1.0e-7}",),
+            "coupling.step_control",
+            "sets no tolerance; allowed: tolerance (the displacement error), energy_tolerance (the interface "
+            "energy), or both",
+        ),
+        (("coupling.step_control={energy_tolerance: 0.0}",), "coupling.step_control.energy_tolerance", "out of range"),
+        (
+            ("coupling.step_control={tolerance: 1.0e-3, energy_absolute: 1.0}",),
+            "coupling.step_control.energy_absolute",
+            "1.0 is given without energy_tolerance; allowed: energy_absolute only with energy_tolerance",
+        ),
+        (
+            ("coupling.step_control={energy_tolerance: 1.0e-3, absolute: 1.0e-6}",),
+            "coupling.step_control.absolute",
+            "1e-06 is given without tolerance; allowed: absolute only with tolerance",
+        ),
         ((control(1e-3, min_step=1e-4, max_step=1e-5),), "coupling.step_control.min_step", "min_step <= max_step"),
         ((control(1e-3, min_step=2e-5, max_step=1e-4),), "coupling.step", "outside coupling.step_control's bounds"),
         ((control(1e-3), "coupling.mode=one_way"), "coupling.step_control", "coupling.mode is 'one_way'"),
@@ -188,3 +206,46 @@ def test_without_an_estimate_the_plan_refuses_it(standins, tmp_path):
         for p in info.value.problems
     )
     assert not (tmp_path / "never.h5").exists()
+
+
+def test_energy_alone_needs_no_model_of_the_structure(standins, tmp_path):
+    """Without the structure's parameters there is no displacement estimate, but the energy
+    criterion needs none: the largest interface energy follows its tolerance of the work exchanged."""
+    achieved = []
+    for tolerance in (1e-3, 1e-4):
+        summary, res = standin_run(
+            standins,
+            tmp_path,
+            "coupling.predictor=second_order",
+            "coupling.step=1e-5",
+            GAS,
+            f"coupling.step_control={{energy_tolerance: {tolerance!r}, energy_absolute: {tolerance * 1e-2!r}, "
+            "min_step: 1.0e-9, max_step: 1.0e-3}",
+        )
+        assert summary.complete and "coupling error not estimated" in summary.text()
+        report = summary.extras["step_control"]
+        assert report["rejected"] > 0 and report["over_tolerance"] == 0
+        energy = np.max(np.abs(res["energy/interface_energy"]))
+        achieved.append(energy / (tolerance * report["work_exchanged_J"] + tolerance * 1e-2))
+    assert all(1 / 3 <= a <= 1.5 for a in achieved), achieved
+
+
+def test_on_sph_the_step_follows_the_shock_and_not_the_noise():
+    """The seed case (200 particles, 1.5 ms): the step stays far above the 0.3 us the SPH wall
+    pressure's noise drove it to when the raw second difference of the force was the error, few
+    steps are rejected, and the smallest step is where the shock reaches the piston."""
+    result = simulate(
+        SEED,
+        {
+            "end_time": 1.5e-3,
+            "fluid.n_particles": 200,
+            "output.snapshot_times": [],
+            "coupling.step_control": {"tolerance": 1e-3, "absolute": 1e-5, "min_step": 1e-8, "max_step": 1e-4},
+        },
+    )
+    t, h, rejected = (result[f"step_control/{c}"] for c in ("time", "step", "rejected"))
+    assert np.median(h) > 5e-6 and rejected.sum() < h.size / 4, (np.median(h), rejected.sum(), h.size)
+    time, force = result["interface/time"], result["interface/force"]
+    arrival = time[np.argmax(np.abs(np.diff(force)) / np.diff(time))]
+    before = h[t < arrival - 1e-4]
+    assert abs(t[np.argmin(h)] - arrival) < 5e-5 and h.min() < 0.2 * before.max(), (h.min(), before.max())

@@ -91,7 +91,9 @@ def test_study_file_mistakes_are_all_reported_at_once(study_file):
         "axes, repeats, warmup, reference, analysis" in problems
     )
     assert "axes[0].values: missing; `key` needs a list of values" in problems
-    assert "axes[1]: gives key, zip; allowed: exactly one of `key` (with `values`), `zip`, `cases`, `series`" in problems
+    assert (
+        "axes[1]: gives key, zip; allowed: exactly one of `key` (with `values`), `zip`, `cases`, `series`" in problems
+    )
     assert (
         "axes[2].zip: lists of unequal lengths (fluid.n_particles: 2, fluid.courant: 1); allowed: equal lengths"
         in problems
@@ -121,7 +123,10 @@ def test_cross_key_rules(study_file):
         "reference.richardson.axis: 'coupling.stepp' is not an axis of this study; did you mean 'coupling.step'?; "
         "allowed: 'coupling.step', 'scheme'" in problems
     )
-    assert "analysis.refine: 'scheme' is a zip/cases axis; allowed: a one-key axis (`key` + `values`) or a series axis" in problems
+    assert (
+        "analysis.refine: 'scheme' is a zip/cases axis; allowed: a one-key axis (`key` + `values`) or a series axis"
+        in problems
+    )
     assert any(p.startswith("analysis.group_by: 'schem' is not an axis") for p in problems)
     problems = problems_of(
         study_file(
@@ -292,9 +297,7 @@ def test_series_mistakes_are_refused_with_what_is_allowed(study_file):
             "v.yaml",
         )
     )
-    assert (
-        "analysis.refine: 'stepping' (series 'fixed H') has 1 distinct value(s); allowed: at least 2" in problems
-    )
+    assert "analysis.refine: 'stepping' (series 'fixed H') has 1 distinct value(s); allowed: at least 2" in problems
     problems = problems_of(
         study_file(
             f"""
