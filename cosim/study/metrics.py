@@ -18,7 +18,7 @@ Definitions (the study's README section states the same):
 - **Interface energy error**: the energy the coupling created at the interface by the end of the
   run, ``|W_S - W_F|`` (Piperno & Farhat 2001; ``cosim.coupled``). An exact coupling creates none,
   so its reference value is 0 whatever the study's reference; ``interface_energy_rel`` divides it
-  by the fluid's work on the piston.
+  by the fluid's work on the piston; ``interface_energy_max_J`` is its largest value over the run.
 """
 
 from __future__ import annotations
@@ -67,6 +67,7 @@ def run_errors(data: dict, reference, t_grid) -> dict:
     if energy is not None and len(energy) and is_coupled(data):
         work = data["energy/fluid_work"][-1]
         out["interface_energy_error_J"] = float(abs(energy[-1]))
+        out["interface_energy_max_J"] = float(np.max(np.abs(energy)))
         out["interface_energy_rel"] = float(abs(energy[-1]) / abs(work)) if work else math.nan
     if reference is None:
         return out

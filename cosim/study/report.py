@@ -38,10 +38,12 @@ TRAILING = (
     "interface_energy_J",
     "interface_energy_error_J",
     "interface_energy_rel",
+    "interface_energy_max_J",
     "piston_max_m",
     "piston_l2_m",
     "piston_max_rel",
     "tolerance_ratio",
+    "energy_tolerance_ratio",
     "rho_l1",
     "u_l1",
     "p_l1",
@@ -109,6 +111,15 @@ def group_label(run, group_by, refine=None) -> str:
     return ", ".join(family + [run.labels[name] for name in group_by])
 
 
+def energy_tolerance_ratio(scenario, energy_max, work_exchanged) -> float:
+    """An adaptive run's largest interface energy over the energy tolerance it was given at the end,
+    ``energy_tolerance * W + energy_absolute`` (NaN: a fixed step, or no energy tolerance)."""
+    control = scenario.coupling.step_control
+    if control is None or control.get("energy_tolerance") is None:
+        return math.nan
+    return energy_max / (control["energy_tolerance"] * work_exchanged + control["energy_absolute"])
+
+
 def tolerance_ratio(scenario, piston_max_m, piston_max_rel) -> float:
     """An adaptive run's largest displacement error over the displacement tolerance it was given,
     ``tolerance * max |q_ref| + absolute`` (NaN: a fixed step, or no displacement tolerance)."""
@@ -168,6 +179,10 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
             row.update(errors.get(run.key, {}))
             if "piston_max_m" in row:
                 row["tolerance_ratio"] = tolerance_ratio(run.scenario, row["piston_max_m"], row["piston_max_rel"])
+            if "interface_energy_max_J" in row:
+                row["energy_tolerance_ratio"] = energy_tolerance_ratio(
+                    run.scenario, row["interface_energy_max_J"], m.get("work_exchanged_J", math.nan)
+                )
         row["key"] = run.key
         rows.append(row)
 

@@ -188,6 +188,8 @@ def run_measurements(path) -> dict:
         # a rigid tube has no interface: its zeros would read as a perfect coupling
         "interface_energy_J": float(summary.get("interface_energy_J", nan)) if coupled else nan,
         "fluid_work_J": float(summary.get("fluid_work_J", nan)) if coupled else nan,
+        # an adaptive run's scale of the energy criterion (cosim.step_control)
+        "work_exchanged_J": float(summary.get("extras", {}).get("step_control", {}).get("work_exchanged_J", nan)),
         "master_wall_time_s": float(attrs.get("wall_time_s", float("nan"))),
         # a finished run the guard warned about (cosim.guard.DivergenceGuard.final_warnings)
         "warnings": json.loads(attrs.get("warnings", "[]") or "[]"),

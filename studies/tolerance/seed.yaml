@@ -18,7 +18,13 @@ axes:
         values: [1.0e-1, 1.0e-2, 1.0e-3, 1.0e-4]
         # the floor for the piston at rest before the shock: the tolerance times 1 cm
         zip: {coupling.step_control.absolute: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]}
+      - label: adaptive (energy)
+        set: {coupling.step: 1.0e-5, coupling.step_control: {min_step: 1.0e-8, max_step: 2.0e-4}}
+        key: coupling.step_control.energy_tolerance
+        values: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
+        # the floor before the gas has done work: the tolerance times 100 J
+        zip: {coupling.step_control.energy_absolute: [1.0e-1, 1.0e-2, 1.0e-3, 1.0e-4]}
 repeats: 3
 reference:
   run: {name: implicit H = 1.25e-6, set: {coupling.strategy: implicit, coupling.step: 1.25e-6}}
-analysis: {refine: stepping, errors: [piston_max], cost: cpu_time_s}
+analysis: {refine: stepping, errors: [piston_max, interface_energy], cost: cpu_time_s}
