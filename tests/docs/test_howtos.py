@@ -137,7 +137,7 @@ def test_each_mistake_of_the_tutorial_gets_the_message_it_shows(args, printed, p
 
 def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_not_divide(tmp_path, monkeypatch, capsys):
     text = (HOWTO / "study.md").read_text()
-    (study,) = blocks(text, "yaml")
+    study = blocks(text, "yaml")[0]
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
     (tmp_path / "studies").mkdir()
     monkeypatch.chdir(tmp_path)
@@ -154,3 +154,17 @@ def test_the_study_file_of_the_howto_lists_its_runs_and_refuses_steps_that_do_no
         for args, printed in COMMAND.findall(text)
         if args == "study studies/my_first_study.yaml" and "problems" in printed
     )
+
+
+def test_the_tolerance_study_of_the_howto_unions_its_families(tmp_path, monkeypatch):
+    from cosim.study import load_study
+
+    series = blocks((HOWTO / "study.md").read_text(), "yaml")[1]
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    (tmp_path / "studies").mkdir()
+    path = tmp_path / "studies" / "my_tolerance_study.yaml"
+    path.write_text(series)
+    study = load_study(path)
+    assert [run.title for run in study.runs][3:5] == ["stepping=fixed H: 2.5e-05", "stepping=adaptive: 0.01"]
+    adaptive = study.runs[-1].scenario.coupling.step_control
+    assert (adaptive["tolerance"], adaptive["absolute"], adaptive["max_step"]) == (1e-4, 1e-6, 2e-4)
