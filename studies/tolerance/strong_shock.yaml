@@ -11,7 +11,7 @@ set: {output.snapshot_times: []}
 axes:
   - name: stepping
     series:
-      - {label: fixed H, key: coupling.step, values: [4.0e-5, 2.0e-5, 1.0e-5, 5.0e-6, 2.5e-6]}
+      - {label: fixed H, key: coupling.step, values: [4.0e-5, 2.0e-5, 1.0e-5, 5.0e-6, 2.5e-6, 1.25e-6]}
       - label: adaptive
         set: {coupling.step: 1.0e-5, coupling.step_control: {min_step: 1.0e-8, max_step: 4.0e-5}}
         key: coupling.step_control.tolerance

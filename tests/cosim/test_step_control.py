@@ -249,3 +249,58 @@ def test_on_sph_the_step_follows_the_shock_and_not_the_noise():
     arrival = time[np.argmax(np.abs(np.diff(force)) / np.diff(time))]
     before = h[t < arrival - 1e-4]
     assert abs(t[np.argmin(h)] - arrival) < 5e-5 and h.min() < 0.2 * before.max(), (h.min(), before.max())
+
+
+TABLE_ROWS = {
+    "CSS, no predictor, with rollback": ("coupling.predictor=none", "oscillator", "displacement"),
+    "CSS, no predictor, forward only": ("coupling.predictor=none", "oscillator_nostate", "displacement"),
+    "CSS, 2nd-order predictor, with rollback": ("coupling.predictor=second_order", "oscillator", "displacement"),
+    "CSS, 2nd-order predictor, forward only": ("coupling.predictor=second_order", "oscillator_nostate", "displacement"),
+    "CSS, no predictor, energy, with rollback": ("coupling.predictor=none", "oscillator", "energy"),
+    "CSS, 2nd-order predictor, energy, with rollback": ("coupling.predictor=second_order", "oscillator", "energy"),
+}
+TABLE_TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5)
+
+
+@pytest.mark.slow
+def test_the_tolerance_table_of_the_stand_in_case(standins, tmp_path, capsys):
+    """The table of docs/explanation/coupling_error.md: the achieved error over the tolerance (the
+    largest true displacement error over tolerance x max |q| + absolute; the largest interface
+    energy over energy_tolerance x the work exchanged + energy_absolute), and the steps taken.
+    Without a predictor the displacement tolerance is met within a factor 3 below it at every
+    tolerance, the energy tolerance within a factor 3 either side."""
+    lines = ["| strategy, FMUs, criterion | " + " | ".join(f"tolerance {t:g}" for t in TABLE_TOLERANCES) + " |"]
+    lines.append("|---" * (len(TABLE_TOLERANCES) + 1) + "|")
+    achieved = {}
+    for row, (predictor, structure, criterion) in TABLE_ROWS.items():
+        cells = []
+        for tolerance in TABLE_TOLERANCES:
+            if criterion == "energy" and predictor.endswith("none") and tolerance < 1e-4:
+                cells.append("—")  # first order: ~1e6 steps
+                continue
+            if criterion == "displacement":
+                setting, extra = control(tolerance, absolute=tolerance * 1e-2), (KNOWN,)
+            else:
+                setting = (
+                    f"coupling.step_control={{energy_tolerance: {tolerance!r}, energy_absolute: "
+                    f"{tolerance * 1e-2!r}, min_step: 1.0e-9, max_step: 1.0e-3}}"
+                )
+                extra = ()
+            summary, res = standin_run(
+                standins, tmp_path, predictor, "coupling.step=1e-5", GAS, *extra, setting, structure=structure
+            )
+            if criterion == "displacement":
+                scale = np.max(np.abs(res["interface/displacement"]))
+                ratio = max_error(res) / (tolerance * scale + tolerance * 1e-2)
+            else:
+                work = summary.extras["step_control"]["work_exchanged_J"]
+                ratio = np.max(np.abs(res["energy/interface_energy"])) / (tolerance * work + tolerance * 1e-2)
+            achieved[row, tolerance] = ratio
+            cells.append(f"{ratio:.2f} ({summary.steps_done})")
+        lines.append(f"| {row}: achieved (steps) | " + " | ".join(cells) + " |")
+    with capsys.disabled():
+        print("\n" + "\n".join(lines))
+    for tolerance in TABLE_TOLERANCES[1:]:
+        assert 1 / 3 <= achieved["CSS, no predictor, with rollback", tolerance] <= 1.0
+    for row in (r for r in TABLE_ROWS if "energy" in r):
+        assert all(1 / 3 <= achieved[row, t] <= 3.0 for t in TABLE_TOLERANCES[1:] if (row, t) in achieved), achieved
