@@ -33,6 +33,7 @@ TRAILING = (
     "fluid_do_steps",
     "structure_do_steps",
     "steps",
+    "steps_rejected",
     "iterations_mean",
     "iterations_max",
     "interface_energy_J",
@@ -177,6 +178,9 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         )
         if m.get("status") == "ok":
             row.update(errors.get(run.key, {}))
+            data = results(run)
+            if data is not None and "step_control/rejected" in data:  # an adaptive run's redone steps
+                row["steps_rejected"] = float(np.sum(data["step_control/rejected"]))
             if "piston_max_m" in row:
                 row["tolerance_ratio"] = tolerance_ratio(run.scenario, row["piston_max_m"], row["piston_max_rel"])
             if "interface_energy_max_J" in row:
