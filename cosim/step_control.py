@@ -89,33 +89,27 @@ def _check(section: dict, path: str, problems) -> None:
             )
 
 
+def _tolerance(doc: str) -> Scalar:
+    return Scalar(float, None, doc, low=0.0, low_open=True, nullable=True)
+
+
+def _floor(what: str, unit: str) -> Scalar:
+    return Scalar(float, 0.0, f"absolute floor of the {what} tolerance, added to the relative part", low=0.0, unit=unit)
+
+
 OPTIONS = Section(
     {
-        "tolerance": Scalar(
-            float,
-            None,
+        "tolerance": _tolerance(
             "displacement criterion: the largest coupling error of the piston's displacement (the estimate "
             "of cosim.coupling_error), relative to its largest |displacement| so far; null: no displacement "
-            "criterion",
-            low=0.0,
-            low_open=True,
-            nullable=True,
+            "criterion"
         ),
-        "absolute": Scalar(
-            float, 0.0, "absolute floor of the displacement tolerance, added to the relative part", low=0.0, unit="m"
-        ),
-        "energy_tolerance": Scalar(
-            float,
-            None,
+        "absolute": _floor("displacement", "m"),
+        "energy_tolerance": _tolerance(
             "energy criterion: the largest interface energy the coupling creates or destroys (cosim.coupled), "
-            "relative to the work the gas and the piston have exchanged so far; null: no energy criterion",
-            low=0.0,
-            low_open=True,
-            nullable=True,
+            "relative to the work the gas and the piston have exchanged so far; null: no energy criterion"
         ),
-        "energy_absolute": Scalar(
-            float, 0.0, "absolute floor of the energy tolerance, added to the relative part", low=0.0, unit="J"
-        ),
+        "energy_absolute": _floor("energy", "J"),
         "min_step": Scalar(float, 1.0e-7, "smallest coupling step", low=0.0, low_open=True, unit="s"),
         "max_step": Scalar(float, 1.0e-3, "largest coupling step", low=0.0, low_open=True, unit="s"),
         "safety": Scalar(float, 0.9, "safety factor of the next step", low=0.0, low_open=True, high=1.0),

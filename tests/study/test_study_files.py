@@ -283,32 +283,15 @@ def test_series_mistakes_are_refused_with_what_is_allowed(study_file):
         "reference.richardson.axis: 'stepping' is a series axis; allowed: a one-key axis (`key` + `values`): "
         "Richardson extrapolates along one key"
     ]
-    problems = problems_of(
-        study_file(
-            f"""
-        scenario: {SEED}
-        axes:
-          - name: stepping
-            series:
-              - {{label: fixed H, key: coupling.step, values: [2.0e-5]}}
-              - {{label: adaptive, key: coupling.step_control.tolerance, values: [0.0, 1.0e-3]}}
-        analysis: {{refine: stepping}}
-        """,
-            "v.yaml",
-        )
+    adaptive = "{label: adaptive, key: coupling.step_control.tolerance, values: [0.0, 1.0e-3]}"
+    fixed = "{label: fixed H, key: coupling.step, values: [2.0e-5]}"
+    refined = (
+        f"scenario: {SEED}\naxes: [{{name: stepping, series: [{fixed}, {adaptive}]}}]\nanalysis: {{refine: stepping}}\n"
     )
+    problems = problems_of(study_file(refined, "v.yaml"))
     assert "analysis.refine: 'stepping' (series 'fixed H') has 1 distinct value(s); allowed: at least 2" in problems
     problems = problems_of(
-        study_file(
-            f"""
-        scenario: {SEED}
-        axes:
-          - name: stepping
-            series:
-              - {{label: adaptive, key: coupling.step_control.tolerance, values: [0.0, 1.0e-3]}}
-        """,
-            "w.yaml",
-        )
+        study_file(f"scenario: {SEED}\naxes: [{{name: stepping, series: [{adaptive}]}}]\n", "w.yaml")
     )
     assert any(
         p.startswith(
