@@ -6,13 +6,14 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from cosim_testing import rigid, seed
+from cosim_testing import SEED, rigid, seed
 from test_coupling_error import GAS, KNOWN, OPTIONS
 from test_master_exact import END, max_error, standin_run
 
+from cosim.api import simulate
 from cosim.errors import CapabilityError, ScenarioError
 from cosim.plan.build import _check_capabilities
-from cosim.step_control import StepController
+from cosim.step_control import EVENT_SHARE, StepController, StepErrors
 from cosim.strategies import COUPLED, STRATEGIES
 from cosim.time_grid import AdaptiveGrid
 
@@ -28,6 +29,23 @@ def control(tolerance, absolute=0.0, min_step=1e-7, max_step=1e-3):
     "overrides,key,text",
     [
         ((control(0.0),), "coupling.step_control.tolerance", "out of range"),
+        (
+            ("coupling.step_control={min_step: 1.0e-7}",),
+            "coupling.step_control",
+            "sets no tolerance; allowed: tolerance (the displacement error), energy_tolerance (the interface "
+            "energy), or both",
+        ),
+        (("coupling.step_control={energy_tolerance: 0.0}",), "coupling.step_control.energy_tolerance", "out of range"),
+        (
+            ("coupling.step_control={tolerance: 1.0e-3, energy_absolute: 1.0}",),
+            "coupling.step_control.energy_absolute",
+            "1.0 is given without energy_tolerance; allowed: energy_absolute only with energy_tolerance",
+        ),
+        (
+            ("coupling.step_control={energy_tolerance: 1.0e-3, absolute: 1.0e-6}",),
+            "coupling.step_control.absolute",
+            "1e-06 is given without tolerance; allowed: absolute only with tolerance",
+        ),
         ((control(1e-3, min_step=1e-4, max_step=1e-5),), "coupling.step_control.min_step", "min_step <= max_step"),
         ((control(1e-3, min_step=2e-5, max_step=1e-4),), "coupling.step", "outside coupling.step_control's bounds"),
         ((control(1e-3), "coupling.mode=one_way"), "coupling.step_control", "coupling.mode is 'one_way'"),
@@ -77,18 +95,50 @@ def test_adaptive_grid_lands_on_the_stop_time_without_a_sliver():
     assert subs[0][0] == grid.time(3) and subs[-1][0] + subs[-1][1] == grid.time(4)
 
 
+SETTINGS = {
+    "tolerance": 1e-3,
+    "absolute": 0.0,
+    "energy_tolerance": None,
+    "energy_absolute": 0.0,
+    "min_step": 1e-7,
+    "max_step": 1e-3,
+    "safety": 0.9,
+}
+
+
 def test_controller_shrinks_on_a_large_error_and_grows_on_none():
-    settings = {"tolerance": 1e-3, "absolute": 0.0, "min_step": 1e-7, "max_step": 1e-3, "safety": 0.9}
-    controller = StepController(settings, 0.0, 1.0)
-    ratio = controller.ratio(1e-5, 1.0, 1.0)  # budget 1e-3 * 1e-5
+    controller = StepController(SETTINGS, 0.0, 1.0)
+    ratio = controller.ratio(1e-5, StepErrors(local=1.0, displacement=1.0))  # budget 1e-3 * 1e-5
     assert ratio == pytest.approx(1e8)
     assert controller.smaller(1e-5, ratio) == pytest.approx(1e-5 / 5)
     assert controller.accept(1e-5, ratio) == pytest.approx(1e-5 / 5) and controller.over_tolerance == 1
-    assert controller.ratio(1e-5, 0.0, 1.0) == 0.0 and controller.accept(1e-5, 0.0) == pytest.approx(5e-5)
+    assert controller.ratio(1e-5, StepErrors(displacement=1.0)) == 0.0
+    assert controller.accept(1e-5, 0.0) == pytest.approx(5e-5)
     state = controller.state()
     controller.accept(1e-5, 0.5)
     controller.set_state(state)
     assert controller.state() == state and len(controller.steps) == 2
+
+
+def test_each_criterion_against_its_own_budget():
+    """The displacement amplitude per unit step, an unresolved change against a share of the whole
+    tolerance, the interface energy per unit step against the work exchanged; the largest ratio."""
+    both = dict(SETTINGS, energy_tolerance=1e-2, energy_absolute=1e-3)
+    h, scale = 1e-4, 0.5  # a step of 1e-4 of the run
+    allowed = 1e-3 * scale
+    cases = [
+        (StepErrors(local=2 * allowed * h, displacement=scale), 2.0),
+        (StepErrors(unresolved=3 * EVENT_SHARE * allowed, displacement=scale), 3.0),
+        (StepErrors(energy=-4 * (1e-2 * 10.0 + 1e-3) * h, exchanged=10.0, displacement=scale), 4.0),
+    ]
+    for errors, expected in cases:
+        assert StepController(both, 0.0, 1.0).ratio(h, errors) == pytest.approx(expected)
+    energy_only = dict(both, tolerance=None)
+    assert StepController(energy_only, 0.0, 1.0).ratio(h, cases[0][0]) == 0.0  # the displacement is not its
+    assert StepController(SETTINGS, 0.0, 1.0).ratio(h, cases[2][0]) == 0.0  # nor the energy this one's
+    energy = 4 * (1e-2 * 10.0 + 1e-3) * h
+    combined = StepErrors(local=2 * allowed * h, energy=energy, exchanged=10.0, displacement=scale)
+    assert StepController(both, 0.0, 1.0).ratio(h, combined) == pytest.approx(4.0)
 
 
 @pytest.mark.slow
@@ -151,7 +201,107 @@ def test_without_an_estimate_the_plan_refuses_it(standins, tmp_path):
     with pytest.raises(ScenarioError) as info:
         standin_run(standins, tmp_path, "coupling.step=1e-5", GAS, control(1e-3), name="never.h5")
     assert any(
-        "coupling.step_control: needs the coupling error estimate" in p and "structure.parameter_names.stiffness" in p
+        "coupling.step_control.tolerance: the displacement criterion needs the coupling error estimate" in p
+        and "structure.parameter_names.stiffness" in p
+        and "energy_tolerance alone" in p
         for p in info.value.problems
     )
     assert not (tmp_path / "never.h5").exists()
+
+
+def test_energy_alone_needs_no_model_of_the_structure(standins, tmp_path):
+    """Without the structure's parameters there is no displacement estimate, but the energy
+    criterion needs none: the largest interface energy follows its tolerance of the work exchanged."""
+    achieved = []
+    for tolerance in (1e-3, 1e-4):
+        summary, res = standin_run(
+            standins,
+            tmp_path,
+            "coupling.predictor=second_order",
+            "coupling.step=1e-5",
+            GAS,
+            f"coupling.step_control={{energy_tolerance: {tolerance!r}, energy_absolute: {tolerance * 1e-2!r}, "
+            "min_step: 1.0e-9, max_step: 1.0e-3}",
+        )
+        assert summary.complete and "coupling error not estimated" in summary.text()
+        report = summary.extras["step_control"]
+        assert report["rejected"] > 0 and report["over_tolerance"] == 0
+        energy = np.max(np.abs(res["energy/interface_energy"]))
+        achieved.append(energy / (tolerance * report["work_exchanged_J"] + tolerance * 1e-2))
+    assert all(1 / 3 <= a <= 1.5 for a in achieved), achieved
+
+
+def test_on_sph_the_step_follows_the_shock_and_not_the_noise():
+    """The seed case (200 particles, 1.5 ms): the step stays far above the 0.3 us the SPH wall
+    pressure's noise drove it to when the raw second difference of the force was the error, few
+    steps are rejected, and the smallest step is where the shock reaches the piston."""
+    result = simulate(
+        SEED,
+        {
+            "end_time": 1.5e-3,
+            "fluid.n_particles": 200,
+            "output.snapshot_times": [],
+            "coupling.step_control": {"tolerance": 1e-3, "absolute": 1e-5, "min_step": 1e-8, "max_step": 1e-4},
+        },
+    )
+    t, h, rejected = (result[f"step_control/{c}"] for c in ("time", "step", "rejected"))
+    assert np.median(h) > 5e-6 and rejected.sum() < h.size / 4, (np.median(h), rejected.sum(), h.size)
+    time, force = result["interface/time"], result["interface/force"]
+    arrival = time[np.argmax(np.abs(np.diff(force)) / np.diff(time))]
+    before = h[t < arrival - 1e-4]
+    assert abs(t[np.argmin(h)] - arrival) < 5e-5 and h.min() < 0.2 * before.max(), (h.min(), before.max())
+
+
+TABLE_ROWS = {
+    "CSS, no predictor, with rollback": ("coupling.predictor=none", "oscillator", "displacement"),
+    "CSS, no predictor, forward only": ("coupling.predictor=none", "oscillator_nostate", "displacement"),
+    "CSS, 2nd-order predictor, with rollback": ("coupling.predictor=second_order", "oscillator", "displacement"),
+    "CSS, 2nd-order predictor, forward only": ("coupling.predictor=second_order", "oscillator_nostate", "displacement"),
+    "CSS, no predictor, energy, with rollback": ("coupling.predictor=none", "oscillator", "energy"),
+    "CSS, 2nd-order predictor, energy, with rollback": ("coupling.predictor=second_order", "oscillator", "energy"),
+}
+TABLE_TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5)
+
+
+@pytest.mark.slow
+def test_the_tolerance_table_of_the_stand_in_case(standins, tmp_path, capsys):
+    """The table of docs/explanation/coupling_error.md: the achieved error over the tolerance (the
+    largest true displacement error over tolerance x max |q| + absolute; the largest interface
+    energy over energy_tolerance x the work exchanged + energy_absolute), and the steps taken.
+    Without a predictor the displacement tolerance is met within a factor 3 below it at every
+    tolerance, the energy tolerance within a factor 3 either side."""
+    lines = ["| strategy, FMUs, criterion | " + " | ".join(f"tolerance {t:g}" for t in TABLE_TOLERANCES) + " |"]
+    lines.append("|---" * (len(TABLE_TOLERANCES) + 1) + "|")
+    achieved = {}
+    for row, (predictor, structure, criterion) in TABLE_ROWS.items():
+        cells = []
+        for tolerance in TABLE_TOLERANCES:
+            if criterion == "energy" and predictor.endswith("none") and tolerance < 1e-4:
+                cells.append("—")  # first order: ~1e6 steps
+                continue
+            if criterion == "displacement":
+                setting, extra = control(tolerance, absolute=tolerance * 1e-2), (KNOWN,)
+            else:
+                setting = (
+                    f"coupling.step_control={{energy_tolerance: {tolerance!r}, energy_absolute: "
+                    f"{tolerance * 1e-2!r}, min_step: 1.0e-9, max_step: 1.0e-3}}"
+                )
+                extra = ()
+            summary, res = standin_run(
+                standins, tmp_path, predictor, "coupling.step=1e-5", GAS, *extra, setting, structure=structure
+            )
+            if criterion == "displacement":
+                scale = np.max(np.abs(res["interface/displacement"]))
+                ratio = max_error(res) / (tolerance * scale + tolerance * 1e-2)
+            else:
+                work = summary.extras["step_control"]["work_exchanged_J"]
+                ratio = np.max(np.abs(res["energy/interface_energy"])) / (tolerance * work + tolerance * 1e-2)
+            achieved[row, tolerance] = ratio
+            cells.append(f"{ratio:.2f} ({summary.steps_done})")
+        lines.append(f"| {row}: achieved (steps) | " + " | ".join(cells) + " |")
+    with capsys.disabled():
+        print("\n" + "\n".join(lines))
+    for tolerance in TABLE_TOLERANCES[1:]:
+        assert 1 / 3 <= achieved["CSS, no predictor, with rollback", tolerance] <= 1.0
+    for row in (r for r in TABLE_ROWS if "energy" in r):
+        assert all(1 / 3 <= achieved[row, t] <= 3.0 for t in TABLE_TOLERANCES[1:] if (row, t) in achieved), achieved
