@@ -53,7 +53,7 @@ class ForceTrend:
     """The low-passed curvature of a force sampled at unequal steps, and each step's unresolved
     change; plain values only, so that a rolled-back step restores it by copying its attributes."""
 
-    def __init__(self, force: float):
+    def __init__(self, force: float) -> None:
         self.force = force  #: F_n
         self.curvature = 0.0  #: the low-passed curvature [N/s^2]
         self._last_slope = None  #: (F_n - F_{n-1}) / h_{n-1}, and h_{n-1}
