@@ -56,7 +56,7 @@ class ForceTrend:
     def __init__(self, force: float) -> None:
         self.force = force  #: F_n
         self.curvature = 0.0  #: the low-passed curvature [N/s^2]
-        self._last_slope = None  #: (F_n - F_{n-1}) / h_{n-1}, and h_{n-1}
+        self._last_slope: float | None = None  #: (F_n - F_{n-1}) / h_{n-1}
         self._last_step = 0.0
 
     def advance(self, h: float, force: float, cutoff: float) -> float:
