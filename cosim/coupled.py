@@ -109,6 +109,8 @@ _BOOKKEEPING = (
 class CoupledSystem:
     """Fluid side, optional structure side, the three connections and the tick grid."""
 
+    gross_work: float  #: the gross work of the gas on the piston so far, sum |F dq| (set with the bookkeeping)
+
     def __init__(
         self,
         fluid: Side,

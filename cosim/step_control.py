@@ -47,8 +47,11 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass
+from typing import Any, Mapping, Protocol
 
-from .spec import ABSENT, Scalar, Section
+from .coupled import CoupledSystem, RollbackToken
+from .results import ResultsWriter
+from .spec import ABSENT, Problems, Scalar, Section
 from .time_grid import AdaptiveGrid
 
 #: the factor of one step change is kept within [1 / MAX_GROWTH, MAX_GROWTH]
@@ -62,13 +65,39 @@ UNITS = {"step": "s", "error_ratio": "1", "rejected": "1"}
 #: criterion -> the keys that set it (the relative tolerance first)
 CRITERIA = {"displacement": ("tolerance", "absolute"), "energy": ("energy_tolerance", "energy_absolute")}
 
+#: a controller's state (:meth:`StepController.state`): the scale, the previous ratio, the steps
+#: kept over their share, the number of steps recorded
+ControllerState = tuple[float, "float | None", int, int]
 
-def criteria(settings) -> list[str]:
+
+class StepEstimator(Protocol):
+    """What the stepping reads of a run's coupling error estimator (:mod:`cosim.coupling_error`)."""
+
+    local_error: float  #: the displacement amplitude the last step's defect adds [m]
+    unresolved_error: float  #: that of its unresolved force change [m]
+
+    def state(self) -> Any: ...  # the estimator's own state, handed back to set_state unchanged
+
+    def set_state(self, state: Any) -> None: ...
+
+
+class Estimate(Protocol):
+    """A run's active coupling error estimate (:class:`cosim.coupling_error.RunEstimate`)."""
+
+    @property
+    def estimator(self) -> StepEstimator: ...
+
+
+#: what a rejected step restores: the FMUs' saved state, the strategy's, the estimator's and the controller's
+_SavedStep = tuple[RollbackToken, dict[str, Any], Any, ControllerState]
+
+
+def criteria(settings: Mapping[str, Any]) -> list[str]:
     """The criteria a ``coupling.step_control`` section sets: those whose tolerance it gives."""
     return [name for name, (key, _) in CRITERIA.items() if settings.get(key) is not None]
 
 
-def _check(section: dict, path: str, problems) -> None:
+def _check(section: dict[str, Any], path: str, problems: Problems) -> None:
     if section["min_step"] > section["max_step"]:
         problems.add(
             f"{path}.min_step",
@@ -142,7 +171,7 @@ def _over(error: float, allowed: float) -> float:
     return error / allowed if allowed > 0.0 else math.inf
 
 
-def describe(settings) -> str:
+def describe(settings: Mapping[str, Any]) -> str:
     """The tolerances of a ``coupling.step_control`` section in words."""
     parts = []
     if settings.get("tolerance") is not None:
@@ -161,16 +190,16 @@ class StepController:
     """The error ratio of a step and the step after it (:meth:`ratio`, then :meth:`accept` or
     :meth:`smaller`); its state is plain values (:meth:`state`), for a rolled-back step."""
 
-    def __init__(self, settings: dict, t_start: float, t_end: float):
+    def __init__(self, settings: Mapping[str, Any], t_start: float, t_end: float) -> None:
         self.tolerance, self.absolute = settings["tolerance"], settings["absolute"]
         self.energy_tolerance, self.energy_absolute = settings["energy_tolerance"], settings["energy_absolute"]
         self.min_step, self.max_step = settings["min_step"], settings["max_step"]
         self.safety = settings["safety"]
         self.duration = t_end - t_start
         self.scale = 0.0  #: the largest |q - r| so far
-        self._previous_ratio = None
+        self._previous_ratio: float | None = None
         self.over_tolerance = 0  #: steps kept over their share of the tolerance
-        self.steps = []
+        self.steps: list[float] = []
 
     def ratio(self, h: float, errors: StepErrors) -> float:
         """The step's error over its share of the tolerance, the largest of the criteria's (0: none;
@@ -215,14 +244,14 @@ class StepController:
     def _bounded(self, h: float) -> float:
         return min(self.max_step, max(self.min_step, h))
 
-    def state(self) -> tuple:
+    def state(self) -> ControllerState:
         return self.scale, self._previous_ratio, self.over_tolerance, len(self.steps)
 
-    def set_state(self, state: tuple) -> None:
+    def set_state(self, state: ControllerState) -> None:
         self.scale, self._previous_ratio, self.over_tolerance, n = state
         del self.steps[n:]
 
-    def report(self) -> dict:
+    def report(self) -> dict[str, float]:
         steps = sorted(self.steps)
         return {
             "steps": len(steps),
@@ -233,7 +262,7 @@ class StepController:
         }
 
 
-def summary_line(report: dict) -> str:
+def summary_line(report: Mapping[str, Any]) -> str:
     if report["rollback"]:
         how = (
             f"{report['rejected']} step(s) rejected and redone from the FMUs' saved state; "
@@ -261,17 +290,27 @@ class AdaptiveRun:
     with the strategy's, the estimator's and the controller's own state as they were).
     """
 
-    def __init__(self, settings: dict, system, strategy, estimate, writer, rest_position: float, why_forward_only: str):
+    def __init__(
+        self,
+        settings: Mapping[str, Any],
+        system: CoupledSystem,
+        strategy: object,
+        estimate: Estimate | None,
+        writer: ResultsWriter,
+        rest_position: float,
+        why_forward_only: str,
+    ) -> None:
         grid = system.grid
         self.grid = system.grid = AdaptiveGrid(grid.t_start, grid.t_end, settings["min_step"], settings["max_step"])
         self.controller = StepController(settings, grid.t_start, grid.t_end)
         self.system, self.strategy, self.rest = system, strategy, rest_position
-        self.estimator = estimate.estimator if estimate is not None else _NoEstimate()
+        self.estimator: StepEstimator = estimate.estimator if estimate is not None else _NoEstimate()
         self.why_forward_only = why_forward_only
         self.series = writer.add_series("step_control", COLUMNS, units=UNITS)
         self.next = system.H
         self.rejected = 0
-        self._ratio, self._rejected_here, self._saved, self._energy, self._work = 0.0, 0, None, 0.0, 0.0
+        self._ratio, self._rejected_here, self._energy, self._work = 0.0, 0, 0.0, 0.0
+        self._saved: _SavedStep | None = None
 
     @property
     def finished(self) -> bool:
@@ -317,6 +356,7 @@ class AdaptiveRun:
         start = grid.ticks[-2]
         if grid.target(start, self.controller.smaller(h, ratio)) - start >= h:
             return False  # at the smallest step, or the last one: it cannot shrink
+        assert self._saved is not None, "begin_step saves the state whenever rollback is on"
         token, strategy_state, estimator_state, controller_state = self._saved
         system.restore(token)
         _set_strategy_state(self.strategy, strategy_state)
@@ -338,7 +378,7 @@ class AdaptiveRun:
         self.series.append((self.grid.time(n + 1), h, self._ratio, float(self._rejected_here)))
         self._rejected_here = 0
 
-    def report(self) -> dict:
+    def report(self) -> dict[str, Any]:
         return dict(
             self.controller.report(),
             work_exchanged_J=self.system.gross_work,
@@ -348,7 +388,7 @@ class AdaptiveRun:
         )
 
 
-def _settled_energy(system, p: float, q: float) -> float:
+def _settled_energy(system: CoupledSystem, p: float, q: float) -> float:
     """The interface energy less the energy of the present wall mismatch, ``F (q - q_F)``: the
     mismatch of the structure's displacement ``q`` and the fluid's wall ``q_F`` under the fluid's
     force ``F``, which the next steps exchange back (``E = W_S - W_F = F (q - q_F) - int (q - q_F)
@@ -358,12 +398,12 @@ def _settled_energy(system, p: float, q: float) -> float:
     return system.interface_energy - system.force(p) * (q - system.q_fluid)
 
 
-def _strategy_state(strategy) -> dict:
+def _strategy_state(strategy: object) -> dict[str, Any]:
     """A copy of a strategy's own state; its iteration log (the master's, emptied every step) stays."""
     return copy.deepcopy({key: value for key, value in vars(strategy).items() if key != "iteration_log"})
 
 
-def _set_strategy_state(strategy, state: dict) -> None:
+def _set_strategy_state(strategy: object, state: dict[str, Any]) -> None:
     vars(strategy).update(copy.deepcopy(state))
     log = getattr(strategy, "iteration_log", None)
     if log is not None:
@@ -378,5 +418,5 @@ class _NoEstimate:
     def state(self) -> None:
         return None
 
-    def set_state(self, state) -> None:
+    def set_state(self, state: None) -> None:
         pass
