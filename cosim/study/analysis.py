@@ -13,6 +13,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
+
+from fluid.arrays import BoolArray, FloatArray
 
 
 @dataclass(frozen=True)
@@ -23,11 +26,11 @@ class OrderFit:
     log_constant: float
     points: int
 
-    def predict(self, h):
+    def predict(self, h: npt.ArrayLike) -> FloatArray:
         return np.exp(self.log_constant) * np.asarray(h, dtype=float) ** self.order
 
 
-def _usable(h, e):
+def _usable(h: npt.ArrayLike, e: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
     h, e = np.asarray(h, dtype=float), np.asarray(e, dtype=float)
     if h.shape != e.shape:
         raise ValueError(f"h has shape {h.shape} and e has shape {e.shape}: allowed: equal shapes")
@@ -35,7 +38,7 @@ def _usable(h, e):
     return h[keep], e[keep]
 
 
-def observed_order(h, e) -> OrderFit:
+def observed_order(h: npt.ArrayLike, e: npt.ArrayLike) -> OrderFit:
     """Least-squares fit of ``e = C h^p`` on log-log axes, over the finite, positive points.
 
     Returns ``OrderFit(nan, nan, n)`` when fewer than two distinct resolutions remain.
@@ -47,7 +50,7 @@ def observed_order(h, e) -> OrderFit:
     return OrderFit(float(slope), float(intercept), int(h.size))
 
 
-def local_orders(h, e) -> list[float]:
+def local_orders(h: npt.ArrayLike, e: npt.ArrayLike) -> list[float]:
     """``log(e_k / e_{k+1}) / log(h_k / h_{k+1})`` between successive resolutions, from the coarsest
     pair to the finest (the order in which a refinement reads)."""
     h, e = _usable(h, e)
@@ -56,7 +59,7 @@ def local_orders(h, e) -> list[float]:
     return [float(math.log(e[k + 1] / e[k]) / math.log(h[k + 1] / h[k])) for k in range(h.size - 1) if h[k + 1] != h[k]]
 
 
-def pareto_front(cost, error) -> np.ndarray:
+def pareto_front(cost: npt.ArrayLike, error: npt.ArrayLike) -> BoolArray:
     """Boolean mask of the non-dominated points: no other point has cost <= and error <= with one
     of them strictly smaller. Points with a non-finite cost or error are never on the front."""
     cost, error = np.asarray(cost, dtype=float), np.asarray(error, dtype=float)
@@ -87,14 +90,14 @@ class AsymptoticRange:
     ``why_none``: why there is no range ('' when there is one).
     """
 
-    h: tuple
-    e: tuple
+    h: tuple[float, ...]
+    e: tuple[float, ...]
     fit: OrderFit | None
     floor_below: float | None
     why_none: str
 
 
-def asymptotic_range(h, e) -> AsymptoticRange:
+def asymptotic_range(h: npt.ArrayLike, e: npt.ArrayLike) -> AsymptoticRange:
     """Where a refinement ``(h, e)`` is in its asymptotic range.
 
     From the finest end, points are dropped while the finest pair's local order is below

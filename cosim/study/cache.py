@@ -19,6 +19,7 @@ import hashlib
 import json
 import os
 from pathlib import Path
+from typing import Any
 
 _SOURCE_PACKAGES = ("fluid", "structure", "fmus", "cosim")
 _NOT_RUN_CODE = ("cosim/study", "cosim/plots.py", "cosim/cli.py")
@@ -40,7 +41,7 @@ def code_fingerprint() -> str:
 class RunCache:
     """``folder/<key>/{results.h5, metrics.json}``."""
 
-    def __init__(self, folder):
+    def __init__(self, folder: str | os.PathLike[str]) -> None:
         self.folder = Path(folder)
 
     def entry(self, key: str) -> Path:
@@ -49,7 +50,7 @@ class RunCache:
     def results_path(self, key: str) -> Path:
         return self.entry(key) / "results.h5"
 
-    def load(self, key: str) -> dict | None:
+    def load(self, key: str) -> dict[str, Any] | None:
         """The cached metrics of ``key``, or None."""
         path = self.entry(key) / "metrics.json"
         try:
@@ -62,7 +63,7 @@ class RunCache:
             return None
         return metrics
 
-    def store(self, outcome: dict) -> dict:
+    def store(self, outcome: dict[str, Any]) -> dict[str, Any]:
         """Write the outcome's results bytes and metrics; return the metrics as stored."""
         key = outcome["key"]
         entry = self.entry(key)
@@ -76,13 +77,13 @@ class RunCache:
         return metrics
 
 
-def _atomic_write(path: Path, data: bytes):
+def _atomic_write(path: Path, data: bytes) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_bytes(data)
     os.replace(tmp, path)
 
 
-def _jsonable(value):
+def _jsonable(value: object) -> object:
     if hasattr(value, "item"):
         return value.item()
     raise TypeError(f"{type(value).__name__} is not JSON serialisable")

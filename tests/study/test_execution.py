@@ -319,3 +319,22 @@ def test_isolated_jobs_run_in_fresh_processes_forked_from_one_kept_run_server():
     with pytest.raises(RuntimeError, match=failure):
         worker.execute_isolated(broken)
     assert worker._idle_servers == servers  # a failed job does not take its server down
+
+
+@pytest.mark.parametrize("jobs", [0, 1.5, True])
+def test_local_executor_refuses_a_jobs_count_that_is_not_a_positive_integer(jobs):
+    from cosim.errors import CosimError
+    from cosim.study.executors import LocalExecutor
+
+    with pytest.raises(CosimError, match=rf"-j/--jobs = {jobs!r}: allowed: an integer >= 1"):
+        LocalExecutor(jobs)
+
+
+def test_local_executor_on_python_3_10_says_what_it_needs(monkeypatch):
+    """A fresh process per run needs ProcessPoolExecutor(max_tasks_per_child=1), new in Python 3.11."""
+    from cosim.errors import CosimError
+    from cosim.study.executors import LocalExecutor
+
+    monkeypatch.setattr(sys, "version_info", (3, 10, 14, "final", 0))
+    with pytest.raises(CosimError, match=r"Python >= 3\.11 .*allowed: Python >= 3\.11, or --scheduler"):
+        LocalExecutor(1)
