@@ -12,13 +12,15 @@ import copy
 import hashlib
 import itertools
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Callable
 
 from fmus.build import content_hash
 
 from ..errors import ScenarioError
-from ..scenario import dump_yaml, loader
+from ..scenario import Scenario, dump_yaml, loader
 from ..scenario.schema import is_fmu_path
 from ..spec import Problems, describe, resolve
 from . import schema
@@ -29,7 +31,7 @@ class Override:
     """One ``key.path = value`` and where in the study file it was set."""
 
     key: str
-    value: object
+    value: Any  #: a YAML value
     source: str
 
 
@@ -37,15 +39,16 @@ class Override:
 class RunSpec:
     """One run of a study: its coordinates on the axes, its overrides, its resolved scenario."""
 
-    labels: dict  #: axis name -> label (text)
-    values: dict  #: axis name -> the axis value (a number for one-key and series axes; the label otherwise)
-    overrides: list
-    scenario: object  #: cosim.scenario.Scenario
+    labels: dict[str, str]  #: axis name -> label (text)
+    #: axis name -> the axis value (a number for one-key and series axes; the label otherwise)
+    values: dict[str, Any]
+    overrides: list[Override]
+    scenario: Scenario
     key: str = ""  #: cache key: see :func:`run_key`
     role: str = "run"  #: "run" or "reference"
     name: str = ""  #: a reference run's name
-    series: dict = field(default_factory=dict)  #: series axis name -> the label of the run's family
-    keys: dict = field(default_factory=dict)  #: one-key or series axis name -> the key path its value sets
+    series: dict[str, str] = field(default_factory=dict)  #: series axis name -> the label of the run's family
+    keys: dict[str, str] = field(default_factory=dict)  #: one-key or series axis name -> the key path its value sets
 
     @property
     def title(self) -> str:
@@ -56,16 +59,16 @@ class RunSpec:
 class Study:
     """A resolved study file: ``data`` (defaults filled), the base scenario, the expanded runs."""
 
-    data: dict
+    data: dict[str, Any]
     path: Path
-    base: dict  #: the base scenario file's raw data
+    base: dict[str, Any]  #: the base scenario file's raw data
     scenario_path: Path
-    runs: list = field(default_factory=list)
+    runs: list[RunSpec] = field(default_factory=list)
     reference_run: RunSpec | None = None
 
     @property
     def name(self) -> str:
-        return self.data.get("name") or self.path.stem
+        return str(self.data.get("name") or self.path.stem)
 
     @property
     def axis_names(self) -> list[str]:
@@ -75,7 +78,9 @@ class Study:
         return dump_yaml(self.data)
 
 
-def load_study(path, fmu_identity=None) -> Study:
+def load_study(
+    path: str | os.PathLike[str], fmu_identity: Callable[[Scenario], dict[str, str]] | None = None
+) -> Study:
     """Read, validate and expand a study file; raise :class:`ScenarioError` with every problem.
 
     ``fmu_identity(scenario) -> dict`` names the FMUs a run uses (part of the cache key); the
@@ -84,8 +89,10 @@ def load_study(path, fmu_identity=None) -> Study:
     path = Path(path)
     raw = loader.parse_yaml(loader.read_text(path), str(path))
     data, problems = resolve(schema.STUDY, raw, str(path))
-    if not problems:
-        schema.check_study(data, problems)
+    if problems:
+        raise ScenarioError(problems, str(path))
+    assert isinstance(data, dict), "the schema resolves a mapping wherever it finds no problem"
+    schema.check_study(data, problems)
     if problems:
         raise ScenarioError(problems, str(path))
     scenario_path = (path.parent / data["scenario"]).resolve()
@@ -109,7 +116,7 @@ def load_study(path, fmu_identity=None) -> Study:
     return study
 
 
-def _fixed(study) -> list[Override]:
+def _fixed(study: Study) -> list[Override]:
     return [Override(k, v, "set") for k, v in study.data["set"].items()]
 
 
@@ -119,13 +126,13 @@ class AxisPoint:
     family and every point of a one-key or series axis the key its value sets."""
 
     label: str
-    value: object
-    overrides: list
+    value: Any  #: a YAML value
+    overrides: list[Override]
     series: str | None = None
     key: str | None = None
 
 
-def axis_points(axis: dict) -> list[AxisPoint]:
+def axis_points(axis: dict[str, Any]) -> list[AxisPoint]:
     """Every point of one axis (a series axis: the points of every family, family by family)."""
     where = f"axes[{axis['_index']}]"
     if "key" in axis:
@@ -163,13 +170,13 @@ def axis_points(axis: dict) -> list[AxisPoint]:
     ]
 
 
-def _label(value) -> str:
+def _label(value: object) -> str:
     if isinstance(value, float):
         return f"{value:g}"
     return value if isinstance(value, str) else json.dumps(value)
 
 
-def _expand(study, problems) -> list[RunSpec]:
+def _expand(study: Study, problems: Problems) -> list[RunSpec]:
     axes = study.data["axes"]
     for i, axis in enumerate(axes):
         axis["_index"] = i
@@ -190,7 +197,14 @@ def _expand(study, problems) -> list[RunSpec]:
     return runs
 
 
-def _resolve_run(study, labels, values, overrides, problems, role="run") -> RunSpec | None:
+def _resolve_run(
+    study: Study,
+    labels: dict[str, str],
+    values: dict[str, Any],
+    overrides: list[Override],
+    problems: Problems,
+    role: str = "run",
+) -> RunSpec | None:
     data = copy.deepcopy(study.base)
     title = ", ".join(f"{name}={label}" for name, label in labels.items()) or role
     local = []
@@ -212,10 +226,10 @@ def _resolve_run(study, labels, values, overrides, problems, role="run") -> RunS
     return RunSpec(labels, values, overrides, scenario, role=role)
 
 
-def _attribute(problem: str, overrides, title) -> str:
+def _attribute(problem: str, overrides: list[Override], title: str) -> str:
     """Prefix a scenario problem with the study-file place that set the key it names."""
     path = problem.split(":", 1)[0]
-    best = None
+    best: Override | None = None
     for override in overrides:
         key = override.key
         if path == key or path.startswith(key + ".") or path.startswith(key + "["):
@@ -226,24 +240,26 @@ def _attribute(problem: str, overrides, title) -> str:
     return f"the scenario, in the run {title}: {problem}"
 
 
-def _deduplicated(problems) -> list[str]:
-    counts = {}
+def _deduplicated(problems: list[str]) -> list[str]:
+    counts: dict[str, int] = {}
     for p in problems:
         counts[p] = counts.get(p, 0) + 1
     return [p if n == 1 else f"{p} (in {n} runs)" for p, n in counts.items()]
 
 
-def _absolute_fmu_path(data: dict, base_dir: Path):
+def _absolute_fmu_path(data: dict[str, Any], base_dir: Path) -> None:
     """A foreign structure FMU's path made absolute in a run's scenario mapping, so the cache key
     names the file, not a path relative to the scenario (a project FMU keeps its name)."""
     structure = data.get("structure")
-    fmu = structure.get("fmu") if isinstance(structure, dict) else None
+    if not isinstance(structure, dict):
+        return
+    fmu = structure.get("fmu")
     if isinstance(fmu, str) and is_fmu_path(fmu):
         path = Path(fmu).expanduser()
         structure["fmu"] = str((path if path.is_absolute() else base_dir / path).resolve())
 
 
-def fmu_identity(scenario) -> dict:
+def fmu_identity(scenario: Scenario) -> dict[str, str]:
     """What identifies the FMUs of a run: the project's FMUs by the content hash of their sources
     (``fmus.build.content_hash``, the hash their GUID is derived from), a foreign FMU by the SHA-256
     of its file."""
@@ -258,23 +274,23 @@ def fmu_identity(scenario) -> dict:
     return identity
 
 
-_CONTENT_HASHES = {}
+_CONTENT_HASHES: dict[str, str] = {}
 
 
-def _cached_content_hash(name, content_hash):
+def _cached_content_hash(name: str, content_hash: Callable[[str], str]) -> str:
     if name not in _CONTENT_HASHES:
         _CONTENT_HASHES[name] = content_hash(name)
     return _CONTENT_HASHES[name]
 
 
-def _file_hash(path) -> str:
+def _file_hash(path: str | os.PathLike[str]) -> str:
     path = Path(path)
     if not path.is_file():
         return f"missing:{path}"
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def run_key(scenario, identity: dict) -> str:
+def run_key(scenario: Scenario, identity: dict[str, str]) -> str:
     """Cache key of a run: SHA-256 of its resolved scenario's digest and its FMUs' identity."""
     text = json.dumps({"scenario": scenario.digest, "fmus": identity}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()

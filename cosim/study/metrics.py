@@ -27,14 +27,15 @@ import math
 
 import numpy as np
 
+from fluid.arrays import FloatArray
 from fluid.verification import l1_error
 
-from .reference import is_coupled
+from .reference import Reference, ResultsData, is_coupled
 
 FIELDS = ("rho", "u", "p")
 
 
-def common_time_grid(t_start: float, t_end: float, step: float) -> np.ndarray:
+def common_time_grid(t_start: float, t_end: float, step: float) -> FloatArray:
     """``t_start + k step`` for k = 0 .. floor((t_end - t_start) / step) (ticks, never accumulated)."""
     n = int(math.floor((t_end - t_start) / step * (1.0 + 1e-12)))
     return t_start + np.arange(n + 1) * step
@@ -45,7 +46,7 @@ def snapshot_label(time: float) -> str:
     return f"@{time * 1e3:.6g}ms"
 
 
-def _own_points_error(t, q, reference, t_grid) -> dict:
+def _own_points_error(t: FloatArray, q: FloatArray, reference: Reference, t_grid: FloatArray) -> dict[str, float]:
     """An adaptive run's displacement error at its own communication points inside the grid's span
     (the reference interpolated there), as a fixed-step run's is at the grid's, which are its own:
     interpolating a run with steps longer than the grid's would count the interpolation as error.
@@ -53,6 +54,7 @@ def _own_points_error(t, q, reference, t_grid) -> dict:
     inside = (t >= t_grid[0] - 1e-15) & (t <= t_grid[-1] + 1e-15)
     t, q = t[inside], q[inside]
     q_ref = reference.displacement(t)
+    assert q_ref is not None, "run_errors compares displacements only with a reference that has them"
     keep = np.isfinite(q_ref)
     t, e = t[keep], q[keep] - q_ref[keep]
     duration = t[-1] - t[0]
@@ -60,9 +62,9 @@ def _own_points_error(t, q, reference, t_grid) -> dict:
     return {"piston_max_m": float(np.max(np.abs(e))), "piston_l2_m": math.sqrt(mean_square)}
 
 
-def run_errors(data: dict, reference, t_grid) -> dict:
+def run_errors(data: ResultsData, reference: Reference | None, t_grid: FloatArray) -> dict[str, float]:
     """Errors of one run (a :func:`cosim.results.read_results` dict) against ``reference``."""
-    out = {}
+    out: dict[str, float] = {}
     energy = data.get("energy/interface_energy")
     if energy is not None and len(energy) and is_coupled(data):
         work = data["energy/fluid_work"][-1]
@@ -85,7 +87,7 @@ def run_errors(data: dict, reference, t_grid) -> dict:
             scale = float(np.max(np.abs(q_ref[inside])))
             out["piston_max_rel"] = out["piston_max_m"] / scale if scale > 0 else math.nan
     if "fluid/time" in data:
-        per_field = {f: [] for f in FIELDS}
+        per_field: dict[str, list[float]] = {f: [] for f in FIELDS}
         for k, ts in enumerate(np.atleast_1d(data["fluid/time"])):
             x = np.asarray(data["fluid/x"][k], dtype=float)
             exact = reference.fields(float(ts), x)

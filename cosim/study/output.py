@@ -13,16 +13,19 @@ import csv
 import datetime
 import json
 import math
+import os
 from pathlib import Path
+from typing import Sequence
 
 import h5py
 import numpy as np
 
 from .. import __version__
+from .report import StudyReport
 from .schema import ERROR_COLUMNS
 
 
-def _cell(value) -> str:
+def _cell(value: object) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -30,7 +33,7 @@ def _cell(value) -> str:
     return str(value)
 
 
-def write_csv(report, path) -> Path:
+def write_csv(report: StudyReport, path: str | os.PathLike[str]) -> Path:
     path = Path(path)
     with path.open("w", newline="") as f:
         writer = csv.writer(f)
@@ -40,7 +43,7 @@ def write_csv(report, path) -> Path:
     return path
 
 
-def write_orders_csv(report, path) -> Path:
+def write_orders_csv(report: StudyReport, path: str | os.PathLike[str]) -> Path:
     path = Path(path)
     with path.open("w", newline="") as f:
         writer = csv.writer(f)
@@ -74,7 +77,7 @@ def write_orders_csv(report, path) -> Path:
     return path
 
 
-def write_hdf5(report, path, study_yaml: str) -> Path:
+def write_hdf5(report: StudyReport, path: str | os.PathLike[str], study_yaml: str) -> Path:
     path = Path(path)
     with h5py.File(path, "w") as f:
         f.attrs.update(
@@ -99,7 +102,7 @@ def write_hdf5(report, path, study_yaml: str) -> Path:
     return path
 
 
-def _fmt(value) -> str:
+def _fmt(value: object) -> str:
     if isinstance(value, bool):
         return "yes" if value else ""
     if isinstance(value, float):
@@ -107,7 +110,9 @@ def _fmt(value) -> str:
     return str(value)
 
 
-def write_markdown(report, path, axis_names, errors) -> Path:
+def write_markdown(
+    report: StudyReport, path: str | os.PathLike[str], axis_names: Sequence[str], errors: Sequence[str]
+) -> Path:
     """``<name>.md``: the runs (axes, cost, the analysed errors, Pareto membership) and the observed
     orders, as markdown tables — what the README quotes."""
     columns = (

@@ -13,14 +13,25 @@ Titles say in words what is plotted; the axis labels give units.
 from __future__ import annotations
 
 import math
+import os
 import textwrap
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
 from . import words
-from .report import group_label
+from .expand import RunSpec, Study
+from .report import Row, StudyReport, group_label
 from .schema import ERROR_COLUMNS
+
+if TYPE_CHECKING:  # matplotlib loads only when a study plots
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+#: the runs of one plot, each with its row of the table
+Members = Sequence[tuple[RunSpec, Row]]
 
 #: characters per line of a legend entry
 LEGEND_WIDTH = 110
@@ -35,7 +46,7 @@ ERROR_LABELS = {
 }
 
 
-def cost_label(column: str, concurrency) -> str:
+def cost_label(column: str, concurrency: Iterable[object]) -> str:
     """The cost axis' label: what it measures, and whether the runs shared the cores."""
     shared = max((c for c in concurrency if isinstance(c, (int, float)) and c == c), default=1) > 1
     if column == "cpu_time_s":
@@ -47,7 +58,7 @@ def cost_label(column: str, concurrency) -> str:
     return "FMU calls per run"
 
 
-def point_labels(members, refine, varying) -> list[str]:
+def point_labels(members: Members, refine: str | None, varying: Sequence[str]) -> list[str]:
     """Each run's label on the Pareto plot: its refine-axis value (``H = 1.2e-05 s``, ``tol =
     0.001``: named by the key the value sets), else the values of the axes that vary within its
     curve."""
@@ -56,7 +67,7 @@ def point_labels(members, refine, varying) -> list[str]:
     return [", ".join(run.labels[name] for name in varying) for run, _ in members]
 
 
-def _pyplot():
+def _pyplot() -> ModuleType:
     import matplotlib  # noqa: PLC0415 - heavy; the Agg backend must be chosen before pyplot loads
 
     matplotlib.use("Agg")
@@ -65,7 +76,7 @@ def _pyplot():
     return plt
 
 
-def plot_study(study, report, out_dir) -> list[Path]:
+def plot_study(study: Study, report: StudyReport, out_dir: str | os.PathLike[str]) -> list[Path]:
     cfg = study.data["analysis"]
     refine = cfg.get("refine")
     group_by = cfg.get("group_by") or [n for n in study.axis_names if n != refine]
@@ -88,15 +99,15 @@ def plot_study(study, report, out_dir) -> list[Path]:
     return written
 
 
-def _finite_positive(value) -> bool:
+def _finite_positive(value: Any) -> bool:
     try:
         return math.isfinite(float(value)) and float(value) > 0
     except (TypeError, ValueError):
         return False
 
 
-def _groups(points, group_by, refine):
-    groups = {}
+def _groups(points: Members, group_by: Sequence[str], refine: str | None) -> dict[str, list[tuple[RunSpec, Row]]]:
+    groups: dict[str, list[tuple[RunSpec, Row]]] = {}
     for run, row in points:
         groups.setdefault(group_label(run, group_by, refine), []).append((run, row))
     if refine:
@@ -105,7 +116,17 @@ def _groups(points, group_by, refine):
     return groups
 
 
-def _pareto(study, report, points, error, column, cfg, group_by, refine, out_dir):
+def _pareto(
+    study: Study,
+    report: StudyReport,
+    points: Members,
+    error: str,
+    column: str,
+    cfg: Mapping[str, Any],
+    group_by: Sequence[str],
+    refine: str | None,
+    out_dir: Path,
+) -> Path:
     plt = _pyplot()
     cost_key = report.cost
     varying = [name for name in study.axis_names if name not in group_by]
@@ -130,13 +151,13 @@ def _pareto(study, report, points, error, column, cfg, group_by, refine, out_dir
     return _save(plt, fig, ax, out_dir / f"{study.name}_pareto_{error}.png")
 
 
-def pareto_title(study, report, error) -> str:
+def pareto_title(study: Study, report: StudyReport, error: str) -> str:
     """What accuracy costs, in words: the error, the study, the reference."""
     what = study.data.get("description") or study.name
     return f"What {words.ERROR_WORDS[error]} costs\n{_short(what)}\nagainst {_short(report.reference)}"
 
 
-def order_title(study, report, error, refine) -> str:
+def order_title(study: Study, report: StudyReport, error: str, refine: str) -> str:
     what = study.data.get("description") or study.name
     keys = dict.fromkeys(fit.get("key", refine) for fit in report.orders.get(error, {}).values()) or {refine: None}
     along = " and the ".join(words.axis_words(key)[0] for key in keys)
@@ -146,7 +167,7 @@ def order_title(study, report, error, refine) -> str:
     )
 
 
-def order_legend(label: str, asymptotic: dict, key: str, resolution: str) -> str:
+def order_legend(label: str, asymptotic: Mapping[str, Any], key: str, resolution: str) -> str:
     """A curve's legend: its order over the asymptotic range (``key``: what its values set), or why
     it has none."""
     name = label or "runs"
@@ -157,7 +178,7 @@ def order_legend(label: str, asymptotic: dict, key: str, resolution: str) -> str
     return f"{name}: p = {asymptotic['order']:.2f} from {ends[0]} to {ends[1]}{floor}"
 
 
-def _orders(study, report, error, group_by, refine, out_dir):
+def _orders(study: Study, report: StudyReport, error: str, group_by: Sequence[str], refine: str, out_dir: Path) -> Path:
     plt = _pyplot()
     resolution = study.data["analysis"]["resolution"]
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
@@ -188,7 +209,7 @@ def _resolution_label(key: str, resolution: str) -> str:
     return f"{axis} {symbol} [{unit}]" if unit else f"{axis} {symbol}"
 
 
-def _save(plt, fig, ax, path):
+def _save(plt: ModuleType, fig: Figure, ax: Axes, path: Path) -> Path:
     """Grid, legend and layout of both kinds of plot; the PNG written and the figure closed. The
     legend goes below the axes, each entry wrapped, so that no reason for a missing order hides
     the data."""

@@ -19,11 +19,35 @@ assumed (``reference.richardson.order``) or estimated from three resolutions
 from __future__ import annotations
 
 import math
+from typing import Any, Callable, Mapping, Protocol, Sequence
 
 import numpy as np
+import numpy.typing as npt
+
+from fluid.arrays import FloatArray
+from fluid.riemann import RiemannSolution
 
 from ..errors import ScenarioError
 from ..exact import riemann_reference
+from ..scenario import Scenario
+
+#: a run's results as :func:`cosim.results.read_results` reads them: dataset path -> array, and ``attrs``
+ResultsData = Mapping[str, Any]
+#: the fluid fields of one snapshot: the particles' x (increasing) and {rho, u, p} at them
+Snapshot = tuple[FloatArray, dict[str, FloatArray]]
+
+
+class Reference(Protocol):
+    """What a study's errors are measured against (:class:`ExactReference`, :class:`TabulatedReference`)."""
+
+    kind: str
+    description: str
+
+    def displacement(self, t: npt.ArrayLike) -> FloatArray | None:
+        """The piston's displacement at the times ``t`` (NaN outside the reference's span), or None."""
+
+    def fields(self, time: float, x: npt.ArrayLike) -> dict[str, FloatArray] | None:
+        """The fluid fields at ``x`` at the snapshot ``time``, or None when the reference has none then."""
 
 
 class ExactReference:
@@ -31,24 +55,24 @@ class ExactReference:
 
     kind = "exact"
 
-    def __init__(self, solution, x0: float, t_valid: float):
+    def __init__(self, solution: RiemannSolution, x0: float, t_valid: float) -> None:
         self.solution, self.x0, self.t_valid = solution, x0, t_valid
         self.description = (
             f"exact Riemann solution (fluid.riemann; membrane at x = {x0:g} m), valid until "
             f"the first wave reaches a tube end at t = {t_valid * 1e3:.4g} ms"
         )
 
-    def displacement(self, t):
+    def displacement(self, t: npt.ArrayLike) -> None:
         return None
 
-    def fields(self, time: float, x):
+    def fields(self, time: float, x: npt.ArrayLike) -> dict[str, FloatArray] | None:
         if not time < self.t_valid:
             return None
         f = self.solution.sample(np.asarray(x, dtype=float), float(time), x0=self.x0)
         return {"rho": f.rho, "u": f.u, "p": f.p}
 
 
-def exact_reference_for(scenario, where: str = "the study") -> ExactReference:
+def exact_reference_for(scenario: Scenario, where: str = "the study") -> ExactReference:
     """The exact reference of a resolved :class:`~cosim.scenario.Scenario`, or :class:`ScenarioError`
     saying why it does not apply."""
     fluid = scenario.fluid
@@ -74,6 +98,7 @@ def exact_reference_for(scenario, where: str = "the study") -> ExactReference:
     if why:
         raise _refuse(where, "; ".join(why))
     reference = riemann_reference(regions, fluid.gamma, fluid.x_left, fluid.x_right)
+    assert reference is not None, "a tube of two regions has an exact reference"
     times = scenario.output.snapshot_times
     if not times:
         raise _refuse(where, "it has no output.snapshot_times; the exact reference compares fluid snapshots")
@@ -89,7 +114,7 @@ def exact_reference_for(scenario, where: str = "the study") -> ExactReference:
     return ExactReference(reference.solution, reference.x0, t_valid)
 
 
-def _refuse(where, reason):
+def _refuse(where: str, reason: str) -> ScenarioError:
     return ScenarioError(
         [f"reference.exact: does not apply to {where}: {reason}; otherwise use a `run` or `richardson` reference"],
         "study",
@@ -101,27 +126,30 @@ class TabulatedReference:
 
     kind = "tabulated"
 
-    def __init__(self, t, q, snapshots: dict, description: str):
+    def __init__(
+        self, t: npt.ArrayLike | None, q: npt.ArrayLike | None, snapshots: dict[float, Snapshot], description: str
+    ) -> None:
         self.t = None if t is None else np.asarray(t, dtype=float)
         self.q = None if q is None else np.asarray(q, dtype=float)
         self.snapshots = snapshots
         self.description = description
 
     @classmethod
-    def from_results(cls, data: dict, description: str) -> "TabulatedReference":
+    def from_results(cls, data: ResultsData, description: str) -> TabulatedReference:
         """From :func:`cosim.results.read_results` of a reference run."""
         t = data.get("interface/time")
         q = data.get("interface/displacement") if is_coupled(data) else None
         return cls(t if q is not None else None, q, snapshots_of(data), description)
 
-    def displacement(self, t):
+    def displacement(self, t: npt.ArrayLike) -> FloatArray | None:
         if self.q is None:
             return None
+        assert self.t is not None, "a displacement history has its times"
         t = np.asarray(t, dtype=float)
         inside = (t >= self.t[0] - 1e-15) & (t <= self.t[-1] + 1e-15)
         return np.where(inside, np.interp(t, self.t, self.q), np.nan)
 
-    def fields(self, time: float, x):
+    def fields(self, time: float, x: npt.ArrayLike) -> dict[str, FloatArray] | None:
         snap = _matching(self.snapshots, time)
         if snap is None:
             return None
@@ -129,16 +157,16 @@ class TabulatedReference:
         return {k: np.interp(np.asarray(x, dtype=float), xs, v) for k, v in values.items()}
 
 
-def is_coupled(data: dict) -> bool:
+def is_coupled(data: ResultsData) -> bool:
     """Whether a results dict comes from a run with a structure (a piston history to compare)."""
     return data["attrs"].get("strategy", "fluid_only") != "fluid_only"
 
 
-def snapshots_of(data: dict) -> dict:
+def snapshots_of(data: ResultsData) -> dict[float, Snapshot]:
     """``{time: (x sorted, {rho, u, p})}`` from a results dict (one entry per fluid snapshot)."""
     if "fluid/time" not in data:
         return {}
-    out = {}
+    out: dict[float, Snapshot] = {}
     for k, ts in enumerate(np.atleast_1d(data["fluid/time"])):
         x = np.asarray(data["fluid/x"][k], dtype=float)
         order = np.argsort(x, kind="stable")
@@ -149,14 +177,14 @@ def snapshots_of(data: dict) -> dict:
     return out
 
 
-def _matching(snapshots: dict, time: float):
+def _matching(snapshots: dict[float, Snapshot], time: float) -> Snapshot | None:
     for ts, snap in snapshots.items():
         if math.isclose(ts, time, rel_tol=1e-9, abs_tol=1e-15):
             return snap
     return None
 
 
-def extrapolate(fine, coarse, ratio: float, order: float):
+def extrapolate(fine: npt.ArrayLike, coarse: npt.ArrayLike, ratio: float, order: float) -> FloatArray:
     """Richardson: ``fine + (fine - coarse) / (ratio^order - 1)``, ``ratio = h_coarse / h_fine > 1``."""
     if not ratio > 1.0:
         raise ValueError(f"ratio = {ratio!r}: allowed: h_coarse / h_fine > 1")
@@ -166,7 +194,7 @@ def extrapolate(fine, coarse, ratio: float, order: float):
     return fine + (fine - coarse) / (ratio**order - 1.0)
 
 
-def estimate_order(h, differences) -> float:
+def estimate_order(h: Sequence[float], differences: Sequence[float]) -> float:
     """The order ``p`` from three resolutions ``h1 < h2 < h3`` and the norms of the differences
     ``d21 = |f_h2 - f_h1|``, ``d32 = |f_h3 - f_h2|``: the root of
     ``(h3^p - h2^p) / (h2^p - h1^p) = d32 / d21`` (for a constant ratio r: ``p = log(d32/d21) / log r``).
@@ -179,7 +207,7 @@ def estimate_order(h, differences) -> float:
         raise ValueError(f"differences = {differences!r}: allowed: two norms > 0 (the runs differ)")
     target = d32 / d21
 
-    def ratio(p):
+    def ratio(p: float) -> float:
         return (h3**p - h2**p) / (h2**p - h1**p)
 
     low, high = 1e-6, 30.0
@@ -202,7 +230,9 @@ def estimate_order(h, differences) -> float:
 ESTIMATED_ORDERS = (0.5, 8.0)
 
 
-def richardson(runs, t_grid, order: float | None, description: str):
+def richardson(
+    runs: Sequence[tuple[float, ResultsData]], t_grid: FloatArray, order: float | None, description: str
+) -> tuple[TabulatedReference, dict[str, float], list[str]]:
     """A :class:`TabulatedReference` extrapolated from runs of one group.
 
     ``runs`` = ``[(h, results dict), ...]`` sorted from the finest; the two finest are
@@ -217,9 +247,12 @@ def richardson(runs, t_grid, order: float | None, description: str):
     if len(runs) < needed:
         raise ValueError(f"{len(runs)} completed run(s) in the group; Richardson needs {needed}")
     h = [r[0] for r in runs[:needed]]
-    orders, skipped = {}, []
+    orders: dict[str, float] = {}
+    skipped: list[str] = []
 
-    def extrapolated(name, fine, coarse, coarser, norm):
+    def extrapolated(
+        name: str, fine: FloatArray, coarse: FloatArray, coarser: FloatArray, norm: Callable[[FloatArray], float]
+    ) -> FloatArray | None:
         try:
             p = order if order is not None else estimate_order(h, [norm(coarse - fine), norm(coarser - coarse)])
         except ValueError as exc:
@@ -234,20 +267,22 @@ def richardson(runs, t_grid, order: float | None, description: str):
         orders[name] = p
         return extrapolate(fine, coarse, h[1] / h[0], p)
 
-    series = [_series(r[1], t_grid) for r in runs[:needed]]
+    series = [s for s in (_series(r[1], t_grid) for r in runs[:needed]) if s is not None]
     q_ref = None
-    if all(s is not None for s in series):
-        q_ref = extrapolated("displacement", series[0], series[1], series[-1], lambda d: np.max(np.abs(d)))
+    if len(series) == needed:  # every run has a displacement history
+        q_ref = extrapolated("displacement", series[0], series[1], series[-1], lambda d: float(np.max(np.abs(d))))
     snaps = [snapshots_of(r[1]) for r in runs[:needed]]
-    out = {}
+    out: dict[float, Snapshot] = {}
     for ts, (x, fine) in snaps[0].items():
-        others = [_matching(s, ts) for s in snaps[1:]]
-        if any(o is None for o in others):
+        others = [o for o in (_matching(s, ts) for s in snaps[1:]) if o is not None]
+        if len(others) < needed - 1:  # a coarser run has no snapshot at ts
             continue
         on_fine = [{k: np.interp(x, o[0], o[1][k]) for k in fine} for o in others]
-        values = {}
+        values: dict[str, FloatArray] = {}
         for k in fine:
-            value = extrapolated(f"{k}@{ts:g}", fine[k], on_fine[0][k], on_fine[-1][k], lambda d: np.mean(np.abs(d)))
+            value = extrapolated(
+                f"{k}@{ts:g}", fine[k], on_fine[0][k], on_fine[-1][k], lambda d: float(np.mean(np.abs(d)))
+            )
             if value is not None:
                 values[k] = value
         if values:
@@ -255,7 +290,7 @@ def richardson(runs, t_grid, order: float | None, description: str):
     return TabulatedReference(t_grid if q_ref is not None else None, q_ref, out, description), orders, skipped
 
 
-def _series(data, t_grid):
+def _series(data: ResultsData, t_grid: FloatArray) -> FloatArray | None:
     if "interface/displacement" not in data or not is_coupled(data):
         return None
     return np.interp(t_grid, data["interface/time"], data["interface/displacement"])

@@ -8,13 +8,30 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from fluid.arrays import FloatArray
+
 from ..results import read_results
+from ..scenario import Scenario, Timing
 from . import analysis, metrics, words
-from .reference import TabulatedReference, exact_reference_for, richardson
+from .cache import RunCache
+from .expand import RunSpec, Study
+from .reference import Reference, ResultsData, TabulatedReference, exact_reference_for, richardson
 from .schema import ERROR_COLUMNS
+
+#: one row of the table: column -> value (a number, a flag or text)
+Row = dict[str, Any]
+#: a run's outcome: its measurements as cached (:func:`cosim.study.worker.execute_job`), or a crash record
+Outcome = dict[str, Any]
+#: an observed order as plain data: order, log_constant, points, local, h, e, key, asymptotic
+Fit = dict[str, Any]
+#: run key -> the errors of the run (column -> value)
+RunErrors = dict[str, dict[str, float]]
 
 #: columns in the order the table shows them; axis columns go after "run"
 LEADING = ("run", "role")
@@ -56,20 +73,20 @@ class StudyReport:
     """The outcome of a study: one row per run, the fits, and what was executed."""
 
     name: str
-    rows: list
-    columns: list
+    rows: list[Row]
+    columns: list[str]
     reference: str
-    orders: dict = field(default_factory=dict)  #: error -> group label -> {order, local, points, h, e}
-    richardson_orders: dict = field(default_factory=dict)  #: group label -> {quantity: p}
-    notes: list = field(default_factory=list)
+    orders: dict[str, dict[str, Fit]] = field(default_factory=dict)  #: error -> group label -> its fit
+    richardson_orders: dict[str, dict[str, float]] = field(default_factory=dict)  #: group label -> {quantity: p}
+    notes: list[str] = field(default_factory=list)
     executed: int = 0
     cached: int = 0
     stale: int = 0
     failed: int = 0
     concurrency: int = 1
     cost: str = "wall_time_s"  #: the column the Pareto fronts use (:func:`cost_column`)
-    out_dir: object = None
-    files: list = field(default_factory=list)
+    out_dir: Path | None = None
+    files: list[Path] = field(default_factory=list)
 
     def text(self) -> str:
         lines = [
@@ -99,20 +116,20 @@ class StudyReport:
         return "\n".join(lines)
 
 
-def h_of(value, resolution: str) -> float:
+def h_of(value: Any, resolution: str) -> float:
     """The resolution h of a refine-axis value: the value itself (a step) or its inverse (a count)."""
     value = float(value)
     return value if resolution == "step" else 1.0 / value
 
 
-def group_label(run, group_by, refine=None) -> str:
+def group_label(run: RunSpec, group_by: Sequence[str], refine: str | None = None) -> str:
     """The curve a run belongs to: the labels of the ``group_by`` axes, after the run's family when
     ``refine`` is a series axis (each family its own curve)."""
-    family = [run.series[refine]] if refine in run.series else []
+    family = [run.series[refine]] if refine is not None and refine in run.series else []
     return ", ".join(family + [run.labels[name] for name in group_by])
 
 
-def energy_tolerance_ratio(scenario, energy_max, work_exchanged) -> float:
+def energy_tolerance_ratio(scenario: Scenario, energy_max: float, work_exchanged: float) -> float:
     """An adaptive run's largest interface energy over the energy tolerance it was given at the end,
     ``energy_tolerance * W + energy_absolute`` (NaN: a fixed step, or no energy tolerance)."""
     control = scenario.coupling.step_control
@@ -121,7 +138,7 @@ def energy_tolerance_ratio(scenario, energy_max, work_exchanged) -> float:
     return energy_max / (control["energy_tolerance"] * work_exchanged + control["energy_absolute"])
 
 
-def tolerance_ratio(scenario, piston_max_m, piston_max_rel) -> float:
+def tolerance_ratio(scenario: Scenario, piston_max_m: float, piston_max_rel: float) -> float:
     """An adaptive run's largest displacement error over the displacement tolerance it was given,
     ``tolerance * max |q_ref| + absolute`` (NaN: a fixed step, or no displacement tolerance)."""
     control = scenario.coupling.step_control
@@ -131,15 +148,15 @@ def tolerance_ratio(scenario, piston_max_m, piston_max_rel) -> float:
     return piston_max_m / (control["tolerance"] * scale + control["absolute"])
 
 
-def build_report(study, outcomes: dict, cache) -> StudyReport:
+def build_report(study: Study, outcomes: dict[str, Outcome], cache: RunCache) -> StudyReport:
     """``outcomes``: run key -> metrics dict (as cached, or a crash record with ``status``)."""
     data = study.data
     analysis_cfg = data["analysis"]
     refine = analysis_cfg.get("refine")
     group_by = analysis_cfg.get("group_by") or [n for n in study.axis_names if n != refine]
-    loaded = {}
+    loaded: dict[str, ResultsData | None] = {}
 
-    def results(run):
+    def results(run: RunSpec) -> ResultsData | None:
         if run.key not in loaded:
             m = outcomes.get(run.key, {})
             loaded[run.key] = read_results(cache.results_path(run.key)) if m.get("has_results") else None
@@ -152,7 +169,7 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
     rows = []
     for run in compared:
         m = outcomes.get(run.key, {})
-        row = {"run": run.title, "role": run.role}
+        row: Row = {"run": run.title, "role": run.role}
         row.update({name: run.labels.get(name, "") for name in study.axis_names})
         if refine:
             row["h"] = h_of(run.values[refine], analysis_cfg["resolution"]) if refine in run.values else math.nan
@@ -178,9 +195,9 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
         )
         if m.get("status") == "ok":
             row.update(errors.get(run.key, {}))
-            data = results(run)
-            if data is not None and "step_control/rejected" in data:  # an adaptive run's redone steps
-                row["steps_rejected"] = float(np.sum(data["step_control/rejected"]))
+            run_data = results(run)
+            if run_data is not None and "step_control/rejected" in run_data:  # an adaptive run's redone steps
+                row["steps_rejected"] = float(np.sum(run_data["step_control/rejected"]))
             if "piston_max_m" in row:
                 row["tolerance_ratio"] = tolerance_ratio(run.scenario, row["piston_max_m"], row["piston_max_rel"])
             if "interface_energy_max_J" in row:
@@ -193,7 +210,14 @@ def build_report(study, outcomes: dict, cache) -> StudyReport:
     return analyse_rows(study, compared, rows, reference_text, rich_orders, notes)
 
 
-def analyse_rows(study, compared, rows, reference_text, rich_orders=None, notes=None) -> StudyReport:
+def analyse_rows(
+    study: Study,
+    compared: Sequence[RunSpec],
+    rows: list[Row],
+    reference_text: str,
+    rich_orders: dict[str, dict[str, float]] | None = None,
+    notes: list[str] | None = None,
+) -> StudyReport:
     """The report of a study's table: ``rows`` (one per run of ``compared``, errors filled) with their
     Pareto flags, the cost column they use and the observed orders. :func:`build_report` calls it
     after reading the results; a table already written can be analysed again without them."""
@@ -227,7 +251,7 @@ def analyse_rows(study, compared, rows, reference_text, rich_orders=None, notes=
     return report
 
 
-def reference_text(study) -> str:
+def reference_text(study: Study) -> str:
     """What the study's errors are measured against, in words."""
     ref_cfg = study.data["reference"]
     if ref_cfg.get("exact"):
@@ -244,41 +268,56 @@ def reference_text(study) -> str:
     return "none (only the interface energy, whose exact value is 0)"
 
 
-def _errors(study, outcomes, results, t_grid, group_by):
+def _errors(
+    study: Study,
+    outcomes: dict[str, Outcome],
+    results: Callable[[RunSpec], ResultsData | None],
+    t_grid: FloatArray,
+    group_by: Sequence[str],
+) -> tuple[RunErrors, str, dict[str, dict[str, float]], list[str]]:
     ref_cfg = study.data["reference"]
-    errors, rich_orders, notes = {}, {}, []
-    ok = [r for r in study.runs if outcomes.get(r.key, {}).get("status") == "ok" and results(r) is not None]
+    errors: RunErrors = {}
+    rich_orders: dict[str, dict[str, float]] = {}
+    notes: list[str] = []
+    ok: list[tuple[RunSpec, ResultsData]] = []  # the runs that completed, with their results
+    for run in study.runs:
+        data = results(run) if outcomes.get(run.key, {}).get("status") == "ok" else None
+        if data is not None:
+            ok.append((run, data))
     if ref_cfg.get("exact"):
         text = None
-        for run in ok:
-            reference = exact_reference_for(run.scenario, f"the run {run.title}")
-            text = text or reference.description
-            errors[run.key] = metrics.run_errors(results(run), reference, t_grid)
+        for run, data in ok:
+            exact = exact_reference_for(run.scenario, f"the run {run.title}")
+            text = text or exact.description
+            errors[run.key] = metrics.run_errors(data, exact, t_grid)
         return errors, text or "exact Riemann solution", rich_orders, notes
+    reference: Reference | None
     if "run" in ref_cfg:
         ref_run = study.reference_run
+        assert ref_run is not None, "load_study resolves the reference run of a `run` reference"
         name = ref_cfg["run"]["name"]
         text = reference_text(study)
-        ref_ok = outcomes.get(ref_run.key, {}).get("status") == "ok" and results(ref_run) is not None
-        reference = TabulatedReference.from_results(results(ref_run), text) if ref_ok else None
+        ref_data = results(ref_run) if outcomes.get(ref_run.key, {}).get("status") == "ok" else None
+        reference = TabulatedReference.from_results(ref_data, text) if ref_data is not None else None
         if reference is None:
             notes.append(f"the reference run {name!r} did not complete: only interface energy errors are reported")
-        for run in ok:
-            errors[run.key] = metrics.run_errors(results(run), reference, t_grid)
+        for run, data in ok:
+            errors[run.key] = metrics.run_errors(data, reference, t_grid)
         return errors, text, rich_orders, notes
     if "richardson" in ref_cfg:
         axis = ref_cfg["richardson"]["axis"]
         order = ref_cfg["richardson"]["order"]
         others = [n for n in study.axis_names if n != axis]
         text = reference_text(study)
-        groups, left_out = {}, {}
-        for run in ok:
-            groups.setdefault(group_label(run, others), []).append(run)
+        groups: dict[str, list[tuple[RunSpec, ResultsData]]] = {}
+        left_out: dict[str, list[str]] = {}
+        for run, data in ok:
+            groups.setdefault(group_label(run, others), []).append((run, data))
         for label, members in groups.items():
-            members.sort(key=lambda r: float(r.values[axis]))
+            members.sort(key=lambda member: float(member[0].values[axis]))
             try:
                 reference, used, skipped = richardson(
-                    [(float(r.values[axis]), results(r)) for r in members], t_grid, order, f"Richardson ({label})"
+                    [(float(run.values[axis]), data) for run, data in members], t_grid, order, f"Richardson ({label})"
                 )
             except ValueError as exc:
                 notes.append(f"no Richardson reference for {label or 'the runs'}: {exc}")
@@ -287,16 +326,16 @@ def _errors(study, outcomes, results, t_grid, group_by):
                 rich_orders[label] = used
                 for reason in skipped:  # one note per reason, naming every group it applies to
                     left_out.setdefault(reason, []).append(label or "the runs")
-            for run in members:
-                errors[run.key] = metrics.run_errors(results(run), reference, t_grid)
+            for run, data in members:
+                errors[run.key] = metrics.run_errors(data, reference, t_grid)
         notes += [f"Richardson leaves out {reason} ({', '.join(labels)})" for reason, labels in left_out.items()]
         return errors, text, rich_orders, notes
-    for run in ok:
-        errors[run.key] = metrics.run_errors(results(run), None, t_grid)
+    for run, data in ok:
+        errors[run.key] = metrics.run_errors(data, None, t_grid)
     return errors, reference_text(study), rich_orders, notes
 
 
-def cost_column(configured: str, rows) -> str:
+def cost_column(configured: str, rows: Sequence[Row]) -> str:
     """The cost column of the fronts: ``configured``, or for ``time`` the CPU time when any run
     shared the cores with another (``concurrency`` > 1: their wall times distort each other), else
     the wall time."""
@@ -306,7 +345,7 @@ def cost_column(configured: str, rows) -> str:
     return "cpu_time_s" if shared else "wall_time_s"
 
 
-def _floor_cause(ref_cfg) -> str:
+def _floor_cause(ref_cfg: Mapping[str, Any]) -> str:
     """What an error that stops falling with h has reached, given the study's reference ({at}: the
     resolution it stops at)."""
     if "run" in ref_cfg or "richardson" in ref_cfg:
@@ -318,7 +357,7 @@ def _floor_cause(ref_cfg) -> str:
     )
 
 
-def _asymptotic(h, e, floor_cause, at) -> dict:
+def _asymptotic(h: list[float], e: list[float], floor_cause: str, at: Callable[[float], str]) -> dict[str, Any]:
     """:func:`analysis.asymptotic_range` as plain data, its reason for no order in words; ``at(h)``
     names a resolution by its axis value."""
     found = analysis.asymptotic_range(h, e)
@@ -337,13 +376,21 @@ def _asymptotic(h, e, floor_cause, at) -> dict:
     }
 
 
-def _orders(ok, column, group_by, refine, resolution, floor_cause):
-    groups, keys = {}, {}
+def _orders(
+    ok: Sequence[tuple[RunSpec, Row]],
+    column: str,
+    group_by: Sequence[str],
+    refine: str,
+    resolution: str,
+    floor_cause: str,
+) -> dict[str, Fit]:
+    groups: dict[str, list[tuple[float, float]]] = {}
+    keys: dict[str, str] = {}
     for run, row in ok:
         label = group_label(run, group_by, refine)
         keys[label] = run.keys.get(refine, refine)
         groups.setdefault(label, []).append((h_of(run.values[refine], resolution), _num(row.get(column))))
-    out = {}
+    out: dict[str, Fit] = {}
     for label, points in groups.items():
         points.sort()
         h = [p[0] for p in points]
@@ -358,19 +405,19 @@ def _orders(ok, column, group_by, refine, resolution, floor_cause):
             "local": analysis.local_orders(h, e),
             "h": h,
             "e": e,
-            "asymptotic": _asymptotic(h, e, floor_cause, lambda x, key=key: words.resolution_text(key, x, resolution)),
+            "asymptotic": _asymptotic(h, e, floor_cause, partial(words.resolution_text, key, resolution=resolution)),
         }
     return out
 
 
-def _time_grid(timings):
+def _time_grid(timings: Sequence[Timing]) -> FloatArray:
     t_start = max(t.t0 for t in timings)
     t_end = min(t.t1 for t in timings)
     step = max(t.H for t in timings)
     return metrics.common_time_grid(t_start, t_end, step)
 
 
-def _columns(rows, study, refine):
+def _columns(rows: Sequence[Row], study: Study, refine: str | None) -> list[str]:
     columns = list(LEADING) + study.axis_names + (["h"] if refine else []) + list(TRAILING)
     extra = sorted({k for row in rows for k in row if k not in columns and k != "key"})
     snapshot_cols = [k for k in extra if "@" in k]
@@ -378,12 +425,12 @@ def _columns(rows, study, refine):
     return columns + snapshot_cols + rest + ["key"]
 
 
-def _num(value) -> float:
+def _num(value: Any) -> float:
     try:
         return float(value)
     except (TypeError, ValueError):
         return math.nan
 
 
-def _one_line(text: str) -> str:
+def _one_line(text: object) -> str:
     return " | ".join(line.strip() for line in str(text).splitlines() if line.strip())

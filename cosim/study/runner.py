@@ -15,31 +15,33 @@ import math
 import os
 import sys
 from pathlib import Path
+from typing import Callable
 
 from ..errors import ScenarioError
 from . import output
 from .cache import RunCache, code_fingerprint
 from .executors import make_executor
+from .expand import RunSpec, Study
 from .reference import exact_reference_for
-from .report import build_report
+from .report import Outcome, StudyReport, build_report
 from .worker import job_payload
 
 
-def default_out_dir(study) -> Path:
+def default_out_dir(study: Study) -> Path:
     """``<study file folder>/results/<study name>`` (``results/`` is git-ignored)."""
     return study.path.parent / "results" / study.name
 
 
-def default_cache_dir(study, out_dir=None) -> Path:
+def default_cache_dir(study: Study, out_dir: str | os.PathLike[str] | None = None) -> Path:
     """Shared by the studies of one folder (a run two studies share runs once), or ``OUTDIR/cache``."""
     return Path(out_dir) / "cache" if out_dir is not None else study.path.parent / "results" / "cache"
 
 
-def check_reference(study):
+def check_reference(study: Study) -> None:
     """Refuse, before anything runs, a reference that does not apply (every run checked)."""
     if not study.data["reference"].get("exact"):
         return
-    problems = []
+    problems: list[str] = []
     for run in study.runs:
         try:
             exact_reference_for(run.scenario, f"the run {run.title}")
@@ -49,45 +51,55 @@ def check_reference(study):
         raise ScenarioError(problems, str(study.path))
 
 
-def plan_runs(study, cache: RunCache, retry_failed=False, rerun_stale=False, fingerprint=None):
+def plan_runs(
+    study: Study,
+    cache: RunCache,
+    retry_failed: bool = False,
+    rerun_stale: bool = False,
+    fingerprint: str | None = None,
+) -> tuple[dict[str, RunSpec], dict[str, Outcome], list[str]]:
     """``(todo, cached, stale)``: unique runs to execute, cached metrics by key, stale hits kept."""
     fingerprint = fingerprint or code_fingerprint()
     repeats = study.data["repeats"]
-    todo, cached, stale = {}, {}, []
+    todo: dict[str, RunSpec] = {}
+    cached: dict[str, Outcome] = {}
+    stale: list[str] = []
     every = study.runs + ([study.reference_run] if study.reference_run else [])
     for run in every:
         if run.key in todo or run.key in cached:
             continue
         metrics = cache.load(run.key)
         needed = 1 if run.role == "reference" else repeats
-        usable = metrics is not None and (
-            (metrics.get("status") == "ok" and len(metrics.get("wall_times_s", [])) >= needed)
-            or (metrics.get("status") == "failed" and not retry_failed)
-        )
-        if usable and metrics.get("code") != fingerprint:
-            if rerun_stale:
-                usable = False
-            else:
+        fresh = metrics is not None and metrics.get("code") == fingerprint
+        if metrics is not None and _reusable(metrics, needed, retry_failed) and (fresh or not rerun_stale):
+            if not fresh:
                 stale.append(run.key)
-        if usable:
             cached[run.key] = dict(metrics, from_cache=True)
         else:
             todo[run.key] = run
     return todo, cached, stale
 
 
+def _reusable(metrics: Outcome, needed: int, retry_failed: bool) -> bool:
+    """Whether a cached outcome stands for its run: completed with ``needed`` timed repeats, or
+    failed (unless failed runs are retried)."""
+    return (metrics.get("status") == "ok" and len(metrics.get("wall_times_s", [])) >= needed) or (
+        metrics.get("status") == "failed" and not retry_failed
+    )
+
+
 def run_study(
-    study,
+    study: Study,
     jobs: int = 1,
     scheduler: str | None = None,
-    out_dir=None,
-    cache_dir=None,
+    out_dir: str | os.PathLike[str] | None = None,
+    cache_dir: str | os.PathLike[str] | None = None,
     retry_failed: bool = False,
     rerun_stale: bool = False,
-    log=None,
-    on_outcome=None,
+    log: Callable[[str], None] | None = None,
+    on_outcome: Callable[[int, int, Outcome], None] | None = None,
     plots: bool = True,
-):
+) -> StudyReport:
     """Execute what is not cached, then write ``<name>.csv``, ``<name>.h5``, ``<name>_orders.csv``,
     ``<name>.md`` and the PNGs into ``out_dir``; return the :class:`~cosim.study.report.StudyReport`.
 
@@ -132,6 +144,7 @@ def run_study(
                         "has_results": False,
                     }
                 else:
+                    assert outcome is not None, "a job that raised nothing returned its outcome"
                     outcome.update(code=fingerprint, concurrency=concurrency)
                     outcome = cache.store(outcome)
                 outcome["from_cache"] = False
@@ -161,7 +174,7 @@ def run_study(
     return report
 
 
-def _progress_line(done, total, outcome) -> str:
+def _progress_line(done: int, total: int, outcome: Outcome) -> str:
     status = outcome.get("status")
     if status == "ok":
         wall = outcome.get("wall_time_s", math.nan)
@@ -173,7 +186,9 @@ def _progress_line(done, total, outcome) -> str:
     return f"  [{done}/{total}] {outcome.get('title')}: {detail}"
 
 
-def describe_plan(study, out_dir=None, cache_dir=None) -> str:
+def describe_plan(
+    study: Study, out_dir: str | os.PathLike[str] | None = None, cache_dir: str | os.PathLike[str] | None = None
+) -> str:
     """The runs of a study and whether each is cached (``cosim study --list``); runs nothing."""
     if cache_dir is None:
         cache_dir = default_cache_dir(study, out_dir)

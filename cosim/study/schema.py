@@ -32,8 +32,9 @@ values themselves are checked by resolving every run's scenario (:mod:`cosim.stu
 from __future__ import annotations
 
 import difflib
+from typing import Any
 
-from ..spec import ABSENT, REQUIRED, Any_, ListOf, MapOf, Scalar, Section, Toggle
+from ..spec import ABSENT, REQUIRED, Any_, ListOf, MapOf, Node, Problems, Scalar, Section, Toggle
 from ..spec import reference_table as spec_reference_table
 
 #: error measures the analysis can plot (name -> table column; see cosim.study.metrics)
@@ -75,7 +76,7 @@ SERIES = Section(
     doc="one family of runs: overrides and a one-key sub-axis",
 )
 
-AXIS_FIELDS = {
+AXIS_FIELDS: dict[str, Node] = {
     "name": Scalar(
         str, ABSENT, "the axis' name in tables and plots (default: its key, the zipped keys joined by '+', or 'case')"
     ),
@@ -201,7 +202,7 @@ STUDY = Section(
 FORMS = ("key", "zip", "cases", "series")
 
 
-def axis_keys(axis: dict) -> list[str]:
+def axis_keys(axis: dict[str, Any]) -> list[str]:
     """The key paths an axis varies."""
     if "key" in axis:
         return [axis["key"]]
@@ -212,7 +213,7 @@ def axis_keys(axis: dict) -> list[str]:
     return sorted({key for case in axis.get("cases", []) for key in case["set"]})
 
 
-def _axis_form(axis, path, problems) -> bool:
+def _axis_form(axis: dict[str, Any], path: str, problems: Problems) -> bool:
     """One axis form, complete; fills the axis' ``name``."""
     forms = [form for form in FORMS if form in axis]
     if len(forms) != 1:
@@ -266,7 +267,7 @@ def _axis_form(axis, path, problems) -> bool:
     return True
 
 
-def axis_name(axis: dict) -> str:
+def axis_name(axis: dict[str, Any]) -> str:
     if "name" in axis:
         return axis["name"]
     if "key" in axis:
@@ -276,7 +277,7 @@ def axis_name(axis: dict) -> str:
     return "series" if "series" in axis else "case"
 
 
-def check_study(study: dict, problems) -> None:
+def check_study(study: dict[str, Any], problems: Problems) -> None:
     """Rules across keys (run once every key is valid); fills the analysis defaults."""
     names = [axis["name"] for axis in study["axes"]]
     twice = sorted({n for n in names if names.count(n) > 1})
@@ -310,7 +311,7 @@ def check_study(study: dict, problems) -> None:
         analysis["errors"] = ["rho_l1"] if reference.get("exact") else ["piston_max"]
 
 
-def _check_axis_name(path, name, names, problems):
+def _check_axis_name(path: str, name: str, names: list[str], problems: Problems) -> None:
     if name not in names:
         near = difflib.get_close_matches(name, names, n=1)
         hint = f"; did you mean {near[0]!r}?" if near else ""
@@ -319,7 +320,7 @@ def _check_axis_name(path, name, names, problems):
         )
 
 
-def _check_refinement(axis, path, at_least, problems):
+def _check_refinement(axis: dict[str, Any], path: str, at_least: int, problems: Problems) -> None:
     if "series" in axis:
         for family in axis["series"]:
             _check_values(f"{axis['name']!r} (series {family['label']!r})", family["values"], path, at_least, problems)
@@ -332,7 +333,7 @@ def _check_refinement(axis, path, at_least, problems):
     _check_values(repr(axis["name"]), axis["values"], path, at_least, problems)
 
 
-def _check_values(what, values, path, at_least, problems):
+def _check_values(what: str, values: list[Any], path: str, at_least: int, problems: Problems) -> None:
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 for v in values):
         problems.add(path, f"{what} has values {values!r}; allowed: numbers > 0")
     elif len(set(values)) < at_least:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 #: error measure -> what it is, for titles
 ERROR_WORDS = {
     "piston_max": "the largest piston displacement error",
@@ -31,8 +33,9 @@ def axis_words(key: str) -> tuple[str, str, str]:
     return last.replace("_", " "), last, ""
 
 
-def value_text(key: str, value) -> str:
-    """``H = 1.2e-05 s``: an axis value with its symbol and unit."""
+def value_text(key: str, value: Any) -> str:
+    """``H = 1.2e-05 s``: an axis value (a YAML value: a number, else shown as text) with its symbol
+    and unit."""
     _, symbol, unit = axis_words(key)
     try:
         number = f"{float(value):g}"

@@ -38,14 +38,18 @@ import threading
 import time
 import traceback
 from pathlib import Path
+from typing import Any, NoReturn, Sequence
 
 import numpy as np
 
 from .. import interrupts
 from ..errors import CosimError
+from ..scenario import Scenario
+from .executors import Job
+from .expand import RunSpec
 
 
-def job_payload(run, repeats: int, warmup: bool) -> dict:
+def job_payload(run: RunSpec, repeats: int, warmup: bool) -> Job:
     """What a worker needs (JSON-serialisable): the resolved scenario, where it came from, timing."""
     scenario = run.scenario
     return {
@@ -63,7 +67,7 @@ def job_payload(run, repeats: int, warmup: bool) -> dict:
 _HELD = interrupts.Deferral()
 
 
-def hold_signals():
+def hold_signals() -> None:
     """Start of a local worker process: SIGINT and SIGTERM are only recorded, outside a job.
 
     The pool's result pipe is shared: a worker stopped while it sends its result (the results
@@ -74,7 +78,7 @@ def hold_signals():
         signal.signal(signum, _HELD.record)
 
 
-def execute_job(payload: dict) -> dict:
+def execute_job(payload: Job) -> Job:
     """Run one job here; return its outcome (measurements, and the results file as ``results`` bytes).
 
     A :class:`~cosim.errors.CosimError` (divergence, an FMU failure, no convergence, a capability
@@ -87,14 +91,14 @@ def execute_job(payload: dict) -> dict:
         return _execute_job(payload)
 
 
-def _execute_job(payload: dict) -> dict:
+def _execute_job(payload: Job) -> Job:
     from ..master import run as master_run
     from ..scenario import resolve_data
 
     # the resolved mapping resolves to itself: the worker checks and types it again, as any scenario
     scenario = resolve_data(payload["scenario"], (), payload["source"], Path(payload["base_dir"]))
     work = Path(tempfile.mkdtemp(prefix="cosim-study-run-"))
-    outcome = {
+    outcome: Job = {
         "key": payload["key"],
         "title": payload["title"],
         "status": "ok",
@@ -137,7 +141,7 @@ def _execute_job(payload: dict) -> dict:
         shutil.rmtree(work, ignore_errors=True)
 
 
-def _warm_up(scenario, work: Path) -> str:
+def _warm_up(scenario: Scenario, work: Path) -> str:
     """One coupling step of the same scenario, untimed, its file discarded; returns its error, if any
     (the timed run then reports its own; the warm-up's is kept to show the timing paid the start-up)."""
     from ..master import run as master_run
@@ -159,7 +163,7 @@ def _warm_up(scenario, work: Path) -> str:
     return ""
 
 
-def run_measurements(path) -> dict:
+def run_measurements(path: str | os.PathLike[str]) -> dict[str, Any]:
     """A run's own measurements from its results file: completion, FMU calls, iterations, energy."""
     from ..results import read_results
 
@@ -199,7 +203,7 @@ def run_measurements(path) -> dict:
 class RunServer:
     """A run server process (:func:`serve`): it forks a child per job."""
 
-    def __init__(self):  # -c, not -m: the package imports this module first (runpy would warn)
+    def __init__(self) -> None:  # -c, not -m: the package imports this module first (runpy would warn)
         self.process = subprocess.Popen(
             [sys.executable, "-c", "from cosim.study.worker import serve; serve()"],
             stdin=subprocess.PIPE,
@@ -209,15 +213,17 @@ class RunServer:
 
     def run(self, job_file: Path, out_dir: Path) -> int:
         """The exit status of the job's process; the job's output is in ``out_dir/stderr.txt``."""
-        self.process.stdin.write(f"{job_file}\t{out_dir}\n")
-        self.process.stdin.flush()
-        line = self.process.stdout.readline()
+        stdin, stdout = self.process.stdin, self.process.stdout
+        assert stdin is not None and stdout is not None, "the server's stdin and stdout are pipes"
+        stdin.write(f"{job_file}\t{out_dir}\n")
+        stdin.flush()
+        line = stdout.readline()
         if not line:
             raise BrokenPipeError(f"the run server exited with status {self.process.wait()}")
         return int(line)
 
 
-_idle_servers: list = []
+_idle_servers: list[RunServer] = []
 _servers_lock = threading.Lock()
 
 
@@ -264,7 +270,7 @@ def serve() -> int:
     return 0
 
 
-def _run_child(job_file: str, out_dir: str) -> None:
+def _run_child(job_file: str, out_dir: str) -> NoReturn:
     status = 1
     try:
         log = os.open(os.path.join(out_dir, "stderr.txt"), os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
@@ -279,7 +285,7 @@ def _run_child(job_file: str, out_dir: str) -> None:
         os._exit(status)
 
 
-def execute_isolated(payload: dict) -> dict:
+def execute_isolated(payload: Job) -> Job:
     """:func:`execute_job` in a process of its own (used on Dask workers; module docstring)."""
     work = Path(tempfile.mkdtemp(prefix="cosim-study-job-"))
     try:
@@ -302,7 +308,7 @@ def execute_isolated(payload: dict) -> dict:
         shutil.rmtree(work, ignore_errors=True)
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     job_file, out_dir = sys.argv[1:] if argv is None else argv
     payload = json.loads(Path(job_file).read_text())
     outcome = execute_job(payload)
