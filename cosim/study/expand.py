@@ -78,9 +78,7 @@ class Study:
         return dump_yaml(self.data)
 
 
-def load_study(
-    path: str | os.PathLike[str], fmu_identity: Callable[[Scenario], dict[str, str]] | None = None
-) -> Study:
+def load_study(path: str | os.PathLike[str], fmu_identity: Callable[[Scenario], dict[str, str]] | None = None) -> Study:
     """Read, validate and expand a study file; raise :class:`ScenarioError` with every problem.
 
     ``fmu_identity(scenario) -> dict`` names the FMUs a run uses (part of the cache key); the
