@@ -20,7 +20,17 @@ from ..spec import REQUIRED, Scalar, Section, Toggle
 
 #: the solver options a scenario sets, in the order the reference lists them (the others keep
 #: their ``fluid.FluidConfig`` defaults inside the fluid FMU)
-SCENARIO_OPTIONS = ("kernel", "density", "integrator", "spacing", "pair_h", "courant", "h_factor", "max_substeps")
+SCENARIO_OPTIONS = (
+    "kernel",
+    "density",
+    "integrator",
+    "spacing",
+    "pair_h",
+    "courant",
+    "h_factor",
+    "max_substeps",
+    "threads",
+)
 _PARAMS = {param.name: param for param in fluid_config.OPTIONS}
 
 

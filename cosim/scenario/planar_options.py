@@ -25,7 +25,7 @@ from . import fluid_options
 #: the fluid FMU each dimension runs
 FLUID_FMUS = {1: "fsi_fluid", 2: "fsi_planar_fluid"}
 #: solver options of a 1D scene the planar solver shares (the others are 1D only)
-SHARED_OPTIONS = ("kernel", "integrator", "pair_h", "courant", "h_factor", "max_substeps")
+SHARED_OPTIONS = ("kernel", "integrator", "pair_h", "courant", "h_factor", "max_substeps", "threads")
 #: 1D options whose values the planar solver cannot honour: key -> the value it computes with
 FIXED_OPTIONS = {"density": "summation", "spacing": "equal_spacing"}
 
@@ -198,6 +198,14 @@ def check_channel(fluid: dict[str, Any], path: str, problems: Problems) -> None:
             other = obstacles[m]
             if all(o[f"{a}_start"] < other[f"{a}_end"] and other[f"{a}_start"] < o[f"{a}_end"] for a in "xy"):
                 problems.add(where, f"overlaps obstacles[{m}]; allowed: obstacles apart")
+    if obstacles and fluid["threads"] > 1:
+        # an obstacle's faces are finite walls: the line-of-sight filter removes pairs in place,
+        # which would move the bands of pairs the threaded loops are given (fluid.planar.PlanarConfig)
+        problems.add(
+            f"{path}.threads",
+            f"{fluid['threads']!r} with {len(obstacles)} obstacle(s) in {path}.obstacles; allowed: threads 1 "
+            "with obstacles (their finite walls run the pair loops serially), or threads > 1 without obstacles",
+        )
 
 
 def check_planar(fluid: dict[str, Any], path: str, problems: Problems) -> None:
