@@ -67,7 +67,7 @@ CRITERIA = {"displacement": ("tolerance", "absolute"), "energy": ("energy_tolera
 
 #: a controller's state (:meth:`StepController.state`): the scale, the previous ratio, the steps
 #: kept over their share, the number of steps recorded
-ControllerState = tuple[float, "float | None", int, int]
+ControllerState = tuple[float, float | None, int, int]
 
 
 class StepEstimator(Protocol):

@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # an optional dependency (the `dask` extra)
 #: a job's payload (:func:`cosim.study.worker.job_payload`), or its outcome (:func:`cosim.study.worker.execute_job`)
 Job = dict[str, Any]
 #: a finished job: ``(payload, outcome, None)``, or ``(payload, None, the exception it raised)``
-Completion = tuple[Job, "Job | None", "BaseException | None"]
+Completion = tuple[Job, Job | None, BaseException | None]
 
 #: imported once by the forkserver and by the Dask workers' run servers; none of them loads an FMU
 PRELOAD = ["cosim.study.worker", "cosim.master", "numpy", "h5py", "fmpy", "fluid"]
