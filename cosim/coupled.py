@@ -24,6 +24,13 @@ or intermediate update, sees that mean too). ``E_interface = W_S - W_F`` is the 
 energy the gas exchanged with the wall, the divergence guard's scale (:mod:`cosim.guard`). Both
 works use only the mapped force and displacement, so they hold for any structure FMU.
 
+**Impulses of the step.** ``impulse_structure`` accumulates ``Fbar h`` over the current coupling
+step's structure (sub-)steps: the impulse the structure was given. ``impulse_fluid`` accumulates
+``F(p_mean) h`` over its fluid (sub-)steps, ``p_mean`` the fluid's output ``mean_wall_pressure``
+(its pressure's mean over the step, from its own sub-steps) when it has one (``fluid_mean``),
+else ``F(p_end) h`` (a stand-in: the estimator then does not read it). Both are zero again after
+:meth:`commit` and are restored with the bookkeeping.
+
 ``dissipated`` accumulates ``c (v_0^2 + v_1^2) / 2 h`` over every structure (sub-)step when the
 master integrates the damper's energy of an FMU that reports none (``dissipation = c``,
 :mod:`cosim.structure_energy`).
@@ -35,6 +42,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from .time_grid import TimeGrid
+
+#: the fluid's optional output of its wall pressure's mean over the last step
+MEAN_PRESSURE = "mean_wall_pressure"
 
 
 class Side:
@@ -103,6 +113,8 @@ _BOOKKEEPING = (
     "work_structure",
     "gross_work",
     "dissipated",
+    "impulse_fluid",
+    "impulse_structure",
 )
 
 
@@ -139,6 +151,9 @@ class CoupledSystem:
         self._vf, self._vo = self.to_wall_v.factor, self.to_wall_v.offset
         for key in _BOOKKEEPING:
             setattr(self, key, 0.0)
+        #: the fluid reports its force's mean over each step (the role ``mean_wall_pressure``)
+        self.fluid_mean = MEAN_PRESSURE in fluid.output_names
+        self._mean_at = fluid.output_names.index(MEAN_PRESSURE) if self.fluid_mean else 0
         self._fluid_exchange = fluid.exchange.step
         self._structure_exchange = structure.exchange.step if structure is not None else None
         self._structure_starts = getattr(structure, "starts", None)
@@ -161,7 +176,9 @@ class CoupledSystem:
         inputs = fluid.inputs
         inputs[0] = self._qf * q_end + self._qo
         inputs[1] = self._vf * v_end + self._vo
-        p = self._fluid_exchange(t0, h)[0]
+        out = self._fluid_exchange(t0, h)
+        p = out[0]
+        self.impulse_fluid += (self._Ff * out[self._mean_at] + self._Fo) * h
         dq = q_end - self.q_fluid
         gas_work = self._Ff * 0.5 * (self.p_end + p) * dq  # the gas pressure's part; the offset is the ambient's
         self.work_fluid += gas_work + self._Fo * dq
@@ -178,6 +195,7 @@ class CoupledSystem:
         q = out[0]
         mean_force = 0.5 * (self.F_end + force_end) if self.linear_hold else force_end
         self.work_structure += mean_force * (q - self.q_end)
+        self.impulse_structure += mean_force * h
         v = out[1]
         a = out[2] if self.has_acceleration else (v - self.v_end) / h
         if self.dissipation:
@@ -199,6 +217,7 @@ class CoupledSystem:
         """The step is accepted: end values become the start values of the next step."""
         self.a_prev, self.v_prev = self.a, self.v
         self.q, self.v, self.a, self.p, self.F = self.q_end, self.v_end, self.a_end, self.p_end, self.F_end
+        self.impulse_fluid = self.impulse_structure = 0.0
 
     @property
     def interface_energy(self) -> float:

@@ -17,9 +17,20 @@ felt was wrong by the defect
 
 at the communication points, linear between them as the exchanged data are (the force given at
 the start of a step is the previous end for an FMU ramping its input, the step's own otherwise),
-plus, over each step, the error of that linear ramp against the curved force:
-``(F_{n+1} - 2 F_n + F_{n-1}) / 12``, the mean of chord minus curve, from the fluid's forces (a
-sub-cycled strategy's own factor in place of 1/12).
+plus, over each step, a constant: the mean of the force the structure was given minus the
+fluid's force over the step that this linear interpolation of the communication points leaves out.
+
+- **From the impulses** (a fluid FMU with the output ``mean_wall_pressure``): the step's mean
+  force defect is known, ``(I_S - I_F) / h``, with ``I_S`` the impulse the structure was given under
+  the strategy's ramp or hold (over its sub-steps) and ``I_F`` the impulse the fluid delivered over
+  its own sub-steps (:class:`cosim.coupled.CoupledSystem`, ``impulse_structure``,
+  ``impulse_fluid``); the constant is that minus the mean of the linear interpolation. It holds
+  whatever the force does inside the step: a shock reaching the piston at ``theta h`` inside the
+  step with a jump ``J`` gives ``J (theta - 1/2)``, the wrong impulse of exchanging the force at
+  communication points.
+- **From the curvature** (a fluid FMU without it): the error of ramping a curved force linearly,
+  ``(F_{n+1} - 2 F_n + F_{n-1}) / 12``, the mean of chord minus curve, from the fluid's forces (a
+  sub-cycled strategy's own factor in place of 1/12). A force that jumps inside a step is not seen.
 
 **The error it causes.** Linearised about the run, the error ``e = q - q_exact`` of the piston
 of the seed paper's eq. (28), ``m q'' + c q' + k (q - r) + k3 (q - r)^3 = F``, driven by that
@@ -33,8 +44,9 @@ and the error of the force the structure was given, ``D + Z_F e'``, per step; th
 each over the run.
 
 What the model leaves out, so what the estimate cannot see: the waves the error sends into the gas
-and that come back (the tube's length), the gas's stiffness against a displaced wall, and the
-fluid's and structure's own time-stepping errors, which are not the coupling's.
+and that come back (the tube's length), the gas's stiffness against a displaced wall, the fluid's
+answer to the error's motion inside a step beyond its acoustic impedance, and the fluid's and
+structure's own time-stepping errors, which are not the coupling's.
 """
 
 from __future__ import annotations
@@ -43,8 +55,11 @@ import copy
 import json
 import math
 from dataclasses import dataclass
+from typing import Any
 
+from .coupled import CoupledSystem
 from .force_trend import JUMP_IMPULSE, ForceTrend, cutoff
+from .results import ResultsWriter, Series
 
 #: columns of the per-step series ``/coupling_error``
 COLUMNS = ("time", "force_defect", "displacement", "force")
@@ -74,7 +89,8 @@ class ErrorModel:
         return -self.coupling_factor * math.sqrt(self.gamma * p * rho)
 
 
-def why_not_estimated(scenario, mass: float | None) -> str:
+def why_not_estimated(scenario: Any, mass: float | None) -> str:
+    # scenario: a cosim.scenario.Scenario (a layer above this module: typed by its use)
     """Why a run of ``scenario`` whose structure has ``mass`` (None: unknown) makes no estimate;
     ``""`` when it makes one."""
     if scenario.interface is None or not scenario.coupling.mode.moves_wall:
@@ -91,13 +107,13 @@ def why_not_estimated(scenario, mass: float | None) -> str:
     return f"the master does not know the structure's {', '.join(unknown)}" if unknown else ""
 
 
-def error_model(scenario, mass: float | None, system) -> tuple[ErrorModel | None, str]:
+def error_model(scenario: Any, mass: float | None, system: CoupledSystem) -> tuple[ErrorModel | None, str]:
     """``(model, "")`` for a two-way piston run whose structure's ``mass`` (None: unknown), damping
     and stiffness the master knows (the values the structure effects give the FMU through its
     mapped parameters), with the connections of ``system`` (a :class:`cosim.coupled.CoupledSystem`);
     else ``(None, why not)``."""
     why = why_not_estimated(scenario, mass)
-    if why:
+    if why or mass is None:  # an unknown mass is one of the reasons
         return None, why
     roles = {row.role: row for row in scenario.structure.parameter_roles}
     region = scenario.fluid.region_at(scenario.interface.end)
@@ -120,10 +136,12 @@ class CouplingErrorEstimator:
     """Integrates the error equation over the run; one :meth:`step` per coupling step, before the
     step is committed (it reads the step's start values ``q, v, p, F`` and its end values)."""
 
-    def __init__(self, model: ErrorModel, system):
+    def __init__(self, model: ErrorModel, system: CoupledSystem) -> None:
         self.model = model
         self.force = system.force
         self.linear_hold = system.linear_hold
+        #: the step's mean force defect from the impulses (the fluid reports its mean pressure)
+        self.from_impulses = system.fluid_mean
         self.e = self.w = 0.0  #: displacement error [m] and its rate [m/s]
         self.max_displacement = self.max_force = self.max_defect = 0.0
         self.t_max_displacement = self.t_max_force = system.time(0)
@@ -139,11 +157,17 @@ class CouplingErrorEstimator:
         self.unresolved_error = 0.0
 
     def step(
-        self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
-    ) -> tuple:
+        self,
+        system: CoupledSystem,
+        n: int,
+        velocity_defect: float,
+        force_defect: float,
+        chord_bias: float = 1.0 / 12.0,
+    ) -> tuple[float, float, float, float]:
         """Advance the error over step ``n`` given the step's defect at ``t_{n+1}`` and the mean of
         the structure's force against the curved one per unit second difference (``chord_bias``,
-        :class:`cosim.strategies.InterfaceDefect`); the step's row."""
+        :class:`cosim.strategies.InterfaceDefect`, read when the impulses are not known); the
+        step's row."""
         model = self.model
         h = system.step(n)
         z = model.impedance(system.p_end)
@@ -151,7 +175,10 @@ class CouplingErrorEstimator:
         self.impedance_range = [min(self.impedance_range[0], zmag), max(self.impedance_range[1], zmag)]
         f_end = self.force(system.p_end)
         forces = self._fluid_forces
-        bias = chord_bias * self._second_difference(f_end, h) if len(forces) > 1 else 0.0
+        if self.from_impulses:
+            bias = self._impulse_bias(system, h, forces[-1], f_end)
+        else:
+            bias = chord_bias * self._second_difference(f_end, h) if len(forces) > 1 else 0.0
         forces.append(f_end)
         del forces[:-2]
         self._previous_step = h
@@ -191,7 +218,16 @@ class CouplingErrorEstimator:
         curvature = 2.0 * ((f_end - now) / h - (now - before) / previous) / (h + previous)
         return curvature * h * h
 
-    def _integrate(self, h, m, c, k, d0, d1):
+    def _impulse_bias(self, system: CoupledSystem, h: float, f_start: float, f_end: float) -> float:
+        """The step's mean force defect from the impulses, ``(I_S - I_F) / h``, minus the mean of
+        its linear interpolation between the communication points (the force given to the
+        structure, ramped from ``F_n`` or held at ``F_{n+1}``, minus the fluid's ``f_start`` to
+        ``f_end``)."""
+        given = 0.5 * (system.F + system.F_end) if self.linear_hold else system.F_end
+        interpolated = given - 0.5 * (f_start + f_end)
+        return (system.impulse_structure - system.impulse_fluid) / h - interpolated
+
+    def _integrate(self, h: float, m: float, c: float, k: float, d0: float, d1: float) -> None:
         """Crank–Nicolson on ``m w' = D - c w - k e``, ``e' = w``, with ``D`` linear from d0 to d1."""
         fastest = max(c / m, math.sqrt(max(k, 0.0) / m), 1e-300)
         count = max(1, math.ceil(h * fastest / RESOLUTION))
@@ -211,14 +247,15 @@ class CouplingErrorEstimator:
             w = (rw + half * a * re) / det
         self.e, self.w = e, w
 
-    def state(self) -> dict:
+    def state(self) -> dict[str, Any]:
         """The estimator's running values, for a rolled-back step (:meth:`set_state`)."""
         return {key: copy.deepcopy(value) for key, value in vars(self).items() if key not in ("model", "force")}
 
-    def set_state(self, state: dict) -> None:
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Return to the running values of :meth:`state`."""
         vars(self).update({key: copy.deepcopy(value) for key, value in state.items()})
 
-    def totals(self, max_abs_displacement: float | None = None) -> dict:
+    def totals(self, max_abs_displacement: float | None = None) -> dict[str, Any]:
         """The run's figures, for the summary and the results file's attributes."""
         low, high = self.impedance_range
         out = {
@@ -239,9 +276,17 @@ class RunEstimate:
     """One run's estimate: the estimator bound to the run's strategy and to its results series
     ``/coupling_error`` (``writer``: the run's :class:`cosim.results.ResultsWriter`)."""
 
-    def __init__(self, scenario, mass: float | None, system, strategy, writer):
+    def __init__(
+        self,
+        scenario: Any,  # a cosim.scenario.Scenario: a layer above this module
+        mass: float | None,
+        system: CoupledSystem,
+        strategy: Any,  # a cosim.strategies.Strategy: a sibling layer (its interface_defect)
+        writer: ResultsWriter,
+    ) -> None:
         model, self.why_not = error_model(scenario, mass, system)
-        self.estimator = self.series = None
+        self.estimator: CouplingErrorEstimator | None = None
+        self.series: Series | None = None
         if model is None:
             return
         self.estimator = CouplingErrorEstimator(model, system)
@@ -253,24 +298,28 @@ class RunEstimate:
     def active(self) -> bool:
         return self.estimator is not None
 
-    def after_step(self, system, n: int) -> tuple:
+    def after_step(self, system: CoupledSystem, n: int) -> tuple[float, float, float, float]:
         """The row of step ``n``, after the strategy's step and before the master commits it."""
         defect = self._defect_of(system)
         return self._advance(system, n, defect.velocity, defect.force, defect.chord_bias)
 
-    def totals(self, max_abs_displacement: float | None) -> dict:
-        return self.estimator.totals(max_abs_displacement) if self.active else {"not_available": self.why_not}
+    def totals(self, max_abs_displacement: float | None) -> dict[str, Any]:
+        """The estimator's totals, or why there are none (``not_available``)."""
+        if self.estimator is None:
+            return {"not_available": self.why_not}
+        return self.estimator.totals(max_abs_displacement)
 
-    def write_totals(self, writer, totals: dict) -> None:
+    def write_totals(self, writer: ResultsWriter, totals: dict[str, Any]) -> None:
         """The totals as attributes of ``/coupling_error`` (lists as JSON)."""
-        if not self.active or writer.fault is not None:
+        series = self.series
+        if series is None or writer.fault is not None:
             return
         with writer.writing():
             for key, value in totals.items():
-                self.series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
+                series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
 
 
-def summary_line(totals: dict) -> str:
+def summary_line(totals: dict[str, Any]) -> str:
     """The run summary's line for the estimate (or why there is none)."""
     if "not_available" in totals:
         return f"  coupling error not estimated: {totals['not_available']}"

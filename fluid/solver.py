@@ -122,6 +122,7 @@ class SPHSolver:
         self._wall_work = np.zeros(2)
         self._wall_impulse = np.zeros(2)
         self._wall_pressure_work = np.zeros(2)
+        self._wall_pressure_impulse = np.zeros(2)
         self._start = {k: np.empty(n) for k in ("x", "v", "e", "rho")}
         self._stage_record = StageRecord(len(self._integrator.stages), n) if config.conservative_energy_step else None
         self._weights = np.array(self._integrator.WEIGHTS)
@@ -416,15 +417,18 @@ class SPHSolver:
         return failure_message(self._ws, t, particle, what, self.config.energy_equation, by_energy)
 
     def _accumulate_pressure_work(self, weight_dt: float) -> None:
-        """Add a stage's p_wall v_wall (the impulse and work are added by ``rk_stage``); the
-        stage's rates are current, so the wall-force estimate reads them."""
+        """Add a moving wall's stage pressure p_wall and p_wall v_wall, times the stage's weight
+        (the wall's own impulse and work are added by ``rk_stage``); the stage's rates are
+        current, so the wall-force estimate reads them. The stages' weighted sum over a sub-step
+        is the time integrator's quadrature of the wall pressure over it."""
         ws = self._ws
         for side in range(2):
-            if self._moving[side] and ws.wall_v[side] != 0.0:
-                sign = 1.0 if side == 0 else -1.0
-                self._wall_pressure_work[side] += (
-                    weight_dt * sign * ws.wall_v[side] * self._wall_pressure.value(ws, side)
-                )
+            if self._moving[side]:
+                pressure = self._wall_pressure.value(ws, side)
+                self._wall_pressure_impulse[side] += weight_dt * pressure
+                if ws.wall_v[side] != 0.0:
+                    sign = 1.0 if side == 0 else -1.0
+                    self._wall_pressure_work[side] += weight_dt * sign * ws.wall_v[side] * pressure
 
     # ------------------------------------------------------------------ outputs
     def _side(self, side: str) -> int:
@@ -440,6 +444,11 @@ class SPHSolver:
         elif self._wall_pressure.NEEDS_PAIRS:
             self._current_particle_set()
         return self._wall_pressure.value(self._ws, k)
+
+    def wall_pressure_impulse(self, side: str) -> float:
+        """The wall pressure integrated over time since the start [Pa s], on a moving wall (the
+        time integrator's quadrature over every stage); 0 on a fixed wall."""
+        return float(self._wall_pressure_impulse[self._side(side)])
 
     def wall_position(self, side: str) -> tuple[float, float]:
         """Current ``(x, v)`` of a wall."""
@@ -472,7 +481,9 @@ class SPHSolver:
         wall actually gave the fluid (ghost interactions and repulsion), so that
         total_energy(t) - total_energy(0) = wall_work_left + wall_work_right up to time
         integration error; ``wall_pressure_work_*`` is the integral of the MLS wall pressure
-        times the wall velocity (the interface view a co-simulation master sees).
+        times the wall velocity (the interface view a co-simulation master sees), and
+        ``wall_pressure_impulse_*`` [Pa s] the integral of that wall pressure over time, on a
+        moving wall (0 on a fixed one): the impulse per unit area the reported pressure delivered.
         """
         ws, n = self._ws, self._ws.n_real
         m, v, e = ws.m[:n], ws.v[:n], ws.e[:n]
@@ -509,6 +520,7 @@ class SPHSolver:
             out[f"wall_work_{side}"] = float(self._wall_work[k])
             out[f"wall_impulse_{side}"] = float(self._wall_impulse[k])
             out[f"wall_pressure_work_{side}"] = float(self._wall_pressure_work[k])
+            out[f"wall_pressure_impulse_{side}"] = float(self._wall_pressure_impulse[k])
         return out
 
     # ------------------------------------------------------------------ state
@@ -525,6 +537,7 @@ class SPHSolver:
             "wall_work": self._wall_work.copy(),
             "wall_impulse": self._wall_impulse.copy(),
             "wall_pressure_work": self._wall_pressure_work.copy(),
+            "wall_pressure_impulse": self._wall_pressure_impulse.copy(),
             "evaluations": dict(self._evaluations),
             "seconds": dict(self._seconds),
         }
@@ -546,6 +559,7 @@ class SPHSolver:
         self._wall_work[:] = state["wall_work"]
         self._wall_impulse[:] = state["wall_impulse"]
         self._wall_pressure_work[:] = state["wall_pressure_work"]
+        self._wall_pressure_impulse[:] = state["wall_pressure_impulse"]
         self._evaluations = dict(state["evaluations"])
         self._seconds = dict(state["seconds"])
         self._rates_current = False

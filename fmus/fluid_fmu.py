@@ -12,7 +12,10 @@ previous communication point (for the first step: the values at ``fmi2ExitInitia
 to the current inputs: each linearly in t (``wall_motion = "linear"``) or along the cubic Hermite
 through both positions and velocities (``"hermite"``).  The configuration may have one moving
 wall (driven by the inputs) or none (the inputs then have no effect and ``wall_pressure`` is the
-left wall's).  ``canInterpolateInputs`` is false: pythonfmu 0.7 answers
+left wall's).  ``mean_wall_pressure`` is the mean of the wall pressure over the last step, the
+solver's quadrature over its sub-steps (:meth:`fluid.SPHSolver.wall_pressure_impulse`): the impulse
+the gas gave the wall, which the end value alone cannot tell when the pressure jumps inside the
+step.  ``canInterpolateInputs`` is false: pythonfmu 0.7 answers
 fmi2SetRealInputDerivatives with fmi2Error.
 
 Initialization: the outputs are those of the gas the ``config`` parameter describes from
@@ -129,6 +132,7 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
             x1 = self._wall_initial_x + wall_end[0]
             path = WALL_PATHS[self.wall_motion](t_start, t_end, x0, x1, self._wall_start[1], wall_end[1])
         walls = {self._side: path} if self._moving else {}
+        impulse = solver.wall_pressure_impulse(self._side)
         try:
             for stop in self._stops_within(t_start, t_end):
                 solver.advance(stop, **walls)
@@ -137,6 +141,8 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
             reject(self, f"{FLUID.name}: fmi2DoStep from t = {current_time!r}: {exc}")
         self._wall_start = wall_end
         self._publish()
+        if self._moving and t_end > t_start:
+            self.mean_wall_pressure = (solver.wall_pressure_impulse(self._side) - impulse) / (t_end - t_start)
         return True
 
     def _publish(self) -> None:
@@ -144,6 +150,7 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
         assert solver is not None, "the outputs are published from a built solver"
         d = solver.diagnostics()
         self.wall_pressure = solver.wall_pressure(self._side)
+        self.mean_wall_pressure = self.wall_pressure  # a step's mean replaces it after doStep
         self.total_energy = d["total_energy"]
         self.mass = d["mass"]
         self.momentum = d["momentum"]

@@ -217,6 +217,18 @@ FLUID = FmuSpec(
             initial_dependencies=("config",),
         ),
         Variable(
+            "mean_wall_pressure",
+            "output",
+            "continuous",
+            unit="Pa",
+            description=(
+                "Mean of wall_pressure over the last doStep (the impulse per unit area the gas gave "
+                "the moving wall over its sub-steps, over the step); wall_pressure before the first "
+                "step and when no wall moves"
+            ),
+            initial_dependencies=("config",),
+        ),
+        Variable(
             "total_energy",
             "output",
             "continuous",

@@ -20,7 +20,6 @@ PACKAGES = ("cosim", "fmus")
 #: Modules and folders being reworked, annotated when that work lands: remove an entry once its module
 #: is annotated (:func:`test_every_allowed_entry_exists_and_still_needs_it` fails on one that no longer needs it).
 ALLOWED_UNANNOTATED = (
-    "cosim/coupling_error.py",
     "cosim/step_control.py",
     "cosim/study/",
 )

@@ -32,7 +32,7 @@ from ..errors import CapabilityError, ScenarioError
 from ..fmi import FMU
 from ..scenario import Scenario
 from ..scenario.auto_strategy import AUTO
-from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
+from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS, OPTIONAL_FLUID_OUTPUTS
 from ..strategies import STRATEGIES, Requirements, Strategy
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
@@ -149,7 +149,7 @@ def build_plan(
         fluid,
         "fluid",
         list(FLUID_INPUTS),
-        list(FLUID_OUTPUTS),
+        list(FLUID_OUTPUTS) + _optional_outputs(fluid, scenario, notes),
         fluid_params,
         problems,
         lambda name: f"fluid FMU {fluid.path.name}",
@@ -212,6 +212,23 @@ def build_plan(
             f"{scenario.source} against its FMUs",
         )
     return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy, choice)
+
+
+def _optional_outputs(fluid: PlanFMU, scenario: Scenario, notes: list[str]) -> list[str]:
+    """The optional fluid outputs the FMU has (Real outputs of those names); a note on a two-way
+    piston run for each it lacks and what the run does without it."""
+    present = []
+    for name in OPTIONAL_FLUID_OUTPUTS:
+        var = fluid.variables.get(name)
+        if var is not None and var.causality == "output" and var.type == "Real":
+            present.append(name)
+        elif scenario.interface is not None and scenario.coupling.mode.moves_wall:
+            notes.append(
+                f"the fluid FMU '{fluid.name}' has no Real output {name!r} (its wall pressure's mean over a "
+                "step): the coupling error estimate takes the impulse the fluid delivered from the force's "
+                "curvature between communication points, and does not see a force that jumps inside a step"
+            )
+    return present
 
 
 def _wall_motion(fluid: PlanFMU, motion: str, fluid_params: dict[str, Any], notes: list[str]) -> None:
