@@ -27,7 +27,11 @@ fluid's force over the step that this linear interpolation of the communication 
   ``impulse_fluid``); the constant is that minus the mean of the linear interpolation. It holds
   whatever the force does inside the step: a shock reaching the piston at ``theta h`` inside the
   step with a jump ``J`` gives ``J (theta - 1/2)``, the wrong impulse of exchanging the force at
-  communication points.
+  communication points. The fluid's force answers the wall path it was given, so what that path
+  leaves out of the structure's motion inside the step is added through the impedance: for a
+  wall moving linearly in velocity between the points it is given, ``Z_F`` times the structure's
+  velocity's second difference over 12 (a sub-cycled fluid's own factor); for the Hermite path
+  (the cubic through both positions and velocities) none, to second order.
 - **From the curvature** (a fluid FMU without it): the error of ramping a curved force linearly,
   ``(F_{n+1} - 2 F_n + F_{n-1}) / 12``, the mean of chord minus curve, from the fluid's forces (a
   sub-cycled strategy's own factor in place of 1/12). A force that jumps inside a step is not seen.
@@ -66,6 +70,10 @@ COLUMNS = ("time", "force_defect", "displacement", "force")
 UNITS = {"force_defect": "N", "displacement": "m", "force": "N"}
 #: a Crank–Nicolson sub-step of the error equation resolves this fraction of its fastest scale
 RESOLUTION = 0.25
+#: the fluid's wall path between the points it is given (its ``wall_motion``) -> the share of a
+#: path linear in velocity's error against a curved velocity that it makes: the Hermite cubic
+#: through both positions and velocities follows a velocity curved to second order
+WALL_PATH_CHORD = {"linear": 1.0, "hermite": 0.0}
 
 
 @dataclass(frozen=True)
@@ -136,8 +144,11 @@ class CouplingErrorEstimator:
     """Integrates the error equation over the run; one :meth:`step` per coupling step, before the
     step is committed (it reads the step's start values ``q, v, p, F`` and its end values)."""
 
-    def __init__(self, model: ErrorModel, system: CoupledSystem) -> None:
+    def __init__(self, model: ErrorModel, system: CoupledSystem, wall_path: str = "linear") -> None:
+        if wall_path not in WALL_PATH_CHORD:
+            raise ValueError(f"wall_path = {wall_path!r}: allowed are {sorted(WALL_PATH_CHORD)}")
         self.model = model
+        self.wall_chord = WALL_PATH_CHORD[wall_path]
         self.force = system.force
         self.linear_hold = system.linear_hold
         #: the step's mean force defect from the impulses (the fluid reports its mean pressure)
@@ -147,6 +158,7 @@ class CouplingErrorEstimator:
         self.t_max_displacement = self.t_max_force = system.time(0)
         self._defect_start = 0.0  #: D at t_n from the end of the step before
         self._fluid_forces = [system.force(system.p)]  #: F(p_{n-1}), F(p_n)
+        self._velocities = [system.v]  #: the structure's v_{n-1}, v_n
         self._previous_step = system.H  #: h_{n-1}
         self.impedance_range = [math.inf, -math.inf]
         self.duration = system.grid.t_end - system.grid.t_start
@@ -163,11 +175,13 @@ class CouplingErrorEstimator:
         velocity_defect: float,
         force_defect: float,
         chord_bias: float = 1.0 / 12.0,
+        wall_chord_bias: float = 1.0 / 12.0,
     ) -> tuple[float, float, float, float]:
-        """Advance the error over step ``n`` given the step's defect at ``t_{n+1}`` and the mean of
+        """Advance the error over step ``n`` given the step's defect at ``t_{n+1}``, the mean of
         the structure's force against the curved one per unit second difference (``chord_bias``,
-        :class:`cosim.strategies.InterfaceDefect`, read when the impulses are not known); the
-        step's row."""
+        read when the impulses are not known) and that of the fluid's wall velocity against the
+        structure's (``wall_chord_bias``, read when they are; both
+        :class:`cosim.strategies.InterfaceDefect`); the step's row."""
         model = self.model
         h = system.step(n)
         z = model.impedance(system.p_end)
@@ -175,12 +189,18 @@ class CouplingErrorEstimator:
         self.impedance_range = [min(self.impedance_range[0], zmag), max(self.impedance_range[1], zmag)]
         f_end = self.force(system.p_end)
         forces = self._fluid_forces
+        velocities = self._velocities
         if self.from_impulses:
             bias = self._impulse_bias(system, h, forces[-1], f_end)
+            if len(velocities) > 1 and self.wall_chord:
+                wall_path = wall_chord_bias * self.wall_chord * self._second_difference(velocities, system.v_end, h)
+                bias += z * wall_path
         else:
-            bias = chord_bias * self._second_difference(f_end, h) if len(forces) > 1 else 0.0
+            bias = chord_bias * self._second_difference(forces, f_end, h) if len(forces) > 1 else 0.0
         forces.append(f_end)
         del forces[:-2]
+        velocities.append(system.v_end)
+        del velocities[:-2]
         self._previous_step = h
         d_end = force_defect + z * velocity_defect
         d_start = self._defect_start
@@ -209,11 +229,12 @@ class CouplingErrorEstimator:
         self.max_defect = max(self.max_defect, abs(d_end))
         return (t1, d_end, self.e, force_error)
 
-    def _second_difference(self, f_end: float, h: float) -> float:
-        """``F'' h^2`` over the step from the fluid's forces at ``t_{n-1}, t_n, t_{n+1}``: the
-        divided difference of unequal steps (``h_{n-1}`` the step before), which is
-        ``F_{n+1} - 2 F_n + F_{n-1}`` when they are equal."""
-        before, now = self._fluid_forces
+    def _second_difference(self, values: list[float], f_end: float, h: float) -> float:
+        """``f'' h^2`` over the step from ``values`` at ``t_{n-1}, t_n`` and ``f_end`` at
+        ``t_{n+1}`` (the fluid's forces, the structure's velocities): the divided difference of
+        unequal steps (``h_{n-1}`` the step before), which is ``f_{n+1} - 2 f_n + f_{n-1}`` when
+        they are equal."""
+        before, now = values
         previous = self._previous_step
         curvature = 2.0 * ((f_end - now) / h - (now - before) / previous) / (h + previous)
         return curvature * h * h
@@ -274,7 +295,8 @@ class CouplingErrorEstimator:
 
 class RunEstimate:
     """One run's estimate: the estimator bound to the run's strategy and to its results series
-    ``/coupling_error`` (``writer``: the run's :class:`cosim.results.ResultsWriter`)."""
+    ``/coupling_error`` (``writer``: the run's :class:`cosim.results.ResultsWriter`); ``wall_path``
+    is how the fluid moves its wall between the points it is given (:data:`WALL_PATH_CHORD`)."""
 
     def __init__(
         self,
@@ -283,13 +305,14 @@ class RunEstimate:
         system: CoupledSystem,
         strategy: Any,  # a cosim.strategies.Strategy: a sibling layer (its interface_defect)
         writer: ResultsWriter,
+        wall_path: str = "linear",
     ) -> None:
         model, self.why_not = error_model(scenario, mass, system)
         self.estimator: CouplingErrorEstimator | None = None
         self.series: Series | None = None
         if model is None:
             return
-        self.estimator = CouplingErrorEstimator(model, system)
+        self.estimator = CouplingErrorEstimator(model, system, wall_path)
         self.series = writer.add_series("coupling_error", COLUMNS, units=UNITS)
         self.series.append((system.time(0), 0.0, 0.0, 0.0))
         self._defect_of, self._advance = strategy.interface_defect, self.estimator.step
@@ -301,7 +324,7 @@ class RunEstimate:
     def after_step(self, system: CoupledSystem, n: int) -> tuple[float, float, float, float]:
         """The row of step ``n``, after the strategy's step and before the master commits it."""
         defect = self._defect_of(system)
-        return self._advance(system, n, defect.velocity, defect.force, defect.chord_bias)
+        return self._advance(system, n, defect.velocity, defect.force, defect.chord_bias, defect.wall_chord_bias)
 
     def totals(self, max_abs_displacement: float | None) -> dict[str, Any]:
         """The estimator's totals, or why there are none (``not_available``)."""

@@ -253,7 +253,7 @@ class _Runner:
         strategy.start(system)
         if coupled:
             self.coupling_error = coupling_error.RunEstimate(
-                plan.scenario, plan.structure_mass, system, strategy, writer
+                plan.scenario, plan.structure_mass, system, strategy, writer, plan.fluid_wall_path
             )
         estimate = self.coupling_error if coupled and self.coupling_error.active else None
         error_row = None

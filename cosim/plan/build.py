@@ -84,6 +84,12 @@ class RunPlan:
         return [s for s in (self.fluid, self.structure) if s is not None]
 
     @property
+    def fluid_wall_path(self) -> str:
+        """How the fluid moves its wall between the points it is given: its ``wall_motion`` when it
+        has that parameter, else ``"linear"`` (the fluid FMU contract's default)."""
+        return str(self.fluid.parameters.get("wall_motion", "linear"))
+
+    @property
     def n_steps(self) -> int:
         return self.scenario.timing.n_steps
 

@@ -53,6 +53,10 @@ class InterfaceDefect:
     #: the mean over the step of the structure's force minus the fluid's curved force, per unit of
     #: the force's second difference over the step: 1/12 for a force ramped linearly over the step
     chord_bias: float = 1.0 / 12.0
+    #: the mean over the step of the wall velocity the fluid was given minus the structure's curved
+    #: one, per unit of the velocity's second difference, for a fluid moving its wall linearly in
+    #: velocity between the points it is given: 1/12 for one fluid step per coupling step
+    wall_chord_bias: float = 1.0 / 12.0
 
 
 class Strategy:

@@ -60,6 +60,7 @@ class SubCycled(Strategy):
     def start(self, system: CoupledSystem) -> None:
         self._predict = PREDICTORS[self.predictor]
         self._chord_bias = chord_bias(self.fluid_substeps, self.structure_substeps)
+        self._wall_chord_bias = chord_bias(self.fluid_substeps, self.fluid_substeps)
 
     def step(self, system: CoupledSystem, n: int) -> dict[str, Any] | None:
         t_n, H = system.time(n), system.H
@@ -78,9 +79,10 @@ class SubCycled(Strategy):
 
     def interface_defect(self, system: CoupledSystem) -> InterfaceDefect | None:
         """The explicit defect; the structure's force ramps between its sub-steps' ends,
-        interpolated between the fluid's sub-step samples (:func:`chord_bias`)."""
+        interpolated between the fluid's sub-step samples, and the fluid's wall between its
+        sub-steps' ends (:func:`chord_bias`)."""
         defect = super().interface_defect(system)
-        return InterfaceDefect(defect.velocity, defect.force, self._chord_bias)
+        return InterfaceDefect(defect.velocity, defect.force, self._chord_bias, self._wall_chord_bias)
 
 
 def chord_bias(fluid_substeps: int, structure_substeps: int, points: int = 4096) -> float:

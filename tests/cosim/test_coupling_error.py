@@ -11,7 +11,7 @@ from types import SimpleNamespace
 import h5py
 import numpy as np
 import pytest
-from test_master_exact import END, P0, Z, exact_displacement, standin_run
+from test_master_exact import END, P0, P_AMB, Z, exact_displacement, standin_run
 
 from cosim.coupling_error import CouplingErrorEstimator, ErrorModel
 from cosim.strategies import COUPLED, STRATEGIES
@@ -32,13 +32,15 @@ def test_every_coupled_strategy_has_a_case():
     assert set(OPTIONS) == set(COUPLED)
 
 
+@pytest.mark.parametrize("gas", ["gas", "gas_endpoints"])
 @pytest.mark.parametrize("name", sorted(STRATEGIES))
-def test_estimate_is_within_a_factor_3_of_the_true_coupling_error(standins, tmp_path, name):
+def test_estimate_is_within_a_factor_3_of_the_true_coupling_error(standins, tmp_path, name, gas):
+    """With the fluid's mean pressure (the impulses) and without it (the curvature term)."""
     if name not in COUPLED:
         assert STRATEGIES[name]().interface_defect(None) is None
         return
     summary, res = standin_run(
-        standins, tmp_path, f"coupling.strategy={name}", "coupling.step=2e-5", GAS, KNOWN, *OPTIONS[name]
+        standins, tmp_path, f"coupling.strategy={name}", "coupling.step=2e-5", GAS, KNOWN, *OPTIONS[name], gas=gas
     )
     t = res["interface/time"]
     true_error = res["interface/displacement"] - exact_displacement(t)
@@ -49,6 +51,42 @@ def test_estimate_is_within_a_factor_3_of_the_true_coupling_error(standins, tmp_
     history = res["coupling_error/displacement"]
     assert history.shape == t.shape
     assert np.max(np.abs(history - true_error)) <= 0.25 * np.max(np.abs(true_error))
+
+
+#: a pressure jump 30 % into the coupling step from 3 ms to 3.02 ms: a shock reaching the piston
+JUMP_PRESSURE, JUMP_TIME = 1.0e5, 3.006e-3
+
+
+@pytest.mark.parametrize("name", ["serial_staggered", "implicit"])
+def test_the_impulse_of_a_force_jumping_inside_a_step_is_estimated(standins, tmp_path, name):
+    """The gas's pressure jumps inside a step: the structure, given the force ramped from the
+    step's start, gets the impulse ``h J (theta - 1/2)`` wrong whatever the strategy. With the
+    fluid's mean pressure the estimate has it, sign and size; without it, it does not."""
+    jump = {"jump_pressure": JUMP_PRESSURE, "jump_time": JUMP_TIME}
+    ratios = {}
+    for gas in ("gas", "gas_endpoints"):
+        summary, res = standin_run(
+            standins,
+            tmp_path,
+            f"coupling.strategy={name}",
+            "coupling.predictor=second_order",
+            "coupling.step=2e-5",
+            GAS,
+            KNOWN,
+            gas=gas,
+            fluid_parameters=jump,
+            name=f"{gas}.h5",
+        )
+        t = res["interface/time"]
+        after = np.where(t >= JUMP_TIME, exact_displacement(np.maximum(t - JUMP_TIME, 0.0)), 0.0)
+        true_error = res["interface/displacement"] - exact_displacement(t) - JUMP_PRESSURE / (P0 - P_AMB) * after
+        history = res["coupling_error/displacement"]
+        ratios[gas] = summary.extras["coupling_error"]["max_displacement_m"] / np.max(np.abs(true_error))
+        if gas == "gas":
+            assert np.max(np.abs(history - true_error)) <= 0.05 * np.max(np.abs(true_error))
+    print(name, ratios)
+    assert 0.95 <= ratios["gas"] <= 1.05, ratios
+    assert ratios["gas_endpoints"] < 0.1, ratios
 
 
 def test_results_file_holds_the_series_and_the_totals(standins, tmp_path):
@@ -83,6 +121,7 @@ class _Stub:
     """The attributes of a CoupledSystem the estimator reads, with a constant force defect."""
 
     linear_hold, p, p_end, F, F_end, q = True, 1e5, 1e5, 0.0, 0.0, 0.0
+    fluid_mean = False  # no impulses: the curvature term
 
     def __init__(self, H):
         self.H = H

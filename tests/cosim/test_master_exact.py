@@ -44,7 +44,9 @@ def standin_scenario(standins, *overrides, structure="oscillator"):
     )
 
 
-def standin_run(standins, tmp_path, *overrides, structure="oscillator", name="run.h5", **kwargs):
+def standin_run(
+    standins, tmp_path, *overrides, structure="oscillator", name="run.h5", gas="gas", fluid_parameters=None, **kwargs
+):
     scenario = standin_scenario(standins, *overrides, structure=structure)
     out = tmp_path / name
     summary = run(
@@ -52,8 +54,8 @@ def standin_run(standins, tmp_path, *overrides, structure="oscillator", name="ru
         out,
         overwrite=True,
         progress=False,
-        fluid_fmu=standins["gas"],
-        extra_parameters={"fluid": {"p0": P0, "impedance": Z}},
+        fluid_fmu=standins[gas],
+        extra_parameters={"fluid": {"p0": P0, "impedance": Z, **(fluid_parameters or {})}},
         **kwargs,
     )
     return summary, read_results(out)
