@@ -11,9 +11,10 @@ from types import SimpleNamespace
 import h5py
 import numpy as np
 import pytest
-from test_master_exact import END, P0, P_AMB, Z, exact_displacement, standin_run
+from test_master_exact import END, P0, P_AMB, Z, exact_displacement, standin_run, standin_scenario
 
 from cosim.coupling_error import CouplingErrorEstimator, ErrorModel
+from cosim.plan import build_plan
 from cosim.strategies import COUPLED, STRATEGIES
 from cosim.strategies.staggered import chord_bias
 
@@ -87,6 +88,20 @@ def test_the_impulse_of_a_force_jumping_inside_a_step_is_estimated(standins, tmp
     print(name, ratios)
     assert 0.95 <= ratios["gas"] <= 1.05, ratios
     assert ratios["gas_endpoints"] < 0.1, ratios
+
+
+@pytest.mark.parametrize("gas", ["gas", "gas_endpoints"])
+def test_the_plan_maps_the_mean_pressure_where_the_fluid_has_it_and_says_so_where_not(standins, gas):
+    plan = build_plan(standin_scenario(standins, GAS, KNOWN), fluid_fmu=standins[gas])
+    notes = [note for note in plan.notes if "'mean_wall_pressure'" in note]
+    try:
+        if gas == "gas":
+            assert plan.fluid.outputs == ["wall_pressure", "mean_wall_pressure"] and not notes
+        else:
+            assert plan.fluid.outputs == ["wall_pressure"]
+            assert len(notes) == 1 and "does not see a force that jumps inside a step" in notes[0], plan.notes
+    finally:
+        plan.close()
 
 
 def test_results_file_holds_the_series_and_the_totals(standins, tmp_path):

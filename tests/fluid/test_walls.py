@@ -48,6 +48,29 @@ def test_moving_wall_work_closes_the_energy_balance():
     assert d["wall_work_left"] == pytest.approx(exact.behind.p * PISTON_SPEED * t_end, rel=0.01)
     assert d["wall_pressure_work_left"] == pytest.approx(d["wall_work_left"], rel=0.02)
     assert d["wall_impulse_left"] == pytest.approx(exact.behind.p * t_end, rel=0.01)
+    # the reported wall pressure's own impulse: the exact p_behind t too, and none on the fixed wall
+    assert solver.wall_pressure_impulse("left") == pytest.approx(exact.behind.p * t_end, rel=0.01)
+    assert d["wall_pressure_impulse_left"] == solver.wall_pressure_impulse("left")
+    assert solver.wall_pressure_impulse("right") == 0.0
+
+
+def test_wall_pressure_impulse_is_the_time_integral_of_the_wall_pressure():
+    """Over an advance cut into many short ones, the impulse is the trapezoidal integral of the
+    wall pressure read at their ends (the shock forming in front of the piston, a pressure that
+    rises from p to p_behind)."""
+    config = FluidConfig(regions=(GasRegion(0.0, 1.0, GAS.rho, GAS.u, GAS.p),), n_particles=400, left_wall="moving")
+    solver = SPHSolver(config)
+    t_end, pieces = 0.05, 200
+    times = np.linspace(0.0, t_end, pieces + 1)
+    pressures = [solver.wall_pressure("left")]
+    for t0, t1 in zip(times[:-1], times[1:]):
+        x0, x1 = PISTON_SPEED * t0, PISTON_SPEED * t1
+        solver.advance(t1, left=WallPath.linear(t0, t1, x0, x1, PISTON_SPEED, PISTON_SPEED))
+        pressures.append(solver.wall_pressure("left"))
+    pressures = np.array(pressures)
+    assert pressures[-1] > 1.5 * pressures[0], "the pressure rises over the run"
+    trapezoid = float(np.sum(0.5 * (pressures[1:] + pressures[:-1]) * np.diff(times)))
+    assert solver.wall_pressure_impulse("left") == pytest.approx(trapezoid, rel=5e-3)
 
 
 def test_shock_reflects_from_a_fixed_wall_into_the_exact_state():

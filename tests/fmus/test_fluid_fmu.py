@@ -28,6 +28,7 @@ OUTPUTS = (
     "min_pressure",
     "min_energy",
     "wall_work",
+    "mean_wall_pressure",
 )
 PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 
@@ -48,6 +49,7 @@ def direct_run(n_steps, wall_motion="linear", snapshot_times=(), config=CONFIG, 
     rows = []
     for n in range(n_steps):
         t1 = n * H + H
+        t0, impulse = solver.t, solver.wall_pressure_impulse("left")
         q1, v1 = motion(t1)
         path = PATHS[wall_motion](solver.t, t1, x_wall + q0, x_wall + q1, v0, v1) if moving else None
         for stop in [t for t in snapshot_times if solver.t < t < t1] + [t1]:
@@ -66,6 +68,7 @@ def direct_run(n_steps, wall_motion="linear", snapshot_times=(), config=CONFIG, 
                 d["min_p"],
                 d["min_e"],
                 d["wall_work_left"],
+                (solver.wall_pressure_impulse("left") - impulse) / (t1 - t0) if moving else solver.wall_pressure("left"),
             ]
         )
     return np.array(rows), snapshots
