@@ -45,6 +45,8 @@ from .time_grid import TimeGrid
 
 #: the fluid's optional output of its wall pressure's mean over the last step
 MEAN_PRESSURE = "mean_wall_pressure"
+#: the fluid's optional output of the gas density at its wall
+WALL_DENSITY = "wall_density"
 
 
 class Side:
@@ -115,6 +117,7 @@ _BOOKKEEPING = (
     "dissipated",
     "impulse_fluid",
     "impulse_structure",
+    "rho_end",
 )
 
 
@@ -154,6 +157,9 @@ class CoupledSystem:
         #: the fluid reports its force's mean over each step (the role ``mean_wall_pressure``)
         self.fluid_mean = MEAN_PRESSURE in fluid.output_names
         self._mean_at = fluid.output_names.index(MEAN_PRESSURE) if self.fluid_mean else 0
+        #: the fluid reports the gas density at its wall (the role ``wall_density``): ``rho_end``
+        self.fluid_density = WALL_DENSITY in fluid.output_names
+        self._density_at = fluid.output_names.index(WALL_DENSITY) if self.fluid_density else 0
         self._fluid_exchange = fluid.exchange.step
         self._structure_exchange = structure.exchange.step if structure is not None else None
         self._structure_starts = getattr(structure, "starts", None)
@@ -179,6 +185,7 @@ class CoupledSystem:
         out = self._fluid_exchange(t0, h)
         p = out[0]
         self.impulse_fluid += (self._Ff * out[self._mean_at] + self._Fo) * h
+        self.rho_end = out[self._density_at]
         dq = q_end - self.q_fluid
         gas_work = self._Ff * 0.5 * (self.p_end + p) * dq  # the gas pressure's part; the offset is the ambient's
         self.work_fluid += gas_work + self._Fo * dq

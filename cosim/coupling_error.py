@@ -10,7 +10,9 @@ Had the fluid followed the structure, its force would have differed by ``Z_F dv`
 ``Z_F = dF/dv = -|a_F a_v| rho c`` the gas's acoustic impedance on the piston (``a_F``, ``a_v``
 the factors of the force and wall-velocity connections; ``rho c`` from the wall pressure along the
 isentrope of the gas next to the piston: ``rho = rho_0 (p / p_0)^(1/gamma)``, ``c^2 = gamma p / rho``,
-the impedance of van Brummelen's added mass, :mod:`cosim.stability`). So the force the structure
+the impedance of van Brummelen's added mass, :mod:`cosim.stability`; with ``rho`` the gas density
+at the wall instead when the fluid reports it, its output ``wall_density``: behind a strong shock
+the gas is far off the initial isentrope). So the force the structure
 felt was wrong by the defect
 
     D(t) = dF(t) + Z_F dv(t),
@@ -61,9 +63,21 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .coupled import CoupledSystem
+from .coupled import MEAN_PRESSURE, WALL_DENSITY, CoupledSystem
 from .force_trend import JUMP_IMPULSE, ForceTrend, cutoff
 from .results import ResultsWriter, Series
+
+#: the fluid's optional outputs the estimate reads -> what it does without one
+FLUID_OUTPUTS_READ = {
+    MEAN_PRESSURE: (
+        "the coupling error estimate takes the impulse the fluid delivered from the force's curvature "
+        "between communication points, and does not see a force that jumps inside a step"
+    ),
+    WALL_DENSITY: (
+        "the coupling error estimate takes the gas's impedance along the isentrope of the initial gas "
+        "next to the piston, too large behind a strong shock (the gas's entropy rises across it)"
+    ),
+}
 
 #: columns of the per-step series ``/coupling_error``
 COLUMNS = ("time", "force_defect", "displacement", "force")
@@ -90,10 +104,12 @@ class ErrorModel:
     pressure: float  #: p_0 there [Pa]
     coupling_factor: float  #: |a_F a_v|: [N per (Pa m/s)] of the structure's velocity
 
-    def impedance(self, p: float) -> float:
-        """``dF/dv`` [N s/m] at wall pressure ``p``: ``-|a_F a_v| rho c`` along the isentrope."""
+    def impedance(self, p: float, rho: float | None = None) -> float:
+        """``dF/dv`` [N s/m] at wall pressure ``p``: ``-|a_F a_v| rho c``, with the gas density
+        ``rho`` at the wall, or (None) along the isentrope from the start."""
         p = max(p, 1e-12 * self.pressure)
-        rho = self.density * (p / self.pressure) ** (1.0 / self.gamma)
+        if rho is None or not rho > 0.0:
+            rho = self.density * (p / self.pressure) ** (1.0 / self.gamma)
         return -self.coupling_factor * math.sqrt(self.gamma * p * rho)
 
 
@@ -153,6 +169,8 @@ class CouplingErrorEstimator:
         self.linear_hold = system.linear_hold
         #: the step's mean force defect from the impulses (the fluid reports its mean pressure)
         self.from_impulses = system.fluid_mean
+        #: the impedance from the gas density at the wall (the fluid reports it)
+        self.from_density = system.fluid_density
         self.e = self.w = 0.0  #: displacement error [m] and its rate [m/s]
         self.max_displacement = self.max_force = self.max_defect = 0.0
         self.t_max_displacement = self.t_max_force = system.time(0)
@@ -184,7 +202,7 @@ class CouplingErrorEstimator:
         :class:`cosim.strategies.InterfaceDefect`); the step's row."""
         model = self.model
         h = system.step(n)
-        z = model.impedance(system.p_end)
+        z = model.impedance(system.p_end, system.rho_end if self.from_density else None)
         zmag = -z
         self.impedance_range = [min(self.impedance_range[0], zmag), max(self.impedance_range[1], zmag)]
         f_end = self.force(system.p_end)

@@ -20,7 +20,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .compiled import cfl_step, pressure_force
+from .compiled import cfl_step, pressure_force, wall_interpolation
 from .config import PAIR_SMOOTHING, SELF_PAIR_H, FluidConfig
 from .conservative_step import StageRecord
 from .density import DENSITY_MODELS
@@ -444,6 +444,17 @@ class SPHSolver:
         elif self._wall_pressure.NEEDS_PAIRS:
             self._current_particle_set()
         return self._wall_pressure.value(self._ws, k)
+
+    def wall_density(self, side: str) -> float:
+        """Gas density at a wall [kg/m3]: the linear MLS fit of the real particles' density
+        extrapolated to it, limited to the fitted densities (as the ``mls_limited`` pressure)."""
+        k = self._side(side)
+        ws = self._ws
+        return float(
+            wall_interpolation(
+                ws.rho, ws.x, ws.m, ws.rho, ws.h, ws.n_real, ws.wall_x[k], ws.kernel_id, ws.support, True
+            )
+        )
 
     def wall_pressure_impulse(self, side: str) -> float:
         """The wall pressure integrated over time since the start [Pa s], on a moving wall (the

@@ -151,6 +151,7 @@ class FsiFluid(FluidStateSaving, SolverFromConfig, SnapshotTaking, SetupExperime
         d = solver.diagnostics()
         self.wall_pressure = solver.wall_pressure(self._side)
         self.mean_wall_pressure = self.wall_pressure  # a step's mean replaces it after doStep
+        self.wall_density = solver.wall_density(self._side)
         self.total_energy = d["total_energy"]
         self.mass = d["mass"]
         self.momentum = d["momentum"]

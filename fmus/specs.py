@@ -229,6 +229,14 @@ FLUID = FmuSpec(
             initial_dependencies=("config",),
         ),
         Variable(
+            "wall_density",
+            "output",
+            "continuous",
+            unit="kg/m3",
+            description="Gas density extrapolated to the moving wall (limited linear MLS fit)",
+            initial_dependencies=("config",),
+        ),
+        Variable(
             "total_energy",
             "output",
             "continuous",

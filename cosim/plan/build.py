@@ -27,7 +27,7 @@ from fmus import build as fmu_build
 
 from .. import step_control
 from ..coupled import CoupledSystem
-from ..coupling_error import why_not_estimated
+from ..coupling_error import FLUID_OUTPUTS_READ, why_not_estimated
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import FMU
 from ..scenario import Scenario
@@ -222,18 +222,14 @@ def build_plan(
 
 def _optional_outputs(fluid: PlanFMU, scenario: Scenario, notes: list[str]) -> list[str]:
     """The optional fluid outputs the FMU has (Real outputs of those names); a note on a two-way
-    piston run for each it lacks and what the run does without it."""
+    piston run for each it lacks, saying what the run does without it."""
     present = []
     for name in OPTIONAL_FLUID_OUTPUTS:
         var = fluid.variables.get(name)
         if var is not None and var.causality == "output" and var.type == "Real":
             present.append(name)
         elif scenario.interface is not None and scenario.coupling.mode.moves_wall:
-            notes.append(
-                f"the fluid FMU '{fluid.name}' has no Real output {name!r} (its wall pressure's mean over a "
-                "step): the coupling error estimate takes the impulse the fluid delivered from the force's "
-                "curvature between communication points, and does not see a force that jumps inside a step"
-            )
+            notes.append(f"the fluid FMU '{fluid.name}' has no Real output {name!r}: {FLUID_OUTPUTS_READ[name]}")
     return present
 
 

@@ -13,7 +13,7 @@ from typing import Any, Mapping
 
 from fmus.specs import SPECS
 
-from ..coupled import MEAN_PRESSURE
+from ..coupling_error import FLUID_OUTPUTS_READ
 from ..guard import BALANCE_EVERY
 from ..spec import ABSENT, REQUIRED, ListOf, MapOf, Node, ParameterValue, Problems, Scalar, Section
 from ..spec import reference_table as spec_reference_table
@@ -45,9 +45,10 @@ STRUCTURE_ROLES = ("force", "displacement", "velocity", "acceleration")
 FLUID_INPUTS = ("wall_displacement", "wall_velocity")
 FLUID_OUTPUTS = ("wall_pressure",)
 #: fluid outputs the master reads when the fluid FMU has them (a Real output of that name): the
-#: wall pressure's mean over the last step, which the coupling error estimate takes for the impulse
-#: the fluid delivered (:mod:`cosim.coupling_error`)
-OPTIONAL_FLUID_OUTPUTS = (MEAN_PRESSURE,)
+#: wall pressure's mean over the last step and the gas density at the wall, which the coupling
+#: error estimate takes for the impulse the fluid delivered and for the gas's impedance
+#: (:mod:`cosim.coupling_error`)
+OPTIONAL_FLUID_OUTPUTS = tuple(FLUID_OUTPUTS_READ)
 #: connection targets and the sources each may take
 CONNECTION_TARGETS = {
     "structure.force": ("fluid.wall_pressure",),

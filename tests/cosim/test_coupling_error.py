@@ -94,7 +94,10 @@ def test_the_impulse_of_a_force_jumping_inside_a_step_is_estimated(standins, tmp
 def test_the_plan_maps_the_mean_pressure_where_the_fluid_has_it_and_says_so_where_not(standins, gas):
     plan = build_plan(standin_scenario(standins, GAS, KNOWN), fluid_fmu=standins[gas])
     notes = [note for note in plan.notes if "'mean_wall_pressure'" in note]
+    density = [note for note in plan.notes if "'wall_density'" in note]
     try:
+        # the stand-ins report no wall density: the impedance along the isentrope
+        assert len(density) == 1 and "along the isentrope" in density[0], plan.notes
         if gas == "gas":
             assert plan.fluid.outputs == ["wall_pressure", "mean_wall_pressure"] and not notes
         else:
@@ -135,8 +138,8 @@ def test_chord_bias_of_the_sub_cycled_exchange():
 class _Stub:
     """The attributes of a CoupledSystem the estimator reads, with a constant force defect."""
 
-    linear_hold, p, p_end, F, F_end, q = True, 1e5, 1e5, 0.0, 0.0, 0.0
-    fluid_mean = False  # no impulses: the curvature term
+    linear_hold, p, p_end, F, F_end, q, v, v_end = True, 1e5, 1e5, 0.0, 0.0, 0.0, 0.0, 0.0
+    fluid_mean = fluid_density = False  # no impulses (the curvature term), no wall density (the isentrope)
 
     def __init__(self, H):
         self.H = H
@@ -166,3 +169,13 @@ def test_error_equation_against_the_exact_step_response():
     wd = w0 * np.sqrt(1 - zeta**2)
     exact = D / k * (1 - np.exp(-zeta * w0 * t) * (np.cos(wd * t) + zeta * w0 / wd * np.sin(wd * t)))
     assert np.max(np.abs(e - exact)) < 1e-3 * D / k
+
+
+def test_impedance_from_the_wall_density_or_along_the_isentrope():
+    """rho c A with the density the fluid reports; without it, the density along the isentrope
+    from the initial gas (rho_0 (p / p_0)^(1/gamma)), which behind a shock is too large."""
+    model = ErrorModel(0.5, 0.0, 1.0e5, 0.0, 0.0, 1.4, 1.0, 1.0e5, 0.01)
+    assert model.impedance(1.0e5) == pytest.approx(-0.01 * np.sqrt(1.4 * 1.0e5 * 1.0))
+    p = 3.0e5
+    assert model.impedance(p) == pytest.approx(-0.01 * np.sqrt(1.4 * p * 3.0 ** (1 / 1.4)))
+    assert model.impedance(p, 2.0) == pytest.approx(-0.01 * np.sqrt(1.4 * p * 2.0))

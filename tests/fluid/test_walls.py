@@ -35,6 +35,9 @@ def test_piston_drives_the_exact_shock():
     assert plateau_value(f["x"], f["u"], *middle) == pytest.approx(PISTON_SPEED, rel=0.01)
     # MLS wall pressure on the moving piston (wall heating makes the last particles hotter)
     assert solver.wall_pressure("left") == pytest.approx(exact.behind.p, rel=0.03)
+    # the density fitted at the piston: the shocked gas's (wall heating lowers it by ~3 %)
+    assert solver.wall_density("left") == pytest.approx(exact.behind.rho, rel=0.05)
+    assert solver.wall_density("right") == pytest.approx(GAS.rho, rel=1e-3)
 
 
 def test_moving_wall_work_closes_the_energy_balance():

@@ -29,6 +29,7 @@ OUTPUTS = (
     "min_energy",
     "wall_work",
     "mean_wall_pressure",
+    "wall_density",
 )
 PATHS = {"linear": WallPath.linear, "hermite": WallPath.hermite}
 
@@ -68,7 +69,10 @@ def direct_run(n_steps, wall_motion="linear", snapshot_times=(), config=CONFIG, 
                 d["min_p"],
                 d["min_e"],
                 d["wall_work_left"],
-                (solver.wall_pressure_impulse("left") - impulse) / (t1 - t0) if moving else solver.wall_pressure("left"),
+                (solver.wall_pressure_impulse("left") - impulse) / (t1 - t0)
+                if moving
+                else solver.wall_pressure("left"),
+                solver.wall_density("left"),
             ]
         )
     return np.array(rows), snapshots
