@@ -28,6 +28,7 @@ class StrictFluid:
     def __init__(self, start, stop):
         self.time, self.stop, self.steps = start, stop, 0
         self.inputs, self.outputs, self.starts = [0.0, 0.0], [1.0e5], None
+        self.output_names = ["wall_pressure"]
         self.exchange = self
 
     def step(self, t, h):
