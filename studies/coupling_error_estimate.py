@@ -15,10 +15,15 @@ go to ``studies/coupling_error/results.json`` (several MB, not kept in git), its
 ``errors.json`` beside it, the scatter plot to ``docs/figures/coupling_error_estimate.png`` and the
 tables to standard output (the markdown of ``docs/explanation/coupling_error.md``).
 
+``variants`` runs one case (the strong shock) again with the plan mapping fewer of the fluid's
+optional outputs the estimate reads (:data:`cosim.coupling_error.FLUID_OUTPUTS_READ`), as for a
+fluid FMU that has only those, and prints the ranges of the ratios for each subset.
+
 Usage::
 
     python studies/coupling_error_estimate.py run [--workers 2] [--resume]
     python studies/coupling_error_estimate.py report          # tables and plot from the JSON
+    python studies/coupling_error_estimate.py variants [--workers 2]
 """
 
 from __future__ import annotations
@@ -86,11 +91,16 @@ FLOOR_STRATEGY = {"light_piston": "implicit, iqn-ils"}  # the others: CSS with t
 ABOVE_FLOOR = 2.0
 
 
-def run_one(case: str, label: str, overrides: tuple) -> dict:
-    """One run in a scratch folder: its outcome, its interface history and its estimate."""
+def run_one(case: str, label: str, overrides: tuple, fluid_outputs: tuple | None = None) -> dict:
+    """One run in a scratch folder: its outcome, its interface history and its estimate;
+    ``fluid_outputs``: the optional fluid outputs the plan maps (None: every one the FMU has)."""
     from cosim.master import run
+    from cosim.plan import build
     from cosim.results import read_results
     from cosim.scenario import load_scenario
+
+    if fluid_outputs is not None:  # this worker process's plans map only these
+        build.OPTIONAL_FLUID_OUTPUTS = tuple(fluid_outputs)
 
     path, fixed, _ = CASES[case]
     scenario = load_scenario(
@@ -136,6 +146,38 @@ def jobs() -> list[tuple]:
             for H in CASE_STEPS.get(case, STEPS)
         ]
     return out
+
+
+#: the case of ``variants`` and the subsets of the fluid's optional outputs it maps
+VARIANT_CASE = "strong_shock"
+VARIANTS = {
+    "neither": (),
+    "mean_wall_pressure only": ("mean_wall_pressure",),
+    "mean_wall_pressure and wall_density": ("mean_wall_pressure", "wall_density"),
+}
+FIRST_ORDER = ("CSS, no predictor", "parallel, 2nd-order predictor")
+
+
+def variants(workers: int) -> None:
+    """The ranges of the estimate's ratios on :data:`VARIANT_CASE` for each of :data:`VARIANTS`."""
+    case_jobs = [job for job in jobs() if job[0] == VARIANT_CASE and not job[1].startswith("floor")]
+    print(
+        "| the fluid's outputs the estimate reads | first-order runs | second-order runs "
+        "| force, every strategy but parallel |"
+    )
+    print("|---|---|---|---|")
+    for name, outputs in VARIANTS.items():
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            rows = list(pool.map(run_one, *zip(*case_jobs), [outputs] * len(case_jobs)))
+        errors = measured_errors(rows)
+
+        def span(values):
+            return f"{min(values):.2g}–{max(values):.3g} ({len(values)})"
+
+        first = [e["ratio_displacement"] for e in errors if e["strategy"] in FIRST_ORDER]
+        second = [e["ratio_displacement"] for e in errors if e["strategy"] not in FIRST_ORDER]
+        force = [e["ratio_force"] for e in errors if not e["strategy"].startswith("parallel")]
+        print(f"| {name} | {span(first)} | {span(second)} | {span(force)} |")
 
 
 def run_all(workers: int, keep: list[dict]) -> list[dict]:
@@ -281,7 +323,7 @@ def plot(errors: list[dict]) -> None:
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("what", choices=("run", "report"))
+    parser.add_argument("what", choices=("run", "report", "variants"))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument(
         "--resume",
@@ -289,6 +331,9 @@ def main(argv=None):
         help="keep the runs of the results file that are still wanted, make only the others",
     )
     args = parser.parse_args(argv)
+    if args.what == "variants":
+        variants(args.workers)
+        return
     if args.what == "run":
         rows = run_all(args.workers, json.loads(RESULTS.read_text()) if args.resume and RESULTS.exists() else [])
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
