@@ -10,16 +10,33 @@ Had the fluid followed the structure, its force would have differed by ``Z_F dv`
 ``Z_F = dF/dv = -|a_F a_v| rho c`` the gas's acoustic impedance on the piston (``a_F``, ``a_v``
 the factors of the force and wall-velocity connections; ``rho c`` from the wall pressure along the
 isentrope of the gas next to the piston: ``rho = rho_0 (p / p_0)^(1/gamma)``, ``c^2 = gamma p / rho``,
-the impedance of van Brummelen's added mass, :mod:`cosim.stability`). So the force the structure
+the impedance of van Brummelen's added mass, :mod:`cosim.stability`; with ``rho`` the gas density
+at the wall instead when the fluid reports it, its output ``wall_density``: behind a strong shock
+the gas is far off the initial isentrope). So the force the structure
 felt was wrong by the defect
 
     D(t) = dF(t) + Z_F dv(t),
 
 at the communication points, linear between them as the exchanged data are (the force given at
 the start of a step is the previous end for an FMU ramping its input, the step's own otherwise),
-plus, over each step, the error of that linear ramp against the curved force:
-``(F_{n+1} - 2 F_n + F_{n-1}) / 12``, the mean of chord minus curve, from the fluid's forces (a
-sub-cycled strategy's own factor in place of 1/12).
+plus, over each step, a constant: the mean of the force the structure was given minus the
+fluid's force over the step that this linear interpolation of the communication points leaves out.
+
+- **From the impulses** (a fluid FMU with the output ``mean_wall_pressure``): the step's mean
+  force defect is known, ``(I_S - I_F) / h``, with ``I_S`` the impulse the structure was given under
+  the strategy's ramp or hold (over its sub-steps) and ``I_F`` the impulse the fluid delivered over
+  its own sub-steps (:class:`cosim.coupled.CoupledSystem`, ``impulse_structure``,
+  ``impulse_fluid``); the constant is that minus the mean of the linear interpolation. It holds
+  whatever the force does inside the step: a shock reaching the piston at ``theta h`` inside the
+  step with a jump ``J`` gives ``J (theta - 1/2)``, the wrong impulse of exchanging the force at
+  communication points. The fluid's force answers the wall path it was given, so what that path
+  leaves out of the structure's motion inside the step is added through the impedance: for a
+  wall moving linearly in velocity between the points it is given, ``Z_F`` times the structure's
+  velocity's second difference over 12 (a sub-cycled fluid's own factor); for the Hermite path
+  (the cubic through both positions and velocities) none, to second order.
+- **From the curvature** (a fluid FMU without it): the error of ramping a curved force linearly,
+  ``(F_{n+1} - 2 F_n + F_{n-1}) / 12``, the mean of chord minus curve, from the fluid's forces (a
+  sub-cycled strategy's own factor in place of 1/12). A force that jumps inside a step is not seen.
 
 **The error it causes.** Linearised about the run, the error ``e = q - q_exact`` of the piston
 of the seed paper's eq. (28), ``m q'' + c q' + k (q - r) + k3 (q - r)^3 = F``, driven by that
@@ -33,8 +50,9 @@ and the error of the force the structure was given, ``D + Z_F e'``, per step; th
 each over the run.
 
 What the model leaves out, so what the estimate cannot see: the waves the error sends into the gas
-and that come back (the tube's length), the gas's stiffness against a displaced wall, and the
-fluid's and structure's own time-stepping errors, which are not the coupling's.
+and that come back (the tube's length), the gas's stiffness against a displaced wall, the fluid's
+answer to the error's motion inside a step beyond its acoustic impedance, and the fluid's and
+structure's own time-stepping errors, which are not the coupling's.
 """
 
 from __future__ import annotations
@@ -43,14 +61,33 @@ import copy
 import json
 import math
 from dataclasses import dataclass
+from typing import Any
 
+from .coupled import MEAN_PRESSURE, WALL_DENSITY, CoupledSystem
 from .force_trend import JUMP_IMPULSE, ForceTrend, cutoff
+from .results import ResultsWriter, Series
+
+#: the fluid's optional outputs the estimate reads -> what it does without one
+FLUID_OUTPUTS_READ = {
+    MEAN_PRESSURE: (
+        "the coupling error estimate takes the impulse the fluid delivered from the force's curvature "
+        "between communication points, and does not see a force that jumps inside a step"
+    ),
+    WALL_DENSITY: (
+        "the coupling error estimate takes the gas's impedance along the isentrope of the initial gas "
+        "next to the piston, too large behind a strong shock (the gas's entropy rises across it)"
+    ),
+}
 
 #: columns of the per-step series ``/coupling_error``
 COLUMNS = ("time", "force_defect", "displacement", "force")
 UNITS = {"force_defect": "N", "displacement": "m", "force": "N"}
 #: a Crank–Nicolson sub-step of the error equation resolves this fraction of its fastest scale
 RESOLUTION = 0.25
+#: the fluid's wall path between the points it is given (its ``wall_motion``) -> the share of a
+#: path linear in velocity's error against a curved velocity that it makes: the Hermite cubic
+#: through both positions and velocities follows a velocity curved to second order
+WALL_PATH_CHORD = {"linear": 1.0, "hermite": 0.0}
 
 
 @dataclass(frozen=True)
@@ -67,14 +104,17 @@ class ErrorModel:
     pressure: float  #: p_0 there [Pa]
     coupling_factor: float  #: |a_F a_v|: [N per (Pa m/s)] of the structure's velocity
 
-    def impedance(self, p: float) -> float:
-        """``dF/dv`` [N s/m] at wall pressure ``p``: ``-|a_F a_v| rho c`` along the isentrope."""
+    def impedance(self, p: float, rho: float | None = None) -> float:
+        """``dF/dv`` [N s/m] at wall pressure ``p``: ``-|a_F a_v| rho c``, with the gas density
+        ``rho`` at the wall, or (None) along the isentrope from the start."""
         p = max(p, 1e-12 * self.pressure)
-        rho = self.density * (p / self.pressure) ** (1.0 / self.gamma)
+        if rho is None or not rho > 0.0:
+            rho = self.density * (p / self.pressure) ** (1.0 / self.gamma)
         return -self.coupling_factor * math.sqrt(self.gamma * p * rho)
 
 
-def why_not_estimated(scenario, mass: float | None) -> str:
+def why_not_estimated(scenario: Any, mass: float | None) -> str:
+    # scenario: a cosim.scenario.Scenario (a layer above this module: typed by its use)
     """Why a run of ``scenario`` whose structure has ``mass`` (None: unknown) makes no estimate;
     ``""`` when it makes one."""
     if scenario.interface is None or not scenario.coupling.mode.moves_wall:
@@ -91,13 +131,13 @@ def why_not_estimated(scenario, mass: float | None) -> str:
     return f"the master does not know the structure's {', '.join(unknown)}" if unknown else ""
 
 
-def error_model(scenario, mass: float | None, system) -> tuple[ErrorModel | None, str]:
+def error_model(scenario: Any, mass: float | None, system: CoupledSystem) -> tuple[ErrorModel | None, str]:
     """``(model, "")`` for a two-way piston run whose structure's ``mass`` (None: unknown), damping
     and stiffness the master knows (the values the structure effects give the FMU through its
     mapped parameters), with the connections of ``system`` (a :class:`cosim.coupled.CoupledSystem`);
     else ``(None, why not)``."""
     why = why_not_estimated(scenario, mass)
-    if why:
+    if why or mass is None:  # an unknown mass is one of the reasons
         return None, why
     roles = {row.role: row for row in scenario.structure.parameter_roles}
     region = scenario.fluid.region_at(scenario.interface.end)
@@ -120,15 +160,23 @@ class CouplingErrorEstimator:
     """Integrates the error equation over the run; one :meth:`step` per coupling step, before the
     step is committed (it reads the step's start values ``q, v, p, F`` and its end values)."""
 
-    def __init__(self, model: ErrorModel, system):
+    def __init__(self, model: ErrorModel, system: CoupledSystem, wall_path: str = "linear") -> None:
+        if wall_path not in WALL_PATH_CHORD:
+            raise ValueError(f"wall_path = {wall_path!r}: allowed are {sorted(WALL_PATH_CHORD)}")
         self.model = model
+        self.wall_chord = WALL_PATH_CHORD[wall_path]
         self.force = system.force
         self.linear_hold = system.linear_hold
+        #: the step's mean force defect from the impulses (the fluid reports its mean pressure)
+        self.from_impulses = system.fluid_mean
+        #: the impedance from the gas density at the wall (the fluid reports it)
+        self.from_density = system.fluid_density
         self.e = self.w = 0.0  #: displacement error [m] and its rate [m/s]
         self.max_displacement = self.max_force = self.max_defect = 0.0
         self.t_max_displacement = self.t_max_force = system.time(0)
         self._defect_start = 0.0  #: D at t_n from the end of the step before
         self._fluid_forces = [system.force(system.p)]  #: F(p_{n-1}), F(p_n)
+        self._velocities = [system.v]  #: the structure's v_{n-1}, v_n
         self._previous_step = system.H  #: h_{n-1}
         self.impedance_range = [math.inf, -math.inf]
         self.duration = system.grid.t_end - system.grid.t_start
@@ -139,21 +187,38 @@ class CouplingErrorEstimator:
         self.unresolved_error = 0.0
 
     def step(
-        self, system, n: int, velocity_defect: float, force_defect: float, chord_bias: float = 1.0 / 12.0
-    ) -> tuple:
-        """Advance the error over step ``n`` given the step's defect at ``t_{n+1}`` and the mean of
+        self,
+        system: CoupledSystem,
+        n: int,
+        velocity_defect: float,
+        force_defect: float,
+        chord_bias: float = 1.0 / 12.0,
+        wall_chord_bias: float = 1.0 / 12.0,
+    ) -> tuple[float, float, float, float]:
+        """Advance the error over step ``n`` given the step's defect at ``t_{n+1}``, the mean of
         the structure's force against the curved one per unit second difference (``chord_bias``,
+        read when the impulses are not known) and that of the fluid's wall velocity against the
+        structure's (``wall_chord_bias``, read when they are; both
         :class:`cosim.strategies.InterfaceDefect`); the step's row."""
         model = self.model
         h = system.step(n)
-        z = model.impedance(system.p_end)
+        z = model.impedance(system.p_end, system.rho_end if self.from_density else None)
         zmag = -z
         self.impedance_range = [min(self.impedance_range[0], zmag), max(self.impedance_range[1], zmag)]
         f_end = self.force(system.p_end)
         forces = self._fluid_forces
-        bias = chord_bias * self._second_difference(f_end, h) if len(forces) > 1 else 0.0
+        velocities = self._velocities
+        if self.from_impulses:
+            bias = self._impulse_bias(system, h, forces[-1], f_end)
+            if len(velocities) > 1 and self.wall_chord:
+                wall_path = wall_chord_bias * self.wall_chord * self._second_difference(velocities, system.v_end, h)
+                bias += z * wall_path
+        else:
+            bias = chord_bias * self._second_difference(forces, f_end, h) if len(forces) > 1 else 0.0
         forces.append(f_end)
         del forces[:-2]
+        velocities.append(system.v_end)
+        del velocities[:-2]
         self._previous_step = h
         d_end = force_defect + z * velocity_defect
         d_start = self._defect_start
@@ -182,16 +247,26 @@ class CouplingErrorEstimator:
         self.max_defect = max(self.max_defect, abs(d_end))
         return (t1, d_end, self.e, force_error)
 
-    def _second_difference(self, f_end: float, h: float) -> float:
-        """``F'' h^2`` over the step from the fluid's forces at ``t_{n-1}, t_n, t_{n+1}``: the
-        divided difference of unequal steps (``h_{n-1}`` the step before), which is
-        ``F_{n+1} - 2 F_n + F_{n-1}`` when they are equal."""
-        before, now = self._fluid_forces
+    def _second_difference(self, values: list[float], f_end: float, h: float) -> float:
+        """``f'' h^2`` over the step from ``values`` at ``t_{n-1}, t_n`` and ``f_end`` at
+        ``t_{n+1}`` (the fluid's forces, the structure's velocities): the divided difference of
+        unequal steps (``h_{n-1}`` the step before), which is ``f_{n+1} - 2 f_n + f_{n-1}`` when
+        they are equal."""
+        before, now = values
         previous = self._previous_step
         curvature = 2.0 * ((f_end - now) / h - (now - before) / previous) / (h + previous)
         return curvature * h * h
 
-    def _integrate(self, h, m, c, k, d0, d1):
+    def _impulse_bias(self, system: CoupledSystem, h: float, f_start: float, f_end: float) -> float:
+        """The step's mean force defect from the impulses, ``(I_S - I_F) / h``, minus the mean of
+        its linear interpolation between the communication points (the force given to the
+        structure, ramped from ``F_n`` or held at ``F_{n+1}``, minus the fluid's ``f_start`` to
+        ``f_end``)."""
+        given = 0.5 * (system.F + system.F_end) if self.linear_hold else system.F_end
+        interpolated = given - 0.5 * (f_start + f_end)
+        return (system.impulse_structure - system.impulse_fluid) / h - interpolated
+
+    def _integrate(self, h: float, m: float, c: float, k: float, d0: float, d1: float) -> None:
         """Crank–Nicolson on ``m w' = D - c w - k e``, ``e' = w``, with ``D`` linear from d0 to d1."""
         fastest = max(c / m, math.sqrt(max(k, 0.0) / m), 1e-300)
         count = max(1, math.ceil(h * fastest / RESOLUTION))
@@ -211,14 +286,15 @@ class CouplingErrorEstimator:
             w = (rw + half * a * re) / det
         self.e, self.w = e, w
 
-    def state(self) -> dict:
+    def state(self) -> dict[str, Any]:
         """The estimator's running values, for a rolled-back step (:meth:`set_state`)."""
         return {key: copy.deepcopy(value) for key, value in vars(self).items() if key not in ("model", "force")}
 
-    def set_state(self, state: dict) -> None:
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Return to the running values of :meth:`state`."""
         vars(self).update({key: copy.deepcopy(value) for key, value in state.items()})
 
-    def totals(self, max_abs_displacement: float | None = None) -> dict:
+    def totals(self, max_abs_displacement: float | None = None) -> dict[str, Any]:
         """The run's figures, for the summary and the results file's attributes."""
         low, high = self.impedance_range
         out = {
@@ -237,14 +313,24 @@ class CouplingErrorEstimator:
 
 class RunEstimate:
     """One run's estimate: the estimator bound to the run's strategy and to its results series
-    ``/coupling_error`` (``writer``: the run's :class:`cosim.results.ResultsWriter`)."""
+    ``/coupling_error`` (``writer``: the run's :class:`cosim.results.ResultsWriter`); ``wall_path``
+    is how the fluid moves its wall between the points it is given (:data:`WALL_PATH_CHORD`)."""
 
-    def __init__(self, scenario, mass: float | None, system, strategy, writer):
+    def __init__(
+        self,
+        scenario: Any,  # a cosim.scenario.Scenario: a layer above this module
+        mass: float | None,
+        system: CoupledSystem,
+        strategy: Any,  # a cosim.strategies.Strategy: a sibling layer (its interface_defect)
+        writer: ResultsWriter,
+        wall_path: str = "linear",
+    ) -> None:
         model, self.why_not = error_model(scenario, mass, system)
-        self.estimator = self.series = None
+        self.estimator: CouplingErrorEstimator | None = None
+        self.series: Series | None = None
         if model is None:
             return
-        self.estimator = CouplingErrorEstimator(model, system)
+        self.estimator = CouplingErrorEstimator(model, system, wall_path)
         self.series = writer.add_series("coupling_error", COLUMNS, units=UNITS)
         self.series.append((system.time(0), 0.0, 0.0, 0.0))
         self._defect_of, self._advance = strategy.interface_defect, self.estimator.step
@@ -253,24 +339,28 @@ class RunEstimate:
     def active(self) -> bool:
         return self.estimator is not None
 
-    def after_step(self, system, n: int) -> tuple:
+    def after_step(self, system: CoupledSystem, n: int) -> tuple[float, float, float, float]:
         """The row of step ``n``, after the strategy's step and before the master commits it."""
         defect = self._defect_of(system)
-        return self._advance(system, n, defect.velocity, defect.force, defect.chord_bias)
+        return self._advance(system, n, defect.velocity, defect.force, defect.chord_bias, defect.wall_chord_bias)
 
-    def totals(self, max_abs_displacement: float | None) -> dict:
-        return self.estimator.totals(max_abs_displacement) if self.active else {"not_available": self.why_not}
+    def totals(self, max_abs_displacement: float | None) -> dict[str, Any]:
+        """The estimator's totals, or why there are none (``not_available``)."""
+        if self.estimator is None:
+            return {"not_available": self.why_not}
+        return self.estimator.totals(max_abs_displacement)
 
-    def write_totals(self, writer, totals: dict) -> None:
+    def write_totals(self, writer: ResultsWriter, totals: dict[str, Any]) -> None:
         """The totals as attributes of ``/coupling_error`` (lists as JSON)."""
-        if not self.active or writer.fault is not None:
+        series = self.series
+        if series is None or writer.fault is not None:
             return
         with writer.writing():
             for key, value in totals.items():
-                self.series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
+                series.group.attrs[key] = json.dumps(value) if isinstance(value, list) else value
 
 
-def summary_line(totals: dict) -> str:
+def summary_line(totals: dict[str, Any]) -> str:
     """The run summary's line for the estimate (or why there is none)."""
     if "not_available" in totals:
         return f"  coupling error not estimated: {totals['not_available']}"

@@ -12,14 +12,10 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("cosim", "fmus")
 
-#: Modules and folders being reworked, annotated when that work lands: remove an entry once its module
-#: is annotated (:func:`test_every_allowed_entry_exists_and_still_needs_it` fails on one that no longer needs it).
-ALLOWED_UNANNOTATED = ("cosim/coupling_error.py",)
 
 
 def _is_public(name: str) -> bool:
@@ -63,39 +59,16 @@ def _modules() -> list[Path]:
     return sorted(p for package in PACKAGES for p in (ROOT / package).rglob("*.py"))
 
 
-def _allowed(relative: str) -> bool:
-    return any(
-        relative == entry or (entry.endswith("/") and relative.startswith(entry)) for entry in ALLOWED_UNANNOTATED
-    )
-
 
 def test_every_public_function_is_fully_annotated() -> None:
     problems = []
     for path in _modules():
         relative = path.relative_to(ROOT).as_posix()
-        if _allowed(relative):
-            continue
         for function, is_method in _public_functions(ast.parse(path.read_text(encoding="utf-8"))):
             missing = _missing(function, is_method)
             if missing:
                 problems.append(f"{relative}:{function.lineno} {function.name}: no annotation for {', '.join(missing)}")
     assert not problems, "public functions without full type hints:\n" + "\n".join(problems)
-
-
-@pytest.mark.parametrize("entry", ALLOWED_UNANNOTATED)
-def test_every_allowed_entry_exists_and_still_needs_it(entry: str) -> None:
-    """An entry names a module or folder that exists and still has an unannotated public function
-    (an annotated one leaves the list)."""
-    target = ROOT / entry
-    assert target.exists(), f"{entry}: no such module or folder"
-    paths = sorted(target.rglob("*.py")) if target.is_dir() else [target]
-    unannotated = [
-        function.name
-        for path in paths
-        for function, is_method in _public_functions(ast.parse(path.read_text(encoding="utf-8")))
-        if _missing(function, is_method)
-    ]
-    assert unannotated, f"{entry} is fully annotated: remove it from ALLOWED_UNANNOTATED"
 
 
 def test_the_walk_sees_what_it_must() -> None:

@@ -27,12 +27,12 @@ from fmus import build as fmu_build
 
 from .. import step_control
 from ..coupled import CoupledSystem
-from ..coupling_error import why_not_estimated
+from ..coupling_error import FLUID_OUTPUTS_READ, why_not_estimated
 from ..errors import CapabilityError, ScenarioError
 from ..fmi import FMU
 from ..scenario import Scenario
 from ..scenario.auto_strategy import AUTO
-from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS
+from ..scenario.schema import FLUID_INPUTS, FLUID_OUTPUTS, OPTIONAL_FLUID_OUTPUTS
 from ..strategies import STRATEGIES, Requirements, Strategy
 from ..structure_energy import StructureEnergy
 from . import fmu_settings
@@ -82,6 +82,12 @@ class RunPlan:
     @property
     def sides(self) -> list[SidePlan]:
         return [s for s in (self.fluid, self.structure) if s is not None]
+
+    @property
+    def fluid_wall_path(self) -> str:
+        """How the fluid moves its wall between the points it is given: its ``wall_motion`` when it
+        has that parameter, else ``"linear"`` (the fluid FMU contract's default)."""
+        return str(self.fluid.parameters.get("wall_motion", "linear"))
 
     @property
     def n_steps(self) -> int:
@@ -149,7 +155,7 @@ def build_plan(
         fluid,
         "fluid",
         list(FLUID_INPUTS),
-        list(FLUID_OUTPUTS),
+        list(FLUID_OUTPUTS) + _optional_outputs(fluid, scenario, notes),
         fluid_params,
         problems,
         lambda name: f"fluid FMU {fluid.path.name}",
@@ -212,6 +218,19 @@ def build_plan(
             f"{scenario.source} against its FMUs",
         )
     return RunPlan(scenario, strategy, fluid_plan, structure_plan, notes, mass, energy, choice)
+
+
+def _optional_outputs(fluid: PlanFMU, scenario: Scenario, notes: list[str]) -> list[str]:
+    """The optional fluid outputs the FMU has (Real outputs of those names); a note on a two-way
+    piston run for each it lacks, saying what the run does without it."""
+    present = []
+    for name in OPTIONAL_FLUID_OUTPUTS:
+        var = fluid.variables.get(name)
+        if var is not None and var.causality == "output" and var.type == "Real":
+            present.append(name)
+        elif scenario.interface is not None and scenario.coupling.mode.moves_wall:
+            notes.append(f"the fluid FMU '{fluid.name}' has no Real output {name!r}: {FLUID_OUTPUTS_READ[name]}")
+    return present
 
 
 def _wall_motion(fluid: PlanFMU, motion: str, fluid_params: dict[str, Any], notes: list[str]) -> None:
