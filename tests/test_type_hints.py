@@ -12,10 +12,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("cosim", "fmus")
-
 
 
 def _is_public(name: str) -> bool:
@@ -57,7 +55,6 @@ def _public_functions(tree: ast.Module) -> list[tuple[ast.FunctionDef | ast.Asyn
 
 def _modules() -> list[Path]:
     return sorted(p for package in PACKAGES for p in (ROOT / package).rglob("*.py"))
-
 
 
 def test_every_public_function_is_fully_annotated() -> None:
