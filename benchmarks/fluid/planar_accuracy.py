@@ -7,7 +7,12 @@ Run:  .venv/bin/python benchmarks/fluid/planar_accuracy.py [--part sod|noh|sedov
   solver at the same spacing (equal spacing);
 - Noh's implosion at 50, 100, 200 particles a side: post-shock density, wall heating, shock
   radius, L1(rho) (fluid.planar.measures.noh_errors);
-- Sedov's blast at 52, 104, 208 a side: peak density, shock radius, L1(rho);
+- Sedov's blast at 52, 104, 208 a side: peak density, shock radius, L1(rho), the particles shot
+  ahead of the shock; ``sedov``: the same initial state at every resolution (the close-packed
+  lattice, the blast's centre between particles, the energy deposited with the coarsest
+  lattice's profile, ``SEDOV_CONVERGING``); ``sedov_example``: the initial state of PySPH's
+  example at each resolution (the square lattice, a particle at the centre, the deposit's width
+  2.4 spacings);
 - energy of a closed channel with Sod's waves reflecting to t = 0.6 (the seed case's reflection
   at a held piston: ``planar_reflection.py``).
 Figures: the radial density profiles of Noh and Sedov at each resolution against the exact one.
@@ -31,6 +36,10 @@ from fluid.sedov import SedovSolution
 from fluid.verification import l1_error
 
 SOD = solve_riemann((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), gamma=1.4)
+SEDOV_SIDES = (52, 104, 208)
+#: Sedov's initial state for a convergence study: the same at every resolution
+SEDOV_CONVERGING = {"arrangement": "hexagonal", "centre": "between", "blast_h": 2.4 * 1.04 / SEDOV_SIDES[0]}
+SEDOV_KEYS = ("peak_density_error", "shock_radius_error", "l1_rho", "particles_ahead")
 
 
 def order(errors, sizes) -> str:
@@ -134,7 +143,7 @@ def energy_table() -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--part", default="all", choices=("sod", "noh", "sedov", "energy", "all"))
+    parser.add_argument("--part", default="all", choices=("sod", "noh", "sedov", "sedov_example", "energy", "all"))
     parser.add_argument("--figures", default="", help="folder for the profile figures")
     args = parser.parse_args()
     if args.part in ("sod", "all"):
@@ -153,14 +162,26 @@ def main() -> None:
         )
     if args.part in ("sedov", "all"):
         blast_table(
-            "Sedov's blast",
+            "Sedov's blast, the same initial state at every resolution",
             "sedov",
+            lambda side: sedov(side, **SEDOV_CONVERGING),
+            sedov_errors,
+            SedovSolution(5.0 / 3.0),
+            SEDOV_TIME,
+            SEDOV_SIDES,
+            SEDOV_KEYS,
+            args.figures,
+        )
+    if args.part in ("sedov_example", "all"):
+        blast_table(
+            "Sedov's blast, PySPH's example's initial state at each resolution",
+            "sedov_example",
             sedov,
             sedov_errors,
             SedovSolution(5.0 / 3.0),
             SEDOV_TIME,
-            (52, 104, 208),
-            ("peak_density_error", "shock_radius_error", "l1_rho"),
+            SEDOV_SIDES,
+            SEDOV_KEYS,
             args.figures,
         )
     if args.part in ("energy", "all"):

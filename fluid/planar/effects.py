@@ -97,6 +97,7 @@ class PlanarWallRepulsion(PlanarEffect):
         return np.ones(setup.n_walls, dtype=np.bool_)
 
     def apply(self, ws: PlanarWorkspace) -> None:
+        before = ws.wall_force.copy()
         wall_repulsion(
             ws.ax,
             ws.ay,
@@ -119,6 +120,7 @@ class PlanarWallRepulsion(PlanarEffect):
             ws.wall_force,
             ws.wall_power,
         )
+        ws.repulsion_force += ws.wall_force - before
 
     def energy(self, ws: PlanarWorkspace) -> dict[str, float]:
         energy = repulsion_energy(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, Iterable
 
 import numpy as np
@@ -66,3 +67,28 @@ def checked_particles(particles: Any, h_default: float) -> dict[str, FloatArray]
         raise ConfigError(f"particles: {n} particle(s): allowed are at least 2")
     out.setdefault("h", np.full(n, h_default))
     return out
+
+
+def hexagonal_positions(
+    x_start: float, x_end: float, y_start: float, y_end: float, spacing: float, origin: tuple[float, float] = (0.0, 0.0)
+) -> tuple[FloatArray, FloatArray]:
+    """Positions of a close-packed (hexagonal) lattice in [x_start, x_end) x [y_start, y_end)
+    with the particles per unit area of the square lattice of ``spacing``: neighbours
+    a = spacing (2/sqrt 3)^(1/2) apart along rows parallel to x, the rows (sqrt 3 / 2) a
+    apart and every other one shifted by a/2, a particle at ``origin``.  Each particle's six
+    nearest neighbours are equally far, so no direction of the plane is one of particle rows
+    the others are not (a square lattice's axes and diagonals are)."""
+    a = spacing * math.sqrt(2.0 / math.sqrt(3.0))
+    row = 0.5 * math.sqrt(3.0) * a
+    j = np.arange(math.ceil((y_start - origin[1]) / row), math.floor((y_end - origin[1]) / row) + 1)
+    xs: list[FloatArray] = []
+    ys: list[FloatArray] = []
+    for k in j:
+        shift = origin[0] + 0.5 * a * (k % 2)
+        i = np.arange(math.ceil((x_start - shift) / a), math.floor((x_end - shift) / a) + 1)
+        x = shift + i * a
+        y = np.full(i.size, origin[1] + k * row)
+        keep = (x >= x_start) & (x < x_end) & (y >= y_start) & (y < y_end)
+        xs.append(x[keep])
+        ys.append(y[keep])
+    return np.concatenate(xs), np.concatenate(ys)

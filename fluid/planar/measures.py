@@ -67,7 +67,8 @@ def sedov_errors(
     """Sedov's blast at time ``t``: the peak of the binned radial density profile (bins of one
     spacing) against the exact post-shock density; the shock radius (where that profile
     crosses the mid-level between its peak and the ambient density, scanning inwards); L1(rho)
-    over the particles within 1.25 R_s."""
+    over the particles within 1.25 R_s; the particles shot ahead of the shock (rho > 1.5 rho0
+    beyond 1.07 R_s, where the exact gas is at rest and ambient)."""
     r = np.hypot(x, y)
     shock = solution.shock_radius(t)
     centres, profile = radial_profile(r, rho, spacing, 1.5 * shock)
@@ -81,4 +82,5 @@ def sedov_errors(
         "shock_radius": radius,
         "shock_radius_error": radius / shock - 1.0,
         "l1_rho": l1_error(rho[near], solution.sample(r[near], t).rho),
+        "particles_ahead": float(np.sum((r > 1.07 * shock) & (rho > 1.5 * solution.rho0))),
     }

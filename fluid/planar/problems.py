@@ -10,11 +10,16 @@ import numpy as np
 
 from ..arrays import FloatArray
 from ..config import FluidConfig, GasRegion
+from ..params import ConfigError
 from .config import GasBlock, PlanarConfig, PlanarWall
-from .initial import lattice
+from .initial import hexagonal_positions, lattice
 
 SOD_LEFT = {"rho": 1.0, "p": 1.0}
 SOD_RIGHT = {"rho": 0.125, "p": 0.1}
+#: initial particle arrangements of the blast problems
+ARRANGEMENTS = ("square", "hexagonal")
+#: where the blast's centre lies on the lattice
+BLAST_CENTRES = ("particle", "between")
 SOD_TIME = 0.15
 NOH_TIME = 0.6
 SEDOV_TIME = 0.1
@@ -96,21 +101,56 @@ def noh(cells: int = 100, **overrides: Any) -> tuple[PlanarConfig, dict[str, Flo
     return config, particles
 
 
-def sedov(cells: int = 104, energy: float = 1.0, **overrides: Any) -> tuple[PlanarConfig, dict[str, FloatArray]]:
+def sedov(
+    cells: int = 104,
+    energy: float = 1.0,
+    arrangement: str = "square",
+    centre: str = "particle",
+    blast_h: float | None = None,
+    **overrides: Any,
+) -> tuple[PlanarConfig, dict[str, FloatArray]]:
     """Sedov's blast as in ``pysph.examples.gas_dynamics.sedov``: a cells x cells lattice of
-    spacing 1.04/cells with a particle at the origin (x, y in (k - cells/2 + 1) dx), rho = 1,
-    gamma = 5/3, free outer boundary; ``energy`` deposited in the particles within 4.8 dx of
-    the origin with the profile of the cubic spline of h = 2.4 dx (the example's initial
-    conditions), the rest cold; with :data:`SEDOV_SCHEME` unless ``overrides`` say otherwise.
-    Returns ``(config, particles)``."""
-    overrides = {**SEDOV_SCHEME, "gamma": 5.0 / 3.0, "min_step_fraction": 0.0, **overrides}
+    spacing dx = 1.04/cells with a particle at the origin (x, y in (k - cells/2 + 1) dx),
+    rho = 1, gamma = 5/3, free outer boundary; ``energy`` deposited in the particles within
+    2 ``blast_h`` of the origin with the profile of the cubic spline of h = ``blast_h``
+    (default 2.4 dx: the example's initial conditions), the rest cold; with
+    :data:`SEDOV_SCHEME` unless ``overrides`` say otherwise.  Returns ``(config, particles)``.
+
+    ``arrangement`` (:data:`ARRANGEMENTS`): ``"square"``, the example's lattice, or
+    ``"hexagonal"``, the close-packed lattice with the same particles per unit area over the
+    same square (:func:`fluid.planar.initial.hexagonal_positions`), each particle's mass
+    rho dx^2, its share of the area.  ``centre`` (:data:`BLAST_CENTRES`): ``"particle"``, a
+    particle at the origin (the example's), or ``"between"``, the origin between particles (at
+    the corner of four square cells, or the centre of a triangle of the hexagonal lattice), so
+    that no row of the lattice along its nearest neighbours runs through the blast's centre:
+    the particles of such rows are shot ahead of the shock (docs/measurements/planar.md).  A
+    fixed ``blast_h`` gives every resolution the same initial state: the default shrinks the
+    deposit with the spacing, and the shock's lead over the exact one grows with it.
+    """
+    if arrangement not in ARRANGEMENTS:
+        raise ConfigError(f"arrangement = {arrangement!r}: allowed are {list(ARRANGEMENTS)}")
+    if centre not in BLAST_CENTRES:
+        raise ConfigError(f"centre = {centre!r}: allowed are {list(BLAST_CENTRES)}")
     dx = 1.04 / cells
+    width = 2.4 * dx if blast_h is None else blast_h
+    if isinstance(width, bool) or not isinstance(width, (int, float)) or not width >= 0.5 * dx:
+        raise ConfigError(f"blast_h = {blast_h!r}: allowed is a number >= half the spacing ({0.5 * dx!r} m) or None")
+    overrides = {**SEDOV_SCHEME, "gamma": 5.0 / 3.0, "min_step_fraction": 0.0, **overrides}
     low = -(cells // 2 - 1) * dx - 0.5 * dx
     config = PlanarConfig(
         blocks=(GasBlock(low, low + cells * dx, low, low + cells * dx, 1.0, 1.0),), spacing=dx, **overrides
     )
     particles = lattice(config.blocks, dx, config.gamma)
-    q = np.hypot(particles["x"], particles["y"]) / (2.4 * dx)
+    if arrangement == "hexagonal":
+        a = dx * np.sqrt(2.0 / np.sqrt(3.0))
+        origin = (0.0, 0.0) if centre == "particle" else (-0.5 * a, -a / (2.0 * np.sqrt(3.0)))
+        x, y = hexagonal_positions(low, low + cells * dx, low, low + cells * dx, dx, origin)
+        particles = {k: np.full(x.size, values[0]) for k, values in particles.items()}
+        particles["x"], particles["y"] = x, y
+    elif centre == "between":
+        particles["x"] += 0.5 * dx
+        particles["y"] += 0.5 * dx
+    q = np.hypot(particles["x"], particles["y"]) / width
     spline = np.where(q < 1.0, 1.0 - 1.5 * q * q + 0.75 * q**3, np.where(q < 2.0, 0.25 * (2.0 - q) ** 3, 0.0))
     particles["e"] = COLD + energy * spline / np.sum(particles["m"] * spline)
     return config, particles

@@ -31,7 +31,7 @@ from ..step_kernels import ENERGY_LIMIT, time_step
 from ..step_limits import check_step
 from ..walls import WallPath
 from .config import AXES, PlanarConfig
-from .effects import PLANAR_EFFECTS, PlanarSetup, pressure_pass_terms
+from .effects import PLANAR_EFFECTS, PlanarSetup, PlanarWallRepulsion, pressure_pass_terms
 from .failure import failure_message
 from .geometry import face_lengths, perpendicular_pairs, segment_arrays
 from .initial import checked_particles, lattice
@@ -116,6 +116,9 @@ class PlanarSolver:
         sound = np.sqrt(config.gamma * (config.gamma - 1.0) * init["e"])
         setup = PlanarSetup(spacing, float(sound.max()), len(walls), tuple(w.span is not None for w in walls))
         effects = [(name, PLANAR_EFFECTS[name](params, setup)) for name, params in config.effects.items()]
+        for _, effect in effects:
+            if isinstance(effect, PlanarWallRepulsion):
+                ws.repelled |= effect.active
         self._phase = {
             phase: [(name, eff) for name, eff in effects if eff.PHASE == phase]
             for phase in ("smoothing", "ghosts", "rates")
@@ -225,6 +228,7 @@ class PlanarSolver:
 
     def _rates(self) -> None:
         ws, p = self._ws, self._ws.pairs
+        ws.repulsion_force[:] = 0.0
         self._timed(
             self._fused_names,
             self._kernels.pair_rates,

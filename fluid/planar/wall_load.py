@@ -23,7 +23,9 @@ A load is the normal force per unit depth [N/m] with which the gas pushes a wall
   pairs with the artificial viscosity, and the repulsion (27)): its work is the wall's work.
 
 A wall without mirror ghosts (``mirror_particles`` off) has no push to read: its
-``"ghost_pressure"`` is the whole force.
+``"ghost_pressure"`` is the whole force.  A wall that repels by (27) (``wall_repulsion``,
+``obstacle_repulsion``) adds the normal push of its repulsion to either push estimate, so that
+the load's work is the work the wall does on the gas with its repulsion.
 """
 
 from __future__ import annotations
@@ -76,8 +78,16 @@ class GhostPressureLoad(PlanarWallPressure):
             if unit > 0.0:
                 self.unit_push[wall] = unit
                 self.has_ghosts[wall] = True
-        self.NEEDS_RATES = not self.has_ghosts.all()
+        # the repulsion's force comes with the rates
+        self.NEEDS_RATES = not self.has_ghosts.all() or bool(ws.repelled.any())
         self._whole = WholeForceLoad({}, self.face_lengths)
+
+    @staticmethod
+    def _repulsion(ws: PlanarWorkspace, wall: int) -> float:
+        """The normal push of the wall's repulsion (27) on the gas (0 without one)."""
+        if not ws.repelled[wall]:
+            return 0.0
+        return float(ws.repulsion_force[wall, 0] * ws.walls[wall, 2] + ws.repulsion_force[wall, 1] * ws.walls[wall, 3])
 
     def _push(self, ws: PlanarWorkspace, wall: int) -> tuple[float, float]:
         p = ws.pairs
@@ -102,7 +112,7 @@ class GhostPressureLoad(PlanarWallPressure):
         if not self.has_ghosts[wall]:
             return self._whole.load(ws, wall)
         push, _ = self._push(ws, wall)
-        return float(push / self.unit_push[wall] * self.face_lengths[wall])
+        return float(push / self.unit_push[wall] * self.face_lengths[wall]) + self._repulsion(ws, wall)
 
 
 class GhostMeanPressureLoad(GhostPressureLoad):
@@ -113,7 +123,7 @@ class GhostMeanPressureLoad(GhostPressureLoad):
         if not self.has_ghosts[wall]:
             return self._whole.load(ws, wall)
         push, unit = self._push(ws, wall)
-        return float(push / unit * self.face_lengths[wall]) if unit > 0.0 else 0.0
+        return (float(push / unit * self.face_lengths[wall]) if unit > 0.0 else 0.0) + self._repulsion(ws, wall)
 
 
 PLANAR_WALL_PRESSURES: dict[str, type[PlanarWallPressure]] = {

@@ -67,6 +67,8 @@ class PlanarWorkspace:
     wall_active: BoolArray
     wall_force: FloatArray  # per wall: (fx, fy) and the power it gives the gas
     wall_power: FloatArray
+    repulsion_force: FloatArray  # per wall: the part of wall_force that is its repulsion (27)
+    repelled: BoolArray  # per wall: whether a repulsion (27) acts from it
     low: FloatArray  # per axis: a periodic direction's lower bound and period (0: not periodic)
     period: FloatArray
     pairs: PlanarPairList
@@ -98,6 +100,8 @@ class PlanarWorkspace:
         self.wall_active = np.ones(n_walls, dtype=np.bool_)
         self.wall_force = np.zeros((n_walls, 2))
         self.wall_power = np.zeros(n_walls)
+        self.repulsion_force = np.zeros((n_walls, 2))
+        self.repelled = np.zeros(n_walls, dtype=np.bool_)
         self.low = np.asarray(low, dtype=float)
         self.period = np.asarray(period, dtype=float)
         self.pairs = PlanarPairList(n_real, 26 * n_real, chunks=chunks)  # ~23 pairs a particle at h = 1.3 dx
