@@ -185,3 +185,31 @@ def test_both_integrators_solve_sod_alike():
         errors.append(l1_error(f["rho"], exact.sample(f["x"], SOD_TIME).rho))
     assert errors[0] < 0.02  # 40 particles per unit length: measured 1.69e-2
     assert errors[1] == pytest.approx(errors[0], rel=0.05)
+
+
+def test_hexagonal_lattice_has_six_equal_neighbours_and_the_square_lattices_density():
+    from fluid.planar.initial import hexagonal_positions
+
+    dx = 0.1
+    x, y = hexagonal_positions(-1.0, 1.0, -1.0, 1.0, dx, origin=(0.03, -0.02))
+    assert x.size == pytest.approx(4.0 / dx**2, rel=0.03)  # the particles per unit area of the square lattice
+    assert np.any((x == 0.03) & (y == -0.02))
+    inner = np.flatnonzero((np.abs(x) < 0.5) & (np.abs(y) < 0.5))
+    distances = np.hypot(x[inner, None] - x[None, :], y[inner, None] - y[None, :])
+    distances[distances == 0.0] = np.inf
+    nearest = np.sort(distances, axis=1)[:, :7]
+    a = dx * np.sqrt(2.0 / np.sqrt(3.0))
+    assert nearest[:, :6] == pytest.approx(a, rel=1e-12)
+    assert np.all(nearest[:, 6] > 1.7 * a)  # the next ones sqrt(3) a away
+
+
+def test_sedov_refuses_an_unknown_lattice_centre_or_deposit():
+    from fluid.planar.problems import sedov
+
+    for kwargs, name in (
+        ({"arrangement": "random"}, "arrangement"),
+        ({"centre": "edge"}, "centre"),
+        ({"blast_h": 0.001}, "blast_h"),
+    ):
+        with pytest.raises(ConfigError, match=name):
+            sedov(52, **kwargs)

@@ -98,3 +98,21 @@ def test_sedov_blast_against_the_exact_solution():
     assert -0.30 < errors["peak_density_error"] < 0.0  # measured -24 %: the peak is smeared
     assert errors["l1_rho"] < 0.35  # measured 0.31
     assert abs(solver.diagnostics()["total_energy"] / start - 1.0) < 1e-3  # measured 4.5e-4
+    # the particles of the lattice rows through the centre are shot ahead: measured 12
+    assert errors["particles_ahead"] > 0
+
+
+@pytest.mark.slow
+def test_sedov_blast_centred_between_particles_of_a_close_packed_lattice_shoots_none_ahead():
+    side = 52
+    config, particles = sedov(side, arrangement="hexagonal", centre="between", blast_h=2.4 * 1.04 / side)
+    solver = PlanarSolver(config, particles)
+    start = solver.diagnostics()["total_energy"]
+    solver.advance(SEDOV_TIME)
+    f = solver.fields()
+    errors = sedov_errors(f["x"], f["y"], f["rho"], SEDOV_TIME, SedovSolution(5.0 / 3.0), config.spacing)
+    assert errors["particles_ahead"] == 0
+    assert abs(errors["shock_radius_error"]) < 0.02  # measured +1.4 %
+    assert -0.30 < errors["peak_density_error"] < 0.0  # measured -22.8 %
+    assert errors["l1_rho"] < 0.30  # measured 0.284
+    assert abs(solver.diagnostics()["total_energy"] / start - 1.0) < 1e-3  # measured 5.1e-4

@@ -167,3 +167,42 @@ def test_seed_channel_piston_load_follows_the_1d_solver_and_the_exact_reflection
     assert history[-1, 0] == pytest.approx(history[-1, 1], rel=0.015)  # measured -0.9 %
     impulse = history.sum(axis=0)  # equal steps: the sums stand for the impulses
     assert impulse[0] == pytest.approx(impulse[1], rel=0.02)  # measured +1.3 %
+
+
+def test_ghost_pressure_load_of_a_repelling_wall_adds_the_repulsions_push():
+    dx, r0_factor = 1.0 / 20, 1.0  # the lattice's first column (0.5 dx from a wall) is repelled
+    effects = {"artificial_viscosity": {}, "mirror_particles": {}, "wall_repulsion": {"r0_factor": r0_factor}}
+    solver = PlanarSolver(closed_box(20, p=2.0, effects=effects))
+    f = solver.fields()
+    pressure = float(np.mean(f["p"]))
+    strength = 1.4 * 0.4 * float(f["e"].max())  # D = c0_max^2
+    r, r0 = 0.5 * dx, r0_factor * dx
+    column = f["x"] < dx
+    push = float(np.sum(f["m"][column])) * strength * ((r0 / r) ** 12 - (r0 / r) ** 4) / r
+    assert push > pressure  # the repulsion weighs in the load
+    for name in ("left", "right", "bottom", "top"):
+        assert solver.wall_load(name) == pytest.approx(pressure + push, rel=1e-9)
+
+
+@pytest.mark.slow
+def test_a_repelling_pistons_load_does_the_work_it_gives_the_gas():
+    t_end, dx = 0.3, 1.0 / 200
+    height = 10 * dx
+    effects = {"artificial_viscosity": {}, "mirror_particles": {}, "wall_repulsion": {"r0_factor": 0.8}}
+    config = PlanarConfig(
+        blocks=(GasBlock(0.0, 1.0, 0.0, height, GAS.rho, GAS.p),),
+        spacing=dx,
+        walls=end_walls(0.0, 1.0, moving_left=True),
+        periodic={"y": (0.0, height)},
+        effects=effects,
+    )
+    solver = PlanarSolver(config)
+    path = WallPath.linear(0.0, t_end, 0.0, PISTON_SPEED * t_end, PISTON_SPEED, PISTON_SPEED)
+    solver.advance(t_end, walls={"left": path})
+    d = solver.diagnostics()
+    behind = piston_shock(GAS, PISTON_SPEED, gamma=1.4, gas_side="right").behind
+    pressure_work = behind.p * height * PISTON_SPEED * t_end
+    assert d["wall_work_left"] > 1.1 * pressure_work  # the repulsion's share: measured +21 %
+    # measured -2.1 %: the mirror pairs' viscosity, which the ghost-pressure load leaves out
+    # (-0.5 % without the repulsion); the load without the repulsion's push: -17 %
+    assert d["wall_load_work_left"] == pytest.approx(d["wall_work_left"], rel=0.03)
