@@ -232,12 +232,22 @@ class MirrorParticles(Effect):
 
 
 class VariableSmoothingLength(Effect):
-    """Smoothing length varying with density, eq. (24): h = h0 (rho0/rho)^(1/d)."""
+    """Smoothing length varying with density, eq. (24): h = h0 (rho0/rho)^(1/d), and at least
+    ``min_ratio`` h0 (0, the default: (24) as printed; in the plane a bound keeps the rows of a
+    lattice squeezed along one direction coupled, see :mod:`fluid.planar.effects`)."""
 
+    PARAMS = (Param("min_ratio", float, 0.0, "lower bound of h / h0 (0: none)", low=0.0, high=1.0),)
     PHASE = "smoothing"
+
+    def __init__(self, params: dict[str, Any], setup: InitialSetup) -> None:
+        super().__init__(params, setup)
+        self.min_ratio: float = params["min_ratio"]
 
     def apply(self, ws: Workspace) -> None:
         ws.kernels.variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 1)
+        if self.min_ratio > 0.0:
+            n = ws.n_real
+            np.maximum(ws.h[:n], self.min_ratio * ws.h0[:n], out=ws.h[:n])
 
 
 class HeatConduction(Effect):

@@ -15,7 +15,14 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..effect_kernels import variable_smoothing_length
-from ..effects import ArtificialViscosity, BaseEffect, HeatConduction, WallRepulsion, repulsion_exponents
+from ..effects import (
+    ArtificialViscosity,
+    BaseEffect,
+    HeatConduction,
+    VariableSmoothingLength,
+    WallRepulsion,
+    repulsion_exponents,
+)
 from ..params import Param
 from .effect_kernels import body_force, make_mirror_ghosts, repulsion_energy, wall_repulsion
 from .workspace import PlanarWorkspace
@@ -66,12 +73,29 @@ class PlanarMirrorParticles(PlanarEffect):
 
 
 class PlanarVariableSmoothingLength(PlanarEffect):
-    """Smoothing length varying with density, eq. (24) in 2D: h = h0 (rho0/rho)^(1/2)."""
+    """Smoothing length varying with density, eq. (24) in 2D: h = h0 (rho0/rho)^(1/2), and
+    at least ``min_ratio`` h0.
 
+    Under a compression along one direction only (a planar shock in a channel) the spacing
+    across stays the initial one while (24) shrinks h as rho^(-1/2): below ~0.85 of the spacing
+    across, the rows of the squeezed lattice buckle (neighbours along a row displaced to
+    alternate sides), growing from round-off at a rate that falls steeply with h over that
+    spacing (docs/measurements/planar.md).  A lower bound keeps the rows coupled; 0 (the
+    default) is (24) as printed.
+    """
+
+    PARAMS = VariableSmoothingLength.PARAMS
     PHASE = "smoothing"
+
+    def __init__(self, params: Mapping[str, Any], setup: PlanarSetup) -> None:
+        super().__init__(params, setup)
+        self.min_ratio: float = params["min_ratio"]
 
     def apply(self, ws: PlanarWorkspace) -> None:
         variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 2)
+        if self.min_ratio > 0.0:
+            n = ws.n_real
+            np.maximum(ws.h[:n], self.min_ratio * ws.h0[:n], out=ws.h[:n])
 
 
 class PlanarWallRepulsion(PlanarEffect):

@@ -25,7 +25,7 @@ Usage::
     python studies/stability/sweep.py light [--workers 2]
     python studies/stability/sweep.py cases [--workers 2]
     python studies/stability/sweep.py light2d [--workers 2]
-    python studies/stability/sweep.py cases2d [--workers 2]
+    python studies/stability/sweep.py cases2d [--workers 2] [--case strong_shock]
     python studies/stability/sweep.py tables          # print the tables from the JSON files
 """
 
@@ -70,7 +70,14 @@ BISECTION_STEPS = 5
 MAX_SUBSTEPS = 1000
 #: the 2D rows: rows of particles across the channel per case (the period must hold twice the
 #: kernel support of the most expanded gas), the ratios, the light piston's strategies
-PLANAR_ROWS = {"light_piston": 12, "strong_shock": 16}
+PLANAR_ROWS = {"light_piston": 12, "strong_shock": 24}
+#: the strong shock squeezes its gas 6 and then ~20 times along the channel: h >= 0.85 spacings
+#: (h_factor 1.8, h >= 0.47 h0) keeps the squeezed rows of the lattice from buckling
+#: (docs/measurements/hard.md, "The 2D rows"); 24 rows hold the support of its expanded gas
+PLANAR_FLUID = {
+    "light_piston": (),
+    "strong_shock": ("fluid.h_factor=1.8", "fluid.effects.variable_smoothing_length={min_ratio: 0.47}"),
+}
 RATIOS_2D = (0.1, 0.5, 1.0, 2.0, 5.0, 10.0)
 STRATEGIES_2D = (*EXPLICIT, "implicit, aitken", "implicit, iqn-ils")
 BISECTION_STEPS_2D = 3
@@ -78,7 +85,7 @@ BISECTION_STEPS_2D = 3
 
 def planar(case: str) -> tuple:
     """The overrides that run ``case`` in the plane."""
-    return ("fluid.dimension=2", f"fluid.channel_rows={PLANAR_ROWS[case]}")
+    return ("fluid.dimension=2", f"fluid.channel_rows={PLANAR_ROWS[case]}") + PLANAR_FLUID[case]
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
@@ -206,8 +213,9 @@ def bisect_limits(rows: list[dict], workers: int, plane: bool = False) -> list[d
     return refined
 
 
-def sweep_cases(workers: int, plane: bool = False) -> list[dict]:
+def sweep_cases(workers: int, plane: bool = False, only: str | None = None) -> list[dict]:
     cases = tuple(PLANAR_ROWS) if plane else CASES
+    cases = cases if only is None else (only,)
     jobs = [(case, label) for case in cases for label in CASE_STRATEGIES]
     overrides = [STRATEGIES[s] + (planar(c) if plane else ()) for c, s in jobs]
     with _pool(workers) as pool:
@@ -271,6 +279,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("what", choices=("light", "cases", "light2d", "cases2d", "tables"))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--case", choices=CASES, help="cases, cases2d: run this case only (the others' rows are kept)")
     args = parser.parse_args(argv)
     RESULTS.mkdir(parents=True, exist_ok=True)
     files = {
@@ -282,8 +291,13 @@ def main(argv=None) -> int:
     if args.what in files:
         start = time.perf_counter()
         plane = args.what.endswith("2d")
-        sweep = sweep_light if args.what.startswith("light") else sweep_cases
-        rows = sweep(args.workers, plane)
+        if args.what.startswith("light"):
+            rows = sweep_light(args.workers, plane)
+        else:
+            rows = sweep_cases(args.workers, plane, args.case)
+            if args.case is not None and files[args.what].exists():
+                kept = [r for r in json.loads(files[args.what].read_text()) if r["case"] != args.case]
+                rows = kept + rows
         files[args.what].write_text(json.dumps(rows, indent=1))
         print(f"{len(rows)} rows in {time.perf_counter() - start:.0f} s -> {files[args.what]}", file=sys.stderr)
     for name in files:
