@@ -232,9 +232,10 @@ class MirrorParticles(Effect):
 
 
 class VariableSmoothingLength(Effect):
-    """Smoothing length varying with density, eq. (24): h = h0 (rho0/rho)^(1/d), and at least
-    ``min_ratio`` h0 (0, the default: (24) as printed; in the plane a bound keeps the rows of a
-    lattice squeezed along one direction coupled, see :mod:`fluid.planar.effects`)."""
+    """Smoothing length varying with density, eq. (24): h = h0 (rho0/rho)^(1/d), h >= min_ratio h0.
+
+    ``min_ratio`` 0 (the default) is (24) as printed; in the plane a bound keeps the rows of a
+    lattice squeezed along one direction coupled (:mod:`fluid.planar.effects`)."""
 
     PARAMS = (Param("min_ratio", float, 0.0, "lower bound of h / h0 (0: none)", low=0.0, high=1.0),)
     PHASE = "smoothing"
