@@ -72,11 +72,17 @@ MAX_SUBSTEPS = 1000
 #: kernel support of the most expanded gas), the ratios, the light piston's strategies
 PLANAR_ROWS = {"light_piston": 12, "strong_shock": 24}
 #: the strong shock squeezes its gas 6 and then ~20 times along the channel: h >= 0.85 spacings
-#: (h_factor 1.8, h >= 0.47 h0) keeps the squeezed rows of the lattice from buckling
-#: (docs/measurements/hard.md, "The 2D rows"); 24 rows hold the support of its expanded gas
+#: (h_factor 1.8, h >= 0.47 h0) keeps the squeezed rows of the lattice from buckling; Courant
+#: 0.5: at 1 the planar fluid's own energy error (it has no conservative energy step) is 0.23
+#: of the piston's gross work (docs/measurements/hard.md, "The 2D rows"); 24 rows hold the
+#: support of its expanded gas
 PLANAR_FLUID = {
     "light_piston": (),
-    "strong_shock": ("fluid.h_factor=1.8", "fluid.effects.variable_smoothing_length={min_ratio: 0.47}"),
+    "strong_shock": (
+        "fluid.h_factor=1.8",
+        "fluid.effects.variable_smoothing_length={min_ratio: 0.47}",
+        "fluid.courant=0.5",
+    ),
 }
 RATIOS_2D = (0.1, 0.5, 1.0, 2.0, 5.0, 10.0)
 STRATEGIES_2D = (*EXPLICIT, "implicit, aitken", "implicit, iqn-ils")
