@@ -142,33 +142,36 @@ class StageRecord:
     ) -> int:
         """Apply the step's correction; the first particle left with e <= 0, else -1."""
         n = ws.n_real
+        np.multiply(weights, dt, out=self.weight_dt)
+        arguments = (
+            self.weight_dt,
+            v_start,
+            ws.v,
+            self.v,
+            self.shift,
+            self.count,
+            self.i,
+            self.j,
+            self.ea,
+            self.eb,
+            *self._recorded_live(),
+            n,
+            self.ghost_src,
+            self.ghost_side,
+            self.n_ghosts,
+            ws.m,
+            ws.e,
+            wall_work,
+        )
         if not ws.parallel:
-            np.multiply(weights, dt, out=self.weight_dt)
-            return compiled.conserve_step(
-                self.weight_dt,
-                v_start,
-                ws.v,
-                self.v,
-                self.shift,
-                self.count,
-                self.i,
-                self.j,
-                self.ea,
-                self.eb,
-                *self._recorded_live(),
-                n,
-                self.ghost_src,
-                self.ghost_side,
-                self.n_ghosts,
-                ws.m,
-                ws.e,
-                wall_work,
-            )
+            return compiled.conserve_step(*arguments)
         kernels = ws.kernels
-        kernels.mean_velocity_shift(v_start, ws.v, self.v, self.n_stages, n, self.shift)
+        done, bad = kernels.conserve_step_same_pairs(*arguments)  # the shifts, and the usual case
+        if done:
+            return int(bad)
         for k in range(self.n_stages):
             i, j, ea, eb = self._stage_pairs(k)
-            arguments = (
+            stage = (
                 weights[k] * dt,
                 self.shift[k],
                 self.count[k],
@@ -183,8 +186,5 @@ class StageRecord:
                 ws.e,
                 wall_work,
             )
-            if ws.parallel:
-                kernels.conserve_stage_pairs(*arguments, chunk_pairs=self.chunk_pairs[k])
-            else:
-                kernels.conserve_stage_pairs(*arguments)
+            kernels.conserve_stage_pairs(*stage, chunk_pairs=self.chunk_pairs[k])
         return kernels.first_non_positive(ws.e, n)

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numba
 
 from . import compiled
+from . import parallel_conservative as conservative
 from . import parallel_kernels as threaded
 from .arrays import FloatArray, IntArray
 from .params import ConfigError
@@ -245,13 +246,13 @@ class ParallelKernels:
             h, signal, force_signal, force_limited, e, dedt, n_real, courant, force_factor, energy_factor, self._ranks
         )
 
-    def mean_velocity_shift(
-        self, v_start: FloatArray, v: FloatArray, keep_v: FloatArray, n_stages: int, n_real: int, shift: FloatArray
-    ) -> None:
-        threaded.mean_velocity_shift(v_start, v, keep_v, n_stages, n_real, shift, self._ranks)
+    def conserve_step_same_pairs(self, *arguments: Any) -> tuple[bool, int]:
+        """:func:`fluid.parallel_conservative.conserve_step_same_pairs` with the serial
+        ``conserve_step``'s arguments; the pairs split by the chunks of the live pair list."""
+        return conservative.conserve_step_same_pairs(*arguments, self._ranks, self._ws.pairs.chunk_pairs)
 
     def first_non_positive(self, e: FloatArray, n_real: int) -> int:
-        return threaded.first_non_positive(e, n_real, self._ranks)
+        return conservative.first_non_positive(e, n_real, self._ranks)
 
     def conserve_stage_pairs(
         self,
@@ -271,7 +272,7 @@ class ParallelKernels:
         *,
         chunk_pairs: IntArray,
     ) -> None:
-        threaded.conserve_stage_pairs(
+        conservative.conserve_stage_pairs(
             weight_dt,
             shift,
             n_pairs,
@@ -311,7 +312,7 @@ class ParallelKernels:
         keep_ea: FloatArray,
         keep_eb: FloatArray,
     ) -> None:
-        threaded.keep_stage(
+        conservative.keep_stage(
             k,
             v,
             ghost_src,

@@ -65,7 +65,7 @@ class VerletPairList(PairList):
         Neighbour ranges are counted up to ``skin`` support radii (> 1).
     threads : int
         With more than one, the pairs are selected by chunks of consecutive ranks in parallel
-        (:mod:`fluid.parallel_kernels`): the same list; ``chunk_ranks`` (set at each search:
+        (:mod:`fluid.parallel_pairs`): the same list; ``chunk_ranks`` (set at each search:
         every chunk wider than the longest span) and ``chunk_pairs`` (where each chunk's pairs
         start, set at each stage) let the pair kernels split it among the threads.
     """
@@ -77,8 +77,6 @@ class VerletPairList(PairList):
         self.threads = threads
         self.chunk_ranks = np.array([0, n_real], dtype=np.int64)
         self.chunk_pairs = np.zeros(2, dtype=np.int64)
-        self.chunk_candidates = np.zeros(2, dtype=np.int64)
-        self.scratch = (np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64), np.empty(0), np.empty(0))
         self.order = np.arange(n_real, dtype=np.int64)
         self.in_index_order = True
         self.right_count = np.zeros(n_real, dtype=np.int64)
@@ -111,22 +109,12 @@ class VerletPairList(PairList):
             n_chunks = chunk_count(n_real, self.threads, int(self.span.max()))
             self.chunk_ranks = np.linspace(0, n_real, n_chunks + 1).astype(np.int64)
             self.chunk_pairs = np.zeros(n_chunks + 1, dtype=np.int64)
-            # where each chunk's candidates start: its pairs are selected into scratch there
-            self.chunk_candidates = np.concatenate(([0], np.cumsum(self.span)))[self.chunk_ranks]
-            if self.scratch[0].size < self.n_cand:
-                size = int(1.25 * self.n_cand) + 16
-                self.scratch = (
-                    np.empty(size, dtype=np.int64),
-                    np.empty(size, dtype=np.int64),
-                    np.empty(size),
-                    np.empty(size),
-                )
 
     def _pairs(
         self, x: FloatArray, h: FloatArray, n_total: int, n_real: int, kernel_id: int, support: float, pair_h_id: int
     ) -> tuple[bool, int]:
         if self.threads > 1:
-            from .parallel_kernels import pairs_from_kept_ranges  # noqa: PLC0415 - numba
+            from .parallel_pairs import pairs_from_kept_ranges  # noqa: PLC0415 - numba
 
             return pairs_from_kept_ranges(
                 x,
@@ -143,9 +131,7 @@ class VerletPairList(PairList):
                 support,
                 pair_h_id,
                 self.chunk_ranks,
-                self.chunk_candidates,
                 self.chunk_pairs,
-                *self.scratch,
                 self.i,
                 self.j,
                 self.dx,
