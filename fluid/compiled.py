@@ -57,6 +57,7 @@ KERNEL_MODULES = (
     "step_kernels",
     "effect_kernels",
     "conservative_kernels",
+    "stage_kernels",
 )
 
 # Types of the signatures below: F / I / B contiguous 1-D float64 / int64 / bool arrays, F2 / I2
@@ -119,6 +120,12 @@ ENTRY_POINTS = {
     "conservative_kernels": {
         "keep_stage": "v(i, F, I, I, i, i, F2, I2, I2, I, b, i, I, I, F, F, I2, I2, F2, F2)",
         "conserve_step": "i(F, F, F, F2, F2, I, I2, I2, F2, F2, I, I, F, F, i, I2, I2, I, F, F, F)",
+    },
+    "stage_kernels": {
+        "particle_set_and_pressure": (
+            "(i, i)(b, F, F, F, F, F, F, F, F, i, F, F, B, I, I, I, b, I, I, I, I, i, f, i, "
+            "I, I, F, F, F, f, F, F, F, F, F, F, f, f, f, f, F, F, F, F)"
+        ),
     },
 }
 
@@ -314,6 +321,7 @@ if TYPE_CHECKING:  # the names bound above from _load(), with the kernels' own s
     from .kernel_functions import kernel_values as kernel_values
     from .neighbour_kernels import build_pairs as build_pairs
     from .neighbour_kernels import sort_by_position as sort_by_position
+    from .stage_kernels import particle_set_and_pressure as particle_set_and_pressure
     from .step_kernels import cfl_step as cfl_step
     from .step_kernels import largest as largest
     from .step_kernels import nearest_to_wall as nearest_to_wall

@@ -27,6 +27,7 @@ from .density import DENSITY_MODELS
 from .effects import EFFECTS, ArtificialViscosity
 from .energy import ENERGY_EQUATIONS
 from .failure import ARITHMETIC_FAULTS, SimulationError, arithmetic_fault, failure_message
+from .fused_stage import FusedStage
 from .initial import place_particles
 from .integrators import INTEGRATORS
 from .kernels import KERNELS
@@ -115,6 +116,7 @@ class SPHSolver:
         first = rates[0][1] if rates else None
         self._fused_viscosity = first if isinstance(first, ArtificialViscosity) else None
         self._separate_rates = rates[1:] if self._fused_viscosity is not None else rates
+        self._fused_stage = FusedStage.of(self._phase, self._density, ws.parallel, self._own_share, config.gamma)
         self.t = 0.0
         self.steps = 0
         self._evaluations: dict[str, int] = {}
@@ -190,7 +192,28 @@ class SPHSolver:
         ws = self._ws
         p = ws.pairs
         av = self._fused_viscosity
-        if av is not None:
+        if av is None:
+            self._timed(
+                "pressure",
+                pressure_force,
+                ws.acc,
+                ws.dedt,
+                ws.m,
+                ws.v,
+                ws.p_over_rho2,
+                self._own_share,
+                ws.n_real,
+                p.i,
+                p.j,
+                p.gw,
+                p.count,
+                ws.ghost_side,
+                ws.wall_force,
+                ws.wall_power,
+                p.ea,
+                p.eb,
+            )
+        else:
             name = self._phase["rates"][0][0]
             self._timed_together(
                 ("pressure", name),
@@ -221,27 +244,11 @@ class SPHSolver:
                 p.ea,
                 p.eb,
             )
-        else:
-            self._timed(
-                "pressure",
-                pressure_force,
-                ws.acc,
-                ws.dedt,
-                ws.m,
-                ws.v,
-                ws.p_over_rho2,
-                self._own_share,
-                ws.n_real,
-                p.i,
-                p.j,
-                p.gw,
-                p.count,
-                ws.ghost_side,
-                ws.wall_force,
-                ws.wall_power,
-                p.ea,
-                p.eb,
-            )
+        self._other_rates()
+
+    def _other_rates(self) -> None:
+        """The rate terms after the pressure and the artificial viscosity fused with it."""
+        ws = self._ws
         if self._force_limited:  # raised by the effects that set it, below
             ws.force_signal[: ws.n_real] = 0.0
         if self._density.INTEGRATED:  # reads and writes nothing of the other rate terms
@@ -407,8 +414,12 @@ class SPHSolver:
     def _evaluate_stage(self, t: float) -> None:
         """Particle set and rates; an arithmetic fault in a kernel becomes a SimulationError."""
         try:
-            self._particle_set()
-            self._rates()
+            fused = self._fused_stage
+            if fused is not None and fused.evaluate(self._ws, self._evaluations, self._seconds):
+                self._other_rates()
+            else:
+                self._particle_set()
+                self._rates()
         except ARITHMETIC_FAULTS as exc:
             raise arithmetic_fault(exc, self._ws, t, self._failure) from exc
 

@@ -88,6 +88,11 @@ class VerletPairList(PairList):
         self._kept = False
         super().__init__(capacity)
 
+    @property
+    def kept(self) -> bool:
+        """Whether there are kept ranges to check (there are after the first search)."""
+        return self._kept
+
     def _allocate(self, capacity: int) -> None:
         super()._allocate(capacity)
         # energy coefficients of each pair, written by the rate kernels (fluid.conservative_step)

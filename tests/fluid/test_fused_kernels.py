@@ -169,3 +169,48 @@ def test_the_self_term_is_the_unit_kernel_over_h(name):
     h = np.geomspace(1e-6, 10.0, 50)
     w0, _ = kernel.evaluate(np.zeros_like(h), h)
     assert np.allclose(self_kernel_unit(kernel.KERNEL_ID) / h, w0, rtol=4e-16, atol=0)
+
+
+WITH_REPULSION = {
+    "artificial_viscosity": {},
+    "mirror_particles": {},
+    "variable_smoothing_length": {},
+    "wall_repulsion": {},
+}
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [{}, {"effects": WITH_REPULSION}, {"pair_h": "eq25", "h_factor": 2.6}, {"kernel": "quartic"}],
+    ids=["default", "repulsion-after", "eq25", "quartic"],
+)
+def test_the_fused_stage_gives_the_separate_calls_results_bit_for_bit(overrides):
+    solvers = [piston_solver(**overrides)]
+    separate = SPHSolver(fig7_config(300, left_wall="moving", **overrides))
+    assert separate._fused_stage is not None
+    separate._fused_stage = None  # every stage by the separate calls
+    separate.advance(2e-4, left=WallPath.linear(0.0, 2e-4, 0.0, 4e-3, 0.0, 40.0))
+    solvers.append(separate)
+    fused_run, separate_run = (s.diagnostics() for s in solvers)
+    key = solvers[0]._fused_stage.key
+    # most stages fused (the others searched again: the separate calls), none without a count
+    assert fused_run["evaluations"] == separate_run["evaluations"]
+    assert key in fused_run["seconds"] and key not in separate_run["seconds"]
+    assert solvers[0].steps == separate.steps > 50
+    for name, values in solvers[0].fields().items():
+        assert np.array_equal(values, separate.fields()[name]), name
+    assert fused_run["wall_work_left"] == separate_run["wall_work_left"]
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"density": "normalised"},
+        {"density": "continuity"},
+        {"effects": {"mirror_particles": {}, "variable_smoothing_length": {}}},
+        {"effects": {"wall_repulsion": {}, "artificial_viscosity": {}, "mirror_particles": {}}},
+    ],
+    ids=["normalised", "continuity", "no-viscosity", "viscosity-not-first"],
+)
+def test_the_fused_stage_applies_only_to_the_usual_components(overrides):
+    assert SPHSolver(fig7_config(100, **overrides))._fused_stage is None
