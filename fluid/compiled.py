@@ -24,8 +24,9 @@ Both compile the same Python source through the same numba pipeline with the sam
 The AOT module lives in the kernel cache, :func:`kernel_cache_dir`; ``python -m fluid.aot_build``
 builds it (if needed) and prints where it is.
 
-The parallel kernels (:mod:`fluid.parallel_kernels`, ``FluidConfig.threads > 1``) are always
-numba's JIT: pycc compiles no parallel loops.
+The parallel kernels (:mod:`fluid.parallel_kernels`, :mod:`fluid.parallel_pairs`,
+:mod:`fluid.parallel_conservative`; ``FluidConfig.threads > 1``) are always numba's JIT: pycc
+compiles no parallel loops.
 """
 
 from __future__ import annotations

@@ -211,12 +211,13 @@ class FluidConfig:
     max_substeps : int
         Safety limit of CFL sub-steps in one ``advance``.
     threads : int
-        Threads of the kernels that have a parallel form (:mod:`fluid.parallel_kernels`: the
-        pair list, summation density, equation of state, pressure and artificial viscosity,
-        Runge–Kutta update, time step, conservative energy step, smoothing length); 1 (default)
-        is serial and uses the ahead-of-time kernels (:mod:`fluid.compiled`).  The results equal
-        the serial ones to round-off.  Threads pay only for large N on cores of their own: each
-        stage has ~15 parallel regions that wait for every thread (docs/measurements/fluid.md,
+        Threads of the kernels that have a parallel form (:mod:`fluid.parallel_kernels`,
+        :mod:`fluid.parallel_pairs`, :mod:`fluid.parallel_conservative`: the pair list,
+        summation density, equation of state, pressure and artificial viscosity, Runge–Kutta
+        update, time step, conservative energy step, smoothing length); 1 (default) is serial
+        and uses the ahead-of-time kernels (:mod:`fluid.compiled`).  The results equal the
+        serial ones to round-off.  Threads pay only for large N on cores of their own: each
+        stage has ~13 parallel regions that wait for every thread (docs/measurements/fluid.md,
         "Threads": on a 2-core machine with another job on it they were slower at every N).
     """
 

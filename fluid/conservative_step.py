@@ -166,7 +166,7 @@ class StageRecord:
         if not ws.parallel:
             return compiled.conserve_step(*arguments)
         kernels = ws.kernels
-        done, bad = kernels.conserve_step_same_pairs(*arguments)  # the shifts, and the usual case
+        done, bad = kernels.conserve_step_same_pairs(*arguments)  # the shifts; all if the pairs agree
         if done:
             return int(bad)
         for k in range(self.n_stages):

@@ -2,11 +2,12 @@
 :mod:`fluid.parallel_kernels` says how the chunks split the work, :mod:`fluid.conservative_step`
 what the passes compute).
 
-:func:`conserve_step_same_pairs` is the usual case in one call, as the serial
-:func:`fluid.conservative_kernels.conserve_step`: the velocity shifts, and, when every stage of
-the step has the same pairs and ghosts, one fused pass over the pairs for all the stages (by
-chunks of pairs, two colours) and the check of e.  Otherwise the solver corrects stage by stage
-(:func:`conserve_stage_pairs`).
+:func:`conserve_step_same_pairs` does what the serial
+:func:`fluid.conservative_kernels.conserve_step` does in one call: the velocity shifts, and,
+when every stage of the step has the same pairs and ghosts, one fused pass over the pairs for all
+the stages (by chunks of pairs, two colours) and the check of e.  Otherwise (a pair entered or
+left the support within the step: most steps at 1e4 particles and more) the solver corrects
+stage by stage (:func:`conserve_stage_pairs`).
 """
 
 from __future__ import annotations

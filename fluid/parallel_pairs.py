@@ -8,9 +8,10 @@ many pairs the chunks before it have.  From stage to stage a chunk's count rarel
 last stage, and computes their kernel values there, all in parallel; the chunks from the first
 whose count changed on are then selected again into their new places (in parallel).  The same
 pairs in the same order as the serial :func:`fluid.verlet_kernels.pairs_from_kept_ranges`, with
-the same arithmetic, each pair written once on most stages: selecting into scratch arrays and
-copying into place, or counting first, passed over the pairs twice on every stage (measured
-slower: docs/measurements/fluid.md, "Threads").
+the same arithmetic, each pair written once on most stages.  Selecting into scratch arrays and
+copying into place, or counting every chunk's pairs first, pass over the pairs twice on every
+stage: measured 1.30 and 1.35 times the serial pair list's CPU time at 1e5 particles on one
+thread, against 1.13 (docs/measurements/fluid.md, "Threads").
 """
 
 from __future__ import annotations

@@ -172,12 +172,17 @@ def compare_with_peer(python: str | None, repeats: int, steps_file: str | None) 
 
 
 def where_the_time_goes() -> None:
-    """Per-component time of a stage (the solver's own counters), default configuration."""
-    print("\n## Where the time goes (default configuration, per stage = one right-hand side)")
+    """Per-component time of a stage (the solver's own counters), default configuration, its
+    stage's kernels called one by one (not fused into one call: :mod:`fluid.fused_stage`)."""
+    print(
+        "\n## Where the time goes (default configuration, per stage = one right-hand side; the "
+        "stage's kernels called one by one, not fused, so that each is timed)"
+    )
     print("| N | component | us per stage | ns per particle and stage | share |")
     print("|---|---|---|---|---|")
     for n, t_end in ((3204, SOD_TIME), (100_000, 2e-4)):
         solver = SPHSolver(sod(n))
+        solver._fused_stage = None
         solver.advance(1e-9)
         solver._seconds.clear()
         solver._evaluations.clear()

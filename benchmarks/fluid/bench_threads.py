@@ -12,8 +12,9 @@ process CPU time per step of the three, the threaded run's CPU over the serial o
 threads cost beyond the serial work), CPU / (wall x threads) (below 1: a thread waited for a
 core), the load average, and how far the threaded fields are from the serial ones after the span.
 The second table splits each run's CPU time per step by kernel (one more advance of each, each
-kernel call timed by the process's CPU clock): where the threaded forms spend more than the
-serial ones.  On a shared machine the wall speed-up is the machine's, not the solver's; the CPU
+kernel call timed by the process's CPU clock; the serial run with its stage's kernels called one
+by one, not fused into one call, :mod:`fluid.fused_stage`): where the threaded forms spend more
+than the serial ones.  On a shared machine the wall speed-up is the machine's, not the solver's; the CPU
 figures are not affected by a descheduled thread, except as spinning at a parallel region's end.
 """
 
@@ -173,6 +174,7 @@ def kernel_cpu(solvers: dict[str, SPHSolver], state: dict, t_end: float) -> dict
     out = {}
     for mode, solver in solvers.items():
         solver.restore_state(state)
+        solver._fused_stage = None  # each kernel called, and timed, on its own
         clock = KernelClock(solver)
         c0 = time.process_time()
         taken = solver.advance(t_end)
