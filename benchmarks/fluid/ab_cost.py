@@ -6,8 +6,8 @@ The baseline's ``fluid/`` is exported (``git archive``) into a temporary folder 
 there in its own processes; each repeat runs baseline and current one after the other (ABAB...),
 so a change in the machine's load hits both.  Each run: Sod on [-0.5, 0.5] to t = 0.15, default
 configuration, in a warm process (one short run first to load the compiled kernels), set-up +
-advance timed (process CPU time); also the CFL steps and L1(rho).  Prints medians (and minima, the steadier estimate
-on a machine whose speed varies) and the ratios current / baseline.
+advance timed (process CPU time); also the CFL steps and L1(rho).  Prints median [min, max] of
+each, the ratio current / baseline pair by pair, and the CPU per step.
 """
 
 from __future__ import annotations
@@ -66,8 +66,9 @@ def main() -> None:
         ).stdout
         subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
         print(
-            f"| N | baseline {args.baseline}: median (min) s | current: median (min) s | ratio of medians "
-            "(of minima) | steps base / current | L1(rho) base / current |"
+            f"| N | baseline {args.baseline}: CPU s, median [min, max] | current: CPU s, median [min, max] | "
+            "current / baseline, pair by pair | CPU us per step, base / current (medians) | steps base / current "
+            "| L1(rho) base / current |"
         )
         print("|---|---|---|---|---|---|")
         for n in args.sizes:
@@ -75,15 +76,20 @@ def main() -> None:
             for _ in range(args.repeats):
                 rows["base"].append(run(base, n))
                 rows["current"].append(run(ROOT, n))
-            med = {k: statistics.median(r["cpu"] for r in v) for k, v in rows.items()}
-            low = {k: min(r["cpu"] for r in v) for k, v in rows.items()}
+            cpu = {k: [r["cpu"] for r in v] for k, v in rows.items()}
+            ratios = [c / b for b, c in zip(cpu["base"], cpu["current"])]
             b, c = rows["base"][0], rows["current"][0]
+            per_step = {k: 1e6 * statistics.median(cpu[k]) / rows[k][0]["steps"] for k in rows}
             print(
-                f"| {n} | {med['base']:.3f} ({low['base']:.3f}) | {med['current']:.3f} ({low['current']:.3f}) | "
-                f"{med['current'] / med['base']:.3f} ({low['current'] / low['base']:.3f}) | {b['steps']} / "
-                f"{c['steps']} | {b['l1']:.4e} / {c['l1']:.4e} |",
+                f"| {n} | {spread(cpu['base'])} | {spread(cpu['current'])} | {spread(ratios)} | "
+                f"{per_step['base']:.1f} / {per_step['current']:.1f} | {b['steps']} / {c['steps']} | "
+                f"{b['l1']:.4e} / {c['l1']:.4e} |",
                 flush=True,
             )
+
+
+def spread(values: list[float]) -> str:
+    return f"{statistics.median(values):.4g} [{min(values):.4g}, {max(values):.4g}]"
 
 
 if __name__ == "__main__":
