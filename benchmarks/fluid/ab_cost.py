@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -52,7 +53,7 @@ def run(path: Path, n: int, runs: int) -> dict:
         cwd=path,
         capture_output=True,
         text=True,
-        env={"PYTHONPATH": str(path), "PATH": "/usr/bin:/bin"},
+        env={**os.environ, "PYTHONPATH": str(path)},
         check=True,
     )
     return json.loads(out.stdout.strip().splitlines()[-1])
