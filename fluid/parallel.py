@@ -246,10 +246,57 @@ class ParallelKernels:
             h, signal, force_signal, force_limited, e, dedt, n_real, courant, force_factor, energy_factor, self._ranks
         )
 
-    def conserve_step_same_pairs(self, *arguments: Any) -> tuple[bool, int]:
+    def conserve_step_same_pairs(
+        self,
+        w_dt: FloatArray,
+        v_start: FloatArray,
+        v: FloatArray,
+        keep_v: FloatArray,
+        shift: FloatArray,
+        counts: IntArray,
+        rec_i: IntArray,
+        rec_j: IntArray,
+        rec_ea: FloatArray,
+        rec_eb: FloatArray,
+        live_i: IntArray,
+        live_j: IntArray,
+        live_ea: FloatArray,
+        live_eb: FloatArray,
+        n_real: int,
+        keep_src: IntArray,
+        keep_side: IntArray,
+        keep_n_ghosts: IntArray,
+        m: FloatArray,
+        e: FloatArray,
+        wall_work: FloatArray,
+    ) -> tuple[bool, int]:
         """:func:`fluid.parallel_conservative.conserve_step_same_pairs` with the serial
         ``conserve_step``'s arguments; the pairs split by the chunks of the live pair list."""
-        return conservative.conserve_step_same_pairs(*arguments, self._ranks, self._ws.pairs.chunk_pairs)
+        return conservative.conserve_step_same_pairs(
+            w_dt,
+            v_start,
+            v,
+            keep_v,
+            shift,
+            counts,
+            rec_i,
+            rec_j,
+            rec_ea,
+            rec_eb,
+            live_i,
+            live_j,
+            live_ea,
+            live_eb,
+            n_real,
+            keep_src,
+            keep_side,
+            keep_n_ghosts,
+            m,
+            e,
+            wall_work,
+            self._ranks,
+            self._ws.pairs.chunk_pairs,
+        )
 
     def first_non_positive(self, e: FloatArray, n_real: int) -> int:
         return conservative.first_non_positive(e, n_real, self._ranks)
