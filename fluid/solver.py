@@ -8,7 +8,10 @@ viscosity (17)–(19), viscous stress (15)–(16), wall repulsion (27), ...).  E
 single compiled call; the Python loop around them counts the evaluations and the wall time of
 each component.  When the artificial viscosity is the first rate effect it shares the pressure
 term's pass over the pairs: one call, counted for both, timed jointly as
-``"pressure+artificial_viscosity"``.
+``"pressure+artificial_viscosity"``.  With the usual components (variable h, mirror ghosts,
+summation density, the artificial viscosity first) the serial solver makes the whole particle set
+and that pass in one compiled call (:mod:`fluid.fused_stage`), the same kernels in the same
+order, counted for each and timed jointly.
 """
 
 from __future__ import annotations
