@@ -1,19 +1,22 @@
 """Time to solution of this checkout's fluid/ against an earlier commit's, interleaved.
 
 Run:  .venv/bin/python benchmarks/fluid/ab_cost.py --baseline fa5d83b [--repeats 5] [--sizes 396 3204]
+          [--runs-per-process 1]
 
 The baseline's ``fluid/`` is exported (``git archive``) into a temporary folder and imported from
 there in its own processes; each repeat runs baseline and current one after the other (ABAB...),
 so a change in the machine's load hits both.  Each run: Sod on [-0.5, 0.5] to t = 0.15, default
 configuration, in a warm process (one short run first to load the compiled kernels), set-up +
-advance timed (process CPU time); also the CFL steps and L1(rho).  Prints medians (and minima, the steadier estimate
-on a machine whose speed varies) and the ratios current / baseline.
+advance timed (process CPU time; with ``--runs-per-process K`` the least of K runs: steadier on a
+loaded machine); also the CFL steps and L1(rho).  Prints median [min, max] of
+each, the ratio current / baseline pair by pair, and the CPU per step.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -31,23 +34,26 @@ def config(n):
     return FluidConfig(regions=(GasRegion(-0.5, 0.0, 1.0, 0.0, 1.0), GasRegion(0.0, 0.5, 0.125, 0.0, 0.1)),
                        n_particles=n)
 SPHSolver(config(50)).advance(0.01)  # load the compiled kernels
-start, cpu = time.perf_counter(), time.process_time()
-solver = SPHSolver(config(n))
-solver.advance(0.15)
-wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+runs = []
+for _ in range(int(sys.argv[2])):
+    start, cpu = time.perf_counter(), time.process_time()
+    solver = SPHSolver(config(n))
+    solver.advance(0.15)
+    runs.append((time.process_time() - cpu, time.perf_counter() - start))
+cpu, wall = min(runs)
 f = solver.fields()
 exact = solve_riemann((1.0, 0.0, 1.0), (0.125, 0.0, 0.1)).sample(f["x"], 0.15)
 print(json.dumps({"wall": wall, "cpu": cpu, "steps": solver.steps, "l1": l1_error(f["rho"], exact.rho)}))
 """
 
 
-def run(path: Path, n: int) -> dict:
+def run(path: Path, n: int, runs: int) -> dict:
     out = subprocess.run(
-        [sys.executable, "-c", RUN, str(n)],
+        [sys.executable, "-c", RUN, str(n), str(runs)],
         cwd=path,
         capture_output=True,
         text=True,
-        env={"PYTHONPATH": str(path), "PATH": "/usr/bin:/bin"},
+        env={**os.environ, "PYTHONPATH": str(path)},
         check=True,
     )
     return json.loads(out.stdout.strip().splitlines()[-1])
@@ -58,6 +64,9 @@ def main() -> None:
     parser.add_argument("--baseline", required=True, help="commit whose fluid/ is the baseline")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--sizes", type=int, nargs="+", default=[396, 3204])
+    parser.add_argument(
+        "--runs-per-process", type=int, default=1, help="runs in each process, the least CPU time of them reported"
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as scratch:
         base = Path(scratch)
@@ -66,24 +75,30 @@ def main() -> None:
         ).stdout
         subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
         print(
-            f"| N | baseline {args.baseline}: median (min) s | current: median (min) s | ratio of medians "
-            "(of minima) | steps base / current | L1(rho) base / current |"
+            f"| N | baseline {args.baseline}: CPU s, median [min, max] | current: CPU s, median [min, max] | "
+            "current / baseline, pair by pair | CPU us per step, base / current (medians) | steps base / current "
+            "| L1(rho) base / current |"
         )
         print("|---|---|---|---|---|---|")
         for n in args.sizes:
             rows = {"base": [], "current": []}
             for _ in range(args.repeats):
-                rows["base"].append(run(base, n))
-                rows["current"].append(run(ROOT, n))
-            med = {k: statistics.median(r["cpu"] for r in v) for k, v in rows.items()}
-            low = {k: min(r["cpu"] for r in v) for k, v in rows.items()}
+                rows["base"].append(run(base, n, args.runs_per_process))
+                rows["current"].append(run(ROOT, n, args.runs_per_process))
+            cpu = {k: [r["cpu"] for r in v] for k, v in rows.items()}
+            ratios = [c / b for b, c in zip(cpu["base"], cpu["current"])]
             b, c = rows["base"][0], rows["current"][0]
+            per_step = {k: 1e6 * statistics.median(cpu[k]) / rows[k][0]["steps"] for k in rows}
             print(
-                f"| {n} | {med['base']:.3f} ({low['base']:.3f}) | {med['current']:.3f} ({low['current']:.3f}) | "
-                f"{med['current'] / med['base']:.3f} ({low['current'] / low['base']:.3f}) | {b['steps']} / "
-                f"{c['steps']} | {b['l1']:.4e} / {c['l1']:.4e} |",
+                f"| {n} | {spread(cpu['base'])} | {spread(cpu['current'])} | {spread(ratios)} | "
+                f"{per_step['base']:.1f} / {per_step['current']:.1f} | {b['steps']} / {c['steps']} | "
+                f"{b['l1']:.4e} / {c['l1']:.4e} |",
                 flush=True,
             )
+
+
+def spread(values: list[float]) -> str:
+    return f"{statistics.median(values):.4g} [{min(values):.4g}, {max(values):.4g}]"
 
 
 if __name__ == "__main__":
