@@ -57,13 +57,15 @@ class FusedStage:
         gamma: float,
     ) -> FusedStage | None:
         """The fused stage of a solver's components, or None when they are not the usual ones
-        (threads, another density model, other smoothing or ghost effects, the artificial
-        viscosity not the first rate effect)."""
+        (threads, another density model, other smoothing or ghost effects, a lower bound on the
+        smoothing length, the artificial viscosity not the first rate effect)."""
         smoothing, ghosts, rates = phases["smoothing"], phases["ghosts"], phases["rates"]
         usual = (
             not parallel
             and type(density) is SummationDensity
-            and all(type(effect) is VariableSmoothingLength for _, effect in smoothing)
+            and all(
+                type(effect) is VariableSmoothingLength and effect.min_ratio == 0.0 for _, effect in smoothing
+            )
             and len(smoothing) <= 1
             and len(ghosts) == 1
             and type(ghosts[0][1]) is MirrorParticles

@@ -11,6 +11,13 @@ from fluid.energy import ENERGY_EQUATIONS
 
 PAIR_RULES = {"arithmetic": 0, "eq25": 1, "harmonic": 2}
 
+#: the measured set with a floor on the smoothing length
+H_FLOOR_EFFECTS = {
+    "artificial_viscosity": {},
+    "mirror_particles": {},
+    "variable_smoothing_length": {"min_ratio": 0.9},
+}
+
 
 def piston_solver(**overrides):
     """Fig. 7 tube with the piston pushed in: a shock, compressive pairs and wall ghosts."""
@@ -209,8 +216,18 @@ def test_the_fused_stage_gives_the_separate_calls_results_bit_for_bit(overrides)
         {"density": "continuity"},
         {"effects": {"mirror_particles": {}, "variable_smoothing_length": {}}},
         {"effects": {"wall_repulsion": {}, "artificial_viscosity": {}, "mirror_particles": {}}},
+        {"effects": {**H_FLOOR_EFFECTS}},
     ],
-    ids=["normalised", "continuity", "no-viscosity", "viscosity-not-first"],
+    ids=["normalised", "continuity", "no-viscosity", "viscosity-not-first", "h-floor"],
 )
 def test_the_fused_stage_applies_only_to_the_usual_components(overrides):
     assert SPHSolver(fig7_config(100, **overrides))._fused_stage is None
+
+
+def test_the_smoothing_length_floor_holds_behind_a_shock():
+    """With ``min_ratio`` the compressed gas keeps h >= min_ratio h0; without it, h falls below."""
+    free_effects = {**H_FLOOR_EFFECTS, "variable_smoothing_length": {}}
+    floored, free = (piston_solver(effects=effects) for effects in (H_FLOOR_EFFECTS, free_effects))
+    ratio = {name: s.fields()["h"] / s._ws.h0[: s._ws.n_real] for name, s in (("floored", floored), ("free", free))}
+    assert ratio["free"].min() < 0.9  # the piston's shock compresses the gas enough to matter
+    assert ratio["floored"].min() >= 0.9 * (1 - 1e-12)
