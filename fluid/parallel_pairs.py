@@ -3,15 +3,14 @@
 
 Each chunk's pairs are a contiguous run of the list, so where a chunk's run starts depends on how
 many pairs the chunks before it have.  From stage to stage a chunk's count rarely changes
-(measured on Sod at 1e4 and 1e5 particles in 16 chunks: no chunk changed on 60 % of the stages,
-0.4 chunks on average), so every chunk selects its pairs straight into the run it had at the
-last stage, and computes their kernel values there, all in parallel; the chunks from the first
-whose count changed on are then selected again into their new places (in parallel).  The same
-pairs in the same order as the serial :func:`fluid.verlet_kernels.pairs_from_kept_ranges`, with
-the same arithmetic, each pair written once on most stages.  Selecting into scratch arrays and
-copying into place, or counting every chunk's pairs first, pass over the pairs twice on every
-stage: measured 1.30 and 1.35 times the serial pair list's CPU time at 1e5 particles on one
-thread, against 1.13 (docs/measurements/fluid.md, "Threads").
+(docs/measurements/fluid.md, "Threads", has how often), so every chunk selects its pairs straight
+into the run it had at the last stage, and computes their kernel values there, all in parallel;
+the chunks from the first whose count changed on are then selected again into their new places
+(in parallel).  The same pairs in the same order as the serial
+:func:`fluid.verlet_kernels.pairs_from_kept_ranges`, with the same arithmetic, each pair written
+once on most stages.  Selecting into scratch arrays and copying into place, or counting every
+chunk's pairs first, would pass over the pairs twice on every stage, which the same section
+measures as dearer.
 """
 
 from __future__ import annotations
