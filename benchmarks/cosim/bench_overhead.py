@@ -19,9 +19,8 @@ time: a fused twin earns its place in ``cosim`` only where it saves at least 5 %
 Each ratio is taken from a master run and a hand-written loop measured next to each other (ABBA
 order for the raw loop, the FMU2Slave loop right after); the median ratio and its spread over the
 repeats are reported. Target: median master / hand-written fmpy loop <= 1.3, the loop
-being the one through ``FMU2Slave`` (~16 us, the loop the issue's "libcosim costs 4-10x it" refers
-to: libcosim runs these FMUs at 60-160 us, GUIDE). Our stricter goal: <= 1.3 against the raw
-ctypes floor (~10 us).
+being the one through ``FMU2Slave`` (~16 us per step; libcosim runs these FMUs at 60-160 us, 4-10
+times it). A stricter goal: <= 1.3 against the raw ctypes floor (~10 us).
 """
 
 from __future__ import annotations
