@@ -4,7 +4,7 @@ Two trivial pythonfmu FMUs (built here into a temporary folder) are coupled seri
 per step the fluid gets (q, v) by one fmi2SetReal, takes fmi2DoStep, returns p by one
 fmi2GetReal; the structure gets the force and returns (q, v, a) likewise. The hand-written loop
 makes exactly these six calls with fmpy's raw ctypes functions and prebuilt arrays (the floor;
-GUIDE: ~10 us/step) and, for reference, through fmpy's ``FMU2Slave`` methods. The master runs the
+~10 us/step) and, for reference, through fmpy's ``FMU2Slave`` methods. The master runs the
 whole ``cosim.master.run`` (bookkeeping, interface energy, guard, recording to HDF5), timed over
 its stepping loop between its own progress callbacks, so that its fixed cost (instantiation, file
 creation, end-of-run work) is left out as it is from the hand-written loop.

@@ -117,7 +117,7 @@ def test_state_saving_strategy_with_the_c_fmu_stops_before_the_run(project_fmus,
 def test_rigid_tube_loads_no_structure_and_matches_the_exact_solution(project_fmus, tmp_path):
     """500 particles at the paper's 0.743 ms, before any wave reaches a wall.
 
-    Bound: L1(rho) <= 1 % of the density jump (9 kg/m3), i.e. 0.09 kg/m3; the GUIDE's PySPH Sod
+    Bound: L1(rho) <= 1 % of the density jump (9 kg/m3), i.e. 0.09 kg/m3; PySPH's Sod
     runs reach ~0.5 % of their jump at 400 particles, so this is twice a peer's error.
     """
     scenario = rigid()

@@ -26,7 +26,7 @@ TORO_WAVE_KINDS = {
     4: ("shock", "rarefaction"),
     5: ("shock", "shock"),
 }
-# GUIDE.md seed case: gas next to the piston (left) against the high-pressure gas (right).
+# The seed case: gas next to the piston (left) against the high-pressure gas (right).
 SEED_LEFT, SEED_RIGHT = (1.0, 0.0, 1e5), (10.0, 0.0, 1e6)
 
 

@@ -214,7 +214,7 @@ def test_memory_is_flat_over_100k_save_restore_cycles(structure):
 
     reused = fmi2FMUstate()
 
-    def save_into_existing_state():  # the leak GUIDE.md reports for plain pythonfmu
+    def save_into_existing_state():  # the leak plain pythonfmu has
         fmu.fmi2GetFMUstate(fmu.component, ctypes.byref(reused))
 
     # A leaked state (a dict of 18 values plus the solver tuple, ~3 kB) would grow RSS by ~300 MB
