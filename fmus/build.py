@@ -70,7 +70,7 @@ _BUILD_CODE = (
     "model_description.py",
     "model_description3.py",
     "interface.py",
-    "specs.py",
+    *sorted(f"specs/{table.name}" for table in (PACKAGE_DIR / "specs").glob("*.py")),
 )
 _SHIM_SOURCE = "c_shim/pythonfmu_shim.c"
 #: the C structure FMUs: their FMI layer (the main file) over the shared model core

@@ -297,3 +297,12 @@ def test_an_unexpected_exception_is_fmi2fatal_and_leaves_the_process_intact(unzi
         initialized(other, PISTON)
         fmu_outputs(other, 2)
         other.free()
+
+
+def test_the_alpha_range_is_the_steppers():
+    """The FMU's table declares the HHT-α range the stepper accepts (the table is read without
+    importing the solver, so the bound is written in both places and held equal here)."""
+    from structure.hht import ALPHA_MAX, ALPHA_MIN
+
+    alpha = next(v for v in STRUCTURE.variables if v.name == "alpha")
+    assert (alpha.minimum, alpha.maximum) == (ALPHA_MIN, ALPHA_MAX)
