@@ -272,27 +272,54 @@ def make_mirror_ghosts(
     capacity = ghost_src.shape[0]
     g = 0
     for side in range(2):
-        if not wall_active[side]:
-            continue
-        xw = wall_x[side]
-        vw = wall_v[side]
-        for i in range(n_real):
-            d = x[i] - xw if side == 0 else xw - x[i]
-            if d >= reach:
-                continue
-            if g < capacity:
-                k = n_real + g
-                x[k] = 2.0 * xw - x[i]
-                v[k] = 2.0 * vw - v[i]
-                m[k] = m[i]
-                e[k] = e[i]
-                h[k] = h[i]
-                rho[k] = rho[i]
-                ghost_src[g] = i
-                ghost_side[g] = side
-            g += 1
+        if wall_active[side]:
+            g = mirror_range(
+                x, v, m, e, h, rho, n_real, wall_x, wall_v, side, reach, ghost_src, ghost_side, 0, n_real, g
+            )
     if g > capacity:
         return -g
+    return g
+
+
+@njit(cache=True)
+def mirror_range(
+    x: FloatArray,
+    v: FloatArray,
+    m: FloatArray,
+    e: FloatArray,
+    h: FloatArray,
+    rho: FloatArray,
+    n_real: int,
+    wall_x: FloatArray,
+    wall_v: FloatArray,
+    side: int,
+    reach: float,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    first: int,
+    last: int,
+    g: int,
+) -> int:
+    """:func:`make_mirror_ghosts` across one wall for the real particles ``first .. last-1``,
+    from ghost ``g`` on (written while they fit): the ghost count after them."""
+    capacity = ghost_src.shape[0]
+    xw = wall_x[side]
+    vw = wall_v[side]
+    for i in range(first, last):
+        d = x[i] - xw if side == 0 else xw - x[i]
+        if d >= reach:
+            continue
+        if g < capacity:
+            k = n_real + g
+            x[k] = 2.0 * xw - x[i]
+            v[k] = 2.0 * vw - v[i]
+            m[k] = m[i]
+            e[k] = e[i]
+            h[k] = h[i]
+            rho[k] = rho[i]
+            ghost_src[g] = i
+            ghost_side[g] = side
+        g += 1
     return g
 
 

@@ -25,7 +25,6 @@ from .compiled import (
     artificial_conduction,
     artificial_viscosity,
     body_force,
-    make_mirror_ghosts,
     strain_rate,
     viscous_stress,
     wall_repulsion,
@@ -228,7 +227,7 @@ class MirrorParticles(Effect):
     PHASE = "ghosts"
 
     def apply(self, ws: Workspace) -> None:
-        ws.make_ghosts(make_mirror_ghosts)
+        ws.make_ghosts(ws.kernels.make_mirror_ghosts)
 
 
 class VariableSmoothingLength(Effect):

@@ -63,9 +63,7 @@ class FusedStage:
         usual = (
             not parallel
             and type(density) is SummationDensity
-            and all(
-                type(effect) is VariableSmoothingLength and effect.min_ratio == 0.0 for _, effect in smoothing
-            )
+            and all(type(effect) is VariableSmoothingLength and effect.min_ratio == 0.0 for _, effect in smoothing)
             and len(smoothing) <= 1
             and len(ghosts) == 1
             and type(ghosts[0][1]) is MirrorParticles

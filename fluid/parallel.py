@@ -15,7 +15,7 @@ import numba
 from . import compiled
 from . import parallel_conservative as conservative
 from . import parallel_kernels as threaded
-from .arrays import FloatArray, IntArray
+from .arrays import BoolArray, FloatArray, IntArray
 from .params import ConfigError
 
 if TYPE_CHECKING:
@@ -390,3 +390,29 @@ class ParallelKernels:
             threaded.variable_smoothing_length(h, h0, rho0, rho, n_real, self._ranks)
         else:
             compiled.variable_smoothing_length(h, h0, rho0, rho, n_real, dim)
+
+    def make_mirror_ghosts(
+        self,
+        x: FloatArray,
+        v: FloatArray,
+        m: FloatArray,
+        e: FloatArray,
+        h: FloatArray,
+        rho: FloatArray,
+        n_real: int,
+        wall_x: FloatArray,
+        wall_v: FloatArray,
+        wall_active: BoolArray,
+        reach: float,
+        ghost_src: IntArray,
+        ghost_side: IntArray,
+    ) -> int:
+        return threaded.make_mirror_ghosts(
+            x, v, m, e, h, rho, n_real, wall_x, wall_v, wall_active, reach, ghost_src, ghost_side, self._ranks
+        )
+
+    def largest(self, values: FloatArray, n: int) -> float:
+        ranks = self._ranks
+        if n != ranks[-1]:
+            return float(compiled.largest(values, n))
+        return float(threaded.largest(values, n, ranks))

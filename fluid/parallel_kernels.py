@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .arrays import FloatArray, IntArray
+from .arrays import BoolArray, FloatArray, IntArray
 from .core_kernels import (
     copy_to_ghosts,
     density_pairs,
@@ -32,6 +32,8 @@ from .core_kernels import (
     pressure_and_viscosity_pairs,
     self_density,
 )
+from .effect_kernels import mirror_range
+from .step_kernels import largest as serial_largest
 from .step_kernels import rk_update, step_from_limits, step_limits_in
 
 
@@ -314,3 +316,70 @@ def smoothing_length_1d(h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: Fl
     """h = h0 rho0 / rho, eq. (24) in 1D, on views (a loop from 0 vectorises)."""
     for i in range(h.size):
         h[i] = h0[i] * rho0[i] / rho[i]
+
+
+@njit(cache=True, parallel=True)
+def make_mirror_ghosts(
+    x: FloatArray,
+    v: FloatArray,
+    m: FloatArray,
+    e: FloatArray,
+    h: FloatArray,
+    rho: FloatArray,
+    n_real: int,
+    wall_x: FloatArray,
+    wall_v: FloatArray,
+    wall_active: BoolArray,
+    reach: float,
+    ghost_src: IntArray,
+    ghost_side: IntArray,
+    chunk_ranks: IntArray,
+) -> int:
+    """:func:`fluid.effect_kernels.make_mirror_ghosts` by chunks of particles: the chunks' extents
+    in parallel, then the serial loop over the chunks that reach into a wall's ``reach`` only (the
+    same ghosts in the same order)."""
+    n_chunks = chunk_ranks.size - 1
+    lowest = np.empty(n_chunks)
+    highest = np.empty(n_chunks)
+    for c in prange(n_chunks):
+        first, last = chunk_ranks[c], chunk_ranks[c + 1]
+        lowest[c] = x[first:last].min()
+        highest[c] = x[first:last].max()
+    g = 0
+    for side in range(2):
+        if not wall_active[side]:
+            continue
+        for c in range(n_chunks):
+            d = lowest[c] - wall_x[0] if side == 0 else wall_x[1] - highest[c]
+            if d < reach:
+                g = mirror_range(
+                    x,
+                    v,
+                    m,
+                    e,
+                    h,
+                    rho,
+                    n_real,
+                    wall_x,
+                    wall_v,
+                    side,
+                    reach,
+                    ghost_src,
+                    ghost_side,
+                    chunk_ranks[c],
+                    chunk_ranks[c + 1],
+                    g,
+                )
+    if g > ghost_src.shape[0]:
+        return -g
+    return g
+
+
+@njit(cache=True, parallel=True)
+def largest(values: FloatArray, n: int, chunk_ranks: IntArray) -> float:
+    """:func:`fluid.step_kernels.largest` of ``values[:n_real]`` by chunks of particles."""
+    n_chunks = chunk_ranks.size - 1
+    tops = np.empty(n_chunks)
+    for c in prange(n_chunks):
+        tops[c] = serial_largest(values[chunk_ranks[c] :], chunk_ranks[c + 1] - chunk_ranks[c])
+    return tops.max()
