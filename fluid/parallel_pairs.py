@@ -20,7 +20,14 @@ import numpy as np
 from numba import njit, prange
 
 from .arrays import FloatArray, IntArray
-from .verlet_kernels import add_ghost_pairs, pair_kernel_values, select_real_pairs, select_real_pairs_in_index_order
+from .verlet_kernels import (
+    add_ghost_pairs,
+    pair_kernel_values,
+    ranges_in,
+    select_real_pairs,
+    select_real_pairs_in_index_order,
+    spread_spans,
+)
 
 
 @njit(cache=True, parallel=True)
@@ -187,3 +194,58 @@ def select_chunk(
         pair_dx,
         pair_hij,
     )
+
+
+@njit(cache=True, parallel=True)
+def count_ranges(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    n_real: int,
+    reach_factor: float,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    end_ranks: IntArray,
+    n_chunks: int,
+) -> int:
+    """:func:`fluid.verlet_kernels.count_ranges` by ``n_chunks`` chunks of ranks: the ranges in
+    parallel, then the spans widened by chunks wider than the longest left range in two colours
+    (a chunk widens only its own and the previous chunk's ranks; a maximum, so the same spans)."""
+    bounds = even_bounds(n_real, n_chunks)
+    widest_left = np.zeros(n_chunks, dtype=np.int64)
+    widest_right = np.zeros(n_chunks, dtype=np.int64)
+    for c in prange(n_chunks):
+        first, last = bounds[c], bounds[c + 1]
+        ranges_in(x, h, order, n_real, reach_factor, right_count, left_count, span, first, last)
+        widest_left[c] = left_count[first:last].max()
+        widest_right[c] = right_count[first:last].max()
+    left, right = widest_left.max(), widest_right.max()
+    n_wide = max(1, min(n_chunks, n_real // (left + 1)))
+    wide = even_bounds(n_real, n_wide)
+    for colour in range(2):
+        for cc in prange((n_wide - colour + 1) // 2):
+            c = 2 * cc + colour
+            spread_spans(span, left_count, wide[c], wide[c + 1])
+    total = 0
+    for a in prange(n_real):
+        total += span[a]
+    # as end_ranks_and_total, over the only ranks whose ranges can reach the first / last rank
+    end_ranks[0] = 0
+    for b in range(min(n_real, left + 1)):
+        if b - left_count[b] <= 0:
+            end_ranks[0] = b
+    end_ranks[1] = n_real - 1
+    for b in range(n_real - 1, max(0, n_real - 1 - right) - 1, -1):
+        if b + right_count[b] >= n_real - 1:
+            end_ranks[1] = b
+    return total
+
+
+@njit(cache=True)
+def even_bounds(n: int, n_chunks: int) -> IntArray:
+    """Bounds of ``n_chunks`` chunks of 0 .. n-1 as equal as integers allow."""
+    bounds = np.empty(n_chunks + 1, dtype=np.int64)
+    for c in range(n_chunks + 1):
+        bounds[c] = n * c // n_chunks
+    return bounds

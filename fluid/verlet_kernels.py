@@ -27,22 +27,16 @@ def count_ranges(
     whose left range reaches a) and the end ranks of :func:`add_ghost_pairs`.  Returns the
     number of candidate pairs.
     """
-    for a in range(n_real):
-        i = order[a]
-        reach = reach_factor * h[i]
-        b = a + 1
-        while b < n_real and x[order[b]] - x[i] < reach:
-            b += 1
-        right_count[a] = b - a - 1
-        b = a - 1
-        while b >= 0 and x[i] - x[order[b]] < reach:
-            b -= 1
-        left_count[a] = a - b - 1
-    for a in range(n_real):
-        span[a] = right_count[a]
-    for b in range(n_real):
-        for a in range(b - left_count[b], b):
-            span[a] = max(span[a], b - a)
+    ranges_in(x, h, order, n_real, reach_factor, right_count, left_count, span, 0, n_real)
+    spread_spans(span, left_count, 0, n_real)
+    return end_ranks_and_total(right_count, left_count, span, n_real, end_ranks)
+
+
+@njit(cache=True)
+def end_ranks_and_total(
+    right_count: IntArray, left_count: IntArray, span: IntArray, n_real: int, end_ranks: IntArray
+) -> int:
+    """:func:`count_ranges`' end ranks, and the number of candidate pairs (the sum of the spans)."""
     # the ranks whose ranges reach the first / the last rank (see add_ghost_pairs)
     end_ranks[0] = 0
     end_ranks[1] = n_real - 1
@@ -55,6 +49,43 @@ def count_ranges(
     for a in range(n_real):
         total += span[a]
     return total
+
+
+@njit(cache=True)
+def ranges_in(
+    x: FloatArray,
+    h: FloatArray,
+    order: IntArray,
+    n_real: int,
+    reach_factor: float,
+    right_count: IntArray,
+    left_count: IntArray,
+    span: IntArray,
+    first: int,
+    last: int,
+) -> None:
+    """:func:`count_ranges`' neighbour counts of the ranks ``first .. last-1``, and their own
+    right range as the start of their span."""
+    for a in range(first, last):
+        i = order[a]
+        reach = reach_factor * h[i]
+        b = a + 1
+        while b < n_real and x[order[b]] - x[i] < reach:
+            b += 1
+        right_count[a] = b - a - 1
+        span[a] = b - a - 1
+        b = a - 1
+        while b >= 0 and x[i] - x[order[b]] < reach:
+            b -= 1
+        left_count[a] = a - b - 1
+
+
+@njit(cache=True)
+def spread_spans(span: IntArray, left_count: IntArray, first: int, last: int) -> None:
+    """Widen the span of every rank that the left range of a rank ``first .. last-1`` reaches."""
+    for b in range(first, last):
+        for a in range(b - left_count[b], b):
+            span[a] = max(span[a], b - a)
 
 
 @njit(cache=True)

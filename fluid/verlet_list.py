@@ -103,9 +103,14 @@ class VerletPairList(PairList):
         hmin = float(h[:n_real].min())
         self.order[:] = compiled.sort_by_position(x, n_real, support * hmin)
         self.in_index_order = bool(np.array_equal(self.order, np.arange(n_real)))
-        self.n_cand = compiled.count_ranges(
-            x, h, self.order, n_real, self.skin * support, self.right_count, self.left_count, self.span, self.end_ranks
-        )
+        ranges = (x, h, self.order, n_real, self.skin * support, self.right_count, self.left_count, self.span)
+        if self.threads > 1:
+            from .parallel import CHUNKS_PER_THREAD  # noqa: PLC0415 - imports numba
+            from .parallel_pairs import count_ranges  # noqa: PLC0415
+
+            self.n_cand = count_ranges(*ranges, self.end_ranks, min(CHUNKS_PER_THREAD * self.threads, n_real))
+        else:
+            self.n_cand = compiled.count_ranges(*ranges, self.end_ranks)
         self.searches += 1
         self._kept = True
         if self.threads > 1:
