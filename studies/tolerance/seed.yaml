@@ -11,15 +11,15 @@ set: {end_time: 0.01, output.snapshot_times: []}
 axes:
   - name: stepping
     series:
-      - {label: fixed H, key: coupling.step, values: [2.0e-4, 1.0e-4, 5.0e-5, 2.5e-5, 1.0e-5]}
+      - {label: fixed H, key: coupling.step, values: [1.0e-3, 5.0e-4, 2.0e-4, 1.0e-4, 5.0e-5, 2.5e-5, 1.0e-5]}
       - label: adaptive
-        set: {coupling.step: 1.0e-5, coupling.step_control: {min_step: 1.0e-8, max_step: 2.0e-4}}
+        set: {coupling.step: 1.0e-5, coupling.step_control: {min_step: 1.0e-8, max_step: 1.0e-3}}
         key: coupling.step_control.tolerance
         values: [1.0e-1, 1.0e-2, 1.0e-3, 1.0e-4]
         # the floor for the piston at rest before the shock: the tolerance times 1 cm
         zip: {coupling.step_control.absolute: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]}
       - label: adaptive (energy)
-        set: {coupling.step: 1.0e-5, coupling.step_control: {min_step: 1.0e-8, max_step: 2.0e-4}}
+        set: {coupling.step: 1.0e-5, coupling.step_control: {min_step: 1.0e-8, max_step: 1.0e-3}}
         key: coupling.step_control.energy_tolerance
         values: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
         # the floor before the gas has done work: the tolerance times 100 J
