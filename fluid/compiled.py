@@ -112,7 +112,7 @@ ENTRY_POINTS = {
         "viscous_stress": "v(F, F, F, F, F, F, F, F, f, i, I, I, F, i, I, F, F, F, F)",
         "wall_repulsion": "v(F, F, F, F, F, F, i, F, F, B, F, f, f, f, F, F)",
         "make_mirror_ghosts": "i(F, F, F, F, F, F, i, F, F, B, f, I, I)",
-        "variable_smoothing_length": "v(F, F, F, F, i, i)",
+        "variable_smoothing_length": "v(F, F, F, F, i, i, f)",
         "wall_interpolation": "f(F, F, F, F, F, i, f, i, f, b)",
         "artificial_conduction": "v(F, F, F, F, F, F, F, F, i, I, I, F, F, i, f, f)",
         "body_force": "v(F, F, F, i, f)",
@@ -124,7 +124,7 @@ ENTRY_POINTS = {
     },
     "stage_kernels": {
         "particle_set_and_pressure": (
-            "(i, i)(b, F, F, F, F, F, F, F, F, i, F, F, B, I, I, I, b, I, I, I, I, i, f, i, "
+            "(i, i)(b, f, F, F, F, F, F, F, F, F, i, F, F, B, I, I, I, b, I, I, I, I, i, f, i, "
             "I, I, F, F, F, f, F, F, F, F, F, F, f, f, f, f, F, F, F, F)"
         ),
     },

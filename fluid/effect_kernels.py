@@ -325,15 +325,28 @@ def mirror_range(
 
 @njit(cache=True)
 def variable_smoothing_length(
-    h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, dim: int
+    h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, dim: int, min_ratio: float
 ) -> None:
-    """Smoothing length from the density, eq. (24): h = h0 (rho0/rho)^(1/d)."""
+    """Smoothing length from the density, eq. (24): h = h0 (rho0/rho)^(1/d), then h >= min_ratio h0
+    where ``min_ratio`` > 0."""
     if dim == 1:  # a general power costs ~20 ns per particle, as much as a pair
         for i in range(n_real):
             h[i] = h0[i] * rho0[i] / rho[i]
     else:
         for i in range(n_real):
             h[i] = h0[i] * (rho0[i] / rho[i]) ** (1.0 / dim)
+    if min_ratio > 0.0:
+        smoothing_length_floor(h, h0, n_real, min_ratio)
+
+
+@njit(cache=True)
+def smoothing_length_floor(h: FloatArray, h0: FloatArray, n_real: int, min_ratio: float) -> None:
+    """h = max(h, min_ratio h0) on the first ``n_real`` particles (a NaN h stays NaN, for the
+    failure checks to find)."""
+    for i in range(n_real):
+        floor = min_ratio * h0[i]
+        if h[i] < floor:
+            h[i] = floor
 
 
 @njit(cache=True)

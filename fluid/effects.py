@@ -244,10 +244,7 @@ class VariableSmoothingLength(Effect):
         self.min_ratio: float = params["min_ratio"]
 
     def apply(self, ws: Workspace) -> None:
-        ws.kernels.variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 1)
-        if self.min_ratio > 0.0:
-            n = ws.n_real
-            np.maximum(ws.h[:n], self.min_ratio * ws.h0[:n], out=ws.h[:n])
+        ws.kernels.variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 1, self.min_ratio)
 
 
 class HeatConduction(Effect):

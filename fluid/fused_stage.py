@@ -34,6 +34,11 @@ class FusedStage:
         gamma: float,
     ) -> None:
         self._smoothing = bool(smoothing)
+        #: the smoothing effect's floor on h / h0 (0: none)
+        self._min_ratio = 0.0
+        for _, effect in smoothing:
+            assert isinstance(effect, VariableSmoothingLength)  # the only smoothing effect fused
+            self._min_ratio = effect.min_ratio
         self._viscosity = viscosity
         self._own_share = own_share
         self._gamma = gamma
@@ -57,13 +62,13 @@ class FusedStage:
         gamma: float,
     ) -> FusedStage | None:
         """The fused stage of a solver's components, or None when they are not the usual ones
-        (threads, another density model, other smoothing or ghost effects, a lower bound on the
-        smoothing length, the artificial viscosity not the first rate effect)."""
+        (threads, another density model, other smoothing or ghost effects, the artificial
+        viscosity not the first rate effect)."""
         smoothing, ghosts, rates = phases["smoothing"], phases["ghosts"], phases["rates"]
         usual = (
             not parallel
             and type(density) is SummationDensity
-            and all(type(effect) is VariableSmoothingLength and effect.min_ratio == 0.0 for _, effect in smoothing)
+            and all(type(effect) is VariableSmoothingLength for _, effect in smoothing)
             and len(smoothing) <= 1
             and len(ghosts) == 1
             and type(ghosts[0][1]) is MirrorParticles
@@ -88,6 +93,7 @@ class FusedStage:
         av = self._viscosity
         n_ghosts, n_pairs = compiled.particle_set_and_pressure(
             self._smoothing,
+            self._min_ratio,
             ws.x,
             ws.v,
             ws.m,

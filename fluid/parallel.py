@@ -384,12 +384,12 @@ class ParallelKernels:
         )
 
     def variable_smoothing_length(
-        self, h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, dim: int
+        self, h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, dim: int, min_ratio: float
     ) -> None:
         if dim == 1:
-            threaded.variable_smoothing_length(h, h0, rho0, rho, n_real, self._ranks)
+            threaded.variable_smoothing_length(h, h0, rho0, rho, min_ratio, self._ranks)
         else:
-            compiled.variable_smoothing_length(h, h0, rho0, rho, n_real, dim)
+            compiled.variable_smoothing_length(h, h0, rho0, rho, n_real, dim, min_ratio)
 
     def make_mirror_ghosts(
         self,

@@ -32,7 +32,7 @@ from .core_kernels import (
     pressure_and_viscosity_pairs,
     self_density,
 )
-from .effect_kernels import mirror_range
+from .effect_kernels import mirror_range, smoothing_length_floor
 from .step_kernels import largest as serial_largest
 from .step_kernels import rk_update, step_from_limits, step_limits_in
 
@@ -303,12 +303,14 @@ def time_step(
 
 @njit(cache=True, parallel=True)
 def variable_smoothing_length(
-    h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, n_real: int, chunk_ranks: IntArray
+    h: FloatArray, h0: FloatArray, rho0: FloatArray, rho: FloatArray, min_ratio: float, chunk_ranks: IntArray
 ) -> None:
     """:func:`fluid.effect_kernels.variable_smoothing_length` in 1D by chunks of particles."""
     for c in prange(chunk_ranks.size - 1):
         first, last = chunk_ranks[c], chunk_ranks[c + 1]
         smoothing_length_1d(h[first:last], h0[first:last], rho0[first:last], rho[first:last])
+        if min_ratio > 0.0:
+            smoothing_length_floor(h[first:last], h0[first:last], last - first, min_ratio)
 
 
 @njit(cache=True)

@@ -23,6 +23,7 @@ from .verlet_kernels import pairs_from_kept_ranges
 @njit(cache=True)
 def particle_set_and_pressure(
     smoothing: bool,
+    min_ratio: float,
     x: FloatArray,
     v: FloatArray,
     m: FloatArray,
@@ -75,7 +76,7 @@ def particle_set_and_pressure(
     the stage (every part before the one that stopped is repeated by them with the same result:
     h from the same density, the ghosts from the same particles)."""
     if smoothing:
-        variable_smoothing_length(h, h0, rho0, rho, n_real, 1)
+        variable_smoothing_length(h, h0, rho0, rho, n_real, 1, min_ratio)
     reach = support * largest(h, n_real)
     n_ghosts = make_mirror_ghosts(x, v, m, e, h, rho, n_real, wall_x, wall_v, wall_active, reach, ghost_src, ghost_side)
     if n_ghosts < 0:

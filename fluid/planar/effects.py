@@ -92,10 +92,7 @@ class PlanarVariableSmoothingLength(PlanarEffect):
         self.min_ratio: float = params["min_ratio"]
 
     def apply(self, ws: PlanarWorkspace) -> None:
-        variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 2)
-        if self.min_ratio > 0.0:
-            n = ws.n_real
-            np.maximum(ws.h[:n], self.min_ratio * ws.h0[:n], out=ws.h[:n])
+        variable_smoothing_length(ws.h, ws.h0, ws.rho0, ws.rho, ws.n_real, 2, self.min_ratio)
 
 
 class PlanarWallRepulsion(PlanarEffect):

@@ -188,8 +188,14 @@ WITH_REPULSION = {
 
 @pytest.mark.parametrize(
     "overrides",
-    [{}, {"effects": WITH_REPULSION}, {"pair_h": "eq25", "h_factor": 2.6}, {"kernel": "quartic"}],
-    ids=["default", "repulsion-after", "eq25", "quartic"],
+    [
+        {},
+        {"effects": WITH_REPULSION},
+        {"pair_h": "eq25", "h_factor": 2.6},
+        {"kernel": "quartic"},
+        {"effects": H_FLOOR_EFFECTS},
+    ],
+    ids=["default", "repulsion-after", "eq25", "quartic", "h-floor"],
 )
 def test_the_fused_stage_gives_the_separate_calls_results_bit_for_bit(overrides):
     solvers = [piston_solver(**overrides)]
@@ -216,9 +222,8 @@ def test_the_fused_stage_gives_the_separate_calls_results_bit_for_bit(overrides)
         {"density": "continuity"},
         {"effects": {"mirror_particles": {}, "variable_smoothing_length": {}}},
         {"effects": {"wall_repulsion": {}, "artificial_viscosity": {}, "mirror_particles": {}}},
-        {"effects": {**H_FLOOR_EFFECTS}},
     ],
-    ids=["normalised", "continuity", "no-viscosity", "viscosity-not-first", "h-floor"],
+    ids=["normalised", "continuity", "no-viscosity", "viscosity-not-first"],
 )
 def test_the_fused_stage_applies_only_to_the_usual_components(overrides):
     assert SPHSolver(fig7_config(100, **overrides))._fused_stage is None
